@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(taskrec VERSION 0.1.0 LANGUAGES CXX)
+
+# taskrec: task recognition and prediction for a robot watching a kitchen.
+# `cmake -S . -B build && cmake --build build` needs no other flags; every executable lands in build/bin/.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(TASKREC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TASKREC_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(TASKREC_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(TASKREC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs highgui ml)
+find_package(doctest REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)
+
+# The project's source root is the include root: #include "algo/dbn/filter.hpp".
+set(TASKREC_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(algo)
+add_subdirectory(firmware_like)
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)

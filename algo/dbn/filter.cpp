@@ -1,0 +1,95 @@
+#include "algo/dbn/filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "algo/dbn/transition.hpp"
+
+namespace taskrec::dbn {
+
+TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions options)
+    : model_(model), engine_(engine), options_(options) {
+  const std::size_t T = model.tasks(), S = model.subtasks();
+  joint_.assign(S * T, 0.0);
+  task_.assign(T, 0.0);
+  subtask_.assign(S, 0.0);
+  predicted_.assign(S * T, 0.0);
+  predicted_task_.assign(T, 0.0);
+  predicted_subtask_.assign(S, 0.0);
+  scratch_.assign(S * T, 0.0);
+  likelihood_.assign(S, 0.0);
+  object_likelihood_.assign(model.objects(), 0.0);
+  action_likelihood_.assign(model.actions(), 0.0);
+  reset();
+}
+
+void TaskFilter::reset() {
+  const std::size_t T = model_.tasks(), S = model_.subtasks();
+  for (std::size_t s = 0; s < S; ++s)
+    for (std::size_t i = 0; i < T; ++i) predicted_[s * T + i] = model_.initial(i, s);
+  marginals(model_, predicted_.data(), predicted_task_.data(), predicted_subtask_.data());
+  std::copy(predicted_.begin(), predicted_.end(), joint_.begin());
+  std::copy(predicted_task_.begin(), predicted_task_.end(), task_.begin());
+  std::copy(predicted_subtask_.begin(), predicted_subtask_.end(), subtask_.begin());
+  slices_ = 0;
+  log_likelihood_ = 0.0;
+  inconsistent_count_ = 0;
+}
+
+UpdateResult TaskFilter::update(const Evidence& e) {
+  UpdateResult result;
+  const std::size_t T = model_.tasks(), S = model_.subtasks();
+  if (e.objects != model_.objects() || e.actions != model_.actions() || e.check() != Status::kOk) {
+    result.status = Status::kInvalidArgument;
+    return result;
+  }
+  // Normalised evidence, so that the floor has one meaning whatever scale the caller used.
+  double object_sum = 0.0, action_sum = 0.0;
+  for (std::size_t o = 0; o < e.objects; ++o) object_sum += e.object[o];
+  for (std::size_t a = 0; a < e.actions; ++a) action_sum += e.action[a];
+  model_.object_channel.likelihood(e.object.data(), object_likelihood_.data());
+  model_.action_channel.likelihood(e.action.data(), action_likelihood_.data());
+  double z = 0.0;
+  for (std::size_t s = 0; s < S; ++s) {
+    likelihood_[s] = object_likelihood_[model_.subtask_object[s]] / object_sum *
+                     (action_likelihood_[model_.subtask_action[s]] / action_sum);
+    z += likelihood_[s] * predicted_subtask_[s];
+  }
+  result.evidence_probability = z;
+  if (!(z >= options_.evidence_floor)) {
+    result.inconsistent = true;
+    ++inconsistent_count_;
+    z = 0.0;
+    for (std::size_t s = 0; s < S; ++s) {
+      likelihood_[s] += options_.evidence_floor;
+      z += likelihood_[s] * predicted_subtask_[s];
+    }
+  }
+  const double inv_z = 1.0 / z;
+  for (std::size_t s = 0; s < S; ++s) {
+    const double w = likelihood_[s] * inv_z;
+    for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = predicted_[s * T + i] * w;
+  }
+  marginals(model_, joint_.data(), task_.data(), subtask_.data());
+  if (engine_ == Engine::kBoyenKoller) {
+    // Projection onto the clusters {T} and {S}: keep the marginals, forget their correlation.
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = subtask_[s] * task_[i];
+  }
+  log_likelihood_ += std::log(z);
+  ++slices_;
+  predict_next();
+  return result;
+}
+
+void TaskFilter::predict_next() {
+  propagate(model_, joint_.data(), scratch_.data(), predicted_.data());
+  // Renormalise against rounding so that long runs stay on the simplex.
+  double sum = 0.0;
+  for (double p : predicted_) sum += p;
+  const double inv = 1.0 / sum;
+  for (double& p : predicted_) p *= inv;
+  marginals(model_, predicted_.data(), predicted_task_.data(), predicted_subtask_.data());
+}
+
+}  // namespace taskrec::dbn

@@ -1,0 +1,75 @@
+#pragma once
+// Filtering of the task DBN: the belief over (T_t, S_t) given the evidence of slices 1..t.
+//
+// Two engines share one interface:
+//   kExact         the joint over (T, S), exact; the default.
+//   kBoyenKoller   the paper's choice: T and S as separate clusters, the belief kept as the product of
+//                  their marginals, propagated exactly one slice and projected back (Boyen & Koller 1998).
+// Filtering starts at the first slice (from P(T_1) P(S_1 | T_1)); the paper could only start at t = 2.
+//
+// Each update also computes the prediction for the next slice, p(T_{t+1}, S_{t+1} | e_1..t) (the
+// paper's eq. 1, x_{t+1} = A x_t), which the next update multiplies by its evidence: one propagation per
+// slice. The constructor allocates every buffer; update() allocates nothing and throws nothing.
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "algo/dbn/evidence.hpp"
+#include "algo/dbn/task_model.hpp"
+
+namespace taskrec::dbn {
+
+enum class Engine : unsigned char { kExact, kBoyenKoller };
+constexpr const char* to_string(Engine e) { return e == Engine::kExact ? "exact" : "bk"; }
+
+struct FilterOptions {
+  // Evidence whose probability under the prediction is below this is `inconsistent`: the update then
+  // uses the likelihood plus this floor, so the belief stays defined (no NaN) and the slice is flagged.
+  double evidence_floor = 1e-12;
+};
+
+struct UpdateResult {
+  Status status = Status::kOk;       // kInvalidArgument: evidence rejected, belief unchanged
+  bool inconsistent = false;         // the evidence floor was applied
+  double evidence_probability = 0;   // p(e_t | e_1..t-1), before any floor
+};
+
+class TaskFilter {
+ public:
+  TaskFilter(const TaskModel& model, Engine engine, FilterOptions options = {});
+
+  // Back to before the first slice: the prediction is P(T_1) P(S_1 | T_1).
+  void reset();
+  UpdateResult update(const Evidence& evidence);
+
+  const TaskModel& model() const { return model_; }
+  Engine engine() const { return engine_; }
+  std::size_t slices() const { return slices_; }
+  double log_likelihood() const { return log_likelihood_; }
+  std::size_t inconsistent_count() const { return inconsistent_count_; }
+
+  // After slice t: the belief p(T_t, S_t | e_1..t) ([s * |T| + i]; for BK the product of the marginals)
+  // and its marginals. Before the first slice they hold the prediction for slice 1.
+  std::span<const double> belief() const { return joint_; }
+  std::span<const double> task_belief() const { return task_; }
+  std::span<const double> subtask_belief() const { return subtask_; }
+  // The prediction for slice t+1 and its marginals: p(S_{t+1} | e_1..t) is the one-step prediction.
+  std::span<const double> prediction() const { return predicted_; }
+  std::span<const double> predicted_tasks() const { return predicted_task_; }
+  std::span<const double> predicted_subtasks() const { return predicted_subtask_; }
+
+ private:
+  void predict_next();
+
+  const TaskModel& model_;
+  Engine engine_;
+  FilterOptions options_;
+  std::size_t slices_ = 0;
+  double log_likelihood_ = 0.0;
+  std::size_t inconsistent_count_ = 0;
+  std::vector<double> joint_, task_, subtask_;
+  std::vector<double> predicted_, predicted_task_, predicted_subtask_;
+  std::vector<double> scratch_, likelihood_, object_likelihood_, action_likelihood_;
+};
+
+}  // namespace taskrec::dbn

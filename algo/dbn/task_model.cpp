@@ -1,0 +1,298 @@
+#include "algo/dbn/task_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "algo/capacity.hpp"
+
+namespace taskrec::dbn {
+
+double LabelChannel::probability(std::size_t true_label, std::size_t observed) const {
+  if (!matrix.empty()) return matrix[true_label * labels + observed];
+  if (labels <= 1) return 1.0;
+  return true_label == observed ? 1.0 - confusion : confusion / static_cast<double>(labels - 1);
+}
+
+void LabelChannel::likelihood(const double* evidence, double* out) const {
+  if (!matrix.empty()) {
+    for (std::size_t l = 0; l < labels; ++l) {
+      const double* row = &matrix[l * labels];
+      double sum = 0.0;
+      for (std::size_t o = 0; o < labels; ++o) sum += row[o] * evidence[o];
+      out[l] = sum;
+    }
+    return;
+  }
+  double total = 0.0;
+  for (std::size_t o = 0; o < labels; ++o) total += evidence[o];
+  if (labels <= 1) {
+    if (labels == 1) out[0] = total;
+    return;
+  }
+  const double off = confusion / static_cast<double>(labels - 1);
+  for (std::size_t l = 0; l < labels; ++l) {
+    out[l] = (1.0 - confusion) * evidence[l] + off * (total - evidence[l]);
+  }
+}
+
+double TaskModel::subtask_transition(std::size_t i, std::size_t s, std::size_t s2) const {
+  const std::size_t T = tasks(), S = subtasks();
+  if (storage == Storage::kDense) return subtask_dense[(s * S + s2) * T + i];
+  double p = subtask_background[s * T + i];
+  for (std::uint32_t k = successor_begin[s]; k < successor_begin[s + 1]; ++k) {
+    if (successor[k] == s2) p += successor_value[std::size_t{k} * T + i];
+  }
+  return p;
+}
+
+double TaskModel::task_transition(std::size_t i, std::size_t s2, std::size_t j) const {
+  const std::size_t T = tasks();
+  if (storage == Storage::kDense) return task_dense[(s2 * T + i) * T + j];
+  double p = task_background[s2 * T + i];
+  for (std::uint32_t k = task_entry_begin[s2]; k < task_entry_begin[s2 + 1]; ++k) {
+    if (task_entry_from[k] == i && task_entry_to[k] == j) p += task_entry_value[k];
+  }
+  return p;
+}
+
+std::string TaskModel::subtask_name(std::size_t s) const {
+  if (s == nothing) return "nothing";
+  return action_names[subtask_action[s]] + " " + object_names[subtask_object[s]];
+}
+
+long TaskModel::find_subtask(std::size_t action, std::size_t object) const {
+  for (std::size_t s = 0; s < subtasks(); ++s) {
+    if (subtask_action[s] == action && subtask_object[s] == object) return static_cast<long>(s);
+  }
+  return -1;
+}
+
+namespace {
+
+constexpr double kSumTolerance = 1e-9;
+
+Status fail(std::string* detail, Status status, const std::string& what) {
+  if (detail) *detail = what;
+  return status;
+}
+
+bool bad_probability(double p) { return !std::isfinite(p) || p < 0.0 || p > 1.0 + kSumTolerance; }
+
+std::string num(std::size_t v) { return std::to_string(v); }
+
+}  // namespace
+
+Status TaskModel::validate(std::string* detail) const {
+  using namespace capacity;
+  const std::size_t T = tasks(), S = subtasks(), O = objects(), A = actions();
+  if (T == 0 || S == 0 || O == 0 || A == 0) {
+    return fail(detail, Status::kInvalidArgument, "a model needs at least one task, subtask, object, action");
+  }
+  if (T > kMaxTasks) return fail(detail, Status::kCapacityExceeded, num(T) + " tasks > kMaxTasks " + num(kMaxTasks));
+  if (S > kMaxSubtasks)
+    return fail(detail, Status::kCapacityExceeded, num(S) + " subtasks > kMaxSubtasks " + num(kMaxSubtasks));
+  if (O > kMaxObjects)
+    return fail(detail, Status::kCapacityExceeded, num(O) + " objects > kMaxObjects " + num(kMaxObjects));
+  if (A > kMaxActions)
+    return fail(detail, Status::kCapacityExceeded, num(A) + " actions > kMaxActions " + num(kMaxActions));
+  if (subtask_object.size() != S) return fail(detail, Status::kInvalidArgument, "subtask_object size");
+  if (nothing >= S) return fail(detail, Status::kInvalidArgument, "no `nothing` subtask");
+  for (std::size_t s = 0; s < S; ++s) {
+    if (subtask_action[s] >= A || subtask_object[s] >= O) {
+      return fail(detail, Status::kInvalidArgument, "subtask " + num(s) + " names a label out of range");
+    }
+  }
+  if (task_prior.size() != T || subtask_init.size() != S * T) {
+    return fail(detail, Status::kInvalidArgument, "prior tables do not match the vocabularies");
+  }
+  auto check_sum = [&](double sum, const std::string& what) {
+    return std::fabs(sum - 1.0) <= kSumTolerance ? Status::kOk
+                                                 : fail(detail, Status::kNotNormalised, what + " sums to " +
+                                                                                           std::to_string(sum));
+  };
+  double prior_sum = 0.0;
+  for (double p : task_prior) {
+    if (bad_probability(p)) return fail(detail, Status::kInvalidArgument, "P(T1) has a value outside [0, 1]");
+    prior_sum += p;
+  }
+  if (Status st = check_sum(prior_sum, "P(T1)"); st != Status::kOk) return st;
+  for (std::size_t i = 0; i < T; ++i) {
+    double sum = 0.0;
+    for (std::size_t s = 0; s < S; ++s) {
+      if (bad_probability(subtask_init[s * T + i])) return fail(detail, Status::kInvalidArgument, "P(S1|T1) value");
+      sum += subtask_init[s * T + i];
+    }
+    if (Status st = check_sum(sum, "P(S1 | T1=" + task_names[i] + ")"); st != Status::kOk) return st;
+  }
+  if (storage == Storage::kDense) {
+    if (subtask_dense.size() != T * S * S || task_dense.size() != T * T * S) {
+      return fail(detail, Status::kInvalidArgument, "dense tables do not match the vocabularies");
+    }
+  } else {
+    if (subtask_background.size() != S * T || successor_begin.size() != S + 1 ||
+        successor.size() != successor_begin[S] || successor_value.size() != successor.size() * T ||
+        task_background.size() != S * T || task_entry_begin.size() != S + 1 ||
+        task_entry_from.size() != task_entry_begin[S] || task_entry_to.size() != task_entry_begin[S] ||
+        task_entry_value.size() != task_entry_begin[S]) {
+      return fail(detail, Status::kInvalidArgument, "sparse tables do not match the vocabularies");
+    }
+    if (successor.size() > kMaxSuccessorEntries) {
+      return fail(detail, Status::kCapacityExceeded,
+                  num(successor.size()) + " listed transitions > kMaxSuccessorEntries " + num(kMaxSuccessorEntries));
+    }
+    for (std::size_t k = 0; k < successor.size(); ++k) {
+      if (successor[k] >= S) return fail(detail, Status::kInvalidArgument, "a successor out of range");
+    }
+    for (std::size_t k = 0; k < task_entry_from.size(); ++k) {
+      if (task_entry_from[k] >= T || task_entry_to[k] >= T) {
+        return fail(detail, Status::kInvalidArgument, "a task transition entry out of range");
+      }
+    }
+  }
+  // Row sums through the reference accessors, so that both storages are checked the same way.
+  for (std::size_t i = 0; i < T; ++i) {
+    for (std::size_t s = 0; s < S; ++s) {
+      double sum = 0.0;
+      for (std::size_t s2 = 0; s2 < S; ++s2) {
+        const double p = subtask_transition(i, s, s2);
+        if (bad_probability(p)) return fail(detail, Status::kInvalidArgument, "P(S|S',T') value outside [0, 1]");
+        sum += p;
+      }
+      if (Status st = check_sum(sum, "P(S_t | S_{t-1}=" + subtask_name(s) + ", T_{t-1}=" + task_names[i] + ")");
+          st != Status::kOk) {
+        return st;
+      }
+    }
+  }
+  for (std::size_t s2 = 0; s2 < S; ++s2) {
+    for (std::size_t i = 0; i < T; ++i) {
+      double sum = 0.0;
+      for (std::size_t j = 0; j < T; ++j) {
+        const double p = task_transition(i, s2, j);
+        if (bad_probability(p)) return fail(detail, Status::kInvalidArgument, "P(T|T',S) value outside [0, 1]");
+        sum += p;
+      }
+      if (Status st = check_sum(sum, "P(T_t | T_{t-1}=" + task_names[i] + ", S_t=" + subtask_name(s2) + ")");
+          st != Status::kOk) {
+        return st;
+      }
+    }
+  }
+  for (const LabelChannel* ch : {&object_channel, &action_channel}) {
+    const bool is_object = ch == &object_channel;
+    if (ch->labels != (is_object ? O : A)) {
+      return fail(detail, Status::kInvalidArgument, "observation channel size does not match the vocabulary");
+    }
+    if (!ch->matrix.empty()) {
+      if (ch->matrix.size() != ch->labels * ch->labels) {
+        return fail(detail, Status::kInvalidArgument, "observation matrix size");
+      }
+      for (std::size_t l = 0; l < ch->labels; ++l) {
+        double sum = 0.0;
+        for (std::size_t o = 0; o < ch->labels; ++o) sum += ch->matrix[l * ch->labels + o];
+        if (Status st = check_sum(sum, is_object ? "P(O | object)" : "P(A | action)"); st != Status::kOk) return st;
+      }
+    } else if (!(ch->confusion >= 0.0 && ch->confusion < 1.0)) {
+      return fail(detail, Status::kInvalidArgument, "observation confusion outside [0, 1)");
+    }
+  }
+  return Status::kOk;
+}
+
+Status convert_storage(TaskModel& m, Storage to) {
+  if (m.storage == to) return Status::kOk;
+  const std::size_t T = m.tasks(), S = m.subtasks();
+  if (to == Storage::kDense) {
+    if (T * S * S > capacity::kMaxDenseEntries) return Status::kCapacityExceeded;
+    std::vector<double> sd(T * S * S), td(T * T * S);
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t s2 = 0; s2 < S; ++s2)
+        for (std::size_t i = 0; i < T; ++i) sd[(s * S + s2) * T + i] = m.subtask_transition(i, s, s2);
+    for (std::size_t s2 = 0; s2 < S; ++s2)
+      for (std::size_t i = 0; i < T; ++i)
+        for (std::size_t j = 0; j < T; ++j) td[(s2 * T + i) * T + j] = m.task_transition(i, s2, j);
+    m.subtask_dense = std::move(sd);
+    m.task_dense = std::move(td);
+    m.subtask_background.clear();
+    m.successor_begin.clear();
+    m.successor.clear();
+    m.successor_value.clear();
+    m.task_background.clear();
+    m.task_entry_begin.clear();
+    m.task_entry_from.clear();
+    m.task_entry_to.clear();
+    m.task_entry_value.clear();
+    m.storage = Storage::kDense;
+    return Status::kOk;
+  }
+  // Dense to sparse: each row's background is its smallest value; columns above it are listed.
+  std::vector<double> sb(S * T), sv;
+  std::vector<std::uint32_t> begin(S + 1, 0), succ;
+  for (std::size_t s = 0; s < S; ++s) {
+    for (std::size_t i = 0; i < T; ++i) {
+      double lo = 1.0;
+      for (std::size_t s2 = 0; s2 < S; ++s2) lo = std::min(lo, m.subtask_dense[(s * S + s2) * T + i]);
+      sb[s * T + i] = lo;
+    }
+    for (std::size_t s2 = 0; s2 < S; ++s2) {
+      bool listed = false;
+      for (std::size_t i = 0; i < T; ++i) listed |= m.subtask_dense[(s * S + s2) * T + i] > sb[s * T + i];
+      if (!listed) continue;
+      succ.push_back(static_cast<std::uint32_t>(s2));
+      for (std::size_t i = 0; i < T; ++i) sv.push_back(m.subtask_dense[(s * S + s2) * T + i] - sb[s * T + i]);
+    }
+    begin[s + 1] = static_cast<std::uint32_t>(succ.size());
+  }
+  std::vector<double> tb(S * T), tv;
+  std::vector<std::uint32_t> tbegin(S + 1, 0);
+  std::vector<std::uint16_t> from, dest;
+  for (std::size_t s2 = 0; s2 < S; ++s2) {
+    for (std::size_t i = 0; i < T; ++i) {
+      const double* row = &m.task_dense[(s2 * T + i) * T];
+      const double lo = *std::min_element(row, row + T);
+      tb[s2 * T + i] = lo;
+      for (std::size_t j = 0; j < T; ++j) {
+        if (row[j] > lo) {
+          from.push_back(static_cast<std::uint16_t>(i));
+          dest.push_back(static_cast<std::uint16_t>(j));
+          tv.push_back(row[j] - lo);
+        }
+      }
+    }
+    tbegin[s2 + 1] = static_cast<std::uint32_t>(from.size());
+  }
+  m.subtask_background = std::move(sb);
+  m.successor_begin = std::move(begin);
+  m.successor = std::move(succ);
+  m.successor_value = std::move(sv);
+  m.task_background = std::move(tb);
+  m.task_entry_begin = std::move(tbegin);
+  m.task_entry_from = std::move(from);
+  m.task_entry_to = std::move(dest);
+  m.task_entry_value = std::move(tv);
+  m.subtask_dense.clear();
+  m.task_dense.clear();
+  m.storage = Storage::kSparse;
+  return Status::kOk;
+}
+
+Storage preferred_storage(const TaskModel& m) {
+  const std::size_t S = m.subtasks(), T = m.tasks();
+  if (T * S * S > capacity::kMaxDenseEntries) return Storage::kSparse;
+  // A sparse step touches every background plus the listed entries; dense touches all |S|^2 columns.
+  // Sparse wins while fewer than half of the columns are listed.
+  std::size_t listed = 0;
+  if (m.storage == Storage::kSparse) {
+    listed = m.successor.size();
+  } else {
+    for (std::size_t s = 0; s < S; ++s) {
+      double lo = 1.0;
+      for (std::size_t s2 = 0; s2 < S; ++s2) lo = std::min(lo, m.subtask_dense[(s * S + s2) * T]);
+      for (std::size_t s2 = 0; s2 < S; ++s2) listed += m.subtask_dense[(s * S + s2) * T] > lo;
+    }
+  }
+  return listed * 2 < S * S ? Storage::kSparse : Storage::kDense;
+}
+
+}  // namespace taskrec::dbn

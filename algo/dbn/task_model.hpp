@@ -1,0 +1,102 @@
+#pragma once
+// The task DBN's parameters: every conditional probability table of the paper's network (Fig. 3).
+//
+// Per slice t the network has the task T_t, the subtask S_t (an (action, object) pair or `nothing`), the
+// observed object O_t and the observed action A_t. Edges: T_1 -> S_1 in the first slice;
+// T_{t-1} -> T_t, S_{t-1} -> S_t, T_{t-1} -> S_t between slices; S_t -> T_t, S_t -> O_t, S_t -> A_t inside
+// a slice. Hence
+//   P(T_1, S_1)                 = P(T_1) P(S_1 | T_1)
+//   P(T_t, S_t | T_{t-1}, S_{t-1}) = P(S_t | S_{t-1}, T_{t-1}) P(T_t | T_{t-1}, S_t)
+//   P(O_t | S_t) = C_O[object(S_t)][O_t],  P(A_t | S_t) = C_A[action(S_t)][A_t].
+//
+// Storage. Both transition tables are kept either dense or sparse (the `Storage` of the model). Sparse
+// means "background plus listed entries": every row has one background value spread over all its columns
+// (the smoothing mass) plus a short list of columns with extra mass (what training saw). Real task models
+// have few successors per subtask, so a filter step costs O(|T|·(|S| + nnz)) instead of O(|T|·|S|²).
+//
+// Tables are allocated once, when the model is built; nothing here allocates afterwards.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "algo/status.hpp"
+
+namespace taskrec::dbn {
+
+enum class Storage : std::uint8_t { kDense, kSparse };
+constexpr const char* to_string(Storage s) { return s == Storage::kDense ? "dense" : "sparse"; }
+
+// How an observed label (object or action) depends on the true label of the subtask.
+// Default: P(observed = true) = 1 - confusion, the rest spread evenly over the other labels. A matrix
+// learned from labelled classifier outputs replaces it when present.
+struct LabelChannel {
+  std::size_t labels = 0;
+  double confusion = 0.0;
+  std::vector<double> matrix;  // optional, labels x labels, row = true label, column = observed label
+
+  double probability(std::size_t true_label, std::size_t observed) const;
+  // out[l] = sum_o P(observed = o | true = l) evidence[o] for every true label l. O(labels) for the
+  // default channel, O(labels^2) with a learned matrix. Does not allocate.
+  void likelihood(const double* evidence, double* out) const;
+};
+
+struct TaskModel {
+  // Vocabularies. Index 0 of both label vocabularies is `none` (no object, no action); the subtask
+  // `nothing` is the pair (none, none), the final state of every training sequence.
+  std::vector<std::string> task_names;
+  std::vector<std::string> action_names;
+  std::vector<std::string> object_names;
+  std::vector<std::uint16_t> subtask_action;  // per subtask, an index into action_names
+  std::vector<std::uint16_t> subtask_object;  // per subtask, an index into object_names
+  std::size_t nothing = 0;                    // index of the subtask `nothing`
+
+  std::vector<double> task_prior;    // P(T_1 = i): [i]
+  std::vector<double> subtask_init;  // P(S_1 = s | T_1 = i): [s * |T| + i]
+
+  Storage storage = Storage::kSparse;
+  // Subtask transitions P(S_t = s2 | S_{t-1} = s, T_{t-1} = i).
+  std::vector<double> subtask_dense;        // dense: [(s * |S| + s2) * |T| + i]
+  std::vector<double> subtask_background;   // sparse: [s * |T| + i], added to every column s2
+  std::vector<std::uint32_t> successor_begin;  // sparse: CSR rows over s, size |S| + 1
+  std::vector<std::uint32_t> successor;        // sparse: the listed successors s2
+  std::vector<double> successor_value;         // sparse: [k * |T| + i], extra mass of entry k for task i
+  // Task transitions P(T_t = j | T_{t-1} = i, S_t = s2).
+  std::vector<double> task_dense;               // dense: [(s2 * |T| + i) * |T| + j]
+  std::vector<double> task_background;          // sparse: [s2 * |T| + i], added to every j
+  std::vector<std::uint32_t> task_entry_begin;  // sparse: CSR rows over s2, size |S| + 1
+  std::vector<std::uint16_t> task_entry_from;   // sparse: i of entry k
+  std::vector<std::uint16_t> task_entry_to;     // sparse: j of entry k
+  std::vector<double> task_entry_value;         // sparse: extra mass of entry k
+
+  LabelChannel object_channel;
+  LabelChannel action_channel;
+
+  std::size_t tasks() const { return task_names.size(); }
+  std::size_t subtasks() const { return subtask_action.size(); }
+  std::size_t objects() const { return object_names.size(); }
+  std::size_t actions() const { return action_names.size(); }
+
+  // Reference accessors, O(nnz of a row); for tests, tools and brute-force checks, not for the filter.
+  double subtask_transition(std::size_t i, std::size_t s, std::size_t s2) const;
+  double task_transition(std::size_t i, std::size_t s2, std::size_t j) const;
+  double initial(std::size_t i, std::size_t s) const { return task_prior[i] * subtask_init[s * tasks() + i]; }
+
+  // "take cup", or "nothing".
+  std::string subtask_name(std::size_t s) const;
+  // The subtask of this (action, object) pair, or -1.
+  long find_subtask(std::size_t action, std::size_t object) const;
+
+  // Sizes against algo/capacity.hpp, table sizes against the vocabularies, every distribution
+  // non-negative and summing to one within 1e-9. `detail` receives what is wrong.
+  Status validate(std::string* detail = nullptr) const;
+};
+
+// Converts the transition tables of a valid model to the other storage (dense <-> sparse), exactly.
+// Refuses (kCapacityExceeded) a dense table larger than capacity::kMaxDenseEntries.
+Status convert_storage(TaskModel& model, Storage to);
+
+// The storage a model should use: sparse unless its rows are dense enough that dense is cheaper.
+Storage preferred_storage(const TaskModel& model);
+
+}  // namespace taskrec::dbn

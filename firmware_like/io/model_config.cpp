@@ -1,0 +1,271 @@
+#include "firmware_like/io/model_config.hpp"
+
+#include <cerrno>
+#include <cstdlib>
+#include <sstream>
+
+#include "algo/capacity.hpp"
+
+namespace taskrec::io {
+
+long find_name(const std::vector<std::string>& names, const std::string& name) {
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (names[k] == name) return static_cast<long>(k);
+  }
+  return -1;
+}
+
+bool parse_step_labels(const dbn::TaskModel& model, const std::string& step, long& action, long& object,
+                       std::string& error) {
+  std::istringstream in(step);
+  std::string a, o, extra;
+  in >> a >> o >> extra;
+  if (a == "nothing" && o.empty()) {
+    action = object = 0;
+    return true;
+  }
+  if (a.empty() || o.empty() || !extra.empty()) {
+    error = "a step is `action object`, found `" + step + "`";
+    return false;
+  }
+  action = find_name(model.action_names, a);
+  object = find_name(model.object_names, o);
+  if (action < 0) {
+    error = "unknown action `" + a + "`";
+    return false;
+  }
+  if (object < 0) {
+    error = "unknown object `" + o + "`";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+struct Context {
+  const std::string& file;
+  std::string& error;
+  bool fail(int line, const std::string& what) {
+    error = file + ":" + std::to_string(line) + ": " + what;
+    return false;
+  }
+};
+
+bool read_number(Context& c, const YamlNode& node, const std::string& field, double lo, double hi, double& out) {
+  if (!node.is_scalar() || node.scalar.empty()) return c.fail(node.line, "`" + field + "` must be a number");
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(node.scalar.c_str(), &end);
+  if (errno != 0 || end == node.scalar.c_str() || *end != '\0') {
+    return c.fail(node.line, "`" + field + "` must be a number, found `" + node.scalar + "`");
+  }
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream os;
+    os << "`" << field << "` = " << node.scalar << " is outside [" << lo << ", " << hi << "]";
+    return c.fail(node.line, os.str());
+  }
+  out = v;
+  return true;
+}
+
+// Reads an optional number from a mapping into `out` (unchanged when absent).
+bool optional_number(Context& c, const YamlNode* map, const std::string& key, double lo, double hi, double& out) {
+  if (!map) return true;
+  const YamlNode* n = map->find(key);
+  return !n || read_number(c, *n, key, lo, hi, out);
+}
+
+bool read_names(Context& c, const YamlNode& root, const std::string& key, std::size_t capacity,
+                std::vector<std::string>& names) {
+  const YamlNode* n = root.find(key);
+  if (!n) return c.fail(root.line, "missing field `" + key + "`");
+  if (!n->is_sequence() || n->items.empty()) return c.fail(n->line, "`" + key + "` must be a non-empty list");
+  for (const YamlNode& item : n->items) {
+    if (!item.is_scalar() || item.scalar.empty() || item.scalar.find(' ') != std::string::npos) {
+      return c.fail(item.line, "`" + key + "` entries are single words");
+    }
+    if (item.scalar == "none" || item.scalar == "nothing" || item.scalar == "unknown") {
+      return c.fail(item.line, "`" + item.scalar + "` is reserved and cannot be listed in `" + key + "`");
+    }
+    if (item.scalar.size() > capacity::kMaxNameLength) {
+      return c.fail(item.line, "name `" + item.scalar + "` longer than kMaxNameLength");
+    }
+    if (find_name(names, item.scalar) >= 0) return c.fail(item.line, "duplicate name `" + item.scalar + "` in `" + key + "`");
+    names.push_back(item.scalar);
+  }
+  if (names.size() > capacity) {
+    return c.fail(n->line, "`" + key + "` has " + std::to_string(names.size()) + " entries, more than the capacity " +
+                               std::to_string(capacity));
+  }
+  return true;
+}
+
+}  // namespace
+
+bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig& out, std::string& error) {
+  Context c{file, error};
+  out = ModelConfig{};
+  out.path = file;
+  if (!root.is_map()) return c.fail(root.line, "a model file is a mapping");
+  dbn::TaskModel& m = out.model;
+  m.object_names = {"none"};
+  m.action_names = {"none"};
+  if (!read_names(c, root, "objects", capacity::kMaxObjects, m.object_names)) return false;
+  if (!read_names(c, root, "actions", capacity::kMaxActions, m.action_names)) return false;
+  if (!read_names(c, root, "tasks", capacity::kMaxTasks, m.task_names)) return false;
+
+  const YamlNode* model = root.find("model");
+  if (model && !model->is_map()) return c.fail(model->line, "`model` must be a mapping");
+  if (!optional_number(c, model, "alpha", 1e-300, 1e6, out.learn.alpha)) return false;
+  if (!optional_number(c, model, "object_confusion", 0.0, 0.999999, out.learn.object_confusion)) return false;
+  if (!optional_number(c, model, "action_confusion", 0.0, 0.999999, out.learn.action_confusion)) return false;
+  if (const YamlNode* st = model ? model->find("storage") : nullptr) {
+    if (st->scalar == "auto") out.storage = StorageSetting::kAuto;
+    else if (st->scalar == "dense") out.storage = StorageSetting::kDense;
+    else if (st->scalar == "sparse") out.storage = StorageSetting::kSparse;
+    else return c.fail(st->line, "`storage` is auto, dense or sparse, found `" + st->scalar + "`");
+  }
+  const YamlNode* rec = root.find("recognition");
+  if (rec && !rec->is_map()) return c.fail(rec->line, "`recognition` must be a mapping");
+  auto& ro = out.recognition;
+  if (const YamlNode* e = rec ? rec->find("engine") : nullptr) {
+    if (e->scalar == "exact") ro.engine = dbn::Engine::kExact;
+    else if (e->scalar == "bk") ro.engine = dbn::Engine::kBoyenKoller;
+    else return c.fail(e->line, "`engine` is exact or bk, found `" + e->scalar + "`");
+  }
+  if (!optional_number(c, rec, "recognized_threshold", 0.0, 1.0, ro.recognized_threshold)) return false;
+  if (!optional_number(c, rec, "report_threshold", 0.0, 1.0, ro.report_threshold)) return false;
+  if (!optional_number(c, rec, "correction_floor", 0.0, 1.0, ro.correction_floor)) return false;
+  if (!optional_number(c, rec, "evidence_floor", 1e-300, 1.0, ro.filter.evidence_floor)) return false;
+  double steps = static_cast<double>(out.prediction_steps);
+  if (!optional_number(c, rec, "prediction_steps", 1, static_cast<double>(capacity::kMaxPredictionSteps), steps)) {
+    return false;
+  }
+  out.prediction_steps = static_cast<std::size_t>(steps);
+
+  // Subtasks: `nothing` first, then every (action, object) pair in order of first appearance.
+  m.subtask_action = {0};
+  m.subtask_object = {0};
+  m.nothing = 0;
+  const YamlNode* seqs = root.find("sequences");
+  if (!seqs) return c.fail(root.line, "missing field `sequences`");
+  if (!seqs->is_sequence() || seqs->items.empty()) return c.fail(seqs->line, "`sequences` must be a non-empty list");
+  for (const YamlNode& item : seqs->items) {
+    if (!item.is_map()) return c.fail(item.line, "a sequence is a mapping with `name`, `task` and `steps`");
+    NamedSequence ns;
+    ns.line = item.line;
+    const YamlNode* name = item.find("name");
+    const YamlNode* task = item.find("task");
+    const YamlNode* steps = item.find("steps");
+    if (!name) return c.fail(item.line, "sequence: missing field `name`");
+    if (!task) return c.fail(item.line, "sequence `" + name->scalar + "`: missing field `task`");
+    if (!steps) return c.fail(item.line, "sequence `" + name->scalar + "`: missing field `steps`");
+    ns.name = name->scalar;
+    for (const NamedSequence& other : out.sequences) {
+      if (other.name == ns.name) {
+        return c.fail(name->line, "duplicate sequence name `" + ns.name + "` (first at line " +
+                                      std::to_string(other.line) + ")");
+      }
+    }
+    const long t = find_name(m.task_names, task->scalar);
+    if (t < 0) return c.fail(task->line, "unknown task `" + task->scalar + "`");
+    ns.sequence.task = static_cast<std::size_t>(t);
+    if (!steps->is_sequence() || steps->items.empty()) {
+      return c.fail(steps->line, "sequence `" + ns.name + "`: empty sequence (`steps` needs at least one step)");
+    }
+    long previous = -1;
+    for (const YamlNode& step : steps->items) {
+      long a = 0, o = 0;
+      std::string what;
+      if (!step.is_scalar() || !parse_step_labels(m, step.scalar, a, o, what)) {
+        return c.fail(step.line, "sequence `" + ns.name + "`: " + (step.is_scalar() ? what : "a step is `action object`"));
+      }
+      if (a == 0 && o == 0) {
+        return c.fail(step.line, "sequence `" + ns.name + "`: `nothing` is appended by the loader, do not list it");
+      }
+      long s = m.find_subtask(static_cast<std::size_t>(a), static_cast<std::size_t>(o));
+      if (s < 0) {
+        if (m.subtask_action.size() >= capacity::kMaxSubtasks) {
+          return c.fail(step.line, "more distinct subtasks than kMaxSubtasks " + std::to_string(capacity::kMaxSubtasks));
+        }
+        m.subtask_action.push_back(static_cast<std::uint16_t>(a));
+        m.subtask_object.push_back(static_cast<std::uint16_t>(o));
+        s = static_cast<long>(m.subtask_action.size() - 1);
+      }
+      if (s == previous) {
+        return c.fail(step.line, "sequence `" + ns.name + "`: `" + step.scalar +
+                                     "` repeats the step before it (no subtask may repeat in adjacent slices)");
+      }
+      previous = s;
+      ns.sequence.subtasks.push_back(static_cast<std::uint32_t>(s));
+    }
+    ns.sequence.subtasks.push_back(static_cast<std::uint32_t>(m.nothing));
+    out.sequences.push_back(std::move(ns));
+  }
+  for (const auto& [key, value] : root.map) {
+    static const char* known[] = {"objects", "actions", "tasks", "model", "recognition", "sequences"};
+    bool ok = false;
+    for (const char* k : known) ok |= key == k;
+    if (!ok) return c.fail(value.line, "unknown field `" + key + "`");
+  }
+
+  std::vector<dbn::TrainingSequence> training;
+  training.reserve(out.sequences.size());
+  for (const NamedSequence& ns : out.sequences) training.push_back(ns.sequence);
+  std::string detail;
+  if (Status st = dbn::learn_by_counting(training, out.learn, m, &detail); st != Status::kOk) {
+    return c.fail(seqs->line, std::string("the model cannot be learned: ") + to_string(st) + ": " + detail);
+  }
+  dbn::Storage storage = out.storage == StorageSetting::kDense    ? dbn::Storage::kDense
+                         : out.storage == StorageSetting::kSparse ? dbn::Storage::kSparse
+                                                                  : dbn::preferred_storage(m);
+  if (dbn::convert_storage(m, storage) != Status::kOk) {
+    return c.fail(model ? model->line : root.line, "dense storage exceeds kMaxDenseEntries; use `storage: sparse`");
+  }
+  return true;
+}
+
+bool load_model_config(const std::string& path, ModelConfig& out, std::string& error) {
+  YamlNode root;
+  if (!load_yaml_file(path, root, error)) return false;
+  return model_from_yaml(root, path, out, error);
+}
+
+std::string model_to_yaml(const ModelConfig& cfg) {
+  const dbn::TaskModel& m = cfg.model;
+  std::ostringstream os;
+  os.precision(17);
+  auto list = [&](const char* key, const std::vector<std::string>& names, std::size_t from) {
+    os << key << ": [";
+    for (std::size_t k = from; k < names.size(); ++k) os << (k > from ? ", " : "") << names[k];
+    os << "]\n";
+  };
+  os << "# taskrec task model, written by taskrec-dbn; the format is documented in config/kitchen.yaml.\n";
+  list("objects", m.object_names, 1);
+  list("actions", m.action_names, 1);
+  list("tasks", m.task_names, 0);
+  os << "model:\n  alpha: " << cfg.learn.alpha << "\n  storage: "
+     << (cfg.storage == StorageSetting::kAuto ? "auto" : cfg.storage == StorageSetting::kDense ? "dense" : "sparse")
+     << "\n  object_confusion: " << cfg.learn.object_confusion << "\n  action_confusion: "
+     << cfg.learn.action_confusion << "\n";
+  const auto& r = cfg.recognition;
+  os << "recognition:\n  engine: " << dbn::to_string(r.engine) << "\n  recognized_threshold: "
+     << r.recognized_threshold << "\n  report_threshold: " << r.report_threshold
+     << "\n  correction_floor: " << r.correction_floor << "\n  evidence_floor: " << r.filter.evidence_floor
+     << "\n  prediction_steps: " << cfg.prediction_steps << "\n";
+  os << "sequences:\n";
+  for (const NamedSequence& ns : cfg.sequences) {
+    os << "  - name: \"" << ns.name << "\"\n    task: " << m.task_names[ns.sequence.task] << "\n    steps: [";
+    bool first = true;
+    for (std::uint32_t s : ns.sequence.subtasks) {
+      if (s == m.nothing) continue;
+      os << (first ? "" : ", ") << m.subtask_name(s);
+      first = false;
+    }
+    os << "]\n";
+  }
+  return os.str();
+}
+
+}  // namespace taskrec::io

@@ -1,0 +1,30 @@
+# Tests: doctest, every test case registered with CTest. Tests that need ../shared/data skip with a message
+# when it is absent.
+include(doctest)
+
+set(TASKREC_SHARED_DATA "${TASKREC_ROOT}/../shared/data" CACHE PATH "The shared real-data folder")
+
+add_library(taskrec_test_main STATIC test_main.cpp)
+target_link_libraries(taskrec_test_main PUBLIC doctest::doctest)
+
+add_executable(taskrec_tests
+  test_yaml.cpp
+  test_model_config.cpp
+  test_learn.cpp
+  test_filter.cpp
+  test_prediction.cpp
+  test_correction.cpp
+  test_paper.cpp
+  test_dbn_cli.cpp
+  test_json.cpp
+)
+target_link_libraries(taskrec_tests PRIVATE taskrec_test_main taskrec_tooling)
+target_compile_definitions(taskrec_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
+  TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+doctest_discover_tests(taskrec_tests)
+
+# Its own executable: it replaces the global operator new to count allocations.
+add_executable(taskrec_alloc_tests test_allocations.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_link_libraries(taskrec_alloc_tests PRIVATE taskrec_test_main taskrec_tooling)
+target_compile_definitions(taskrec_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+doctest_discover_tests(taskrec_alloc_tests)

@@ -1,0 +1,20 @@
+# tools/: host-side programs. They may allocate and throw; they call algo/ and firmware_like/ for the work.
+add_library(taskrec_tooling STATIC
+  common/json_reader.cpp
+  common/evidence_input.cpp
+  common/plot.cpp
+  common/synthetic_model.cpp
+  dbn/dbn_cli.cpp
+  dbn/paper.cpp
+  dbn/paper_report.cpp
+)
+target_include_directories(taskrec_tooling PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(taskrec_tooling PUBLIC taskrec_io taskrec_events taskrec_algo ${OpenCV_LIBS})
+target_compile_definitions(taskrec_tooling PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+
+add_executable(taskrec-dbn dbn/main.cpp)
+target_link_libraries(taskrec-dbn PRIVATE taskrec_tooling)
+
+add_executable(taskrec-bench bench/bench_main.cpp bench/bench_dbn.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_compile_definitions(taskrec-bench PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+target_link_libraries(taskrec-bench PRIVATE taskrec_tooling)

@@ -1,0 +1,130 @@
+// The `dbn` suite: one filter step (evidence update plus the prediction for the next slice).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <random>
+
+#include "algo/capacity.hpp"
+#include "algo/dbn/filter.hpp"
+#include "firmware_like/alloc_counter.hpp"
+#include "firmware_like/io/model_config.hpp"
+#include "tools/bench/bench.hpp"
+#include "tools/common/synthetic_model.hpp"
+
+namespace taskrec::bench {
+
+namespace {
+
+struct Result {
+  double ns_per_step = 0;
+  double allocations_per_step = 0;
+  std::size_t steps = 0;
+};
+
+// Hard evidence drawn from the model's own subtasks, so that the belief moves as in use.
+Result measure(const dbn::TaskModel& m, dbn::Engine engine, double seconds) {
+  std::mt19937_64 rng(7);
+  std::vector<dbn::Evidence> evidence(64);
+  std::uniform_int_distribution<std::size_t> pick(0, m.subtasks() - 1);
+  for (auto& e : evidence) {
+    const std::size_t s = pick(rng);
+    e.reset(m.objects(), m.actions());
+    e.set_action(m.subtask_action[s]);
+    e.set_object(m.subtask_object[s]);
+  }
+  dbn::TaskFilter filter(m, engine);
+  for (int k = 0; k < 3; ++k) filter.update(evidence[static_cast<std::size_t>(k)]);  // warm caches
+  using clock = std::chrono::steady_clock;
+  Result r;
+  const std::size_t before = allocation_count();
+  const auto start = clock::now();
+  auto now = start;
+  std::size_t batch = 1;
+  while (std::chrono::duration<double>(now - start).count() < seconds) {
+    for (std::size_t k = 0; k < batch; ++k) {
+      filter.update(evidence[(r.steps + k) % evidence.size()]);
+      if (filter.slices() >= 32) filter.reset();
+    }
+    r.steps += batch;
+    batch = std::min<std::size_t>(batch * 2, 4096);
+    now = clock::now();
+  }
+  const std::size_t allocations = allocation_count() - before;
+  r.ns_per_step = std::chrono::duration<double, std::nano>(now - start).count() / static_cast<double>(r.steps);
+  r.allocations_per_step = static_cast<double>(allocations) / static_cast<double>(r.steps);
+  return r;
+}
+
+void report(const Options& o, const std::string& model, std::size_t T, std::size_t S, dbn::Storage storage,
+            dbn::Engine engine, const Result* r, const std::string& note) {
+  if (o.json) {
+    std::printf("{\"suite\":\"dbn\",\"model\":\"%s\",\"tasks\":%zu,\"subtasks\":%zu,\"engine\":\"%s\",\"storage\":\"%s\",",
+                model.c_str(), T, S, dbn::to_string(engine), dbn::to_string(storage));
+    if (r) {
+      std::printf("\"ns_per_step\":%.1f,\"allocations_per_step\":%.3g,\"steps\":%zu}\n", r->ns_per_step,
+                  r->allocations_per_step, r->steps);
+    } else {
+      std::printf("\"ns_per_step\":null,\"allocations_per_step\":null,\"skipped\":\"%s\"}\n", note.c_str());
+    }
+    return;
+  }
+  if (r) {
+    std::printf("%-22s %4zu %5zu  %-6s %-6s %14.1f %12.3g %10zu\n", model.c_str(), T, S, dbn::to_string(engine),
+                dbn::to_string(storage), r->ns_per_step, r->allocations_per_step, r->steps);
+  } else {
+    std::printf("%-22s %4zu %5zu  %-6s %-6s %14s %12s   %s\n", model.c_str(), T, S, dbn::to_string(engine),
+                dbn::to_string(storage), "-", "-", note.c_str());
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int run_dbn(const Options& o) {
+  if (!o.json) {
+    std::printf("%-22s %4s %5s  %-6s %-6s %14s %12s %10s\n", "model", "|T|", "|S|", "engine", "storage",
+                "ns/step", "allocs/step", "steps");
+  }
+  io::ModelConfig paper;
+  std::string error;
+  if (!io::load_model_config(o.model, paper, error)) {
+    std::cerr << "taskrec-bench: " << error << "\n";
+    return 2;
+  }
+  for (dbn::Storage storage : {dbn::Storage::kDense, dbn::Storage::kSparse}) {
+    dbn::TaskModel m = paper.model;
+    dbn::convert_storage(m, storage);
+    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+      const Result r = measure(m, engine, o.seconds);
+      report(o, "paper", m.tasks(), m.subtasks(), storage, engine, &r, "");
+    }
+  }
+  for (std::size_t T : {3, 16, 64}) {
+    for (std::size_t S : {30, 256, 2048}) {
+      tools::SyntheticSpec spec;
+      spec.tasks = T;
+      spec.subtasks = S;
+      spec.successors = 8;
+      spec.seed = 1000 + T * 7 + S;
+      const dbn::TaskModel sparse = tools::make_synthetic_model(spec);
+      for (dbn::Storage storage : {dbn::Storage::kDense, dbn::Storage::kSparse}) {
+        dbn::TaskModel m = sparse;
+        std::string note;
+        if (storage == dbn::Storage::kDense && dbn::convert_storage(m, storage) != Status::kOk) {
+          note = "dense table of " + std::to_string(T * S * S / (1 << 17)) + " MiB exceeds kMaxDenseEntries";
+        }
+        for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+          if (!note.empty()) {
+            report(o, "synthetic", T, S, storage, engine, nullptr, note);
+            continue;
+          }
+          const Result r = measure(m, engine, o.seconds);
+          report(o, "synthetic", T, S, storage, engine, &r, "");
+        }
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace taskrec::bench

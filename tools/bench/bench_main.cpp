@@ -1,0 +1,46 @@
+// taskrec-bench SUITE [--json] [--seconds S] [--model FILE]
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "tools/bench/bench.hpp"
+
+#ifndef TASKREC_SOURCE_DIR
+#define TASKREC_SOURCE_DIR "."
+#endif
+
+int main(int argc, char** argv) {
+  const char* usage =
+      "usage: taskrec-bench SUITE [--json] [--seconds S] [--model FILE]\n"
+      "suites:\n"
+      "  dbn   nanoseconds and allocations per filter step: the paper's model and synthetic models\n";
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
+    std::cerr << usage;
+    return argc < 2 ? 2 : 0;
+  }
+  taskrec::bench::Options o;
+  o.model = std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml";
+  for (int k = 2; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--json") {
+      o.json = true;
+    } else if (a == "--seconds" && k + 1 < argc) {
+      o.seconds = std::atof(argv[++k]);
+    } else if (a == "--model" && k + 1 < argc) {
+      o.model = argv[++k];
+    } else {
+      std::cerr << "taskrec-bench: unknown option `" << a << "`\n" << usage;
+      return 2;
+    }
+  }
+  const std::string suite = argv[1];
+  try {
+    if (suite == "dbn") return taskrec::bench::run_dbn(o);
+  } catch (const std::exception& e) {
+    std::cerr << "taskrec-bench: " << e.what() << "\n";
+    return 1;
+  }
+  std::cerr << "taskrec-bench: unknown suite `" << suite << "`\n" << usage;
+  return 2;
+}
