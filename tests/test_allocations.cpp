@@ -1,1 +1,83 @@
+// No heap allocation per slice: a counting operator new (firmware_like/alloc_counter.cpp) around the
+// calls that run every slice in the loop.
 #include <doctest/doctest.h>
+
+#include <memory>
+#include <vector>
+
+#include "algo/dbn/predictor.hpp"
+#include "algo/dbn/recognizer.hpp"
+#include "firmware_like/alloc_counter.hpp"
+#include "firmware_like/events/step_event.hpp"
+#include "firmware_like/io/model_config.hpp"
+#include "tools/common/synthetic_model.hpp"
+
+using namespace taskrec;
+using namespace taskrec::dbn;
+
+TEST_CASE("the allocation counter counts") {
+  const std::size_t before = allocation_count();
+  auto p = std::make_unique<int>(3);
+  std::vector<double> v(10);
+  CHECK(allocation_count() - before == 2);
+}
+
+TEST_CASE("recognizer, filter, predictor and step events allocate nothing after construction") {
+  io::ModelConfig cfg;
+  std::string error;
+  REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", cfg, error));
+  const TaskModel& m = cfg.model;
+  TaskModel dense = m;
+  REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
+  tools::SyntheticSpec spec;
+  spec.tasks = 16;
+  spec.subtasks = 256;
+  const TaskModel big = tools::make_synthetic_model(spec);
+
+  // Everything the slices use, built before counting.
+  RecognizerOptions bk = cfg.recognition;
+  bk.engine = Engine::kBoyenKoller;
+  TaskRecognizer exact_rec(m, cfg.recognition), bk_rec(m, bk), dense_rec(dense, cfg.recognition);
+  TaskFilter big_filter(big, Engine::kExact);
+  Predictor predictor(m, 10);
+  std::vector<double> sub(10 * m.subtasks()), task(10 * m.tasks());
+  RemainingSequence rest;
+  std::vector<char> buffer(capacity::kMaxEventBytes);
+  events::JsonWriter w(buffer.data(), buffer.size());
+  std::vector<Evidence> inputs(6);
+  const char* steps[][2] = {{"take", "cup"}, {"take", "cup"}, {"release", "cup"}, {"take", nullptr},
+                            {"release", "tea_box"}, {"pour", "boiler"}};
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    inputs[k].reset(m.objects(), m.actions());
+    inputs[k].set_action(io::find_name(m.action_names, steps[k][0]));
+    inputs[k].set_object(steps[k][1] ? io::find_name(m.object_names, steps[k][1]) : -1);
+  }
+  Evidence big_evidence;
+  big_evidence.reset(big.objects(), big.actions());
+  big_evidence.set_object(1);
+  big_evidence.set_action(-1);
+  Evidence broken = inputs[0];
+  broken.object[0] = -1.0;
+
+  const std::size_t before = allocation_count();
+  std::size_t events = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (TaskRecognizer* rec : {&exact_rec, &bk_rec, &dense_rec}) {
+      rec->reset();
+      for (const Evidence& e : inputs) {
+        const StepReport r = rec->observe(e);
+        w.clear();
+        events += events::write_step_event(w, *rec, r, static_cast<long long>(events)) ? 1 : 0;
+      }
+      rec->observe(broken);
+    }
+    predictor.marginals(exact_rec.filter().belief(), 10, sub, task);
+    predictor.remaining(exact_rec.filter().belief(), rest);
+    predictor.completion(exact_rec.filter().belief());
+    for (int k = 0; k < 5; ++k) big_filter.update(big_evidence);
+  }
+  const std::size_t allocations = allocation_count() - before;
+  CHECK(allocations == 0);
+  CHECK(events == 3 * 3 * 6);
+  CHECK_FALSE(w.overflowed());
+}

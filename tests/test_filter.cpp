@@ -1,1 +1,197 @@
+// The filters against brute-force enumeration of the unrolled network, on random models.
 #include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "algo/dbn/filter.hpp"
+#include "tests/brute_force.hpp"
+#include "tools/common/synthetic_model.hpp"
+
+using namespace taskrec;
+using namespace taskrec::dbn;
+
+namespace {
+
+// Random soft evidence: a Dirichlet-like vector on each channel, sometimes hard, sometimes unknown.
+std::vector<Evidence> random_evidence(const TaskModel& m, std::size_t n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Evidence> out(n);
+  for (auto& e : out) {
+    e.reset(m.objects(), m.actions());
+    const double kind = u(rng);
+    if (kind < 0.2) {
+      e.set_object(std::uniform_int_distribution<long>(0, static_cast<long>(m.objects()) - 1)(rng));
+      e.set_action(-1);
+    } else {
+      for (std::size_t o = 0; o < m.objects(); ++o) e.object[o] = u(rng);
+      for (std::size_t a = 0; a < m.actions(); ++a) e.action[a] = u(rng) * 3.0;  // any scale
+    }
+  }
+  return out;
+}
+
+tools::SyntheticSpec small_spec(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  tools::SyntheticSpec spec;
+  spec.tasks = std::uniform_int_distribution<std::size_t>(2, 3)(rng);
+  spec.subtasks = std::uniform_int_distribution<std::size_t>(4, 6)(rng);
+  spec.successors = std::uniform_int_distribution<std::size_t>(1, 3)(rng);
+  spec.background = 0.1;
+  spec.task_switch = 0.1;
+  spec.confusion = 0.2;
+  spec.seed = seed;
+  return spec;
+}
+
+}  // namespace
+
+TEST_CASE("exact filter equals enumeration of the unrolled network to 1e-12, dense and sparse") {
+  constexpr std::size_t kSlices = 5;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    CAPTURE(seed);
+    const TaskModel sparse = tools::make_synthetic_model(small_spec(seed));
+    TaskModel dense = sparse;
+    REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
+    std::mt19937_64 rng(seed * 31);
+    const auto evidence = random_evidence(sparse, kSlices, rng);
+    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)}) {
+      CAPTURE(to_string(m->storage));
+      TaskFilter f(*m, Engine::kExact);
+      const std::size_t T = m->tasks(), S = m->subtasks();
+      for (std::size_t t = 1; t <= kSlices; ++t) {
+        const auto r = f.update(evidence[t - 1]);
+        REQUIRE(r.status == Status::kOk);
+        CHECK_FALSE(r.inconsistent);
+        std::vector<Evidence> prefix(evidence.begin(), evidence.begin() + static_cast<long>(t));
+        const auto bf = testing::enumerate(*m, prefix, std::vector<bool>(t, true));
+        double worst = 0.0;
+        for (std::size_t k = 0; k < S * T; ++k) worst = std::max(worst, std::fabs(f.belief()[k] - bf.normalised(k)));
+        CHECK(worst <= 1e-12);
+        CHECK(f.log_likelihood() == doctest::Approx(static_cast<double>(std::log(bf.evidence))).epsilon(1e-12));
+        // The one-step prediction: slice t+1 enumerated without evidence (up to 5 slices enumerated).
+        if (t == kSlices) continue;
+        prefix.push_back(prefix.back());
+        std::vector<bool> observed(t + 1, true);
+        observed[t] = false;
+        const auto next = testing::enumerate(*m, prefix, observed);
+        for (std::size_t s = 0; s < S; ++s) {
+          double p = 0.0;
+          for (std::size_t i = 0; i < T; ++i) p += next.normalised(s * T + i);
+          CHECK(std::fabs(f.predicted_subtasks()[s] - p) <= 1e-12);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("Boyen-Koller: exact in slice 1 and for a single task; its error against exact is reported") {
+  constexpr std::size_t kSlices = 5;
+  double worst_task = 0.0, worst_subtask = 0.0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const TaskModel m = tools::make_synthetic_model(small_spec(seed));
+    std::mt19937_64 rng(seed * 17);
+    const auto evidence = random_evidence(m, kSlices, rng);
+    TaskFilter exact(m, Engine::kExact), bk(m, Engine::kBoyenKoller);
+    for (std::size_t t = 0; t < kSlices; ++t) {
+      exact.update(evidence[t]);
+      bk.update(evidence[t]);
+      double dt = 0.0, ds = 0.0;
+      for (std::size_t i = 0; i < m.tasks(); ++i) dt = std::max(dt, std::fabs(exact.task_belief()[i] - bk.task_belief()[i]));
+      for (std::size_t s = 0; s < m.subtasks(); ++s)
+        ds = std::max(ds, std::fabs(exact.subtask_belief()[s] - bk.subtask_belief()[s]));
+      if (t == 0) {
+        CHECK(dt <= 1e-15);  // the projection comes after the first update's marginals
+        CHECK(ds <= 1e-15);
+      }
+      worst_task = std::max(worst_task, dt);
+      worst_subtask = std::max(worst_subtask, ds);
+    }
+  }
+  MESSAGE("Boyen-Koller against exact, 20 random models x 5 slices: max |error| of p(T) = " << worst_task
+                                                                                             << ", of p(S) = " << worst_subtask);
+  CHECK(worst_task > 0.0);  // the approximation is real on models where T and S are correlated
+  CHECK(worst_task < 0.5);
+
+  tools::SyntheticSpec one = small_spec(3);
+  one.tasks = 1;
+  const TaskModel m = tools::make_synthetic_model(one);
+  std::mt19937_64 rng(5);
+  const auto evidence = random_evidence(m, 8, rng);
+  TaskFilter exact(m, Engine::kExact), bk(m, Engine::kBoyenKoller);
+  for (const auto& e : evidence) {
+    exact.update(e);
+    bk.update(e);
+    for (std::size_t k = 0; k < m.subtasks(); ++k) CHECK(std::fabs(exact.belief()[k] - bk.belief()[k]) <= 1e-14);
+  }
+}
+
+TEST_CASE("filter: evidence no state explains is flagged inconsistent, the belief stays finite") {
+  tools::SyntheticSpec spec = small_spec(2);
+  spec.confusion = 0.0;  // an observed label can only come from a subtask that has it
+  TaskModel m = tools::make_synthetic_model(spec);
+  // An object label that no subtask has: give the model one more object, unused.
+  m.object_names.push_back("unused");
+  m.object_channel.labels = m.objects();
+  REQUIRE(m.validate() == Status::kOk);
+  TaskFilter f(m, Engine::kExact);
+  Evidence e;
+  e.reset(m.objects(), m.actions());
+  e.set_object(static_cast<long>(m.objects()) - 1);
+  e.set_action(-1);
+  const std::vector<double> predicted(f.predicted_tasks().begin(), f.predicted_tasks().end());
+  const auto r = f.update(e);
+  CHECK(r.status == Status::kOk);
+  CHECK(r.inconsistent);
+  CHECK(r.evidence_probability == 0.0);
+  CHECK(f.inconsistent_count() == 1);
+  CHECK(std::isfinite(f.log_likelihood()));
+  // With every likelihood at the floor, the update keeps the prediction.
+  for (std::size_t i = 0; i < m.tasks(); ++i) CHECK(f.task_belief()[i] == doctest::Approx(predicted[i]).epsilon(1e-12));
+  for (double p : f.belief()) CHECK(std::isfinite(p));
+}
+
+TEST_CASE("filter: malformed evidence is refused and leaves the belief as it was") {
+  const TaskModel m = tools::make_synthetic_model(small_spec(4));
+  TaskFilter f(m, Engine::kExact);
+  Evidence good;
+  good.reset(m.objects(), m.actions());
+  good.set_object(1);
+  good.set_action(1);
+  f.update(good);
+  const std::vector<double> before(f.belief().begin(), f.belief().end());
+  Evidence bad = good;
+  bad.object[0] = std::nan("");
+  CHECK(f.update(bad).status == Status::kInvalidArgument);
+  bad = good;
+  bad.action.fill(0.0);
+  CHECK(f.update(bad).status == Status::kInvalidArgument);
+  bad = good;
+  bad.object[1] = -0.5;
+  CHECK(f.update(bad).status == Status::kInvalidArgument);
+  bad = good;
+  bad.objects = m.objects() + 1;  // evidence for another model
+  CHECK(f.update(bad).status == Status::kInvalidArgument);
+  CHECK(std::equal(before.begin(), before.end(), f.belief().begin()));
+  CHECK(f.slices() == 1);
+}
+
+TEST_CASE("storage: dense and sparse give the same tables, and validate() catches a broken row") {
+  const TaskModel sparse = tools::make_synthetic_model(small_spec(9));
+  TaskModel dense = sparse, back = sparse;
+  REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
+  back = dense;
+  REQUIRE(convert_storage(back, Storage::kSparse) == Status::kOk);
+  for (std::size_t i = 0; i < sparse.tasks(); ++i)
+    for (std::size_t s = 0; s < sparse.subtasks(); ++s)
+      for (std::size_t s2 = 0; s2 < sparse.subtasks(); ++s2) {
+        CHECK(dense.subtask_transition(i, s, s2) == doctest::Approx(sparse.subtask_transition(i, s, s2)).epsilon(1e-15));
+        CHECK(back.subtask_transition(i, s, s2) == doctest::Approx(sparse.subtask_transition(i, s, s2)).epsilon(1e-15));
+      }
+  TaskModel broken = sparse;
+  broken.successor_value[0] += 0.1;
+  std::string detail;
+  CHECK(broken.validate(&detail) == Status::kNotNormalised);
+  CHECK(detail.find("P(S_t | S_{t-1}=") == 0);
+}

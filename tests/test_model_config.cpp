@@ -1,1 +1,174 @@
+// config/kitchen.yaml: it loads, the paper's statements about its training set hold, and malformed
+// model files are refused with the file, the line and what is wrong.
 #include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "firmware_like/io/model_config.hpp"
+
+using namespace taskrec;
+
+namespace {
+
+const std::string kKitchen = std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml";
+
+io::ModelConfig load_kitchen() {
+  io::ModelConfig cfg;
+  std::string error;
+  const bool ok = io::load_model_config(kKitchen, cfg, error);
+  INFO(error);
+  REQUIRE(ok);
+  return cfg;
+}
+
+std::vector<std::string> steps_of(const io::ModelConfig& cfg, const io::NamedSequence& ns) {
+  std::vector<std::string> out;
+  for (std::uint32_t s : ns.sequence.subtasks) out.push_back(cfg.model.subtask_name(s));
+  return out;
+}
+
+// The error for a model file whose text is `text`.
+std::string error_for(const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / "taskrec_bad_model.yaml";
+  std::ofstream(path) << text;
+  io::ModelConfig cfg;
+  std::string error;
+  CHECK_FALSE(io::load_model_config(path.string(), cfg, error));
+  const std::string prefix = path.string() + ":";
+  REQUIRE(error.rfind(prefix, 0) == 0);
+  return error.substr(prefix.size());
+}
+
+const std::string kHead =
+    "objects: [cup, boiler]\n"   // line 1
+    "actions: [take, release]\n"  // line 2
+    "tasks: [tea]\n";             // line 3
+
+}  // namespace
+
+TEST_CASE("kitchen model: vocabularies of the paper, three sequences per task, learned") {
+  const io::ModelConfig cfg = load_kitchen();
+  const auto& m = cfg.model;
+  CHECK(m.tasks() == 3);
+  CHECK(m.objects() == 11);  // ten objects and `none`
+  CHECK(m.actions() == 5);   // take release pour cut, and `none`
+  CHECK(m.subtask_name(m.nothing) == "nothing");
+  for (std::size_t i = 0; i < m.tasks(); ++i) {
+    CHECK(std::count_if(cfg.sequences.begin(), cfg.sequences.end(),
+                        [&](const auto& ns) { return ns.sequence.task == i; }) == 3);
+  }
+  std::string detail;
+  CHECK(m.validate(&detail) == Status::kOk);
+}
+
+TEST_CASE("kitchen model: every statement the paper makes about its training set holds") {
+  const io::ModelConfig cfg = load_kitchen();
+  const auto& m = cfg.model;
+  const long tea = io::find_name(m.task_names, "prepare_tea"), coffee = io::find_name(m.task_names, "prepare_coffee"),
+             food = io::find_name(m.task_names, "prepare_food");
+  std::vector<std::vector<std::string>> teas, coffees;
+  std::set<std::string> food_subtasks, other_subtasks;
+  for (const auto& ns : cfg.sequences) {
+    const auto steps = steps_of(cfg, ns);
+    CHECK(steps.back() == "nothing");
+    for (std::size_t k = 1; k < steps.size(); ++k) CHECK(steps[k] != steps[k - 1]);  // no adjacent repeat
+    for (const auto& s : steps) {
+      if (s == "nothing") continue;
+      (static_cast<long>(ns.sequence.task) == food ? food_subtasks : other_subtasks).insert(s);
+    }
+    if (static_cast<long>(ns.sequence.task) == tea) teas.push_back(steps);
+    if (static_cast<long>(ns.sequence.task) == coffee) coffees.push_back(steps);
+  }
+  SUBCASE("Prepare Tea I is one of the tea sequences") {
+    const std::vector<std::string> tea1 = {"take cup",       "release cup",       "take boiler",
+                                           "pour boiler",    "release boiler",    "take sugar_box",
+                                           "release sugar_box", "take tea_box",   "release tea_box", "nothing"};
+    CHECK(std::find(teas.begin(), teas.end(), tea1) != teas.end());
+  }
+  SUBCASE("tea and coffee sequences are identical until the tea or coffee box is taken") {
+    auto prefix = [](const std::vector<std::string>& s, const std::string& box) {
+      return std::vector<std::string>(s.begin(), std::find(s.begin(), s.end(), "take " + box));
+    };
+    for (const auto& t : teas) {
+      CHECK(std::any_of(coffees.begin(), coffees.end(),
+                        [&](const auto& c) { return prefix(c, "coffee_box") == prefix(t, "tea_box"); }));
+    }
+    for (const auto& c : coffees) {
+      CHECK(std::any_of(teas.begin(), teas.end(),
+                        [&](const auto& t) { return prefix(c, "coffee_box") == prefix(t, "tea_box"); }));
+    }
+  }
+  SUBCASE("prepare food shares exactly two subtasks with the other tasks") {
+    std::vector<std::string> shared;
+    std::set_intersection(food_subtasks.begin(), food_subtasks.end(), other_subtasks.begin(), other_subtasks.end(),
+                          std::back_inserter(shared));
+    CHECK(shared == std::vector<std::string>{"release cup", "take cup"});
+  }
+  SUBCASE("two of the three tea sequences end with the boiler") {
+    CHECK(std::count_if(teas.begin(), teas.end(), [](const auto& s) {
+            return s[s.size() - 2].find("boiler") != std::string::npos;
+          }) == 2);
+  }
+}
+
+TEST_CASE("model file errors: one line naming the file, the line and what is wrong") {
+  CHECK(error_for(kHead + "sequences:\n  - name: a\n    task: tea\n    steps: [take cup, drop cup]\n") ==
+        "7: sequence `a`: unknown action `drop`");
+  CHECK(error_for(kHead + "sequences:\n  - name: a\n    task: tea\n    steps: [take cup, take kettle]\n") ==
+        "7: sequence `a`: unknown object `kettle`");
+  CHECK(error_for(kHead + "sequences:\n  - name: a\n    task: coffee\n    steps: [take cup]\n") ==
+        "6: unknown task `coffee`");
+  CHECK(error_for(kHead + "sequences:\n  - name: a\n    task: tea\n    steps: []\n") ==
+        "7: sequence `a`: empty sequence (`steps` needs at least one step)");
+  CHECK(error_for(kHead + "sequences:\n  - name: a\n    task: tea\n    steps: [take cup,\n      take cup]\n") ==
+        "8: sequence `a`: `take cup` repeats the step before it (no subtask may repeat in adjacent slices)");
+  CHECK(error_for(kHead +
+                  "sequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n"
+                  "  - name: a\n    task: tea\n    steps: [take boiler]\n") ==
+        "8: duplicate sequence name `a` (first at line 5)");
+  CHECK(error_for("objects: [cup, cup]\nactions: [take]\ntasks: [tea]\nsequences:\n  - name: a\n    task: tea\n"
+                  "    steps: [take cup]\n") == "1: duplicate name `cup` in `objects`");
+  CHECK(error_for(kHead + "sequences:\n  - name: a\n    steps: [take cup]\n") == "5: sequence `a`: missing field `task`");
+  CHECK(error_for(kHead + "sequences:\n  - name: a\n    task: tea\n") == "5: sequence `a`: missing field `steps`");
+  CHECK(error_for("objects: [cup]\ntasks: [tea]\nsequences: []\n") == "1: missing field `actions`");
+  CHECK(error_for(kHead + "model:\n  alpha: -1\nsequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n") ==
+        "5: `alpha` = -1 is outside [1e-300, 1e+06]");
+  CHECK(error_for(kHead + "model:\n  alpha: lots\nsequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n") ==
+        "5: `alpha` must be a number, found `lots`");
+  CHECK(error_for(kHead + "colour: blue\nsequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n") ==
+        "4: unknown field `colour`");
+  CHECK(error_for("objects: [none]\nactions: [take]\ntasks: [tea]\n") ==
+        "1: `none` is reserved and cannot be listed in `objects`");
+}
+
+TEST_CASE("model file: model_to_yaml writes what load reads, to the same tables") {
+  const io::ModelConfig cfg = load_kitchen();
+  const std::string text = io::model_to_yaml(cfg);
+  io::YamlNode root;
+  std::string error;
+  REQUIRE(io::parse_yaml(text, "round-trip", root, error));
+  io::ModelConfig again;
+  REQUIRE(io::model_from_yaml(root, "round-trip", again, error));
+  const auto &a = cfg.model, &b = again.model;
+  REQUIRE(a.task_names == b.task_names);
+  REQUIRE(a.object_names == b.object_names);
+  REQUIRE(a.action_names == b.action_names);
+  REQUIRE(a.subtasks() == b.subtasks());
+  CHECK(again.learn.alpha == cfg.learn.alpha);
+  CHECK(again.recognition.recognized_threshold == cfg.recognition.recognized_threshold);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.tasks(); ++i)
+    for (std::size_t s = 0; s < a.subtasks(); ++s) {
+      CHECK(a.subtask_name(s) == b.subtask_name(s));
+      worst = std::max(worst, std::fabs(a.initial(i, s) - b.initial(i, s)));
+      for (std::size_t s2 = 0; s2 < a.subtasks(); ++s2)
+        worst = std::max(worst, std::fabs(a.subtask_transition(i, s, s2) - b.subtask_transition(i, s, s2)));
+      for (std::size_t j = 0; j < a.tasks(); ++j)
+        worst = std::max(worst, std::fabs(a.task_transition(i, s, j) - b.task_transition(i, s, j)));
+    }
+  CHECK(worst == 0.0);
+}
