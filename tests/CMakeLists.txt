@@ -28,3 +28,4 @@ add_executable(taskrec_alloc_tests test_allocations.cpp ${TASKREC_ROOT}/firmware
 target_link_libraries(taskrec_alloc_tests PRIVATE taskrec_test_main taskrec_tooling)
 target_compile_definitions(taskrec_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 doctest_discover_tests(taskrec_alloc_tests)
+add_subdirectory(corpus)

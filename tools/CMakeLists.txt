@@ -7,9 +7,21 @@ add_library(taskrec_tooling STATIC
   dbn/dbn_cli.cpp
   dbn/paper.cpp
   dbn/paper_report.cpp
+  corpus/corpus.cpp
+  corpus/corpus_model.cpp
+  corpus/importers.cpp
+  corpus/targz.cpp
+  eval/eval.cpp
+  eval/eval_cli.cpp
+  eval/metrics.cpp
+  eval/models.cpp
 )
 target_include_directories(taskrec_tooling PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_tooling PUBLIC taskrec_io taskrec_events taskrec_algo ${OpenCV_LIBS})
+# zlib reads the datasets' groundTruth.tar.gz in-process (tools/corpus/targz.cpp): no temporary directory and
+# no external `tar`. It is on every Debian machine that has OpenCV (libopencv depends on zlib1g).
+find_package(ZLIB REQUIRED)
+target_link_libraries(taskrec_tooling PRIVATE ZLIB::ZLIB)
 target_compile_definitions(taskrec_tooling PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 
 add_executable(taskrec-dbn dbn/main.cpp)

@@ -13,6 +13,7 @@
 #include "tools/common/evidence_input.hpp"
 #include "tools/dbn/paper.hpp"
 #include "tools/dbn/paper_report.hpp"
+#include "tools/eval/eval_cli.hpp"
 
 #ifndef TASKREC_SOURCE_DIR
 #define TASKREC_SOURCE_DIR "."
@@ -283,7 +284,7 @@ int run_paper(const Args& a, std::ostream& out, std::ostream& err) {
 
 int dbn_main(const std::vector<std::string>& args, std::istream& in, std::ostream& out, std::ostream& err) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    (args.empty() ? err : out) << kUsage;
+    (args.empty() ? err : out) << kUsage << kCorpusUsage;
     return args.empty() ? kUsageError : 0;
   }
   Args a;
@@ -300,6 +301,7 @@ int dbn_main(const std::vector<std::string>& args, std::istream& in, std::ostrea
     if (!parse_args(args, {"--model", "--out"}, a, err)) return kUsageError;
     return run_paper(a, out, err);
   }
+  if (is_corpus_command(cmd)) return corpus_main(args, out, err);  // import, train, eval: tools/eval/
   err << "taskrec-dbn: unknown command `" << cmd << "`\n" << kUsage;
   return kUsageError;
 }

@@ -1,0 +1,341 @@
+#include "tools/eval/eval.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "tools/common/plot.hpp"
+#include "tools/corpus/importers.hpp"
+
+namespace taskrec::eval {
+
+namespace fs = std::filesystem;
+using corpus::Corpus;
+using corpus::CorpusError;
+
+std::vector<Fold> folds_by_group(const Corpus& c, std::size_t k, bool by_sequence) {
+  if (k < 2) throw CorpusError(c.source + ": --folds needs at least 2 folds");
+  std::map<std::string, std::vector<std::size_t>> groups;
+  for (std::size_t s = 0; s < c.sequences.size(); ++s) {
+    groups[by_sequence ? c.sequences[s].id : c.sequences[s].group].push_back(s);
+  }
+  if (groups.size() < k) {
+    throw CorpusError(std::string(c.source).append(": ").append(std::to_string(groups.size()))
+                          .append(by_sequence ? " sequences" : " groups").append(" cannot make ")
+                          .append(std::to_string(k)).append(" folds"));
+  }
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> order(groups.begin(), groups.end());
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.second.size() > b.second.size(); });
+  std::vector<std::vector<std::size_t>> members(k);
+  for (const auto& [name, seqs] : order) {
+    std::size_t best = 0;
+    for (std::size_t f = 1; f < k; ++f) best = members[f].size() < members[best].size() ? f : best;
+    members[best].insert(members[best].end(), seqs.begin(), seqs.end());
+  }
+  std::vector<Fold> folds(k);
+  for (std::size_t f = 0; f < k; ++f) {
+    std::vector<bool> in_test(c.sequences.size(), false);
+    for (std::size_t s : members[f]) in_test[s] = true;
+    folds[f].name = std::string("fold ").append(std::to_string(f + 1));
+    folds[f].train.source = c.source + " (" + folds[f].name + " training part)";
+    folds[f].test.source = c.source + " (" + folds[f].name + " test part)";
+    for (std::size_t s = 0; s < c.sequences.size(); ++s) {
+      (in_test[s] ? folds[f].test : folds[f].train).sequences.push_back(c.sequences[s]);
+    }
+  }
+  return folds;
+}
+
+std::vector<Fold> folds_from_splits(const Corpus& c, const std::string& dir, std::ostream& log) {
+  std::map<std::string, std::size_t> ids;
+  for (std::size_t s = 0; s < c.sequences.size(); ++s) ids.emplace(c.sequences[s].id, s);
+  std::vector<Fold> folds;
+  for (int n = 1;; ++n) {
+    const fs::path p = fs::path(dir) / (std::string("test.split").append(std::to_string(n)).append(".bundle"));
+    if (!fs::exists(p)) break;
+    std::ifstream in(p);
+    if (!in) throw CorpusError(p.string() + ": cannot open file");
+    std::vector<bool> in_test(c.sequences.size(), false);
+    std::string line;
+    for (long number = 1; std::getline(in, line); ++number) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.find_first_not_of(" \t") == std::string::npos) continue;
+      const std::string id = corpus::sequence_id_for_source(line);
+      auto it = ids.find(id);
+      if (it == ids.end()) {
+        throw CorpusError(std::string(p.string()).append(":").append(std::to_string(number)).append(": `")
+                              .append(line).append("` names no sequence of ").append(c.source)
+                              .append(" (looked for `").append(id).append("`)"));
+      }
+      in_test[it->second] = true;
+    }
+    Fold f;
+    f.name = std::string("split ").append(std::to_string(n));
+    f.train.source = c.source + " (" + f.name + " training part)";
+    f.test.source = c.source + " (" + f.name + " test part)";
+    std::set<std::string> train_groups, test_groups;
+    for (std::size_t s = 0; s < c.sequences.size(); ++s) {
+      (in_test[s] ? f.test : f.train).sequences.push_back(c.sequences[s]);
+      (in_test[s] ? test_groups : train_groups).insert(c.sequences[s].group);
+    }
+    std::size_t shared = 0;
+    for (const std::string& g : test_groups) shared += train_groups.count(g);
+    if (shared) log << "warning: " << p.string() << ": " << shared << " groups are on both sides of the split\n";
+    if (f.test.sequences.empty()) throw CorpusError(p.string() + ": the split's test part is empty");
+    if (f.train.sequences.empty()) throw CorpusError(p.string() + ": the split leaves nothing to train on");
+    folds.push_back(std::move(f));
+  }
+  if (folds.empty()) throw CorpusError(dir + ": no test.split1.bundle");
+  return folds;
+}
+
+std::vector<TestSequence> make_test_set(const Corpus& test, const io::ModelConfig& cfg, double rate,
+                                        unsigned long long seed, std::size_t* unseen_steps,
+                                        std::size_t* unseen_tasks) {
+  const corpus::Vocabulary v(cfg.model);
+  const dbn::TaskModel& m = cfg.model;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> coin(0.0, 1.0);
+  auto corrupt = [&](long label, std::size_t n) -> long {
+    if (rate <= 0.0 || coin(rng) >= rate) return label;
+    if (label < 0) return static_cast<long>(std::uniform_int_distribution<std::size_t>(0, n - 1)(rng));
+    const std::size_t k = std::uniform_int_distribution<std::size_t>(0, n - 2)(rng);
+    return static_cast<long>(k >= static_cast<std::size_t>(label) ? k + 1 : k);
+  };
+  std::vector<TestSequence> out;
+  out.reserve(test.sequences.size());
+  for (const corpus::Sequence& s : test.sequences) {
+    TestSequence t;
+    t.task = v.task(s.task);
+    if (t.task < 0 && unseen_tasks) ++*unseen_tasks;
+    for (const corpus::Step& st : s.steps) {
+      const long a = v.action(st.action), o = v.object(st.object);
+      const long truth = v.subtask(a, o);
+      if (truth < 0 && unseen_steps) ++*unseen_steps;
+      t.truth.push_back(truth);
+      Observation obs;
+      obs.action = corrupt(a, m.actions());
+      obs.object = corrupt(o, m.objects());
+      obs.subtask = v.subtask(obs.action, obs.object);
+      t.observed.push_back(obs);
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std::ostream& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  EvalResult r;
+  r.folds = folds.size();
+  const std::vector<std::string> names = {"dbn_exact", "dbn_bk", "prior", "bag", "bigram"};
+  for (const std::string& n : names) r.models.push_back({n, {}});
+  for (double rate : opt.noise) {
+    NoiseResult nr;
+    nr.rate = rate;
+    for (const char* n : {"dbn_exact", "dbn_exact_corrected", "bigram"}) nr.models.push_back({n, {}});
+    r.noise.push_back(std::move(nr));
+  }
+  std::set<std::string> tasks;
+  const double threshold = opt.train.recognition.recognized_threshold;
+  for (std::size_t f = 0; f < folds.size(); ++f) {
+    const Fold& fold = folds[f];
+    for (const corpus::Sequence& s : fold.test.sequences) {
+      tasks.insert(s.task);
+      ++r.sequences;
+      r.steps += s.steps.size();
+    }
+    corpus::TrainReport tr;
+    const io::ModelConfig cfg = corpus::train_model(fold.train, opt.train, &tr);
+    const std::vector<TestSequence> test =
+        make_test_set(fold.test, cfg, 0.0, opt.seed, &r.unseen_test_steps, &r.unseen_test_tasks);
+    std::vector<std::unique_ptr<EvalModel>> models;
+    models.push_back(make_dbn(cfg, {dbn::Engine::kExact, 0.0, false, cfg.recognition.correction_floor}, "dbn_exact"));
+    models.push_back(make_dbn(cfg, {dbn::Engine::kBoyenKoller, 0.0, false, cfg.recognition.correction_floor}, "dbn_bk"));
+    models.push_back(make_prior(cfg));
+    models.push_back(make_bag(cfg));
+    models.push_back(make_bigram(cfg));
+    for (std::size_t k = 0; k < models.size(); ++k) {
+      Metrics m;
+      evaluate_model(*models[k], test, threshold, m);
+      r.models[k].metrics.add(m);
+    }
+    for (std::size_t n = 0; n < opt.noise.size(); ++n) {
+      const double rate = opt.noise[n];
+      const std::vector<TestSequence> noisy = make_test_set(fold.test, cfg, rate, opt.seed * 1000003ULL + f * 101 + n);
+      std::vector<std::unique_ptr<EvalModel>> nm;
+      nm.push_back(make_dbn(cfg, {dbn::Engine::kExact, rate, false, cfg.recognition.correction_floor}, "dbn_exact"));
+      nm.push_back(make_dbn(cfg, {dbn::Engine::kExact, rate, true, cfg.recognition.correction_floor}, "dbn_exact_corrected"));
+      nm.push_back(make_bigram(cfg));
+      for (std::size_t k = 0; k < nm.size(); ++k) {
+        Metrics m;
+        evaluate_model(*nm[k], noisy, threshold, m);
+        r.noise[n].models[k].metrics.add(m);
+      }
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "eval: %s (%zu/%zu): trained on %zu sequences (%zu empty skipped), tested %zu; %.2f s\n",
+                  fold.name.c_str(), f + 1, folds.size(), tr.sequences, tr.empty_skipped, fold.test.sequences.size(), secs);
+    progress << buf << std::flush;
+  }
+  r.tasks = tasks.size();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+
+std::string fmt(double v, const char* f = "%.3f") {
+  if (std::isnan(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+void model_json(std::ostream& out, const ModelResult& mr) {
+  const Metrics& m = mr.metrics;
+  out << "{\"model\":\"" << mr.model << "\",\"task_accuracy_at\":{";
+  for (std::size_t k = 0; k < kAccuracySteps.size(); ++k) {
+    out << (k ? "," : "") << '"' << kAccuracySteps[k] << "\":" << json_number(m.accuracy_at(k));
+  }
+  out << "},\"task_accuracy_final\":" << json_number(m.accuracy_final())
+      << ",\"recognized_correct\":" << json_number(m.share_correct())
+      << ",\"recognized_wrong\":" << json_number(m.share_wrong())
+      << ",\"mean_steps_to_recognition\":" << json_number(m.mean_steps_to_recognition())
+      << ",\"next_top1\":" << json_number(m.next_top1()) << ",\"next_top3\":" << json_number(m.next_top3())
+      << ",\"next_log_loss\":" << json_number(m.next_log_loss()) << ",\"next_predictions\":" << m.next_count
+      << ",\"next_unseen\":" << m.next_unseen << ",\"task_accuracy_by_step\":[";
+  for (std::size_t t = 0; t < kCurveSteps; ++t) out << (t ? "," : "") << json_number(m.curve(t));
+  out << "]}";
+}
+
+}  // namespace
+
+void write_json(std::ostream& out, const EvalResult& r) {
+  out << "{\"sequences\":" << r.sequences << ",\"tasks\":" << r.tasks << ",\"steps\":" << r.steps
+      << ",\"folds\":" << r.folds << ",\"unseen_test_steps\":" << r.unseen_test_steps
+      << ",\"unseen_test_tasks\":" << r.unseen_test_tasks << ",\"seconds\":" << json_number(r.seconds)
+      << ",\"models\":[";
+  for (std::size_t k = 0; k < r.models.size(); ++k) {
+    if (k) out << ',';
+    model_json(out, r.models[k]);
+  }
+  out << "]";
+  if (!r.noise.empty()) {
+    out << ",\"noise\":[";
+    for (std::size_t n = 0; n < r.noise.size(); ++n) {
+      out << (n ? "," : "") << "{\"rate\":" << json_number(r.noise[n].rate) << ",\"models\":[";
+      for (std::size_t k = 0; k < r.noise[n].models.size(); ++k) {
+        if (k) out << ',';
+        model_json(out, r.noise[n].models[k]);
+      }
+      out << "]}";
+    }
+    out << "]";
+  }
+  out << "}\n";
+}
+
+void write_table(std::ostream& out, const EvalResult& r) {
+  out << "sequences " << r.sequences << ", tasks " << r.tasks << ", steps " << r.steps << ", folds " << r.folds
+      << ", test steps unseen in training " << r.unseen_test_steps << ", " << fmt(r.seconds, "%.2f") << " s\n";
+  char line[400];
+  std::snprintf(line, sizeof line, "%-20s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %7s\n", "model", "acc@1",
+                "acc@2", "acc@3", "acc@5", "acc@10", "final", "rec_ok", "rec_no", "steps", "next1", "next3", "logloss");
+  auto rows = [&](const std::vector<ModelResult>& models) {
+    out << line;
+    for (const ModelResult& mr : models) {
+      const Metrics& m = mr.metrics;
+      char row[400];
+      std::snprintf(row, sizeof row, "%-20s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %6s %7s\n", mr.model.c_str(),
+                    fmt(m.accuracy_at(0)).c_str(), fmt(m.accuracy_at(1)).c_str(), fmt(m.accuracy_at(2)).c_str(),
+                    fmt(m.accuracy_at(3)).c_str(), fmt(m.accuracy_at(4)).c_str(), fmt(m.accuracy_final()).c_str(),
+                    fmt(m.share_correct()).c_str(), fmt(m.share_wrong()).c_str(),
+                    fmt(m.mean_steps_to_recognition(), "%.2f").c_str(), fmt(m.next_top1()).c_str(),
+                    fmt(m.next_top3()).c_str(), fmt(m.next_log_loss()).c_str());
+      out << row;
+    }
+  };
+  rows(r.models);
+  for (const NoiseResult& n : r.noise) {
+    out << "\nnoise " << fmt(n.rate, "%.2f") << "\n";
+    rows(n.models);
+  }
+}
+
+std::vector<std::string> write_plots(const std::string& dir, const EvalResult& r, const std::string& title) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw CorpusError(dir + ": cannot create directory: " + ec.message());
+  std::vector<std::string> written;
+  std::string error;
+  {
+    tools::LineChart chart;
+    chart.title = title + ": task accuracy against steps observed";
+    chart.x_label = "steps observed";
+    chart.y_label = "task accuracy (most probable task is the true one)";
+    std::size_t last = 1;
+    for (const ModelResult& mr : r.models) {
+      tools::PlotSeries s;
+      s.name = mr.model;
+      for (std::size_t t = 0; t < kCurveSteps; ++t) {
+        // Only points backed by at least 10 sequences: the tail of a few long ones says little.
+        if (mr.metrics.curve_count[t] < 10) continue;
+        s.x.push_back(static_cast<double>(t + 1));
+        s.y.push_back(mr.metrics.curve(t));
+        last = std::max(last, t + 1);
+      }
+      chart.series.push_back(std::move(s));
+    }
+    chart.x_min = 1;
+    chart.x_max = static_cast<double>(last);
+    chart.x_tick = last > 12 ? 2 : 1;
+    const std::string p = (fs::path(dir) / "task_accuracy_vs_steps.png").string();
+    if (!tools::write_png(p, tools::draw(chart), error)) throw CorpusError(error);
+    written.push_back(p);
+  }
+  if (!r.noise.empty()) {
+    tools::LineChart chart;
+    chart.title = title + ": accuracy against observation noise";
+    chart.x_label = "noise rate R (each observed action and object replaced with probability R)";
+    chart.y_label = "accuracy";
+    chart.x_min = 0;
+    chart.x_max = r.noise.back().rate > 0 ? r.noise.back().rate : 1;
+    chart.x_tick = 0.1;
+    for (std::size_t k = 0; k < r.noise.front().models.size(); ++k) {
+      tools::PlotSeries task, next;
+      task.name = r.noise.front().models[k].model + " task (final)";
+      next.name = r.noise.front().models[k].model + " next_top1";
+      for (const NoiseResult& n : r.noise) {
+        task.x.push_back(n.rate);
+        task.y.push_back(n.models[k].metrics.accuracy_final());
+        next.x.push_back(n.rate);
+        next.y.push_back(n.models[k].metrics.next_top1());
+      }
+      chart.series.push_back(std::move(task));
+      chart.series.push_back(std::move(next));
+    }
+    const std::string p = (fs::path(dir) / "noise.png").string();
+    if (!tools::write_png(p, tools::draw(chart), error)) throw CorpusError(error);
+    written.push_back(p);
+  }
+  return written;
+}
+
+}  // namespace taskrec::eval

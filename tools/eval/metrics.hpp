@@ -1,0 +1,58 @@
+#pragma once
+// The measures of `taskrec-dbn eval` (docs/real-data.md defines each), accumulated per model over test
+// sequences and pooled over folds.
+//
+// Ties: when several tasks (or steps) share the largest probability, a model gets the expected credit of
+// breaking the tie at random: 1/m if the truth is one of the m tied, so a uniform posterior scores
+// 1/|T| and not 1 or 0 by index order. top-k is the same: with g entries strictly above the truth and e
+// equal to it (itself included), credit = clamp((k - g) / e, 0, 1).
+#include <array>
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tools/eval/models.hpp"
+
+namespace taskrec::eval {
+
+inline constexpr std::array<std::size_t, 5> kAccuracySteps = {1, 2, 3, 5, 10};
+inline constexpr std::size_t kCurveSteps = 25;  // task accuracy after t = 1..25 steps (the plot)
+inline constexpr double kLogLossFloor = 1e-6;   // a probability below this counts as this in log loss
+
+// The expected top-k credit of `truth` (-1: not in the distribution, credit 0).
+double topk_credit(std::span<const double> p, long truth, std::size_t k);
+
+struct Metrics {
+  double sequences = 0, empty = 0, steps = 0;
+  std::array<double, kAccuracySteps.size()> at_sum{}, at_count{};
+  double final_sum = 0, final_count = 0;
+  double recognized_correct = 0, recognized_wrong = 0, recognition_steps = 0;
+  double next_count = 0, top1 = 0, top3 = 0, log_loss = 0, next_unseen = 0;
+  std::array<double, kCurveSteps> curve_sum{}, curve_count{};
+
+  void add(const Metrics& o);
+  // The reported values (NaN when the denominator is 0).
+  double accuracy_at(std::size_t index) const { return ratio(at_sum[index], at_count[index]); }
+  double accuracy_final() const { return ratio(final_sum, final_count); }
+  double share_correct() const { return ratio(recognized_correct, final_count); }
+  double share_wrong() const { return ratio(recognized_wrong, final_count); }
+  double mean_steps_to_recognition() const { return ratio(recognition_steps, recognized_correct); }
+  double next_top1() const { return ratio(top1, next_count); }
+  double next_top3() const { return ratio(top3, next_count); }
+  double next_log_loss() const { return ratio(log_loss, next_count); }
+  double curve(std::size_t t) const { return ratio(curve_sum[t], curve_count[t]); }
+  static double ratio(double a, double b);
+};
+
+// One test sequence as the models see it: the observations (possibly noisy) and the truth.
+struct TestSequence {
+  long task = -1;                      // the true task in the model's vocabulary, -1 if training never saw it
+  std::vector<Observation> observed;   // what the model is given, step by step
+  std::vector<long> truth;             // the true subtask of each step (-1: unseen in training)
+};
+
+// Runs `model` over every sequence and adds its measures to `m`. `threshold`: recognition threshold.
+void evaluate_model(EvalModel& model, std::span<const TestSequence> test, double threshold, Metrics& m);
+
+}  // namespace taskrec::eval
