@@ -190,7 +190,7 @@ TEST_CASE("storage: dense and sparse give the same tables, and validate() catche
         CHECK(back.subtask_transition(i, s, s2) == doctest::Approx(sparse.subtask_transition(i, s, s2)).epsilon(1e-15));
       }
   TaskModel broken = sparse;
-  broken.successor_value[0] += 0.1;
+  broken.listed_value[0] += 0.1f;
   std::string detail;
   CHECK(broken.validate(&detail) == Status::kNotNormalised);
   CHECK(detail.find("P(S_t | S_{t-1}=") == 0);

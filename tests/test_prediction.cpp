@@ -54,7 +54,7 @@ TaskModel chain(const double (&rows)[3][3]) {
   m.storage = Storage::kDense;
   m.subtask_dense.assign(9, 0.0);
   for (std::size_t s = 0; s < 3; ++s)
-    for (std::size_t s2 = 0; s2 < 3; ++s2) m.subtask_dense[s * 3 + s2] = rows[s][s2];
+    for (std::size_t s2 = 0; s2 < 3; ++s2) m.subtask_dense[s2 * 3 + s] = rows[s][s2];  // [(s2 * |S| + s) * |T|]
   m.task_dense.assign(3, 1.0);
   m.object_channel = LabelChannel{2, 0.0, {}};
   m.action_channel = LabelChannel{3, 0.0, {}};

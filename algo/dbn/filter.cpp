@@ -16,7 +16,6 @@ TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions opti
   predicted_.assign(S * T, 0.0);
   predicted_task_.assign(T, 0.0);
   predicted_subtask_.assign(S, 0.0);
-  scratch_.assign(S * T, 0.0);
   likelihood_.assign(S, 0.0);
   object_likelihood_.assign(model.objects(), 0.0);
   action_likelihood_.assign(model.actions(), 0.0);
@@ -28,6 +27,7 @@ void TaskFilter::reset() {
   for (std::size_t s = 0; s < S; ++s)
     for (std::size_t i = 0; i < T; ++i) predicted_[s * T + i] = model_.initial(i, s);
   marginals(model_, predicted_.data(), predicted_task_.data(), predicted_subtask_.data());
+  predicted_mass_ = 1.0;
   std::copy(predicted_.begin(), predicted_.end(), joint_.begin());
   std::copy(predicted_task_.begin(), predicted_task_.end(), task_.begin());
   std::copy(predicted_subtask_.begin(), predicted_subtask_.end(), subtask_.begin());
@@ -65,12 +65,20 @@ UpdateResult TaskFilter::update(const Evidence& e) {
       z += likelihood_[s] * predicted_subtask_[s];
     }
   }
-  const double inv_z = 1.0 / z;
+  // joint = prediction x likelihood / p(e_t), the task marginal in the same pass; the subtask marginal
+  // is the predicted one times the same weight.
+  const double scale = 1.0 / (z * predicted_mass_);
+  std::fill(task_.begin(), task_.end(), 0.0);
   for (std::size_t s = 0; s < S; ++s) {
-    const double w = likelihood_[s] * inv_z;
-    for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = predicted_[s * T + i] * w;
+    const double w = likelihood_[s] * scale;
+    const double* p = &predicted_[s * T];
+    double* j = &joint_[s * T];
+    for (std::size_t i = 0; i < T; ++i) {
+      j[i] = p[i] * w;
+      task_[i] += j[i];
+    }
+    subtask_[s] = likelihood_[s] * predicted_subtask_[s] / z;
   }
-  marginals(model_, joint_.data(), task_.data(), subtask_.data());
   if (engine_ == Engine::kBoyenKoller) {
     // Projection onto the clusters {T} and {S}: keep the marginals, forget their correlation.
     for (std::size_t s = 0; s < S; ++s)
@@ -83,13 +91,14 @@ UpdateResult TaskFilter::update(const Evidence& e) {
 }
 
 void TaskFilter::predict_next() {
-  propagate(model_, joint_.data(), scratch_.data(), predicted_.data());
-  // Renormalise against rounding so that long runs stay on the simplex.
-  double sum = 0.0;
-  for (double p : predicted_) sum += p;
-  const double inv = 1.0 / sum;
-  for (double& p : predicted_) p *= inv;
-  marginals(model_, predicted_.data(), predicted_task_.data(), predicted_subtask_.data());
+  propagate(model_, joint_.data(), predicted_.data(), predicted_task_.data(), predicted_subtask_.data());
+  // Rows sum to one, so the mass is one up to rounding; dividing it out keeps long runs on the simplex.
+  double mass = 0.0;
+  for (double p : predicted_subtask_) mass += p;
+  predicted_mass_ = mass;
+  const double inv = 1.0 / mass;
+  for (double& p : predicted_subtask_) p *= inv;
+  for (double& p : predicted_task_) p *= inv;
 }
 
 }  // namespace taskrec::dbn

@@ -53,8 +53,7 @@ class TaskFilter {
   std::span<const double> belief() const { return joint_; }
   std::span<const double> task_belief() const { return task_; }
   std::span<const double> subtask_belief() const { return subtask_; }
-  // The prediction for slice t+1 and its marginals: p(S_{t+1} | e_1..t) is the one-step prediction.
-  std::span<const double> prediction() const { return predicted_; }
+  // The marginals of the prediction for slice t+1: p(S_{t+1} | e_1..t) is the one-step prediction.
   std::span<const double> predicted_tasks() const { return predicted_task_; }
   std::span<const double> predicted_subtasks() const { return predicted_subtask_; }
 
@@ -68,8 +67,11 @@ class TaskFilter {
   double log_likelihood_ = 0.0;
   std::size_t inconsistent_count_ = 0;
   std::vector<double> joint_, task_, subtask_;
+  // predicted_ is kept as propagated (its mass is 1 up to rounding, `predicted_mass_`); the update divides
+  // by it, which saves a pass over the joint. Its marginals are normalised.
   std::vector<double> predicted_, predicted_task_, predicted_subtask_;
-  std::vector<double> scratch_, likelihood_, object_likelihood_, action_likelihood_;
+  double predicted_mass_ = 1.0;
+  std::vector<double> likelihood_, object_likelihood_, action_likelihood_;
 };
 
 }  // namespace taskrec::dbn

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <map>
-#include <tuple>
 
 #include "algo/capacity.hpp"
 
@@ -23,9 +22,8 @@ Status learn_by_counting(std::span<const TrainingSequence> sequences, const Lear
   }
 
   std::vector<double> n_task(T, 0.0), n_first(S * T, 0.0), n_from(S * T, 0.0), n_into(S * T, 0.0);
-  // Listed transition counts: (s, s2) -> count per task; (s2, i, j) -> count.
+  // Listed transition counts: (s, s2) -> count per task.
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<double>> trans;
-  std::map<std::tuple<std::uint32_t, std::uint16_t, std::uint16_t>, double> task_trans;
   for (const TrainingSequence& seq : sequences) {
     if (seq.task >= T) return fail(Status::kInvalidArgument, "a training sequence names a task out of range");
     if (seq.subtasks.empty()) return fail(Status::kInvalidArgument, "an empty training sequence");
@@ -42,7 +40,6 @@ Status learn_by_counting(std::span<const TrainingSequence> sequences, const Lear
       if (row.empty()) row.assign(T, 0.0);
       row[i] += 1.0;
       n_into[s2 * T + i] += 1.0;
-      task_trans[{s2, static_cast<std::uint16_t>(i), static_cast<std::uint16_t>(i)}] += 1.0;
     }
   }
   const double N = static_cast<double>(sequences.size());
@@ -53,45 +50,33 @@ Status learn_by_counting(std::span<const TrainingSequence> sequences, const Lear
     for (std::size_t i = 0; i < T; ++i)
       m.subtask_init[s * T + i] = (n_first[s * T + i] + a) / (n_task[i] + a * static_cast<double>(S));
 
-  m.storage = Storage::kSparse;
   m.subtask_dense.clear();
   m.task_dense.clear();
-  m.subtask_background.assign(S * T, 0.0);
-  for (std::size_t s = 0; s < S; ++s)
-    for (std::size_t i = 0; i < T; ++i)
-      m.subtask_background[s * T + i] = a / (n_from[s * T + i] + a * static_cast<double>(S));
-  m.successor_begin.assign(S + 1, 0);
-  m.successor.clear();
-  m.successor_value.clear();
-  for (const auto& [key, counts] : trans) {  // std::map: ordered by s, then s2
-    m.successor.push_back(key.second);
-    for (std::size_t i = 0; i < T; ++i) {
-      const double denom = n_from[key.first * T + i] + a * static_cast<double>(S);
-      m.successor_value.push_back(counts[i] / denom);
-    }
-    m.successor_begin[key.first + 1] += 1;
+  std::vector<ListedTransition> listed;
+  listed.reserve(trans.size());
+  for (const auto& [key, counts] : trans) {
+    ListedTransition l{key.first, key.second, std::vector<double>(T, 0.0)};
+    for (std::size_t i = 0; i < T; ++i) l.mass[i] = counts[i] / (n_from[key.first * T + i] + a * static_cast<double>(S));
+    listed.push_back(std::move(l));
   }
-  for (std::size_t s = 0; s < S; ++s) m.successor_begin[s + 1] += m.successor_begin[s];
-  if (m.successor.size() > capacity::kMaxSuccessorEntries) {
+  if (listed.size() > capacity::kMaxSuccessorEntries) {
     return fail(Status::kCapacityExceeded, "more listed transitions than kMaxSuccessorEntries");
   }
+  // The backgrounds come out as a / (n + a|S|), give or take the single-precision rounding of the counts.
+  set_listed_transitions(m, std::move(listed));
 
+  // Every counted task transition stays in its task (one task per sequence): its mass is task_stay.
   m.task_background.assign(S * T, 0.0);
-  for (std::size_t s2 = 0; s2 < S; ++s2)
-    for (std::size_t i = 0; i < T; ++i)
-      m.task_background[s2 * T + i] = a / (n_into[s2 * T + i] + a * static_cast<double>(T));
+  m.task_stay.assign(S * T, 0.0);
+  for (std::size_t k = 0; k < S * T; ++k) {
+    const double denom = n_into[k] + a * static_cast<double>(T);
+    m.task_background[k] = a / denom;
+    m.task_stay[k] = n_into[k] / denom;
+  }
   m.task_entry_begin.assign(S + 1, 0);
   m.task_entry_from.clear();
   m.task_entry_to.clear();
   m.task_entry_value.clear();
-  for (const auto& [key, count] : task_trans) {  // ordered by s2, then i, then j
-    const auto [s2, i, j] = key;
-    m.task_entry_from.push_back(i);
-    m.task_entry_to.push_back(j);
-    m.task_entry_value.push_back(count / (n_into[s2 * T + i] + a * static_cast<double>(T)));
-    m.task_entry_begin[s2 + 1] += 1;
-  }
-  for (std::size_t s = 0; s < S; ++s) m.task_entry_begin[s + 1] += m.task_entry_begin[s];
 
   m.object_channel = LabelChannel{m.objects(), options.object_confusion, {}};
   m.action_channel = LabelChannel{m.actions(), options.action_confusion, {}};

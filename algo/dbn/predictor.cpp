@@ -11,8 +11,6 @@ Predictor::Predictor(const TaskModel& model, std::size_t horizon)
   const std::size_t n = model.tasks() * model.subtasks();
   a_.assign(n, 0.0);
   b_.assign(n, 0.0);
-  scratch_.assign(n, 0.0);
-  scratch_arg_.assign(n, 0);
   back_.assign(n * horizon_, 0);
   task_tmp_.assign(model.tasks(), 0.0);
 }
@@ -25,8 +23,7 @@ Status Predictor::marginals(std::span<const double> belief, std::size_t steps, s
   }
   std::copy(belief.begin(), belief.end(), a_.begin());
   for (std::size_t n = 0; n < steps; ++n) {
-    propagate(model_, a_.data(), scratch_.data(), b_.data());
-    dbn::marginals(model_, b_.data(), tasks.data() + n * T, subtasks.data() + n * S);
+    propagate(model_, a_.data(), b_.data(), tasks.data() + n * T, subtasks.data() + n * S);
     std::swap(a_, b_);
   }
   return Status::kOk;
@@ -49,7 +46,7 @@ Status Predictor::remaining(std::span<const double> belief, RemainingSequence& o
   for (std::size_t i = 0; i < T; ++i) a_[nothing * T + i] = 0.0;  // paths end at their first `nothing`
   for (std::size_t k = 1; k <= horizon_; ++k) {
     unsigned* back = &back_[(k - 1) * S * T];
-    propagate_max(model_, a_.data(), scratch_.data(), scratch_arg_.data(), b_.data(), back);
+    propagate_max(model_, a_.data(), b_.data(), back);
     for (std::size_t i = 0; i < T; ++i) {
       if (b_[nothing * T + i] > best) {
         best = b_[nothing * T + i];
@@ -86,7 +83,7 @@ Completion Predictor::completion(std::span<const double> belief, std::size_t hor
   for (std::size_t i = 0; i < T; ++i) a_[nothing * T + i] = 0.0;  // already done: 0 steps remain
   for (double p : a_) alive += p;
   for (std::size_t k = 1; k <= c.horizon && alive > 0.0; ++k) {
-    propagate(model_, a_.data(), scratch_.data(), b_.data());
+    propagate(model_, a_.data(), b_.data());
     double ended = 0.0;
     for (std::size_t i = 0; i < T; ++i) {
       ended += b_[nothing * T + i];

@@ -49,8 +49,8 @@ class Predictor {
  private:
   const TaskModel& model_;
   std::size_t horizon_;
-  std::vector<double> a_, b_, scratch_;
-  std::vector<unsigned> scratch_arg_, back_;  // back_: horizon x |S| x |T| predecessor joint indices
+  std::vector<double> a_, b_;
+  std::vector<unsigned> back_;  // horizon x |S| x |T| predecessor joint indices
   std::vector<double> task_tmp_;
 };
 

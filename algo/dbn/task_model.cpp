@@ -38,10 +38,10 @@ void LabelChannel::likelihood(const double* evidence, double* out) const {
 
 double TaskModel::subtask_transition(std::size_t i, std::size_t s, std::size_t s2) const {
   const std::size_t T = tasks(), S = subtasks();
-  if (storage == Storage::kDense) return subtask_dense[(s * S + s2) * T + i];
+  if (storage == Storage::kDense) return subtask_dense[(s2 * S + s) * T + i];
   double p = subtask_background[s * T + i];
-  for (std::uint32_t k = successor_begin[s]; k < successor_begin[s + 1]; ++k) {
-    if (successor[k] == s2) p += successor_value[std::size_t{k} * T + i];
+  for (std::uint32_t k = listed_begin[s2]; k < listed_begin[s2 + 1]; ++k) {
+    if (listed_from[k] == s) p += listed_value[std::size_t{k} * T + i];
   }
   return p;
 }
@@ -49,7 +49,7 @@ double TaskModel::subtask_transition(std::size_t i, std::size_t s, std::size_t s
 double TaskModel::task_transition(std::size_t i, std::size_t s2, std::size_t j) const {
   const std::size_t T = tasks();
   if (storage == Storage::kDense) return task_dense[(s2 * T + i) * T + j];
-  double p = task_background[s2 * T + i];
+  double p = task_background[s2 * T + i] + (i == j ? task_stay[s2 * T + i] : 0.0);
   for (std::uint32_t k = task_entry_begin[s2]; k < task_entry_begin[s2 + 1]; ++k) {
     if (task_entry_from[k] == i && task_entry_to[k] == j) p += task_entry_value[k];
   }
@@ -130,55 +130,75 @@ Status TaskModel::validate(std::string* detail) const {
       return fail(detail, Status::kInvalidArgument, "dense tables do not match the vocabularies");
     }
   } else {
-    if (subtask_background.size() != S * T || successor_begin.size() != S + 1 ||
-        successor.size() != successor_begin[S] || successor_value.size() != successor.size() * T ||
-        task_background.size() != S * T || task_entry_begin.size() != S + 1 ||
+    if (subtask_background.size() != S * T || listed_begin.size() != S + 1 ||
+        listed_from.size() != listed_begin[S] || listed_value.size() != listed_from.size() * T ||
+        task_background.size() != S * T || task_stay.size() != S * T || task_entry_begin.size() != S + 1 ||
         task_entry_from.size() != task_entry_begin[S] || task_entry_to.size() != task_entry_begin[S] ||
         task_entry_value.size() != task_entry_begin[S]) {
       return fail(detail, Status::kInvalidArgument, "sparse tables do not match the vocabularies");
     }
-    if (successor.size() > kMaxSuccessorEntries) {
+    if (listed_from.size() > kMaxSuccessorEntries) {
       return fail(detail, Status::kCapacityExceeded,
-                  num(successor.size()) + " listed transitions > kMaxSuccessorEntries " + num(kMaxSuccessorEntries));
+                  num(listed_from.size()) + " listed transitions > kMaxSuccessorEntries " + num(kMaxSuccessorEntries));
     }
-    for (std::size_t k = 0; k < successor.size(); ++k) {
-      if (successor[k] >= S) return fail(detail, Status::kInvalidArgument, "a successor out of range");
+    for (std::size_t k = 0; k < listed_from.size(); ++k) {
+      if (listed_from[k] >= S) return fail(detail, Status::kInvalidArgument, "a listed transition out of range");
     }
     for (std::size_t k = 0; k < task_entry_from.size(); ++k) {
-      if (task_entry_from[k] >= T || task_entry_to[k] >= T) {
-        return fail(detail, Status::kInvalidArgument, "a task transition entry out of range");
+      if (task_entry_from[k] >= T || task_entry_to[k] >= T || task_entry_from[k] == task_entry_to[k]) {
+        return fail(detail, Status::kInvalidArgument, "a task switch entry out of range or not a switch");
       }
     }
   }
-  // Row sums through the reference accessors, so that both storages are checked the same way.
-  for (std::size_t i = 0; i < T; ++i) {
-    for (std::size_t s = 0; s < S; ++s) {
-      double sum = 0.0;
-      for (std::size_t s2 = 0; s2 < S; ++s2) {
-        const double p = subtask_transition(i, s, s2);
-        if (bad_probability(p)) return fail(detail, Status::kInvalidArgument, "P(S|S',T') value outside [0, 1]");
-        sum += p;
-      }
-      if (Status st = check_sum(sum, "P(S_t | S_{t-1}=" + subtask_name(s) + ", T_{t-1}=" + task_names[i] + ")");
-          st != Status::kOk) {
-        return st;
-      }
-    }
-  }
-  for (std::size_t s2 = 0; s2 < S; ++s2) {
-    for (std::size_t i = 0; i < T; ++i) {
-      double sum = 0.0;
+  // Row sums: dense by summing the table, sparse as |S|·background plus the listed mass of the row.
+  std::vector<double> subtask_rows(S * T, 0.0), task_rows(S * T, 0.0);  // [s * T + i], [s2 * T + i]
+  if (storage == Storage::kDense) {
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t s2 = 0; s2 < S; ++s2)
+        for (std::size_t i = 0; i < T; ++i) {
+          const double p = subtask_dense[(s2 * S + s) * T + i];
+          if (bad_probability(p)) return fail(detail, Status::kInvalidArgument, "P(S|S',T') value outside [0, 1]");
+          subtask_rows[s * T + i] += p;
+        }
+    for (std::size_t k = 0; k < S * T; ++k)
       for (std::size_t j = 0; j < T; ++j) {
-        const double p = task_transition(i, s2, j);
+        const double p = task_dense[k * T + j];
         if (bad_probability(p)) return fail(detail, Status::kInvalidArgument, "P(T|T',S) value outside [0, 1]");
-        sum += p;
+        task_rows[k] += p;
       }
-      if (Status st = check_sum(sum, "P(T_t | T_{t-1}=" + task_names[i] + ", S_t=" + subtask_name(s2) + ")");
+  } else {
+    for (std::size_t k = 0; k < S * T; ++k) {
+      if (bad_probability(subtask_background[k]) || bad_probability(task_background[k]) ||
+          bad_probability(task_stay[k])) {
+        return fail(detail, Status::kInvalidArgument, "a background value outside [0, 1]");
+      }
+      subtask_rows[k] = static_cast<double>(S) * subtask_background[k];
+      task_rows[k] = static_cast<double>(T) * task_background[k] + task_stay[k];
+    }
+    for (std::size_t k = 0; k < listed_from.size(); ++k)
+      for (std::size_t i = 0; i < T; ++i) {
+        const double v = listed_value[k * T + i];
+        if (bad_probability(v)) return fail(detail, Status::kInvalidArgument, "a listed transition outside [0, 1]");
+        subtask_rows[listed_from[k] * T + i] += v;
+      }
+    for (std::size_t s2 = 0; s2 < S; ++s2)
+      for (std::uint32_t k = task_entry_begin[s2]; k < task_entry_begin[s2 + 1]; ++k) {
+        if (bad_probability(task_entry_value[k])) return fail(detail, Status::kInvalidArgument, "a task entry outside [0, 1]");
+        task_rows[s2 * T + task_entry_from[k]] += task_entry_value[k];
+      }
+  }
+  for (std::size_t s = 0; s < S; ++s)
+    for (std::size_t i = 0; i < T; ++i) {
+      if (Status st = check_sum(subtask_rows[s * T + i],
+                                "P(S_t | S_{t-1}=" + subtask_name(s) + ", T_{t-1}=" + task_names[i] + ")");
+          st != Status::kOk) {
+        return st;
+      }
+      if (Status st = check_sum(task_rows[s * T + i], "P(T_t | T_{t-1}=" + task_names[i] + ", S_t=" + subtask_name(s) + ")");
           st != Status::kOk) {
         return st;
       }
     }
-  }
   for (const LabelChannel* ch : {&object_channel, &action_channel}) {
     const bool is_object = ch == &object_channel;
     if (ch->labels != (is_object ? O : A)) {
@@ -208,17 +228,18 @@ Status convert_storage(TaskModel& m, Storage to) {
     std::vector<double> sd(T * S * S), td(T * T * S);
     for (std::size_t s = 0; s < S; ++s)
       for (std::size_t s2 = 0; s2 < S; ++s2)
-        for (std::size_t i = 0; i < T; ++i) sd[(s * S + s2) * T + i] = m.subtask_transition(i, s, s2);
+        for (std::size_t i = 0; i < T; ++i) sd[(s2 * S + s) * T + i] = m.subtask_transition(i, s, s2);
     for (std::size_t s2 = 0; s2 < S; ++s2)
       for (std::size_t i = 0; i < T; ++i)
         for (std::size_t j = 0; j < T; ++j) td[(s2 * T + i) * T + j] = m.task_transition(i, s2, j);
     m.subtask_dense = std::move(sd);
     m.task_dense = std::move(td);
     m.subtask_background.clear();
-    m.successor_begin.clear();
-    m.successor.clear();
-    m.successor_value.clear();
+    m.listed_begin.clear();
+    m.listed_from.clear();
+    m.listed_value.clear();
     m.task_background.clear();
+    m.task_stay.clear();
     m.task_entry_begin.clear();
     m.task_entry_from.clear();
     m.task_entry_to.clear();
@@ -227,24 +248,23 @@ Status convert_storage(TaskModel& m, Storage to) {
     return Status::kOk;
   }
   // Dense to sparse: each row's background is its smallest value; columns above it are listed.
-  std::vector<double> sb(S * T), sv;
-  std::vector<std::uint32_t> begin(S + 1, 0), succ;
+  std::vector<double> lowest(S * T, 1.0);
+  for (std::size_t s = 0; s < S; ++s)
+    for (std::size_t s2 = 0; s2 < S; ++s2)
+      for (std::size_t i = 0; i < T; ++i) lowest[s * T + i] = std::min(lowest[s * T + i], m.subtask_dense[(s2 * S + s) * T + i]);
+  std::vector<ListedTransition> listed;
   for (std::size_t s = 0; s < S; ++s) {
-    for (std::size_t i = 0; i < T; ++i) {
-      double lo = 1.0;
-      for (std::size_t s2 = 0; s2 < S; ++s2) lo = std::min(lo, m.subtask_dense[(s * S + s2) * T + i]);
-      sb[s * T + i] = lo;
-    }
     for (std::size_t s2 = 0; s2 < S; ++s2) {
-      bool listed = false;
-      for (std::size_t i = 0; i < T; ++i) listed |= m.subtask_dense[(s * S + s2) * T + i] > sb[s * T + i];
-      if (!listed) continue;
-      succ.push_back(static_cast<std::uint32_t>(s2));
-      for (std::size_t i = 0; i < T; ++i) sv.push_back(m.subtask_dense[(s * S + s2) * T + i] - sb[s * T + i]);
+      ListedTransition l{static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(s2), std::vector<double>(T)};
+      bool any = false;
+      for (std::size_t i = 0; i < T; ++i) {
+        l.mass[i] = m.subtask_dense[(s2 * S + s) * T + i] - lowest[s * T + i];
+        any |= l.mass[i] > 0.0;
+      }
+      if (any) listed.push_back(std::move(l));
     }
-    begin[s + 1] = static_cast<std::uint32_t>(succ.size());
   }
-  std::vector<double> tb(S * T), tv;
+  std::vector<double> tb(S * T), stay(S * T), tv;
   std::vector<std::uint32_t> tbegin(S + 1, 0);
   std::vector<std::uint16_t> from, dest;
   for (std::size_t s2 = 0; s2 < S; ++s2) {
@@ -252,8 +272,9 @@ Status convert_storage(TaskModel& m, Storage to) {
       const double* row = &m.task_dense[(s2 * T + i) * T];
       const double lo = *std::min_element(row, row + T);
       tb[s2 * T + i] = lo;
+      stay[s2 * T + i] = row[i] - lo;
       for (std::size_t j = 0; j < T; ++j) {
-        if (row[j] > lo) {
+        if (j != i && row[j] > lo) {
           from.push_back(static_cast<std::uint16_t>(i));
           dest.push_back(static_cast<std::uint16_t>(j));
           tv.push_back(row[j] - lo);
@@ -262,19 +283,39 @@ Status convert_storage(TaskModel& m, Storage to) {
     }
     tbegin[s2 + 1] = static_cast<std::uint32_t>(from.size());
   }
-  m.subtask_background = std::move(sb);
-  m.successor_begin = std::move(begin);
-  m.successor = std::move(succ);
-  m.successor_value = std::move(sv);
   m.task_background = std::move(tb);
+  m.task_stay = std::move(stay);
   m.task_entry_begin = std::move(tbegin);
   m.task_entry_from = std::move(from);
   m.task_entry_to = std::move(dest);
   m.task_entry_value = std::move(tv);
   m.subtask_dense.clear();
   m.task_dense.clear();
-  m.storage = Storage::kSparse;
+  set_listed_transitions(m, std::move(listed));
   return Status::kOk;
+}
+
+void set_listed_transitions(TaskModel& m, std::vector<ListedTransition> listed) {
+  const std::size_t T = m.tasks(), S = m.subtasks();
+  std::sort(listed.begin(), listed.end(),
+            [](const ListedTransition& a, const ListedTransition& b) { return a.to != b.to ? a.to < b.to : a.from < b.from; });
+  m.storage = Storage::kSparse;
+  m.listed_begin.assign(S + 1, 0);
+  m.listed_from.clear();
+  m.listed_value.clear();
+  std::vector<double> mass(S * T, 0.0);
+  for (const ListedTransition& l : listed) {
+    m.listed_from.push_back(l.from);
+    m.listed_begin[l.to + 1] += 1;
+    for (std::size_t i = 0; i < T; ++i) {
+      const float v = static_cast<float>(l.mass[i]);
+      m.listed_value.push_back(v);
+      mass[l.from * T + i] += v;
+    }
+  }
+  for (std::size_t s = 0; s < S; ++s) m.listed_begin[s + 1] += m.listed_begin[s];
+  m.subtask_background.assign(S * T, 0.0);
+  for (std::size_t k = 0; k < S * T; ++k) m.subtask_background[k] = std::max(0.0, 1.0 - mass[k]) / static_cast<double>(S);
 }
 
 Storage preferred_storage(const TaskModel& m) {
@@ -284,12 +325,12 @@ Storage preferred_storage(const TaskModel& m) {
   // Sparse wins while fewer than half of the columns are listed.
   std::size_t listed = 0;
   if (m.storage == Storage::kSparse) {
-    listed = m.successor.size();
+    listed = m.listed_from.size();
   } else {
     for (std::size_t s = 0; s < S; ++s) {
       double lo = 1.0;
-      for (std::size_t s2 = 0; s2 < S; ++s2) lo = std::min(lo, m.subtask_dense[(s * S + s2) * T]);
-      for (std::size_t s2 = 0; s2 < S; ++s2) listed += m.subtask_dense[(s * S + s2) * T] > lo;
+      for (std::size_t s2 = 0; s2 < S; ++s2) lo = std::min(lo, m.subtask_dense[(s2 * S + s) * T]);
+      for (std::size_t s2 = 0; s2 < S; ++s2) listed += m.subtask_dense[(s2 * S + s) * T] > lo;
     }
   }
   return listed * 2 < S * S ? Storage::kSparse : Storage::kDense;

@@ -13,6 +13,9 @@
 // means "background plus listed entries": every row has one background value spread over all its columns
 // (the smoothing mass) plus a short list of columns with extra mass (what training saw). Real task models
 // have few successors per subtask, so a filter step costs O(|T|·(|S| + nnz)) instead of O(|T|·|S|²).
+// The listed subtask transitions are stored by destination (for each s2 the subtasks s that lead to it):
+// the step then gathers into one output row at a time, which stays in L1, instead of scattering into
+// rows all over the joint.
 //
 // Tables are allocated once, when the model is built; nothing here allocates afterwards.
 #include <cstddef>
@@ -56,18 +59,22 @@ struct TaskModel {
 
   Storage storage = Storage::kSparse;
   // Subtask transitions P(S_t = s2 | S_{t-1} = s, T_{t-1} = i).
-  std::vector<double> subtask_dense;        // dense: [(s * |S| + s2) * |T| + i]
+  std::vector<double> subtask_dense;        // dense: [(s2 * |S| + s) * |T| + i], by destination as below
   std::vector<double> subtask_background;   // sparse: [s * |T| + i], added to every column s2
-  std::vector<std::uint32_t> successor_begin;  // sparse: CSR rows over s, size |S| + 1
-  std::vector<std::uint32_t> successor;        // sparse: the listed successors s2
-  std::vector<double> successor_value;         // sparse: [k * |T| + i], extra mass of entry k for task i
+  std::vector<std::uint32_t> listed_begin;  // sparse: CSR rows over the destination s2, size |S| + 1
+  std::vector<std::uint32_t> listed_from;   // sparse: the predecessor s of listed entry k
+  // sparse: [k * |T| + i], extra mass of entry k for task i. Single precision: this is the largest table
+  // (|T| values per listed transition) and a filter step streams all of it, so halving it halves the
+  // step's memory traffic; the backgrounds are then settled in double so that every row still sums to 1.
+  std::vector<float> listed_value;
   // Task transitions P(T_t = j | T_{t-1} = i, S_t = s2).
   std::vector<double> task_dense;               // dense: [(s2 * |T| + i) * |T| + j]
   std::vector<double> task_background;          // sparse: [s2 * |T| + i], added to every j
-  std::vector<std::uint32_t> task_entry_begin;  // sparse: CSR rows over s2, size |S| + 1
-  std::vector<std::uint16_t> task_entry_from;   // sparse: i of entry k
-  std::vector<std::uint16_t> task_entry_to;     // sparse: j of entry k
-  std::vector<double> task_entry_value;         // sparse: extra mass of entry k
+  std::vector<double> task_stay;                // sparse: [s2 * |T| + i], extra mass of j = i (no switch)
+  std::vector<std::uint32_t> task_entry_begin;  // sparse: CSR rows over s2 of listed switches, size |S| + 1
+  std::vector<std::uint16_t> task_entry_from;   // sparse: i of switch k
+  std::vector<std::uint16_t> task_entry_to;     // sparse: j of switch k (never i: staying is task_stay)
+  std::vector<double> task_entry_value;         // sparse: extra mass of switch k
 
   LabelChannel object_channel;
   LabelChannel action_channel;
@@ -91,6 +98,18 @@ struct TaskModel {
   // non-negative and summing to one within 1e-9. `detail` receives what is wrong.
   Status validate(std::string* detail = nullptr) const;
 };
+
+// One listed subtask transition s -> s2 with its extra mass for every task (|T| values).
+struct ListedTransition {
+  std::uint32_t from = 0;
+  std::uint32_t to = 0;
+  std::vector<double> mass;
+};
+
+// Stores `listed` as the model's sparse subtask transitions (ordered by destination, then source) and
+// sets every background to (1 - listed mass of its row) / |S|, so that each row sums to one exactly with
+// the stored single-precision values. Sets storage to sparse; the task transitions are left as they are.
+void set_listed_transitions(TaskModel& model, std::vector<ListedTransition> listed);
 
 // Converts the transition tables of a valid model to the other storage (dense <-> sparse), exactly.
 // Refuses (kCapacityExceeded) a dense table larger than capacity::kMaxDenseEntries.

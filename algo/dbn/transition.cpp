@@ -9,91 +9,144 @@ namespace taskrec::dbn {
 
 namespace {
 
-// m(s2, i) = sum_s joint(s, i) P(s2 | s, i)  into scratch.
-void subtask_step(const TaskModel& m, const double* joint, double* scratch) {
+using TaskRow = std::array<double, capacity::kMaxTasks>;
+
+constexpr std::size_t kBlock = 8;
+
+inline double sum_of(const double* a, std::size_t n) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i];
+    s1 += a[i + 1];
+    s2 += a[i + 2];
+    s3 += a[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+// Four independent partial sums, so that the additions do not wait for each other.
+inline double dot(const double* a, const double* b, std::size_t n) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+// row[i0 .. i0+B) = background + sum over the listed predecessors k of joint(from[k], .) * value(k, .).
+template <std::size_t B>
+inline void gather_block(const double* joint, std::size_t T, const std::uint32_t* from, const float* values,
+                         std::uint32_t begin, std::uint32_t end, std::size_t i0, const double* background,
+                         double* row) {
+  double even[B], odd[B];
+  for (std::size_t i = 0; i < B; ++i) {
+    even[i] = background[i0 + i];
+    odd[i] = 0.0;
+  }
+  std::uint32_t k = begin;
+  for (; k + 1 < end; k += 2) {
+    const double* __restrict b0 = joint + std::size_t{from[k]} * T + i0;
+    const double* __restrict b1 = joint + std::size_t{from[k + 1]} * T + i0;
+    const float* __restrict v0 = values + std::size_t{k} * T + i0;
+    const float* __restrict v1 = v0 + T;
+    for (std::size_t i = 0; i < B; ++i) {
+      even[i] += b0[i] * static_cast<double>(v0[i]);
+      odd[i] += b1[i] * static_cast<double>(v1[i]);
+    }
+  }
+  if (k < end) {
+    const double* __restrict b0 = joint + std::size_t{from[k]} * T + i0;
+    const float* __restrict v0 = values + std::size_t{k} * T + i0;
+    for (std::size_t i = 0; i < B; ++i) even[i] += b0[i] * static_cast<double>(v0[i]);
+  }
+  for (std::size_t i = 0; i < B; ++i) row[i0 + i] = even[i] + odd[i];
+}
+
+// row(i) = sum_s joint(s, i) P(s2 | s, i); `background(i)` = sum_s joint(s, i) q(s, i) for sparse storage.
+inline void gather_row(const TaskModel& m, const double* joint, const double* background, std::size_t s2,
+                       double* row) {
   const std::size_t T = m.tasks(), S = m.subtasks();
   if (m.storage == Storage::kDense) {
-    std::fill(scratch, scratch + S * T, 0.0);
+    std::fill(row, row + T, 0.0);
+    const double* table = &m.subtask_dense[s2 * S * T];
     for (std::size_t s = 0; s < S; ++s) {
       const double* b = joint + s * T;
-      const double* row = &m.subtask_dense[s * S * T];
-      for (std::size_t s2 = 0; s2 < S; ++s2) {
-        double* out = scratch + s2 * T;
-        const double* p = row + s2 * T;
-        for (std::size_t i = 0; i < T; ++i) out[i] += b[i] * p[i];
-      }
+      const double* p = table + s * T;
+      for (std::size_t i = 0; i < T; ++i) row[i] += b[i] * p[i];
     }
     return;
   }
-  std::array<double, capacity::kMaxTasks> background{};
-  for (std::size_t s = 0; s < S; ++s) {
-    const double* b = joint + s * T;
-    const double* q = &m.subtask_background[s * T];
-    for (std::size_t i = 0; i < T; ++i) background[i] += b[i] * q[i];
-  }
-  for (std::size_t s2 = 0; s2 < S; ++s2) std::copy(background.begin(), background.begin() + T, scratch + s2 * T);
-  for (std::size_t s = 0; s < S; ++s) {
-    const double* b = joint + s * T;
-    for (std::uint32_t k = m.successor_begin[s]; k < m.successor_begin[s + 1]; ++k) {
-      double* out = scratch + std::size_t{m.successor[k]} * T;
-      const double* v = &m.successor_value[std::size_t{k} * T];
-      for (std::size_t i = 0; i < T; ++i) out[i] += b[i] * v[i];
+  // Blocks of kBlock tasks whose sums stay in registers across all predecessors of s2 (a plain loop over
+  // the row would store and reload it once per predecessor, since `row` might alias `joint`), with two
+  // sets of sums over alternate predecessors so that the chains of dependent additions are half as long.
+  const std::uint32_t begin = m.listed_begin[s2], end = m.listed_begin[s2 + 1];
+  const std::uint32_t* from = m.listed_from.data();
+  const float* values = m.listed_value.data();
+  std::size_t i0 = 0;
+  for (; i0 + kBlock <= T; i0 += kBlock) gather_block<kBlock>(joint, T, from, values, begin, end, i0, background, row);
+  for (; i0 < T; ++i0) gather_block<1>(joint, T, from, values, begin, end, i0, background, row);
+}
+
+// o(j) = sum_i row(i) P(j | i, s2)
+inline void task_row(const TaskModel& m, std::size_t s2, const double* row, double* o) {
+  const std::size_t T = m.tasks();
+  if (m.storage == Storage::kDense) {
+    std::fill(o, o + T, 0.0);
+    const double* table = &m.task_dense[s2 * T * T];
+    for (std::size_t i = 0; i < T; ++i) {
+      const double* p = table + i * T;
+      for (std::size_t j = 0; j < T; ++j) o[j] += row[i] * p[j];
     }
+    return;
+  }
+  const double* u = &m.task_background[s2 * T];
+  const double* stay = &m.task_stay[s2 * T];
+  const double c = dot(row, u, T);
+  for (std::size_t j = 0; j < T; ++j) o[j] = c + row[j] * stay[j];
+  for (std::uint32_t k = m.task_entry_begin[s2]; k < m.task_entry_begin[s2 + 1]; ++k) {
+    o[m.task_entry_to[k]] += row[m.task_entry_from[k]] * m.task_entry_value[k];
   }
 }
 
 }  // namespace
 
-void propagate(const TaskModel& m, const double* joint, double* scratch, double* out) {
+void propagate(const TaskModel& m, const double* joint, double* out, double* tasks, double* subtasks) {
   const std::size_t T = m.tasks(), S = m.subtasks();
-  subtask_step(m, joint, scratch);
-  // out(s2, j) = sum_i scratch(s2, i) P(j | i, s2)
-  for (std::size_t s2 = 0; s2 < S; ++s2) {
-    const double* mi = scratch + s2 * T;
-    double* o = out + s2 * T;
-    if (m.storage == Storage::kDense) {
-      std::fill(o, o + T, 0.0);
-      const double* table = &m.task_dense[s2 * T * T];
-      for (std::size_t i = 0; i < T; ++i) {
-        const double* row = table + i * T;
-        for (std::size_t j = 0; j < T; ++j) o[j] += mi[i] * row[j];
-      }
-      continue;
+  TaskRow background{};
+  if (m.storage == Storage::kSparse) {
+    for (std::size_t s = 0; s < S; ++s) {
+      const double* b = joint + s * T;
+      const double* q = &m.subtask_background[s * T];
+      for (std::size_t i = 0; i < T; ++i) background[i] += b[i] * q[i];
     }
-    const double* u = &m.task_background[s2 * T];
-    double c = 0.0;
-    for (std::size_t i = 0; i < T; ++i) c += mi[i] * u[i];
-    std::fill(o, o + T, c);
-    for (std::uint32_t k = m.task_entry_begin[s2]; k < m.task_entry_begin[s2 + 1]; ++k) {
-      o[m.task_entry_to[k]] += mi[m.task_entry_from[k]] * m.task_entry_value[k];
+  }
+  if (tasks) std::fill(tasks, tasks + T, 0.0);
+  TaskRow row;
+  for (std::size_t s2 = 0; s2 < S; ++s2) {
+    gather_row(m, joint, background.data(), s2, row.data());
+    double* o = out + s2 * T;
+    task_row(m, s2, row.data(), o);
+    if (tasks) {
+      for (std::size_t j = 0; j < T; ++j) tasks[j] += o[j];
+      subtasks[s2] = sum_of(o, T);
     }
   }
 }
 
-void propagate_max(const TaskModel& m, const double* joint, double* scratch, unsigned* scratch_arg, double* out,
-                   unsigned* arg) {
+void propagate_max(const TaskModel& m, const double* joint, double* out, unsigned* arg) {
   const std::size_t T = m.tasks(), S = m.subtasks();
-  // mu(s2, i) = max_s joint(s, i) P(s2 | s, i), argmax s kept as the joint index s * T + i.
-  if (m.storage == Storage::kDense) {
-    std::fill(scratch, scratch + S * T, -1.0);
-    for (std::size_t s = 0; s < S; ++s) {
-      const double* b = joint + s * T;
-      for (std::size_t s2 = 0; s2 < S; ++s2) {
-        const double* p = &m.subtask_dense[(s * S + s2) * T];
-        for (std::size_t i = 0; i < T; ++i) {
-          const double v = b[i] * p[i];
-          if (v > scratch[s2 * T + i]) {
-            scratch[s2 * T + i] = v;
-            scratch_arg[s2 * T + i] = static_cast<unsigned>(s * T + i);
-          }
-        }
-      }
-    }
-  } else {
-    // Every column s2 gets at least the best background term; a listed entry adds to its background,
-    // so the best of the listed terms and the best background term is the maximum over all s.
-    std::array<double, capacity::kMaxTasks> best{};
-    std::array<unsigned, capacity::kMaxTasks> best_arg{};
+  // Sparse: every column s2 gets at least the best background term; a listed entry adds to its
+  // background, so the best of the listed terms and the best background term is the maximum over all s.
+  TaskRow best{};
+  std::array<unsigned, capacity::kMaxTasks> best_arg{};
+  if (m.storage == Storage::kSparse) {
     best.fill(-1.0);
     for (std::size_t s = 0; s < S; ++s) {
       for (std::size_t i = 0; i < T; ++i) {
@@ -104,28 +157,38 @@ void propagate_max(const TaskModel& m, const double* joint, double* scratch, uns
         }
       }
     }
-    for (std::size_t s2 = 0; s2 < S; ++s2) {
-      std::copy(best.begin(), best.begin() + T, scratch + s2 * T);
-      std::copy(best_arg.begin(), best_arg.begin() + T, scratch_arg + s2 * T);
-    }
-    for (std::size_t s = 0; s < S; ++s) {
-      for (std::uint32_t k = m.successor_begin[s]; k < m.successor_begin[s + 1]; ++k) {
-        const std::size_t s2 = m.successor[k];
+  }
+  TaskRow mu;
+  std::array<unsigned, capacity::kMaxTasks> mu_arg{};
+  for (std::size_t s2 = 0; s2 < S; ++s2) {
+    // mu(i) = max_s joint(s, i) P(s2 | s, i), with its joint index s * T + i.
+    if (m.storage == Storage::kDense) {
+      std::fill(mu.begin(), mu.begin() + T, -1.0);
+      for (std::size_t s = 0; s < S; ++s) {
+        const double* p = &m.subtask_dense[(s2 * S + s) * T];
         for (std::size_t i = 0; i < T; ++i) {
-          const double v =
-              joint[s * T + i] * (m.subtask_background[s * T + i] + m.successor_value[std::size_t{k} * T + i]);
-          if (v > scratch[s2 * T + i]) {
-            scratch[s2 * T + i] = v;
-            scratch_arg[s2 * T + i] = static_cast<unsigned>(s * T + i);
+          const double v = joint[s * T + i] * p[i];
+          if (v > mu[i]) {
+            mu[i] = v;
+            mu_arg[i] = static_cast<unsigned>(s * T + i);
+          }
+        }
+      }
+    } else {
+      std::copy(best.begin(), best.begin() + T, mu.begin());
+      std::copy(best_arg.begin(), best_arg.begin() + T, mu_arg.begin());
+      for (std::uint32_t k = m.listed_begin[s2]; k < m.listed_begin[s2 + 1]; ++k) {
+        const std::size_t s = m.listed_from[k];
+        for (std::size_t i = 0; i < T; ++i) {
+          const double v = joint[s * T + i] * (m.subtask_background[s * T + i] + m.listed_value[std::size_t{k} * T + i]);
+          if (v > mu[i]) {
+            mu[i] = v;
+            mu_arg[i] = static_cast<unsigned>(s * T + i);
           }
         }
       }
     }
-  }
-  // out(s2, j) = max_i mu(s2, i) P(j | i, s2)
-  for (std::size_t s2 = 0; s2 < S; ++s2) {
-    const double* mu = scratch + s2 * T;
-    const unsigned* mu_arg = scratch_arg + s2 * T;
+    // out(s2, j) = max_i mu(i) P(j | i, s2)
     double* o = out + s2 * T;
     unsigned* a = arg + s2 * T;
     if (m.storage == Storage::kDense) {
@@ -142,6 +205,7 @@ void propagate_max(const TaskModel& m, const double* joint, double* scratch, uns
       continue;
     }
     const double* u = &m.task_background[s2 * T];
+    const double* stay = &m.task_stay[s2 * T];
     double c = -1.0;
     unsigned c_arg = 0;
     for (std::size_t i = 0; i < T; ++i) {
@@ -150,8 +214,11 @@ void propagate_max(const TaskModel& m, const double* joint, double* scratch, uns
         c_arg = mu_arg[i];
       }
     }
-    std::fill(o, o + T, c);
-    std::fill(a, a + T, c_arg);
+    for (std::size_t j = 0; j < T; ++j) {
+      const double v = mu[j] * (u[j] + stay[j]);  // staying in j beats every background term into j
+      o[j] = v > c ? v : c;
+      a[j] = v > c ? mu_arg[j] : c_arg;
+    }
     for (std::uint32_t k = m.task_entry_begin[s2]; k < m.task_entry_begin[s2 + 1]; ++k) {
       const std::size_t i = m.task_entry_from[k], j = m.task_entry_to[k];
       const double v = mu[i] * (u[i] + m.task_entry_value[k]);

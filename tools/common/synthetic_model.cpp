@@ -42,24 +42,22 @@ dbn::TaskModel make_synthetic_model(const SyntheticSpec& spec) {
     const auto v = normalised(S, 1.0);
     for (std::size_t s = 0; s < S; ++s) m.subtask_init[s * T + i] = v[s];
   }
-  m.storage = dbn::Storage::kSparse;
-  m.subtask_background.assign(S * T, spec.background / static_cast<double>(S));
-  m.successor_begin.assign(S + 1, 0);
+  std::vector<dbn::ListedTransition> listed;
   std::vector<std::uint32_t> all(S);
   std::iota(all.begin(), all.end(), 0u);
   for (std::size_t s = 0; s < S; ++s) {
     std::shuffle(all.begin(), all.end(), rng);
-    std::vector<std::uint32_t> succ(all.begin(), all.begin() + static_cast<long>(spec.successors));
-    std::sort(succ.begin(), succ.end());
     std::vector<std::vector<double>> per_task;
-    for (std::size_t i = 0; i < T; ++i) per_task.push_back(normalised(succ.size(), 1.0 - spec.background));
-    for (std::size_t k = 0; k < succ.size(); ++k) {
-      m.successor.push_back(succ[k]);
-      for (std::size_t i = 0; i < T; ++i) m.successor_value.push_back(per_task[i][k]);
+    for (std::size_t i = 0; i < T; ++i) per_task.push_back(normalised(spec.successors, 1.0 - spec.background));
+    for (std::size_t k = 0; k < spec.successors; ++k) {
+      dbn::ListedTransition l{static_cast<std::uint32_t>(s), all[k], std::vector<double>(T)};
+      for (std::size_t i = 0; i < T; ++i) l.mass[i] = per_task[i][k];
+      listed.push_back(std::move(l));
     }
-    m.successor_begin[s + 1] = static_cast<std::uint32_t>(m.successor.size());
   }
+  dbn::set_listed_transitions(m, std::move(listed));
   m.task_background.assign(S * T, spec.task_switch / static_cast<double>(T));
+  m.task_stay.assign(S * T, 0.0);
   m.task_entry_begin.assign(S + 1, 0);
   std::uniform_int_distribution<std::size_t> pick(0, T - 1);
   for (std::size_t s2 = 0; s2 < S; ++s2) {
@@ -68,16 +66,12 @@ dbn::TaskModel make_synthetic_model(const SyntheticSpec& spec) {
       const std::size_t j = pick(rng);
       if (spec.listed_switches && T > 1 && j != i) {
         const double share = 0.2 * unit(rng);
-        m.task_entry_from.push_back(static_cast<std::uint16_t>(i));
-        m.task_entry_to.push_back(static_cast<std::uint16_t>(i));
-        m.task_entry_value.push_back(rest * (1.0 - share));
+        m.task_stay[s2 * T + i] = rest * (1.0 - share);
         m.task_entry_from.push_back(static_cast<std::uint16_t>(i));
         m.task_entry_to.push_back(static_cast<std::uint16_t>(j));
         m.task_entry_value.push_back(rest * share);
       } else {
-        m.task_entry_from.push_back(static_cast<std::uint16_t>(i));
-        m.task_entry_to.push_back(static_cast<std::uint16_t>(i));
-        m.task_entry_value.push_back(rest);
+        m.task_stay[s2 * T + i] = rest;
       }
     }
     m.task_entry_begin[s2 + 1] = static_cast<std::uint32_t>(m.task_entry_from.size());
