@@ -19,6 +19,10 @@ model:
   # 1 - confusion and each other label with confusion / (labels - 1). Range [0, 1).
   object_confusion: 0.01
   action_confusion: 0.01
+  # Optional, instead of a confusion level: labelled classifier outputs, `TRUE OBSERVED` per entry, from
+  # which P(O | S) (or P(A | S)) is learned by counting with the same alpha, e.g.
+  #   object_outputs: [knife knife, knife cup, cup cup, apple pear]
+  # (action_outputs likewise). The runtime's classifiers report such pairs on held-out data.
 
 recognition:
   engine: exact                 # exact | bk (Boyen-Koller with T and S as separate clusters, the paper's)

@@ -172,3 +172,29 @@ TEST_CASE("model file: model_to_yaml writes what load reads, to the same tables"
     }
   CHECK(worst == 0.0);
 }
+
+TEST_CASE("model file: observation channels learned from labelled classifier outputs") {
+  const auto path = std::filesystem::temp_directory_path() / "taskrec_outputs.yaml";
+  std::ofstream(path) << kHead
+                      << "model:\n  alpha: 1\n  object_outputs: [cup cup, cup boiler, boiler boiler]\n"
+                         "sequences:\n  - name: a\n    task: tea\n    steps: [take cup, take boiler]\n";
+  io::ModelConfig cfg;
+  std::string error;
+  REQUIRE(io::load_model_config(path.string(), cfg, error));
+  // Labels none, cup, boiler; counts cup->cup 1, cup->boiler 1, boiler->boiler 1; alpha 1.
+  const auto& ch = cfg.model.object_channel;
+  CHECK(ch.probability(1, 1) == doctest::Approx(2.0 / 5.0));
+  CHECK(ch.probability(1, 2) == doctest::Approx(2.0 / 5.0));
+  CHECK(ch.probability(2, 2) == doctest::Approx(2.0 / 4.0));
+  CHECK(ch.probability(0, 0) == doctest::Approx(1.0 / 3.0));
+  CHECK(cfg.model.action_channel.matrix.empty());  // the default confusion level
+  io::YamlNode root;
+  REQUIRE(io::parse_yaml(io::model_to_yaml(cfg), "round-trip", root, error));
+  io::ModelConfig again;
+  REQUIRE(io::model_from_yaml(root, "round-trip", again, error));
+  CHECK(again.model.object_channel.matrix == ch.matrix);
+  CHECK(error_for(kHead + "model:\n  object_outputs: [cup mug]\nsequences:\n  - name: a\n    task: tea\n"
+                          "    steps: [take cup]\n") == "5: `object_outputs`: unknown object `mug`");
+  CHECK(error_for(kHead + "model:\n  action_outputs: [take]\nsequences:\n  - name: a\n    task: tea\n"
+                          "    steps: [take cup]\n") == "5: `action_outputs` entries are `TRUE OBSERVED`, found `take`");
+}

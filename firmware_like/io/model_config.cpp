@@ -217,6 +217,36 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   if (Status st = dbn::learn_by_counting(training, out.learn, m, &detail); st != Status::kOk) {
     return c.fail(seqs->line, std::string("the model cannot be learned: ") + to_string(st) + ": " + detail);
   }
+  // Observation channels learned from labelled classifier outputs, where the file gives them.
+  for (const char* key : {"object_outputs", "action_outputs"}) {
+    const YamlNode* outputs = model ? model->find(key) : nullptr;
+    if (!outputs) continue;
+    const bool objects = key[0] == 'o';
+    const auto& names = objects ? m.object_names : m.action_names;
+    if (!outputs->is_sequence() || outputs->items.empty()) {
+      return c.fail(outputs->line, std::string("`") + key + "` must be a non-empty list of `TRUE OBSERVED` label pairs");
+    }
+    std::vector<dbn::LabelledOutput> pairs;
+    for (const YamlNode& item : outputs->items) {
+      std::istringstream in(item.scalar);
+      std::string truth, seen, extra;
+      in >> truth >> seen >> extra;
+      const long t = find_name(names, truth), o = find_name(names, seen);
+      if (!item.is_scalar() || seen.empty() || !extra.empty()) {
+        return c.fail(item.line, std::string("`") + key + "` entries are `TRUE OBSERVED`, found `" + item.scalar + "`");
+      }
+      if (t < 0 || o < 0) {
+        return c.fail(item.line, std::string("`") + key + "`: unknown " + (objects ? "object" : "action") + " `" +
+                                     (t < 0 ? truth : seen) + "`");
+      }
+      pairs.push_back({static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(o)});
+      (objects ? out.object_outputs : out.action_outputs).push_back(truth + " " + seen);
+    }
+    dbn::LabelChannel& channel = objects ? m.object_channel : m.action_channel;
+    if (dbn::learn_label_channel(names.size(), pairs, out.learn.alpha, channel) != Status::kOk) {
+      return c.fail(outputs->line, std::string("`") + key + "` cannot be learned");
+    }
+  }
   dbn::Storage storage = out.storage == StorageSetting::kDense    ? dbn::Storage::kDense
                          : out.storage == StorageSetting::kSparse ? dbn::Storage::kSparse
                                                                   : dbn::preferred_storage(m);
@@ -249,6 +279,12 @@ std::string model_to_yaml(const ModelConfig& cfg) {
      << (cfg.storage == StorageSetting::kAuto ? "auto" : cfg.storage == StorageSetting::kDense ? "dense" : "sparse")
      << "\n  object_confusion: " << cfg.learn.object_confusion << "\n  action_confusion: "
      << cfg.learn.action_confusion << "\n";
+  for (const auto* outputs : {&cfg.object_outputs, &cfg.action_outputs}) {
+    if (outputs->empty()) continue;
+    os << (outputs == &cfg.object_outputs ? "  object_outputs: [" : "  action_outputs: [");
+    for (std::size_t k = 0; k < outputs->size(); ++k) os << (k ? ", " : "") << (*outputs)[k];
+    os << "]\n";
+  }
   const auto& r = cfg.recognition;
   os << "recognition:\n  engine: " << dbn::to_string(r.engine) << "\n  recognized_threshold: "
      << r.recognized_threshold << "\n  report_threshold: " << r.report_threshold

@@ -29,6 +29,9 @@ struct ModelConfig {
   dbn::RecognizerOptions recognition;
   std::size_t prediction_steps = 10;
   std::vector<NamedSequence> sequences;
+  // Labelled classifier outputs `TRUE OBSERVED`, when the file gives them (model.object_outputs,
+  // model.action_outputs); the channels are learned from them.
+  std::vector<std::string> object_outputs, action_outputs;
 };
 
 // A model file, learned. Returns false with `error` set on any problem.
