@@ -208,3 +208,24 @@ TEST_CASE("folds: groups never split, sizes balanced, every sequence tested once
   CHECK_THROWS_AS(folds_by_group(c, 6, false), corpus::CorpusError);  // 5 groups
   CHECK(folds_by_group(c, 6, true).size() == 6);
 }
+
+TEST_CASE("a fixed task switching rate replaces every learned task transition, and the model still validates") {
+  const corpus::Corpus train = read(kTrain, "train.csv");
+  const io::ModelConfig cfg = corpus::train_model(train, {});
+  const io::ModelConfig sw = with_task_switch_rate(cfg, 0.02);
+  const auto& m = sw.model;
+  CHECK(m.validate() == Status::kOk);
+  for (std::size_t s2 = 0; s2 < m.subtasks(); ++s2) {
+    for (std::size_t i = 0; i < m.tasks(); ++i) {
+      for (std::size_t j = 0; j < m.tasks(); ++j) {
+        CHECK(m.task_transition(i, s2, j) == doctest::Approx(i == j ? 0.98 : 0.02 / (m.tasks() - 1)));
+      }
+    }
+  }
+  // Learned by counting, a task that never showed the step is redrawn uniformly (what the switch replaces):
+  // t2 never showed `take y` (subtask 2).
+  const long take_y = corpus::Vocabulary(cfg.model).subtask(corpus::Step{"take", "y"});
+  CHECK(cfg.model.task_transition(1, static_cast<std::size_t>(take_y), 0) == doctest::Approx(0.5));
+  // Everything else is the learned model's.
+  CHECK(m.subtask_transition(0, 1, 2) == cfg.model.subtask_transition(0, 1, 2));
+}

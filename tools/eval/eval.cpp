@@ -132,12 +132,33 @@ std::vector<TestSequence> make_test_set(const Corpus& test, const io::ModelConfi
   return out;
 }
 
+io::ModelConfig with_task_switch_rate(const io::ModelConfig& cfg, double rate) {
+  io::ModelConfig out = cfg;
+  dbn::TaskModel& m = out.model;
+  const dbn::Storage storage = m.storage;
+  if (dbn::convert_storage(m, dbn::Storage::kSparse) != Status::kOk) throw CorpusError(cfg.path + ": cannot convert to sparse");
+  const std::size_t T = m.tasks(), S = m.subtasks();
+  const double other = T > 1 ? rate / static_cast<double>(T - 1) : 0.0;
+  m.task_background.assign(S * T, other);
+  m.task_stay.assign(S * T, 1.0 - other * static_cast<double>(T));  // other * (T - 1) + stay + other = 1
+  m.task_entry_begin.assign(S + 1, 0);
+  m.task_entry_from.clear();
+  m.task_entry_to.clear();
+  m.task_entry_value.clear();
+  std::string detail;
+  if (dbn::convert_storage(m, storage) != Status::kOk || m.validate(&detail) != Status::kOk) {
+    throw CorpusError(cfg.path + ": the model with a fixed task switching rate does not validate: " + detail);
+  }
+  return out;
+}
+
 EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std::ostream& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   EvalResult r;
   r.folds = folds.size();
   const std::vector<std::string> names = {"dbn_exact", "dbn_bk", "prior", "bag", "bigram"};
   for (const std::string& n : names) r.models.push_back({n, {}});
+  if (opt.switch_rate > 0) r.models.push_back({"dbn_exact_switch", {}});
   for (double rate : opt.noise) {
     NoiseResult nr;
     nr.rate = rate;
@@ -163,6 +184,11 @@ EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std:
     models.push_back(make_prior(cfg));
     models.push_back(make_bag(cfg));
     models.push_back(make_bigram(cfg));
+    io::ModelConfig switching;
+    if (opt.switch_rate > 0) {
+      switching = with_task_switch_rate(cfg, opt.switch_rate);
+      models.push_back(make_dbn(switching, {dbn::Engine::kExact, 0.0, false, cfg.recognition.correction_floor}, "dbn_exact_switch"));
+    }
     for (std::size_t k = 0; k < models.size(); ++k) {
       Metrics m;
       evaluate_model(*models[k], test, threshold, m);

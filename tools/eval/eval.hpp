@@ -30,6 +30,9 @@ std::vector<Fold> folds_from_splits(const corpus::Corpus& c, const std::string& 
 struct EvalOptions {
   corpus::TrainSettings train;
   std::vector<double> noise;  // rates for the noise experiment (empty: none)
+  // > 0: also run `dbn_exact_switch`, the DBN whose task transition is P(T_t = T_{t-1}) = 1 - switch_rate
+  // whatever S_t (see with_task_switch_rate()).
+  double switch_rate = 0;
   unsigned long long seed = 1;
 };
 
@@ -47,10 +50,16 @@ struct EvalResult {
   std::size_t sequences = 0, tasks = 0, steps = 0, folds = 0;
   std::size_t unseen_test_steps = 0;   // test steps whose (action, object) pair its training part lacked
   std::size_t unseen_test_tasks = 0;   // test sequences whose task its training part lacked
-  std::vector<ModelResult> models;     // dbn_exact, dbn_bk, prior, bag, bigram
+  std::vector<ModelResult> models;     // dbn_exact, dbn_bk, prior, bag, bigram (, dbn_exact_switch)
   std::vector<NoiseResult> noise;
   double seconds = 0;
 };
+
+// The learned model with its task transitions replaced by a fixed switching rate: P(T_t = j | T_{t-1} = i,
+// S_t) = 1 - rate for j = i and rate / (|T| - 1) otherwise, for every S_t. (Counting gives 1/|T| for every
+// j when task i never showed S_t in training: the task is redrawn at each such step.) Throws CorpusError
+// when the result does not validate.
+io::ModelConfig with_task_switch_rate(const io::ModelConfig& cfg, double rate);
 
 // Progress (one line per fold) goes to `progress`.
 EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& options, std::ostream& progress);

@@ -19,7 +19,9 @@ const char* kCorpusUsage =
     "          [--storage auto|dense|sparse] [--threshold P]   a model file every --model option reads\n"
     "  eval    (--train FILE.csv --test FILE.csv | --corpus FILE.csv (--folds K [--group-by group|sequence]\n"
     "          | --splits DIR)) [--alpha A] [--confusion C] [--threshold P] [--noise R,R,...] [--seed N]\n"
-    "          [--json] [--plots DIR] [--title TEXT]   the DBN against the prior, bag and bigram baselines\n";
+    "          [--switch EPS] [--json] [--plots DIR] [--title TEXT]\n"
+    "          the DBN against the prior, bag and bigram baselines (--switch: also the DBN with a fixed task\n"
+    "          switching rate EPS)\n";
 
 namespace {
 
@@ -138,11 +140,12 @@ int run_train(const std::vector<std::string>& args, std::ostream& out, std::ostr
 int run_eval_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const Options o = parse(args,
                           {"--train", "--test", "--corpus", "--folds", "--group-by", "--splits", "--alpha",
-                           "--confusion", "--threshold", "--noise", "--seed", "--json", "--plots", "--title"},
+                           "--confusion", "--threshold", "--noise", "--seed", "--json", "--plots", "--title", "--switch"},
                           0);
   eval::EvalOptions opt;
   opt.train = settings(o);
   opt.seed = static_cast<unsigned long long>(number(o, "--seed", 0, 1e15, 1));
+  opt.switch_rate = number(o, "--switch", 0.0, 0.999, 0.0);
   if (o.has("--noise")) {
     std::istringstream in(o.get("--noise"));
     std::string item;
