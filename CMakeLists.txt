@@ -35,6 +35,7 @@ pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)
 set(TASKREC_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(algo)
+add_subdirectory(hal)
 add_subdirectory(firmware_like)
 add_subdirectory(tools)
 

@@ -37,4 +37,39 @@ inline constexpr std::size_t kMaxEventBytes = 16384;
 // Names of tasks and labels, bytes: long enough for `put_toppingOnTop`, short enough for fixed events.
 inline constexpr std::size_t kMaxNameLength = 48;
 
+// --- Sensor frames and the loop (hal/, firmware_like/) ----------------------------------------------------
+// The Kinect v1 streams 640x480 depth (11-bit disparity) and 640x480 RGB at 30 Hz (FREENECT_RESOLUTION_MEDIUM);
+// every frame buffer is this size, allocated once by the caller at init().
+inline constexpr std::size_t kFrameWidth = 640;
+inline constexpr std::size_t kFrameHeight = 480;
+inline constexpr std::size_t kFramePixels = kFrameWidth * kFrameHeight;
+// Joints of a skeleton: the paper's right hand, left hand, right elbow, left elbow and torso.
+inline constexpr std::size_t kSkeletonJoints = 5;
+// Rows of the loop's stage table: grab, check, record, perception stages of issues 4-6 (segment, track,
+// gestures, DBN, correction), events; 16 leaves room for the second Kinect's stages.
+inline constexpr std::size_t kMaxStages = 16;
+// Timing histograms have 1 us bins up to this bound (a cycle at 30 Hz has 33,333 us); longer samples go
+// to the last bin and still set `max` exactly.
+inline constexpr std::size_t kTimingHistogramBins = 50000;
+// Distinct fault kinds the loop counts (firmware_like/faults.hpp lists them).
+inline constexpr std::size_t kMaxFaultKinds = 16;
+// Bytes of one fault or HAL error message: a path (up to 256 bytes) and a sentence.
+inline constexpr std::size_t kMaxMessageBytes = 512;
+// Bytes of a path the HAL opens (recording folder plus file name).
+inline constexpr std::size_t kMaxPathBytes = 1024;
+// Frames of one recording: 30 minutes at 30 Hz. The replay index is sized to the recording at init().
+inline constexpr std::size_t kMaxRecordedFrames = 30 * 60 * 30;
+
+// --- The simulated kitchen (hal/fake/) ---------------------------------------------------------------------
+// Objects on the table: the paper's 10, with room for distractors in own scenarios.
+inline constexpr std::size_t kMaxSceneObjects = 16;
+// Gestures of one scenario script: the paper's longest task has 9 subtasks, each with a point before it,
+// plus start/stop and rests: 64 covers three tasks in a row.
+inline constexpr std::size_t kMaxScriptGestures = 128;
+// Injected faults of one scenario (tests of the fault handling).
+inline constexpr std::size_t kMaxInjectedFaults = 32;
+// Standard-normal samples of the simulator's noise table: enough that a 640-pixel row draws no
+// repeating pattern, small enough to stay in L2 (32 KiB of floats).
+inline constexpr std::size_t kNoiseTableSize = 8192;
+
 }  // namespace taskrec::capacity

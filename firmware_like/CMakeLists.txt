@@ -14,3 +14,30 @@ add_library(taskrec_events STATIC
 target_include_directories(taskrec_events PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_events PUBLIC taskrec_algo)
 target_compile_options(taskrec_events PRIVATE -fno-exceptions)
+
+# Readers of the runtime configuration and the simulator's scenarios (start-up code).
+add_library(taskrec_runtime_io STATIC
+  io/yaml_fields.cpp
+  io/runtime_config.cpp
+  io/scenario_config.cpp
+)
+target_link_libraries(taskrec_runtime_io PUBLIC taskrec_io taskrec_hal_common)
+target_compile_options(taskrec_runtime_io PRIVATE -fno-exceptions)
+
+# The loop: stage table, timing, faults, events. No allocation after start(), no exceptions.
+add_library(taskrec_loop STATIC
+  loop/runtime.cpp
+)
+target_link_libraries(taskrec_loop PUBLIC taskrec_runtime_io taskrec_events taskrec_hal_replay)
+target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
+
+# The binary and its testable body: HAL selection, configuration, summary.
+add_library(taskrec_app STATIC
+  app/taskrec_app.cpp
+)
+target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_hal_fake taskrec_hal_replay taskrec_hal_freenect)
+target_compile_definitions(taskrec_app PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+target_compile_options(taskrec_app PRIVATE -fno-exceptions)
+
+add_executable(taskrec taskrec_main.cpp alloc_counter.cpp)
+target_link_libraries(taskrec PRIVATE taskrec_app)

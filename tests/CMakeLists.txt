@@ -29,3 +29,6 @@ target_link_libraries(taskrec_alloc_tests PRIVATE taskrec_test_main taskrec_tool
 target_compile_definitions(taskrec_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 doctest_discover_tests(taskrec_alloc_tests)
 add_subdirectory(corpus)
+
+# The HAL and loop tests (issue 3), each folder with its own executables.
+add_subdirectory(hal)

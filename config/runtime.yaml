@@ -1,0 +1,64 @@
+# taskrec runtime configuration: read by `taskrec` (build/bin/taskrec --config FILE; this file is the
+# default). Every field: unit, range, default. Relative paths are from this file's folder.
+
+model: kitchen.yaml                        # the task model (DBN) the loop recognises tasks with
+scenario: scenarios/prepare_tea_2.yaml     # the scenario `--hal sim` plays when --scenario is not given
+
+loop:
+  frame_period_us: 33333     # one cycle per Kinect frame: 30 Hz. [1000, 1000000], default 33333
+  watchdog_us: 100000        # a device that delivered nothing for this long is reported stalled.
+                             # [1000, 10000000], default 100000 (three frames)
+  frame_event_every: 1       # a `frame` event every N frames; 0 writes none. [0, 100000], default 1
+  # The stage table, run in this order every cycle whose number is a multiple of `divider`. A run longer
+  # than `budget_us` (microseconds, [1, 10000000]) is an overrun: counted, reported, never skipped (a
+  # skipped stage would make replays depend on the machine's speed). Stages of issues 4-6 are added here.
+  stages:
+    - name: grab             # the HAL's camera: waits for and converts a frame (renders it, in simulation)
+      divider: 1
+      budget_us: 8000
+    - name: check            # the frame's sanity: timestamps, all-zero or out-of-range depth, NaN joints
+      divider: 1
+      budget_us: 1500
+    - name: skeleton         # the HAL's skeleton source
+      divider: 1
+      budget_us: 200
+    - name: oracle_perception  # INTERIM until issues 4 and 5: the simulator's true (action, object) at the
+      divider: 1               # end of each subtask gesture steps the task DBN. Not perception: labelled
+      budget_us: 2000          # "oracle" in every event and summary.
+    - name: record           # --record DIR: the frame, skeleton and truth in fakenect's format
+      divider: 1
+      budget_us: 10000
+    - name: frame_event      # the `frame` event (every `frame_event_every` frames)
+      divider: 1
+      budget_us: 1000
+
+# The Kinect v1's optics and depth coding (hal/common/kinect_model.hpp). Depth is delivered in millimetres
+# along the optical axis, registered to the colour image.
+kinect:
+  rgb:                       # colour camera intrinsics, pixels; the simulator renders with these too
+    fx: 525.0                # [100, 2000], default 525 (the common Kinect v1 value)
+    fy: 525.0
+    cx: 319.5                # [0, 640]
+    cy: 239.5                # [0, 480]
+  depth:                     # IR (depth) camera intrinsics: libfreenect's glpclview.c values
+    fx: 594.21
+    fy: 591.04
+    cx: 339.5
+    cy: 242.7
+  # depth_m = 1 / (disparity_a * raw + disparity_b) for raw 11-bit disparity (FREENECT_DEPTH_11BIT; 2047 =
+  # no reading): libfreenect's glpclview.c fit. The NYU toolbox's 351.3 / (1092.5 - raw), calibrated on
+  # another Kinect, gives the same 3.27 m at the NYU frame's median raw 985 but parts by up to 4.4 % at its
+  # nearest value (raw 839) and 5.8 % at 0.7 m: calibrate these two per device (tests/hal compares both).
+  disparity_a: -0.0030711    # 1/m per disparity unit, [-1, 0]
+  disparity_b: 3.3309495     # 1/m, [0, 100]
+  min_depth_mm: 400          # nearer readings are no reading (the Kinect's range), [0, 20000], default 400
+  max_depth_mm: 8000         # farther readings are no reading, [0, 20000], default 8000
+  # Registration, depth camera -> colour camera: p_rgb = R p_depth + t. The Kinect's IR camera sits about
+  # 2.5 cm beside the colour camera (NYU toolbox); rotation row-major.
+  rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]
+  translation_m: [-0.025, 0.0, 0.0]
+
+# The real Kinect through libfreenect (--hal kinect). Two Kinects (issue 6) will each get a section.
+freenect:
+  device_index: 0            # libfreenect's index of the device, [0, 15], default 0
+  reconnect_every: 30        # cycles between reconnection attempts of a lost device, [1, 100000], default 30

@@ -1,0 +1,277 @@
+#include "firmware_like/app/taskrec_app.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+
+#include "firmware_like/io/model_config.hpp"
+#include "firmware_like/io/runtime_config.hpp"
+#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/loop/runtime.hpp"
+#include "hal/common/clocks.hpp"
+#include "hal/common/event_sinks.hpp"
+#include "hal/fake/sim_kitchen.hpp"
+#include "hal/freenect/freenect_camera.hpp"
+#include "hal/replay/recording_writer.hpp"
+#include "hal/replay/replay_recording.hpp"
+
+#ifndef TASKREC_SOURCE_DIR
+#define TASKREC_SOURCE_DIR "."
+#endif
+
+namespace taskrec::app {
+
+const char* usage() {
+  return "usage: taskrec [--hal sim|kinect|replay] [--config FILE] [--scenario FILE] [--replay DIR]\n"
+         "               [--record DIR] [--frames N] [--fast] [--events FILE|-] [--quiet] [--help]\n"
+         "  --hal sim       the simulated kitchen (default), playing --scenario (default: the config's)\n"
+         "  --hal kinect    a Kinect v1 through libfreenect (freenect.device_index in the config)\n"
+         "  --hal replay    a recording in fakenect's format (--replay DIR; implied by --replay)\n"
+         "  --config FILE   the runtime configuration (default config/runtime.yaml of the source tree)\n"
+         "  --record DIR    also record the session (fakenect format + skeleton.txt + truth.txt)\n"
+         "  --frames N      stop after N cycles\n"
+         "  --fast          simulation and replay as fast as the machine allows (virtual time either way)\n"
+         "  --events FILE   write the JSON-lines events to FILE (`-`: stdout; the summary then goes to stderr)\n"
+         "  --quiet         no summary\n"
+         "With no arguments: the default simulated scenario, in real time, with a summary.\n"
+         "Until the objects and actions issues land, the task DBN is fed the simulator's true (action, object)\n"
+         "at each subtask: ORACLE perception, labelled so in every event and in the summary.\n";
+}
+
+namespace {
+
+bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& err, bool& help) {
+  help = false;
+  bool hal_given = false;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    const auto value = [&](std::string& out) {
+      if (k + 1 >= args.size()) {
+        err << "taskrec: " << a << " needs a value\n" << usage();
+        return false;
+      }
+      out = args[++k];
+      return true;
+    };
+    if (a == "--help" || a == "-h") {
+      help = true;
+    } else if (a == "--hal") {
+      if (!value(o.hal)) return false;
+      hal_given = true;
+      if (o.hal != "sim" && o.hal != "kinect" && o.hal != "replay") {
+        err << "taskrec: --hal " << o.hal << ": expected sim, kinect or replay\n";
+        return false;
+      }
+    } else if (a == "--config") {
+      if (!value(o.config)) return false;
+    } else if (a == "--scenario") {
+      if (!value(o.scenario)) return false;
+    } else if (a == "--replay") {
+      if (!value(o.replay)) return false;
+    } else if (a == "--record") {
+      if (!value(o.record)) return false;
+    } else if (a == "--events") {
+      if (!value(o.events)) return false;
+    } else if (a == "--frames") {
+      std::string v;
+      if (!value(v)) return false;
+      char* end = nullptr;
+      o.frames = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || v[0] == '-') {
+        err << "taskrec: --frames " << v << ": expected a number of cycles\n";
+        return false;
+      }
+    } else if (a == "--fast") {
+      o.fast = true;
+    } else if (a == "--quiet") {
+      o.quiet = true;
+    } else {
+      err << "taskrec: unknown option `" << a << "`\n" << usage();
+      return false;
+    }
+  }
+  if (!o.replay.empty() && !hal_given) o.hal = "replay";
+  if (o.hal == "replay" && o.replay.empty()) {
+    err << "taskrec: --hal replay needs --replay DIR\n";
+    return false;
+  }
+  if (o.hal != "replay" && !o.replay.empty()) {
+    err << "taskrec: --replay is for --hal replay\n";
+    return false;
+  }
+  if (o.hal != "sim" && !o.scenario.empty()) {
+    err << "taskrec: --scenario is for --hal sim\n";
+    return false;
+  }
+  return true;
+}
+
+void summary(std::ostream& s, const AppOptions& o, const std::string& source, const loop::Runtime& rt,
+             double wall_s) {
+  s << "taskrec: " << o.hal << " " << source << "\n";
+  s << "  frames " << rt.frames() << " of " << rt.cycles() << " cycles, " << rt.faults_total() << " faults";
+  bool first = true;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(loop::Fault::kCount); ++k) {
+    const auto n = rt.fault_count(static_cast<loop::Fault>(k));
+    if (!n) continue;
+    s << (first ? " (" : ", ") << loop::kFaultNames[k] << " " << n;
+    first = false;
+  }
+  s << (first ? "" : ")") << ", " << rt.overruns_total() << " overruns, " << rt.events_written() << " events\n";
+  const auto& c = rt.cycle_timing();
+  s << "  cycle p50 " << c.percentile(0.5) << " us, p99 " << c.percentile(0.99) << " us, max " << std::fixed
+    << std::setprecision(0) << c.max_us() << " us of " << 33333 << " us; allocations after start: ";
+  if (rt.allocations_after_start() >= 0) s << rt.allocations_after_start() << "\n";
+  else s << "not counted\n";
+  s.unsetf(std::ios::fixed);
+  const auto& d = rt.dbn();
+  if (d.active && rt.model()) {
+    const auto& tasks = rt.model()->task_names;
+    s << "  task (ORACLE perception: the simulator's true action and object, not recognised ones): ";
+    if (d.first_recognized >= 0) {
+      s << tasks[static_cast<std::size_t>(d.first_recognized)] << " recognised at slice " << d.first_slice;
+    } else {
+      s << "none recognised";
+    }
+    if (d.top >= 0) s << "; at the end " << tasks[static_cast<std::size_t>(d.top)] << " p=" << std::setprecision(3)
+                      << d.p_top;
+    s << " after " << d.slices << " slices\n";
+  }
+  s << "  wall " << std::setprecision(3) << wall_s << " s";
+  if (wall_s > 0) s << " (" << std::setprecision(4) << static_cast<double>(rt.cycles()) / wall_s << " cycles/s)";
+  s << "\n";
+}
+
+}  // namespace
+
+int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                std::size_t (*allocation_count)()) {
+  AppOptions o;
+  bool help = false;
+  if (!parse(args, o, err, help)) return 2;
+  if (help) {
+    out << usage();
+    return 0;
+  }
+  if (o.config.empty()) o.config = std::string(TASKREC_SOURCE_DIR) + "/config/runtime.yaml";
+  io::RuntimeConfig config;
+  std::string error;
+  if (!io::load_runtime_config(o.config, config, error)) {
+    err << "taskrec: " << error << "\n";
+    return 2;
+  }
+  auto model = std::make_unique<io::ModelConfig>();
+  if (!io::load_model_config(config.model, *model, error)) {
+    err << "taskrec: " << error << "\n";
+    return 2;
+  }
+
+  // The HAL, chosen here and only here.
+  std::unique_ptr<hal::Clock> clock;
+  if (o.hal == "kinect") clock = std::make_unique<hal::MonotonicClock>();
+  else if (o.fast) clock = std::make_unique<hal::VirtualClock>();
+  else clock = std::make_unique<hal::PacedVirtualClock>();
+  hal::MonotonicPerfCounter perf;
+  hal::sim::Scenario scenario;
+  std::unique_ptr<hal::SimKitchen> sim;
+  std::unique_ptr<hal::ReplayRecording> replay;
+  std::unique_ptr<hal::FreenectCamera> kinect;
+  loop::HalSet set;
+  std::string source;
+  if (o.hal == "sim") {
+    const std::string path = o.scenario.empty() ? config.scenario : o.scenario;
+    if (!io::load_scenario(path, scenario, error)) {
+      err << "taskrec: " << error << "\n";
+      return 2;
+    }
+    sim = std::make_unique<hal::SimKitchen>(scenario, config.kinect, *clock, config.frame_period_us);
+    if (sim->open() != hal::HalStatus::kOk) {
+      err << "taskrec: " << sim->last_error() << "\n";
+      return 2;
+    }
+    set.camera = sim.get();
+    set.skeleton = sim.get();
+    set.truth = sim.get();
+    source = "scenario " + scenario.name + " (" + path + ")";
+  } else if (o.hal == "replay") {
+    replay = std::make_unique<hal::ReplayRecording>(o.replay, config.kinect, clock.get());
+    if (replay->open() != hal::HalStatus::kOk) {
+      err << "taskrec: " << replay->last_error() << "\n";
+      return 2;
+    }
+    set.camera = replay.get();
+    if (replay->has_skeleton()) set.skeleton = replay.get();
+    if (replay->has_truth()) set.truth = replay.get();
+    source = "recording " + o.replay + " (" + std::to_string(replay->frames()) + " frames, " + replay->source() + ")";
+  } else {
+    hal::FreenectSettings fs;
+    fs.device_index = config.device_index;
+    fs.reconnect_every = config.reconnect_every;
+    fs.timeout_us = config.watchdog_us;
+    kinect = std::make_unique<hal::FreenectCamera>(config.kinect, fs, *clock);
+    if (kinect->open() != hal::HalStatus::kOk) {
+      // Not fatal: the loop runs, counts the lost device and tries to reconnect.
+      err << "taskrec: " << kinect->last_error() << " (the loop goes on and retries)\n";
+    }
+    set.camera = kinect.get();
+    source = "Kinect " + std::to_string(config.device_index);
+  }
+  hal::RecordingWriter recorder;
+  if (!o.record.empty()) {
+    hal::RecordingInfo info;
+    info.source = o.hal == "kinect" ? "kinect" : (o.hal == "replay" ? replay->source() : "sim");
+    info.disparity_registered = o.hal == "sim" || (replay && replay->disparity_registered());
+    info.frame_period_us = config.frame_period_us;
+    if (set.truth) {
+      for (std::size_t k = 0; k < set.truth->object_count(); ++k) info.objects.push_back(set.truth->object_name(k));
+    }
+    if (!recorder.open(o.record, info, error)) {
+      err << "taskrec: " << error << "\n";
+      return 2;
+    }
+    set.recorder = &recorder;
+  }
+  hal::FdEventSink file_sink;
+  struct NullSink final : hal::EventSink {
+    bool write_line(std::string_view) override { return true; }
+    bool flush() override { return true; }
+  } null_sink;
+  if (!o.events.empty()) {
+    if (!file_sink.open(o.events, error)) {
+      err << "taskrec: " << error << "\n";
+      return 2;
+    }
+    set.sink = &file_sink;
+  } else {
+    set.sink = &null_sink;
+  }
+  set.clock = clock.get();
+  set.perf = &perf;
+
+  loop::Runtime runtime;
+  loop::RuntimeOptions ro;
+  ro.max_cycles = o.frames;
+  ro.allocation_count = allocation_count;
+  ro.hal_name = o.hal;
+  if (!runtime.init(config, model.get(), set, ro, error)) {
+    err << "taskrec: " << error << "\n";
+    return 2;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  runtime.start();
+  runtime.run();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  runtime.finish(wall);
+  recorder.close();
+  if (!o.quiet) summary(o.events == "-" ? err : out, o, source, runtime, wall);
+  if (runtime.fault_count(loop::Fault::kEventLost) > 0 && !o.events.empty()) {
+    err << "taskrec: " << runtime.fault_count(loop::Fault::kEventLost) << " events could not be written to "
+        << o.events << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace taskrec::app

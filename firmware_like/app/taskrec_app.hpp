@@ -1,0 +1,30 @@
+#pragma once
+// The `taskrec` binary: picks the HAL backends from the command line (--hal sim|kinect|replay), reads the
+// configuration, runs the loop and prints a short summary. Testable: arguments and streams in, exit code out.
+#include <cstddef>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace taskrec::app {
+
+struct AppOptions {
+  std::string hal = "sim";
+  std::string config;
+  std::string scenario;
+  std::string replay;
+  std::string record;
+  std::string events;      // "" none, "-" stdout, else a file
+  unsigned long long frames = 0;
+  bool fast = false;
+  bool quiet = false;      // no summary
+};
+
+// 0 success, 2 bad arguments or configuration (the message names the file, line or option), 1 a runtime
+// failure that stopped the run (cannot write events).
+int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                std::size_t (*allocation_count)());
+
+const char* usage();
+
+}  // namespace taskrec::app

@@ -1,0 +1,95 @@
+#include "firmware_like/io/runtime_config.hpp"
+
+#include <cmath>
+
+#include "firmware_like/io/yaml_fields.hpp"
+
+namespace taskrec::io {
+
+namespace {
+
+std::string folder_of(const std::string& path) {
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+std::string resolve(const std::string& base, const std::string& p) {
+  if (p.empty() || p[0] == '/') return p;
+  return std::string(base).append("/").append(p);
+}
+
+bool read_intrinsics(YamlFields& f, const YamlNode* map, const char* key, hal::Intrinsics& out) {
+  const YamlNode* n = map ? map->find(key) : nullptr;
+  if (!n) return true;
+  return f.mapping(*n, key, {"fx", "fy", "cx", "cy"}) && f.number(n, "fx", 100, 2000, out.fx) &&
+         f.number(n, "fy", 100, 2000, out.fy) && f.number(n, "cx", 0, 640, out.cx) &&
+         f.number(n, "cy", 0, 480, out.cy);
+}
+
+}  // namespace
+
+bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::string& error) {
+  YamlNode root;
+  if (!load_yaml_file(path, root, error)) return false;
+  YamlFields f(path, error);
+  out = RuntimeConfig{};
+  out.path = path;
+  const std::string base = folder_of(path);
+  if (!f.mapping(root, "runtime config", {"loop", "kinect", "freenect", "model", "scenario"})) return false;
+  std::string model = "kitchen.yaml", scenario = "scenarios/prepare_tea_2.yaml";
+  if (!f.text(&root, "model", model) || !f.text(&root, "scenario", scenario)) return false;
+  out.model = resolve(base, model);
+  out.scenario = resolve(base, scenario);
+
+  const YamlNode* loop = root.find("loop");
+  if (!loop) return f.fail(root.line, "missing section `loop`");
+  if (!f.mapping(*loop, "loop", {"frame_period_us", "watchdog_us", "frame_event_every", "stages"}) ||
+      !f.count(loop, "frame_period_us", 1000, 1000000, out.frame_period_us) ||
+      !f.count(loop, "watchdog_us", 1000, 10000000, out.watchdog_us) ||
+      !f.count(loop, "frame_event_every", 0, 100000, out.frame_event_every)) {
+    return false;
+  }
+  const YamlNode* stages = loop->find("stages");
+  if (!stages) return f.fail(loop->line, "missing `loop.stages` (the stage table)");
+  if (!stages->is_sequence()) return f.fail(stages->line, "`stages` must be a list");
+  for (const YamlNode& item : stages->items) {
+    StageSetting s;
+    s.line = item.line;
+    if (!f.mapping(item, "stages", {"name", "divider", "budget_us"}) || !f.text(&item, "name", s.name) ||
+        !f.count(&item, "divider", 1, 100000, s.divider) || !f.count(&item, "budget_us", 1, 10000000, s.budget_us)) {
+      return false;
+    }
+    if (s.name.empty()) return f.fail(item.line, "a stage needs a `name`");
+    if (out.stage(s.name)) return f.fail(item.line, std::string("stage `").append(s.name).append("` listed twice"));
+    out.stages.push_back(s);
+  }
+
+  if (const YamlNode* k = root.find("kinect")) {
+    auto& m = out.kinect;
+    double rot[9], tr[3];
+    for (int i = 0; i < 9; ++i) rot[i] = m.rotation[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 3; ++i) tr[i] = m.translation[static_cast<std::size_t>(i)];
+    if (!f.mapping(*k, "kinect", {"rgb", "depth", "disparity_a", "disparity_b", "min_depth_mm", "max_depth_mm",
+                                  "rotation", "translation_m"}) ||
+        !read_intrinsics(f, k, "rgb", m.rgb) || !read_intrinsics(f, k, "depth", m.depth) ||
+        !f.number(k, "disparity_a", -1, 0, m.disparity_a) || !f.number(k, "disparity_b", 0, 100, m.disparity_b) ||
+        !f.number(k, "min_depth_mm", 0, 20000, m.min_depth_mm) ||
+        !f.number(k, "max_depth_mm", 0, 20000, m.max_depth_mm) || !f.numbers(k, "rotation", 9, rot) ||
+        !f.numbers(k, "translation_m", 3, tr)) {
+      return false;
+    }
+    if (m.min_depth_mm >= m.max_depth_mm) return f.fail(k->line, "`min_depth_mm` must be below `max_depth_mm`");
+    for (int i = 0; i < 9; ++i) m.rotation[static_cast<std::size_t>(i)] = rot[i];
+    for (int i = 0; i < 3; ++i) m.translation[static_cast<std::size_t>(i)] = tr[i];
+  }
+  if (const YamlNode* fr = root.find("freenect")) {
+    if (!f.mapping(*fr, "freenect", {"device_index", "reconnect_every"}) ||
+        !f.count(fr, "device_index", 0, 15, out.device_index) ||
+        !f.count(fr, "reconnect_every", 1, 100000, out.reconnect_every)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace taskrec::io

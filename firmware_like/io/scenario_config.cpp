@@ -1,0 +1,159 @@
+#include "firmware_like/io/scenario_config.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "firmware_like/io/yaml_fields.hpp"
+#include "hal/fake/kitchen.hpp"
+
+namespace taskrec::io {
+
+namespace {
+
+int object_index(const std::string& name) {
+  for (std::size_t k = 0; k < hal::sim::kKitchenObjects; ++k) {
+    if (name == hal::sim::kObjects[k].name) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+std::string object_list() {
+  std::string s;
+  for (const auto& o : hal::sim::kObjects) s.append(s.empty() ? "" : ", ").append(o.name);
+  return s;
+}
+
+// "take cup", "take cup 50", "rest", "rest 15".
+bool parse_step(YamlFields& f, const YamlNode& item, hal::sim::ScriptStep& step) {
+  if (!item.is_scalar()) return f.fail(item.line, "a script step is `gesture [object] [frames]`");
+  std::istringstream in(item.scalar);
+  std::string gesture, word, extra;
+  in >> gesture;
+  const int g = hal::gesture_from_name(gesture.c_str());
+  if (g < 0) {
+    return f.fail(item.line, std::string("unknown gesture `").append(gesture).append(
+                                 "` (rest, take, release, cut, pour, point, stop, start)"));
+  }
+  step.gesture = static_cast<hal::Gesture>(g);
+  step.frames = hal::sim::default_gesture_frames(step.gesture);
+  const bool needs_object = step.gesture == hal::Gesture::kTake || step.gesture == hal::Gesture::kRelease ||
+                            step.gesture == hal::Gesture::kCut || step.gesture == hal::Gesture::kPour;
+  if (needs_object) {
+    if (!(in >> word)) return f.fail(item.line, std::string("`").append(gesture).append("` needs an object"));
+    step.object = object_index(word);
+    if (step.object < 0) {
+      return f.fail(item.line, std::string("unknown object `").append(word).append("` (").append(object_list()).append(")"));
+    }
+  }
+  if (in >> word) {
+    char* end = nullptr;
+    const long n = std::strtol(word.c_str(), &end, 10);
+    if (*end != '\0' || n < 5 || n > 3000) {
+      return f.fail(item.line, std::string("`").append(word).append("`: a duration is a number of frames in [5, 3000]"));
+    }
+    step.frames = static_cast<std::uint32_t>(n);
+  }
+  if (in >> extra) return f.fail(item.line, std::string("unexpected `").append(extra).append("` in a script step"));
+  return true;
+}
+
+bool parse_fault(YamlFields& f, const YamlNode& item, hal::sim::InjectedFault& fault) {
+  if (!f.mapping(item, "faults", {"frame", "kind", "frames"})) return false;
+  const YamlNode* kind = item.find("kind");
+  if (!kind || !item.find("frame")) return f.fail(item.line, "a fault needs `frame` and `kind`");
+  bool known = false;
+  for (std::size_t k = 0; k < sizeof hal::sim::kFaultKindNames / sizeof hal::sim::kFaultKindNames[0]; ++k) {
+    if (kind->scalar == hal::sim::kFaultKindNames[k]) {
+      fault.kind = static_cast<hal::sim::FaultKind>(k);
+      known = true;
+    }
+  }
+  if (!known) {
+    return f.fail(kind->line, std::string("unknown fault kind `").append(kind->scalar).append(
+                                  "` (drop, freeze_timestamp, zero_depth, out_of_range, nan_skeleton, vanish)"));
+  }
+  return f.count(&item, "frame", 0, 1000000, fault.frame) && f.count(&item, "frames", 1, 100000, fault.frames);
+}
+
+}  // namespace
+
+bool scenario_from_text(const std::string& text, const std::string& file, hal::sim::Scenario& out,
+                        std::string& error) {
+  YamlNode root;
+  if (!parse_yaml(text, file, root, error)) return false;
+  YamlFields f(file, error);
+  out = hal::sim::Scenario{};
+  if (!f.mapping(root, "scenario", {"name", "task", "seed", "script", "noise", "faults"})) return false;
+  if (!f.text(&root, "name", out.name) || !f.text(&root, "task", out.expected_task) ||
+      !f.count(&root, "seed", 0, 0x7fffffffffffffffLL, out.seed)) {
+    return false;
+  }
+  const YamlNode* script = root.find("script");
+  if (!script) return f.fail(root.line, "missing field `script` (a list of gestures)");
+  if (!script->is_sequence() || script->items.empty()) return f.fail(script->line, "`script` must be a non-empty list");
+  if (script->items.size() > capacity::kMaxScriptGestures) {
+    return f.fail(script->line, std::string("`script` has ").append(std::to_string(script->items.size())).append(
+                                    " steps, more than kMaxScriptGestures"));
+  }
+  for (const YamlNode& item : script->items) {
+    if (!parse_step(f, item, out.script[out.steps])) return false;
+    ++out.steps;
+  }
+  // Each take must be of a free hand and each release of the object held: a script that cannot happen is
+  // refused here rather than rendered wrongly.
+  int held = -1;
+  for (std::size_t k = 0; k < out.steps; ++k) {
+    const auto& s = out.script[k];
+    const int line = script->items[k].line;
+    if (s.gesture == hal::Gesture::kTake) {
+      if (held >= 0) return f.fail(line, std::string("take while holding ").append(hal::sim::kObjects[held].name));
+      held = s.object;
+    } else if (s.gesture == hal::Gesture::kRelease || s.gesture == hal::Gesture::kPour ||
+               s.gesture == hal::Gesture::kCut) {
+      if (held != s.object) {
+        return f.fail(line, std::string(hal::kGestureNames[static_cast<int>(s.gesture)]).append(" ").append(
+                                hal::sim::kObjects[s.object].name).append(" without holding it"));
+      }
+      if (s.gesture == hal::Gesture::kRelease) held = -1;
+    }
+  }
+  if (const YamlNode* noise = root.find("noise")) {
+    if (!f.mapping(*noise, "noise", {"sigma_a_m", "sigma_b_per_m", "edge_dropout", "edge_threshold"}) ||
+        !f.number(noise, "sigma_a_m", 0, 0.1, out.noise_a_m) ||
+        !f.number(noise, "sigma_b_per_m", 0, 0.1, out.noise_b_per_m) ||
+        !f.number(noise, "edge_dropout", 0, 1, out.edge_dropout) ||
+        !f.number(noise, "edge_threshold", 0.001, 1, out.edge_threshold)) {
+      return false;
+    }
+  }
+  if (const YamlNode* faults = root.find("faults")) {
+    if (!faults->is_sequence()) return f.fail(faults->line, "`faults` must be a list");
+    if (faults->items.size() > capacity::kMaxInjectedFaults) {
+      return f.fail(faults->line, "more faults than kMaxInjectedFaults");
+    }
+    for (const YamlNode& item : faults->items) {
+      if (!parse_fault(f, item, out.fault[out.faults])) return false;
+      ++out.faults;
+    }
+  }
+  return true;
+}
+
+bool load_scenario(const std::string& path, hal::sim::Scenario& out, std::string& error) {
+  std::string text;
+  {
+    std::FILE* fp = std::fopen(path.c_str(), "rb");
+    if (!fp) {
+      error = std::string(path).append(": cannot open the scenario file");
+      return false;
+    }
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, fp)) > 0) text.append(buf, n);
+    std::fclose(fp);
+  }
+  return scenario_from_text(text, path, out, error);
+}
+
+}  // namespace taskrec::io

@@ -1,0 +1,44 @@
+#pragma once
+// Renders the kitchen as a Kinect sees it, at 640x480 from the colour camera's intrinsics: the static room
+// (floor, wall, table) once at init(), then per frame the objects and the person's capsules over it, each
+// shape only inside its projected bounding square, then the sensor model: edge dropouts, depth noise
+// sigma = a + b z^2, and quantisation to 11-bit disparity through the Kinect's curve. No allocation in
+// render(); deterministic for a seed and frame number.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "algo/capacity.hpp"
+#include "hal/common/kinect_model.hpp"
+#include "hal/fake/choreography.hpp"
+#include "hal/frame.hpp"
+
+namespace taskrec::hal::sim {
+
+class Renderer {
+ public:
+  void init(const KinectModel& model, const KitchenLayout& layout, const BodySpec& body, const Scenario& scenario);
+  // Writes disparity, depth_mm and rgb of `frame`; returns the out-of-range count of the conversion.
+  std::uint32_t render(const Pose& pose, std::uint64_t frame, RgbdFrame& out);
+  // World -> colour camera frame (x right, y down, z forward), metres.
+  Vec3 to_camera(Vec3 world) const;
+
+ private:
+  void draw(const Shape& s, std::uint8_t* rgb);
+  void shade(const Shape& s, Vec3 normal, std::size_t pixel, std::uint8_t* rgb) const;
+
+  KinectModel model_;
+  DisparityTable table_;
+  KitchenLayout layout_;
+  BodySpec body_;
+  const Scenario* scenario_ = nullptr;
+  Vec3 cx_, cy_, cz_;           // camera axes in the world
+  std::vector<Vec3> ray_;       // per pixel, world direction with unit optical-axis component
+  std::vector<float> inv_ray_length_;
+  std::vector<float> bg_z_, z_;
+  std::vector<std::uint8_t> bg_rgb_;
+  std::array<float, capacity::kNoiseTableSize> gauss_{};
+  Vec3 light_;
+};
+
+}  // namespace taskrec::hal::sim

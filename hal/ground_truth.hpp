@@ -1,0 +1,40 @@
+#pragma once
+// What really happened in a frame: only the simulator knows it, and recordings of the simulator keep it
+// (truth.txt beside the frames). Tests and the interim oracle-perception stage read it; real perception
+// (issues 4 and 5) never does.
+#include <cstddef>
+#include <cstdint>
+
+#include "hal/status.hpp"
+
+namespace taskrec::hal {
+
+// The paper's eight gestures, in its order.
+enum class Gesture : std::uint8_t { kRest = 0, kTake, kRelease, kCut, kPour, kPoint, kStop, kStart };
+inline constexpr std::size_t kGestures = 8;
+inline constexpr const char* kGestureNames[kGestures] = {"rest", "take", "release", "cut",
+                                                         "pour", "point", "stop", "start"};
+// The index of `name` in kGestureNames, or -1.
+int gesture_from_name(const char* name);
+
+struct GroundTruth {
+  std::uint64_t frame = 0;
+  Gesture gesture = Gesture::kRest;
+  int gesture_object = -1;   // the object the gesture acts on (scene object index), -1 for none
+  int in_hand = -1;          // the object in the right hand, -1 for none
+  // The current subtask: the last (action, object) gesture begun; action -1 before the first one.
+  int subtask_action = -1;   // a Gesture value of take / release / cut / pour
+  int subtask_object = -1;
+  bool slice_end = false;    // this frame completes a subtask gesture: one DBN slice
+};
+
+class GroundTruthSource {
+ public:
+  virtual ~GroundTruthSource() = default;
+  virtual HalStatus truth(std::uint64_t frame, GroundTruth& out) = 0;
+  // Scene object names, indexed as GroundTruth's object fields.
+  virtual std::size_t object_count() const = 0;
+  virtual const char* object_name(std::size_t k) const = 0;
+};
+
+}  // namespace taskrec::hal

@@ -1,0 +1,128 @@
+#include "hal/replay/recording_writer.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "hal/common/raw_file.hpp"
+#include "hal/replay/fakenect_format.hpp"
+
+namespace taskrec::hal {
+
+RecordingWriter::~RecordingWriter() { close(); }
+
+void RecordingWriter::close() {
+  for (int* fd : {&index_fd_, &skeleton_fd_, &truth_fd_}) {
+    if (*fd >= 0) ::close(*fd);
+    *fd = -1;
+  }
+}
+
+bool RecordingWriter::open(const std::string& dir, const RecordingInfo& info, std::string& error) {
+  close();
+  dir_ = dir;
+  frames_ = 0;
+  if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
+    error = std::string("cannot create the recording folder ").append(dir).append(": ").append(std::strerror(errno));
+    return false;
+  }
+  const auto create = [&](const char* name, int& fd) {
+    const std::string path = dir + "/" + name;
+    fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) error = std::string("cannot create ").append(path).append(": ").append(std::strerror(errno));
+    return fd >= 0;
+  };
+  if (!create("INDEX.txt", index_fd_) || !create("skeleton.txt", skeleton_fd_) || !create("truth.txt", truth_fd_))
+    return false;
+  std::string meta = "# taskrec recording: fakenect's format plus skeleton.txt and truth.txt (docs/hal.md)\n";
+  meta.append("source ").append(info.source).append("\n");
+  meta.append("disparity_registered ").append(info.disparity_registered ? "1" : "0").append("\n");
+  meta.append("frame_period_us ").append(std::to_string(info.frame_period_us)).append("\n");
+  if (!info.objects.empty()) {
+    meta.append("objects");
+    for (const auto& o : info.objects) meta.append(" ").append(o);
+    meta.append("\n");
+  }
+  const std::string meta_path = dir + "/taskrec.txt";
+  const void* parts[1] = {meta.data()};
+  const std::size_t sizes[1] = {meta.size()};
+  if (write_file(meta_path.c_str(), parts, sizes, 1, error_, sizeof error_) != HalStatus::kOk) {
+    error = error_;
+    return false;
+  }
+  const char* header = "# frame time_us tracked, then x y z confidence (metres, colour camera frame) of "
+                       "right_hand left_hand right_elbow left_elbow torso\n";
+  const char* truth_header = "# frame gesture gesture_object in_hand subtask_action subtask_object slice_end "
+                             "(objects: indices into `objects` of taskrec.txt, -1 none; subtask_action: gesture "
+                             "index, -1 none)\n";
+  if (!append_all(skeleton_fd_, header, std::strlen(header)) ||
+      !append_all(truth_fd_, truth_header, std::strlen(truth_header))) {
+    error = std::string("cannot write to ").append(dir);
+    return false;
+  }
+  depth_file_.assign(fakenect::kMaxHeaderBytes + fakenect::kDepthBytes, 0);
+  return true;
+}
+
+bool RecordingWriter::line(int fd, const char* text, std::size_t n) {
+  if (append_all(fd, text, n)) return true;
+  std::snprintf(error_, sizeof error_, "cannot write to the recording %s: %s", dir_.c_str(), std::strerror(errno));
+  return false;
+}
+
+HalStatus RecordingWriter::write(const RgbdFrame& frame, const Skeleton* skeleton, const GroundTruth* truth) {
+  if (index_fd_ < 0) {
+    std::snprintf(error_, sizeof error_, "recording: write() before a successful open()");
+    return HalStatus::kInvalidArgument;
+  }
+  const double t = static_cast<double>(frame.time_us) * 1e-6;
+  char name[96];
+  char text[512];
+  // Depth, then colour, as `record` lists them.
+  fakenect::format_file_name('d', t, frame.device_timestamp, name, sizeof name);
+  std::snprintf(path_, sizeof path_, "%s/%s", dir_.c_str(), name);
+  const std::size_t dn = fakenect::encode_depth(frame.disparity, depth_file_.data());
+  const void* dparts[1] = {depth_file_.data()};
+  const std::size_t dsizes[1] = {dn};
+  HalStatus s = write_file(path_, dparts, dsizes, 1, error_, sizeof error_);
+  if (s != HalStatus::kOk) return s;
+  int n = std::snprintf(text, sizeof text, "%s\n", name);
+  if (!line(index_fd_, text, static_cast<std::size_t>(n))) return HalStatus::kCorrupt;
+  if (frame.has_rgb) {
+    fakenect::format_file_name('r', t, frame.device_timestamp, name, sizeof name);
+    std::snprintf(path_, sizeof path_, "%s/%s", dir_.c_str(), name);
+    char header[32];
+    const std::size_t hn = fakenect::rgb_header(header, sizeof header);
+    const void* parts[2] = {header, frame.rgb};
+    const std::size_t sizes[2] = {hn, fakenect::kRgbBytes};
+    s = write_file(path_, parts, sizes, 2, error_, sizeof error_);
+    if (s != HalStatus::kOk) return s;
+    n = std::snprintf(text, sizeof text, "%s\n", name);
+    if (!line(index_fd_, text, static_cast<std::size_t>(n))) return HalStatus::kCorrupt;
+  }
+  if (skeleton) {
+    n = std::snprintf(text, sizeof text, "%llu %lld %d", static_cast<unsigned long long>(frame.number),
+                      static_cast<long long>(skeleton->time_us), skeleton->tracked ? 1 : 0);
+    for (const auto& j : skeleton->joints) {
+      n += std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), " %.9g %.9g %.9g %.9g",
+                         static_cast<double>(j.x), static_cast<double>(j.y), static_cast<double>(j.z),
+                         static_cast<double>(j.confidence));
+    }
+    n += std::snprintf(text + n, sizeof text - static_cast<std::size_t>(n), "\n");
+    if (!line(skeleton_fd_, text, static_cast<std::size_t>(n))) return HalStatus::kCorrupt;
+  }
+  if (truth) {
+    n = std::snprintf(text, sizeof text, "%llu %s %d %d %d %d %d\n", static_cast<unsigned long long>(frame.number),
+                      kGestureNames[static_cast<std::size_t>(truth->gesture)], truth->gesture_object, truth->in_hand,
+                      truth->subtask_action, truth->subtask_object, truth->slice_end ? 1 : 0);
+    if (!line(truth_fd_, text, static_cast<std::size_t>(n))) return HalStatus::kCorrupt;
+  }
+  ++frames_;
+  return HalStatus::kOk;
+}
+
+}  // namespace taskrec::hal

@@ -1,0 +1,47 @@
+#pragma once
+// Writes a session in fakenect's format (so fakenect, the replay backend and libfreenect's own tools can
+// read it) plus taskrec's skeleton stream and ground truth. open() creates the folder and allocates;
+// write() uses POSIX calls and preallocated buffers only, so it can run inside the loop.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hal/frame.hpp"
+#include "hal/ground_truth.hpp"
+#include "hal/status.hpp"
+
+namespace taskrec::hal {
+
+struct RecordingInfo {
+  std::string source = "sim";         // sim | kinect
+  bool disparity_registered = true;   // the simulator's disparity is in colour pixels already
+  std::int64_t frame_period_us = 33333;
+  std::vector<std::string> objects;   // the scene's object names (ground-truth indices)
+};
+
+class RecordingWriter {
+ public:
+  RecordingWriter() = default;
+  ~RecordingWriter();
+  RecordingWriter(const RecordingWriter&) = delete;
+  RecordingWriter& operator=(const RecordingWriter&) = delete;
+
+  // Creates `dir` (its parent must exist) or reuses an empty one. false with `error`.
+  bool open(const std::string& dir, const RecordingInfo& info, std::string& error);
+  // One frame: its depth and colour files and INDEX.txt lines; the skeleton and truth lines when given.
+  HalStatus write(const RgbdFrame& frame, const Skeleton* skeleton, const GroundTruth* truth);
+  void close();
+  const char* last_error() const { return error_; }
+  std::size_t frames_written() const { return frames_; }
+
+ private:
+  bool line(int fd, const char* text, std::size_t n);
+  std::string dir_;
+  int index_fd_ = -1, skeleton_fd_ = -1, truth_fd_ = -1;
+  std::vector<std::uint8_t> depth_file_;
+  std::size_t frames_ = 0;
+  char path_[1024] = {};
+  char error_[512] = {};
+};
+
+}  // namespace taskrec::hal

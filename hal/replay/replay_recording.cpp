@@ -1,0 +1,277 @@
+#include "hal/replay/replay_recording.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include "hal/common/raw_file.hpp"
+#include "hal/replay/fakenect_format.hpp"
+
+namespace taskrec::hal {
+
+ReplayRecording::ReplayRecording(std::string dir, const KinectModel& model, const Clock* clock)
+    : dir_(std::move(dir)), model_(model), clock_(clock) {
+  table_.build(model_);
+}
+
+namespace {
+
+bool read_text(const std::string& path, std::string& text, bool& exists) {
+  std::ifstream in(path, std::ios::binary);
+  exists = static_cast<bool>(in);
+  if (!in) return false;
+  std::ostringstream os;
+  os << in.rdbuf();
+  text = os.str();
+  return true;
+}
+
+}  // namespace
+
+bool ReplayRecording::load_index(std::string& what) {
+  const std::string path = dir_ + "/INDEX.txt";
+  std::string text;
+  bool exists = false;
+  if (!read_text(path, text, exists)) {
+    what = std::string(path).append(": cannot open (a fakenect recording needs INDEX.txt)");
+    return false;
+  }
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    fakenect::IndexEntry e;
+    if (!fakenect::parse_index_line(line.c_str(), line.size(), e)) {
+      what = std::string(path).append(":").append(std::to_string(number)).append(": `").append(line).append(
+          "` is not a fakenect file name (d-<time>-<timestamp>.pgm, r-...ppm or a-...dump)");
+      return false;
+    }
+    if (e.type == 'a') continue;
+    auto& list = e.type == 'd' ? depth_ : rgb_;
+    if (list.size() >= capacity::kMaxRecordedFrames) {
+      what = std::string(path).append(": more than kMaxRecordedFrames ").append(
+          std::to_string(capacity::kMaxRecordedFrames)).append(" frames");
+      return false;
+    }
+    list.push_back({line, e.time_s, e.timestamp, -1});
+  }
+  if (depth_.empty()) {
+    what = std::string(path).append(": lists no depth frame (d-*.pgm)");
+    return false;
+  }
+  // Each depth frame takes the colour frame nearest in time, within half a frame period.
+  std::size_t r = 0;
+  for (auto& d : depth_) {
+    while (r + 1 < rgb_.size() && std::fabs(rgb_[r + 1].time_s - d.time_s) <= std::fabs(rgb_[r].time_s - d.time_s))
+      ++r;
+    if (r < rgb_.size() && std::fabs(rgb_[r].time_s - d.time_s) <= 0.5 * static_cast<double>(period_us_) * 1e-6)
+      d.rgb = static_cast<int>(r);
+  }
+  return true;
+}
+
+bool ReplayRecording::load_meta(std::string& what) {
+  const std::string path = dir_ + "/taskrec.txt";
+  std::string text;
+  bool exists = false;
+  if (!read_text(path, text, exists)) return true;  // a plain fakenect recording: a Kinect's, unregistered
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key, value;
+    ls >> key >> value;
+    const std::string where = std::string(path).append(":").append(std::to_string(number)).append(": ");
+    if (key == "source") {
+      source_ = value;
+    } else if (key == "disparity_registered") {
+      if (value != "0" && value != "1") {
+        what = where + "disparity_registered must be 0 or 1";
+        return false;
+      }
+      registered_ = value == "1";
+    } else if (key == "frame_period_us") {
+      char* end = nullptr;
+      const long v = std::strtol(value.c_str(), &end, 10);
+      if (value.empty() || *end != '\0' || v < 1000 || v > 1000000) {
+        what = where + "frame_period_us must be an integer in [1000, 1000000]";
+        return false;
+      }
+      period_us_ = v;
+    } else if (key == "objects") {
+      std::string name = value;
+      do objects_.push_back(name);
+      while (ls >> name);
+    } else {
+      what = where + "unknown key `" + key + "`";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ReplayRecording::load_skeleton(std::string& what) {
+  const std::string path = dir_ + "/skeleton.txt";
+  std::string text;
+  bool exists = false;
+  if (!read_text(path, text, exists)) return true;  // no skeleton stream: a Kinect through libfreenect
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    Skeleton s;
+    int tracked = 0;
+    ls >> s.frame >> s.time_us >> tracked;
+    for (auto& j : s.joints) ls >> j.x >> j.y >> j.z >> j.confidence;
+    std::string extra;
+    if (!ls || (ls >> extra)) {
+      what = std::string(path).append(":").append(std::to_string(number)).append(
+          ": expected `frame time_us tracked` and 5 x (x y z confidence)");
+      return false;
+    }
+    s.tracked = tracked != 0;
+    skeleton_.push_back(s);
+  }
+  return true;
+}
+
+bool ReplayRecording::load_truth(std::string& what) {
+  const std::string path = dir_ + "/truth.txt";
+  std::string text;
+  bool exists = false;
+  if (!read_text(path, text, exists)) return true;
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    GroundTruth g;
+    std::string gesture;
+    int slice_end = 0;
+    ls >> g.frame >> gesture >> g.gesture_object >> g.in_hand >> g.subtask_action >> g.subtask_object >> slice_end;
+    const int gi = gesture_from_name(gesture.c_str());
+    const auto bad_object = [&](int o) { return o < -1 || o >= static_cast<int>(objects_.size()); };
+    if (!ls || gi < 0 || bad_object(g.gesture_object) || bad_object(g.in_hand) || bad_object(g.subtask_object) ||
+        g.subtask_action < -1 || g.subtask_action >= static_cast<int>(kGestures)) {
+      what = std::string(path).append(":").append(std::to_string(number)).append(
+          ": expected `frame gesture gesture_object in_hand subtask_action subtask_object slice_end` with a "
+          "known gesture and object indices below the `objects` of taskrec.txt");
+      return false;
+    }
+    g.gesture = static_cast<Gesture>(gi);
+    g.slice_end = slice_end != 0;
+    truth_.push_back(g);
+  }
+  return true;
+}
+
+HalStatus ReplayRecording::open() {
+  depth_.clear();
+  rgb_.clear();
+  skeleton_.clear();
+  truth_.clear();
+  objects_.clear();
+  next_ = 0;
+  std::string what;
+  if (!load_meta(what) || !load_index(what) || !load_skeleton(what) || !load_truth(what)) {
+    std::snprintf(error_, sizeof error_, "%s", what.c_str());
+    return fail(what.find("cannot open") != std::string::npos ? HalStatus::kMissingFile : HalStatus::kCorrupt);
+  }
+  file_.assign(fakenect::kMaxHeaderBytes + fakenect::kRgbBytes + 1, 0);
+  return HalStatus::kOk;
+}
+
+HalStatus ReplayRecording::grab(RgbdFrame& frame) {
+  if (file_.empty()) {
+    std::snprintf(error_, sizeof error_, "replay %s: grab() before a successful open()", dir_.c_str());
+    return fail(HalStatus::kInvalidArgument);
+  }
+  if (next_ >= depth_.size()) {
+    std::snprintf(error_, sizeof error_, "replay %s: end of the recording after %zu frames", dir_.c_str(),
+                  depth_.size());
+    return fail(HalStatus::kEndOfStream);
+  }
+  const Entry& d = depth_[next_];
+  const std::int64_t t_us = std::llround((d.time_s - depth_[0].time_s) * 1e6);
+  if (clock_ && t_us > clock_->now_us() + period_us_ / 2) {
+    std::snprintf(error_, sizeof error_, "replay %s: no frame recorded at %lld us (the next is at %lld us)",
+                  dir_.c_str(), static_cast<long long>(clock_->now_us()), static_cast<long long>(t_us));
+    return fail(HalStatus::kNoFrame);
+  }
+  // Simulator recordings keep the simulator's frame numbers (a dropped frame leaves a gap, as it did live);
+  // a Kinect's frames are numbered in order.
+  const std::uint64_t number = source_ == "sim" ? static_cast<std::uint64_t>(std::llround(
+                                                      static_cast<double>(t_us) / static_cast<double>(period_us_)))
+                                                : next_;
+  ++next_;
+  std::snprintf(path_, sizeof path_, "%s/%s", dir_.c_str(), d.file.c_str());
+  std::size_t size = 0;
+  HalStatus s = read_file(path_, file_.data(), file_.size(), size, error_, sizeof error_);
+  if (s != HalStatus::kOk) return fail(s);
+  s = fakenect::decode_depth(file_.data(), size < file_.size() ? size : file_.size(), path_, frame.disparity, error_,
+                             sizeof error_);
+  if (s != HalStatus::kOk) return fail(s);
+  frame.out_of_range = registered_ ? convert_depth(table_, frame.disparity, frame.depth_mm)
+                                   : register_depth(model_, table_, frame.disparity, frame.depth_mm);
+  frame.disparity_registered = registered_;
+  frame.has_rgb = false;
+  if (d.rgb >= 0) {
+    std::snprintf(path_, sizeof path_, "%s/%s", dir_.c_str(), rgb_[static_cast<std::size_t>(d.rgb)].file.c_str());
+    s = read_file(path_, file_.data(), file_.size(), size, error_, sizeof error_);
+    if (s != HalStatus::kOk) return fail(s);
+    s = fakenect::decode_rgb(file_.data(), size < file_.size() ? size : file_.size(), path_, frame.rgb, error_,
+                             sizeof error_);
+    if (s != HalStatus::kOk) return fail(s);
+    frame.has_rgb = true;
+  } else {
+    std::memset(frame.rgb, 0, kPixels * 3);
+  }
+  frame.device_timestamp = d.timestamp;
+  frame.time_us = t_us;
+  frame.number = number;
+  return fail(HalStatus::kOk);
+}
+
+namespace {
+
+// The entry of `frame` in a list sorted by frame, or nullptr.
+template <typename T>
+const T* find_frame(const std::vector<T>& list, std::uint64_t frame) {
+  std::size_t lo = 0, hi = list.size();
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (list[mid].frame < frame) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < list.size() && list[lo].frame == frame ? &list[lo] : nullptr;
+}
+
+}  // namespace
+
+HalStatus ReplayRecording::read(std::uint64_t frame, Skeleton& out) {
+  if (const Skeleton* s = find_frame(skeleton_, frame)) {
+    out = *s;
+    return HalStatus::kOk;
+  }
+  std::snprintf(error_, sizeof error_, "%s/skeleton.txt: no skeleton for frame %llu", dir_.c_str(),
+                static_cast<unsigned long long>(frame));
+  return HalStatus::kNoFrame;
+}
+
+HalStatus ReplayRecording::truth(std::uint64_t frame, GroundTruth& out) {
+  if (const GroundTruth* g = find_frame(truth_, frame)) {
+    out = *g;
+    return HalStatus::kOk;
+  }
+  std::snprintf(error_, sizeof error_, "%s/truth.txt: no ground truth for frame %llu", dir_.c_str(),
+                static_cast<unsigned long long>(frame));
+  return HalStatus::kNoFrame;
+}
+
+}  // namespace taskrec::hal

@@ -1,0 +1,83 @@
+#pragma once
+// Helpers shared by the HAL and loop tests: temporary folders, the default configuration, short scenarios,
+// the NYU frame as a fakenect folder (symlinks, never copies).
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "firmware_like/io/model_config.hpp"
+#include "firmware_like/io/runtime_config.hpp"
+#include "firmware_like/io/scenario_config.hpp"
+
+#ifndef TASKREC_SOURCE_DIR
+#error "TASKREC_SOURCE_DIR must be defined"
+#endif
+#ifndef TASKREC_SHARED_DATA
+#define TASKREC_SHARED_DATA ""
+#endif
+
+namespace taskrec::testing {
+
+// A fresh folder under the system's temporary folder, removed at scope exit.
+struct TempDir {
+  std::filesystem::path path;
+  explicit TempDir(const std::string& tag) {
+    std::string templ = (std::filesystem::temp_directory_path() / ("taskrec-" + tag + "-XXXXXX")).string();
+    char* p = ::mkdtemp(templ.data());
+    REQUIRE(p != nullptr);
+    path = p;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string str() const { return path.string(); }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
+
+inline io::RuntimeConfig default_config() {
+  io::RuntimeConfig c;
+  std::string error;
+  REQUIRE_MESSAGE(io::load_runtime_config(std::string(TASKREC_SOURCE_DIR) + "/config/runtime.yaml", c, error), error);
+  return c;
+}
+
+inline hal::sim::Scenario scenario_text(const std::string& text) {
+  hal::sim::Scenario s;
+  std::string error;
+  REQUIRE_MESSAGE(io::scenario_from_text(text, "test.yaml", s, error), error);
+  return s;
+}
+
+// About 4 s of a person: a take and release of the cup with the recognition signal before it.
+inline hal::sim::Scenario short_scenario(const std::string& extra = "") {
+  return scenario_text("name: short\nseed: 5\nscript: [start 10, point 10, take cup 20, release cup 20, "
+                       "point 10, take tea_box 20, release tea_box 20]\n" + extra);
+}
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+inline std::string shared_data(const std::string& rel) { return std::string(TASKREC_SHARED_DATA) + "/" + rel; }
+
+// The NYU raw frame as a one-frame fakenect folder: symlinks to the shared files and an INDEX.txt whose
+// time and timestamp are made up (the upstream recording did not keep them). false when the data is absent.
+inline bool nyu_folder(const TempDir& dir) {
+  const std::string depth = shared_data("nyu_fakenect_raw_frame/NYU_depth.pgm");
+  const std::string color = shared_data("nyu_fakenect_raw_frame/NYU_color.ppm");
+  if (!std::filesystem::exists(depth) || !std::filesystem::exists(color)) return false;
+  std::filesystem::create_symlink(depth, dir.path / "d-1.000000-1000.pgm");
+  std::filesystem::create_symlink(color, dir.path / "r-1.000000-1000.ppm");
+  std::ofstream(dir / "INDEX.txt") << "d-1.000000-1000.pgm\nr-1.000000-1000.ppm\n";
+  return true;
+}
+
+}  // namespace taskrec::testing
