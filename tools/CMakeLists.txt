@@ -27,6 +27,7 @@ target_compile_definitions(taskrec_tooling PRIVATE TASKREC_SOURCE_DIR="${TASKREC
 add_executable(taskrec-dbn dbn/main.cpp)
 target_link_libraries(taskrec-dbn PRIVATE taskrec_tooling)
 
-add_executable(taskrec-bench bench/bench_main.cpp bench/bench_dbn.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+add_executable(taskrec-bench bench/bench_main.cpp bench/bench_dbn.cpp bench/bench_loop.cpp
+  ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
 target_compile_definitions(taskrec-bench PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
-target_link_libraries(taskrec-bench PRIVATE taskrec_tooling)
+target_link_libraries(taskrec-bench PRIVATE taskrec_tooling taskrec_loop taskrec_hal_fake taskrec_hal_replay)

@@ -13,5 +13,6 @@ struct Options {
 };
 
 int run_dbn(const Options& options);
+int run_loop(const Options& options);
 
 }  // namespace taskrec::bench

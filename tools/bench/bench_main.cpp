@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   const char* usage =
       "usage: taskrec-bench SUITE [--json] [--seconds S] [--model FILE]\n"
       "suites:\n"
-      "  dbn   nanoseconds and allocations per filter step: the paper's model and synthetic models\n";
+      "  dbn   nanoseconds and allocations per filter step: the paper's model and synthetic models\n"
+      "  loop  simulator render time per frame, loop cycle time (empty stage table, all stages), replay speed\n";
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
     std::cerr << usage;
     return argc < 2 ? 2 : 0;
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   const std::string suite = argv[1];
   try {
     if (suite == "dbn") return taskrec::bench::run_dbn(o);
+    if (suite == "loop") return taskrec::bench::run_loop(o);
   } catch (const std::exception& e) {
     std::cerr << "taskrec-bench: " << e.what() << "\n";
     return 1;
