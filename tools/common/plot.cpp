@@ -112,15 +112,21 @@ cv::Mat draw(const LineChart& c, int width, int height) {
     for (int x = a.x; x < b.x; x += 12) cv::line(img, {x, a.y}, {std::min(x + 6, b.x), a.y}, {90, 90, 90}, 1);
     text(img, "threshold " + fmt(h, 0.01), {a.x + 6, a.y - 6}, 0.42, 1, {90, 90, 90});
   }
+  // Earlier series are drawn wider, so that a series lying on top of another leaves its colour visible
+  // around it (the paper's tea and coffee coincide for seven slices).
   std::vector<std::string> names;
-  for (std::size_t k = 0; k < c.series.size(); ++k) {
-    const PlotSeries& s = c.series[k];
+  const int n = static_cast<int>(c.series.size());
+  for (int k = 0; k < n; ++k) {
+    const PlotSeries& s = c.series[static_cast<std::size_t>(k)];
     names.push_back(s.name);
+    const int width = 2 + 3 * (n - 1 - k);
     for (std::size_t p = 0; p + 1 < s.x.size(); ++p) {
-      cv::line(img, f.map(s.x[p], s.y[p]), f.map(s.x[p + 1], s.y[p + 1]), palette(k), 2, cv::LINE_AA);
+      cv::line(img, f.map(s.x[p], s.y[p]), f.map(s.x[p + 1], s.y[p + 1]), palette(k), width, cv::LINE_AA);
     }
     if (s.markers) {
-      for (std::size_t p = 0; p < s.x.size(); ++p) cv::circle(img, f.map(s.x[p], s.y[p]), 4, palette(k), cv::FILLED, cv::LINE_AA);
+      for (std::size_t p = 0; p < s.x.size(); ++p) {
+        cv::circle(img, f.map(s.x[p], s.y[p]), 3 + width / 2, palette(k), cv::FILLED, cv::LINE_AA);
+      }
     }
   }
   legend(img, names, {f.area.x + f.area.width - 8, f.area.y + 8}, false);
