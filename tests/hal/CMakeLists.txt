@@ -8,3 +8,20 @@ target_include_directories(taskrec_hal_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_hal_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_hal_tests)
+
+find_file(TASKREC_FAKENECT_LIBRARY libfreenect.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/fakenect /usr/lib/fakenect /usr/local/lib/fakenect
+  NO_DEFAULT_PATH)
+if(TASKREC_FAKENECT_LIBRARY)
+  get_filename_component(TASKREC_FAKENECT_DIR ${TASKREC_FAKENECT_LIBRARY} DIRECTORY)
+  add_executable(taskrec_freenect_tests test_freenect.cpp)
+  target_link_libraries(taskrec_freenect_tests PRIVATE taskrec_test_main taskrec_app ${CMAKE_DL_LIBS})
+  target_include_directories(taskrec_freenect_tests PRIVATE ${TASKREC_ROOT})
+  target_compile_definitions(taskrec_freenect_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
+    TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+  doctest_discover_tests(taskrec_freenect_tests PROPERTIES
+    ENVIRONMENT "LD_LIBRARY_PATH=${TASKREC_FAKENECT_DIR};TASKREC_EXPECT_FAKENECT=1")
+else()
+  message(WARNING "fakenect's libfreenect.so not found (Debian: libfreenect-dev): the libfreenect backend's "
+                  "tests are not built")
+endif()

@@ -8,40 +8,12 @@
 #include "hal/replay/replay_recording.hpp"
 #include "tests/hal/contract.hpp"
 #include "tests/hal/test_support.hpp"
+#include "tests/loop/loop_support.hpp"
 
 using namespace taskrec;
 using taskrec::testing::TempDir;
 
-namespace {
-
-// Records `frames` frames of the short scenario into `dir`.
-void record_sim(const std::string& dir, std::size_t frames) {
-  const auto config = testing::default_config();
-  const auto scenario = testing::short_scenario();
-  hal::VirtualClock clock;
-  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us);
-  REQUIRE(sim.open() == hal::HalStatus::kOk);
-  hal::RecordingWriter writer;
-  hal::RecordingInfo info;
-  for (std::size_t k = 0; k < sim.object_count(); ++k) info.objects.push_back(sim.object_name(k));
-  std::string error;
-  REQUIRE_MESSAGE(writer.open(dir, info, error), error);
-  hal::FrameBuffers b;
-  b.allocate();
-  auto f = b.view();
-  for (std::size_t k = 0; k < frames; ++k) {
-    clock.wait_until(static_cast<std::int64_t>(k) * config.frame_period_us);
-    REQUIRE(sim.grab(f) == hal::HalStatus::kOk);
-    hal::Skeleton s;
-    hal::GroundTruth g;
-    REQUIRE(sim.read(f.number, s) == hal::HalStatus::kOk);
-    REQUIRE(sim.truth(f.number, g) == hal::HalStatus::kOk);
-    REQUIRE_MESSAGE(writer.write(f, &s, &g) == hal::HalStatus::kOk, writer.last_error());
-  }
-  writer.close();
-}
-
-}  // namespace
+void record_sim(const std::string& dir, std::size_t frames) { testing::record_sim(dir, frames, true); }
 
 TEST_CASE("HAL contract: the simulated kitchen") {
   const auto config = testing::default_config();

@@ -1,0 +1,135 @@
+// The libfreenect backend for real, through Debian's fakenect: CTest puts fakenect's libfreenect.so first on
+// LD_LIBRARY_PATH, so the backend's calls go to fakenect, which replays a recording (FAKENECT_PATH) through
+// libfreenect's own API and buffer hooks. fakenect keeps its state in globals and never rewinds, so each
+// case is one fakenect session (CTest runs every case in its own process).
+#include <dlfcn.h>
+#include <doctest/doctest.h>
+#include <libfreenect.h>
+
+#include <cstdlib>
+#include <cstring>
+
+#include "hal/common/clocks.hpp"
+#include "hal/freenect/freenect_camera.hpp"
+#include "tests/hal/contract.hpp"
+#include "tests/loop/loop_support.hpp"
+
+using namespace taskrec;
+using taskrec::testing::TempDir;
+
+namespace {
+
+// true when this process runs against fakenect; false (with a message) when it was started by hand
+// without it. Under CTest (TASKREC_EXPECT_FAKENECT=1) its absence is a failure.
+bool fakenect_loaded() {
+  Dl_info info{};
+  const bool ok = dladdr(reinterpret_cast<void*>(&freenect_init), &info) != 0 && info.dli_fname &&
+                  std::strstr(info.dli_fname, "fakenect") != nullptr;
+  if (!ok) {
+    const char* expect = std::getenv("TASKREC_EXPECT_FAKENECT");
+    if (expect && std::string(expect) == "1") FAIL("libfreenect is not fakenect's: LD_LIBRARY_PATH is wrong");
+    MESSAGE("skipped: run through ctest, which puts fakenect's libfreenect.so on LD_LIBRARY_PATH");
+  }
+  return ok;
+}
+
+// fakenect sleeps the recorded gaps between frames, and does not pace from a zero time: start at 1 s.
+void record_frames(const std::string& dir, std::size_t frames) { testing::record_sim(dir, frames, false, 1000000); }
+
+}  // namespace
+
+TEST_CASE("HAL contract: the libfreenect backend through fakenect") {
+  if (!fakenect_loaded()) return;
+  TempDir dir("fakenect");
+  record_frames(dir.str(), 10);
+  ::setenv("FAKENECT_PATH", dir.str().c_str(), 1);
+  const auto config = testing::default_config();
+  hal::MonotonicClock clock;
+  hal::FreenectCamera kinect(config.kinect, hal::FreenectSettings{}, clock);
+  testing::ContractExpectations e;
+  e.frames = 10;
+  e.end = hal::HalStatus::kDeviceLost;  // the recording ends: to libfreenect's user, the device is gone
+  testing::check_camera_contract(kinect, config.kinect, e, [](std::size_t) {});
+}
+
+TEST_CASE("the NYU frame through libfreenect's buffer hooks equals the replay backend's, then the device is lost") {
+  if (!fakenect_loaded()) return;
+  TempDir dir("fakenect-nyu");
+  if (!testing::nyu_folder(dir)) {
+    MESSAGE("skipped: the NYU frame is absent");
+    return;
+  }
+  ::setenv("FAKENECT_PATH", dir.str().c_str(), 1);
+  const auto config = testing::default_config();
+  hal::MonotonicClock clock;
+  hal::FreenectCamera kinect(config.kinect, hal::FreenectSettings{}, clock);
+  REQUIRE_MESSAGE(kinect.open() == hal::HalStatus::kOk, kinect.last_error());
+  hal::FrameBuffers ours, theirs;
+  ours.allocate();
+  theirs.allocate();
+  auto f = ours.view();
+  REQUIRE_MESSAGE(kinect.grab(f) == hal::HalStatus::kOk, kinect.last_error());
+  CHECK(f.device_timestamp == 1000);
+  CHECK(f.has_rgb);
+  // libfreenect wrote into our disparity buffer (the raw NYU values), and the conversion matches replay's.
+  CHECK(ours.disparity[0] <= hal::kInvalidDisparity);
+  hal::ReplayRecording replay(dir.str(), config.kinect, nullptr);
+  REQUIRE(replay.open() == hal::HalStatus::kOk);
+  auto g = theirs.view();
+  REQUIRE(replay.grab(g) == hal::HalStatus::kOk);
+  CHECK(ours.disparity == theirs.disparity);
+  CHECK(ours.depth_mm == theirs.depth_mm);
+  CHECK(ours.rgb == theirs.rgb);
+  CHECK(kinect.grab(f) == hal::HalStatus::kDeviceLost);
+  CHECK(std::string(kinect.last_error()).find("Kinect 0 lost (freenect_process_events returned -1)") !=
+        std::string::npos);
+}
+
+TEST_CASE("no Kinect at the configured index: a clear message, a counted fault, the loop goes on") {
+  if (!fakenect_loaded()) return;
+  TempDir dir("fakenect-none");
+  record_frames(dir.str(), 2);
+  ::setenv("FAKENECT_PATH", dir.str().c_str(), 1);
+  const auto config = testing::default_config();
+  hal::MonotonicClock clock;
+  hal::FreenectSettings fs;
+  fs.device_index = 1;  // fakenect has one device, index 0
+  fs.reconnect_every = 3;
+  hal::FreenectCamera kinect(config.kinect, fs, clock);
+  CHECK(kinect.open() == hal::HalStatus::kDeviceLost);
+  CHECK(std::string(kinect.last_error()) ==
+        "libfreenect: no Kinect at device index 1 (1 found); check the USB cable and freenect.device_index in the config");
+  testing::CameraRun run(kinect, 10);  // the loop's own rate on a virtual clock: no waiting in this test
+  const auto& rt = run.rt;
+  const auto& sink = run.sink;
+  testing::check_seq(sink.text());
+  CHECK(rt.cycles() == 10);
+  CHECK(rt.frames() == 0);
+  CHECK(rt.fault_count(loop::Fault::kDeviceLost) == 10);
+  CHECK(rt.fault_count(loop::Fault::kStalled) == 2);  // cycles at 133 and 233 ms of 0-300 ms (watchdog 100 ms)
+  CHECK(kinect.reconnect_attempts() == 1 + 3);        // open(), then every third grab
+  CHECK(sink.text().find("no Kinect at device index 1") != std::string::npos);
+}
+
+TEST_CASE("a Kinect that vanishes mid-stream: frames, then counted faults and reconnection attempts") {
+  if (!fakenect_loaded()) return;
+  TempDir dir("fakenect-vanish");
+  record_frames(dir.str(), 4);
+  ::setenv("FAKENECT_PATH", dir.str().c_str(), 1);
+  const auto config = testing::default_config();
+  hal::MonotonicClock clock;
+  hal::FreenectSettings fs;
+  fs.reconnect_every = 2;
+  hal::FreenectCamera kinect(config.kinect, fs, clock);
+  REQUIRE(kinect.open() == hal::HalStatus::kOk);
+  testing::CameraRun run(kinect, 12);
+  const auto& rt = run.rt;
+  const auto& sink = run.sink;
+  testing::check_seq(sink.text());
+  CHECK(rt.cycles() == 12);
+  CHECK(rt.frames() == 4);
+  CHECK(rt.fault_count(loop::Fault::kDeviceLost) == 8);
+  CHECK(kinect.reconnect_attempts() >= 4);
+  CHECK(sink.text().find("Kinect 0 lost (freenect_process_events returned -1); reconnecting every 2 grabs") !=
+        std::string::npos);
+}
