@@ -247,7 +247,9 @@ void model_json(std::ostream& out, const ModelResult& mr) {
       << ",\"next_top1\":" << json_number(m.next_top1()) << ",\"next_top3\":" << json_number(m.next_top3())
       << ",\"next_log_loss\":" << json_number(m.next_log_loss()) << ",\"next_predictions\":" << m.next_count
       << ",\"next_unseen\":" << m.next_unseen << ",\"task_accuracy_by_step\":[";
-  for (std::size_t t = 0; t < kCurveSteps; ++t) out << (t ? "," : "") << json_number(m.curve(t));
+  std::size_t last = 0;  // the curve up to the longest test sequence
+  for (std::size_t t = 0; t < kCurveSteps; ++t) last = m.curve_count[t] > 0 ? t + 1 : last;
+  for (std::size_t t = 0; t < last; ++t) out << (t ? "," : "") << json_number(m.curve(t));
   out << "]}";
 }
 
@@ -327,11 +329,12 @@ std::vector<std::string> write_plots(const std::string& dir, const EvalResult& r
         s.y.push_back(mr.metrics.curve(t));
         last = std::max(last, t + 1);
       }
+      s.markers = s.x.size() <= 40;  // a long curve reads better as a line
       chart.series.push_back(std::move(s));
     }
     chart.x_min = 1;
     chart.x_max = static_cast<double>(last);
-    chart.x_tick = last > 12 ? 2 : 1;
+    chart.x_tick = last > 100 ? 20 : last > 40 ? 10 : last > 12 ? 2 : 1;
     const std::string p = (fs::path(dir) / "task_accuracy_vs_steps.png").string();
     if (!tools::write_png(p, tools::draw(chart), error)) throw CorpusError(error);
     written.push_back(p);

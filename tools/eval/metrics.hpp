@@ -17,7 +17,8 @@
 namespace taskrec::eval {
 
 inline constexpr std::array<std::size_t, 5> kAccuracySteps = {1, 2, 3, 5, 10};
-inline constexpr std::size_t kCurveSteps = 25;  // task accuracy after t = 1..25 steps (the plot)
+// Task accuracy after t = 1..200 steps (the plot; EGTEA sessions have 152 steps on average).
+inline constexpr std::size_t kCurveSteps = 200;
 inline constexpr double kLogLossFloor = 1e-6;   // a probability below this counts as this in log loss
 
 // The expected top-k credit of `truth` (-1: not in the distribution, credit 0).
