@@ -29,7 +29,9 @@ add_library(taskrec_hal_fake STATIC
   fake/sim_kitchen.cpp
 )
 target_link_libraries(taskrec_hal_fake PUBLIC taskrec_hal_common)
-target_compile_options(taskrec_hal_fake PRIVATE -fno-exceptions)
+# The renderer never relies on errno from sqrt or on floating-point traps: without them sqrt is one
+# instruction and the per-pixel loops need no checks.
+target_compile_options(taskrec_hal_fake PRIVATE -fno-exceptions -fno-math-errno -fno-trapping-math)
 
 # The real Kinect v1 through libfreenect (tested in CTest through Debian's fakenect stand-in library).
 add_library(taskrec_hal_freenect STATIC

@@ -61,7 +61,7 @@ void Choreography::init(const Scenario& scenario, const KitchenLayout& layout, c
   layout_ = layout;
   body_ = body;
   for (std::size_t k = 0; k < kKitchenObjects; ++k) {
-    home_[k] = {kObjects[k].home_x, kObjects[k].home_y, layout.table_top_z + kObjects[k].half.z};
+    home_[k] = sim::object_home(k, layout);
   }
   const float y = layout.person_y - 0.10f;
   right_rest_ = {-body.shoulder_half_width - 0.05f, y, body.hip_z + 0.02f};
@@ -204,6 +204,7 @@ void Choreography::at(std::uint64_t frame, Pose& p, GroundTruth& truth) const {
     p.object_centre[o] = home_[o];
     p.object_axes[o] = Frame3{};
   }
+  p.held = held;
   if (held >= 0) {
     const auto h = static_cast<std::size_t>(held);
     const Vec3 offset = home_[h] - grasp_point(held);  // the grip, as taken

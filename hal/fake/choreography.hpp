@@ -16,6 +16,7 @@ struct Pose {
   Vec3 right_shoulder, left_shoulder, neck, hip, head;
   std::array<Vec3, kKitchenObjects> object_centre{};
   std::array<Frame3, kKitchenObjects> object_axes{};
+  int held = -1;  // the object in the right hand (away from its home), -1 none
 };
 
 class Choreography {

@@ -45,4 +45,9 @@ struct BodySpec {
   float arm_radius = 0.045f, hand_radius = 0.045f;
 };
 
+// Where object `k` rests on the table: its default place, standing on the top.
+inline Vec3 object_home(std::size_t k, const KitchenLayout& layout) {
+  return {kObjects[k].home_x, kObjects[k].home_y, layout.table_top_z + kObjects[k].half.z};
+}
+
 }  // namespace taskrec::hal::sim

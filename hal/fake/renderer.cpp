@@ -111,6 +111,32 @@ void Renderer::init(const KinectModel& model, const KitchenLayout& layout, const
     const float f = 0.35f + 0.65f * std::clamp(lambert, 0.0f, 1.0f);
     for (int c3 = 0; c3 < 3; ++c3) bg_rgb_[3 * k + static_cast<std::size_t>(c3)] = static_cast<std::uint8_t>(col[c3] * f);
   }
+  // The objects at home, baked into one background per object that may be in the hand.
+  const std::vector<float> room_z = bg_z_;
+  const std::vector<std::uint8_t> room_rgb = bg_rgb_;
+  bg_z_.assign(kPixels * (kKitchenObjects + 1), kFar);
+  bg_rgb_.assign(kPixels * 3 * (kKitchenObjects + 1), 0);
+  Pose home;
+  for (std::size_t o = 0; o < kKitchenObjects; ++o) home.object_centre[o] = object_home(o, layout);
+  for (std::size_t version = 0; version <= kKitchenObjects; ++version) {
+    z_ = room_z;
+    std::uint8_t* rgb = bg_rgb_.data() + version * kPixels * 3;
+    std::memcpy(rgb, room_rgb.data(), kPixels * 3);
+    for (std::size_t o = 0; o < kKitchenObjects; ++o) {
+      if (version != o + 1) draw_object(home, o, rgb);
+    }
+    std::memcpy(bg_z_.data() + version * kPixels, z_.data(), kPixels * sizeof(float));
+  }
+}
+
+void Renderer::draw_object(const Pose& p, std::size_t o, std::uint8_t* rgb) {
+  Shape s;
+  s.kind = kObjects[o].kind;
+  s.centre = p.object_centre[o];
+  s.axes = p.object_axes[o];
+  s.half = kObjects[o].half;
+  std::memcpy(s.rgb, kObjects[o].rgb, 3);
+  draw(s, rgb);
 }
 
 void Renderer::shade(const Shape& s, Vec3 n, std::size_t k, std::uint8_t* rgb) const {
@@ -123,7 +149,7 @@ void Renderer::shade(const Shape& s, Vec3 n, std::size_t k, std::uint8_t* rgb) c
 
 void Renderer::draw(const Shape& s, std::uint8_t* rgb) {
   // The pixels the shape can cover: for a capsule the box of its two projected ends widened by its
-  // projected radius (tight for long limbs); otherwise the projected square of the bounding sphere.
+  // projected radius (tight for long limbs); otherwise the box of its eight projected corners.
   const auto& in = model_.rgb;
   const float fx = static_cast<float>(in.fx), fy = static_cast<float>(in.fy);
   const float pcx = static_cast<float>(in.cx), pcy = static_cast<float>(in.cy);
@@ -139,14 +165,19 @@ void Renderer::draw(const Shape& s, std::uint8_t* rgb) {
     umin = std::min(ua, ub) - pr, umax = std::max(ua, ub) + pr;
     vmin = std::min(va, vb) - pr, vmax = std::max(va, vb) + pr;
   } else {
-    const Vec3 c = to_camera(s.bound_centre());
-    const float r = s.bound_radius();
-    if (c.z - r < 0.05f) return;
-    const float near = c.z - r, far = c.z + r;
-    umin = pcx + fx * std::min((c.x - r) / near, (c.x - r) / far);
-    umax = pcx + fx * std::max((c.x + r) / near, (c.x + r) / far);
-    vmin = pcy + fy * std::min((c.y - r) / near, (c.y - r) / far);
-    vmax = pcy + fy * std::max((c.y + r) / near, (c.y + r) / far);
+    // The eight corners of the shape's oriented box (boxes, cylinders and ellipsoids all fit in theirs).
+    umin = vmin = 1e9f;
+    umax = vmax = -1e9f;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 corner = s.centre + s.axes.ax * ((k & 1) ? s.half.x : -s.half.x) +
+                          s.axes.ay * ((k & 2) ? s.half.y : -s.half.y) + s.axes.az * ((k & 4) ? s.half.z : -s.half.z);
+      const Vec3 c = to_camera(corner);
+      if (c.z < 0.05f) return;
+      const float u = pcx + fx * c.x / c.z, v = pcy + fy * c.y / c.z;
+      umin = std::min(umin, u), umax = std::max(umax, u);
+      vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+    }
+    umin -= 1, vmin -= 1, umax += 1, vmax += 1;
   }
   const long u0 = std::max(0L, static_cast<long>(std::floor(umin)));
   const long u1 = std::min(static_cast<long>(kWidth) - 1, static_cast<long>(std::ceil(umax)));
@@ -167,17 +198,10 @@ void Renderer::draw(const Shape& s, std::uint8_t* rgb) {
 }
 
 std::uint32_t Renderer::render(const Pose& p, std::uint64_t frame, RgbdFrame& out) {
-  std::memcpy(z_.data(), bg_z_.data(), kPixels * sizeof(float));
-  std::memcpy(out.rgb, bg_rgb_.data(), kPixels * 3);
-  for (std::size_t o = 0; o < kKitchenObjects; ++o) {
-    Shape s;
-    s.kind = kObjects[o].kind;
-    s.centre = p.object_centre[o];
-    s.axes = p.object_axes[o];
-    s.half = kObjects[o].half;
-    std::memcpy(s.rgb, kObjects[o].rgb, 3);
-    draw(s, out.rgb);
-  }
+  const auto version = static_cast<std::size_t>(p.held + 1);
+  std::memcpy(z_.data(), bg_z_.data() + version * kPixels, kPixels * sizeof(float));
+  std::memcpy(out.rgb, bg_rgb_.data() + version * kPixels * 3, kPixels * 3);
+  if (p.held >= 0) draw_object(p, static_cast<std::size_t>(p.held), out.rgb);
   const auto capsule = [&](Vec3 a, Vec3 b, float r, std::uint8_t cr, std::uint8_t cg, std::uint8_t cb) {
     Shape s;
     s.kind = ShapeKind::kCapsule;
@@ -221,23 +245,27 @@ std::uint32_t Renderer::render(const Pose& p, std::uint64_t frame, RgbdFrame& ou
       const std::uint64_t r = rng.next();
       if (!(z < 100.0f)) {
         out.disparity[k] = kInvalidDisparity;
+        out.depth_mm[k] = 0;
         continue;
       }
       const float zr = u + 1 < kWidth ? z_[k + 1] : z, zd = v + 1 < kHeight ? z_[k + kWidth] : z;
       const bool on_edge = std::fabs(zr - z) > edge * z || std::fabs(zd - z) > edge * z;
       if (on_edge && static_cast<std::uint32_t>(r & 0xffff) < drop_threshold) {
         out.disparity[k] = kInvalidDisparity;
+        out.depth_mm[k] = 0;
         continue;
       }
       const float noisy = z + (a + b * z * z) * gauss_[(r >> 16) & (capacity::kNoiseTableSize - 1)];
       // The Kinect's curve inverted: raw = (1 / z - b) / a, rounded; outside the range reads nothing.
       const float raw = (1.0f / noisy - disp_b) * inv_disp_a + 0.5f;
-      out.disparity[k] = (noisy * 1000.0f < min_mm || noisy * 1000.0f > max_mm || raw < 0.0f || raw >= 2047.0f)
-                             ? kInvalidDisparity
-                             : static_cast<std::uint16_t>(raw);
+      const std::uint16_t d = (noisy * 1000.0f < min_mm || noisy * 1000.0f > max_mm || raw < 0.0f || raw >= 2047.0f)
+                                  ? kInvalidDisparity
+                                  : static_cast<std::uint16_t>(raw);
+      out.disparity[k] = d;
+      out.depth_mm[k] = table_.to_mm(d);  // the same table the replay converts with: identical millimetres
     }
   }
-  return convert_depth(table_, out.disparity, out.depth_mm);
+  return 0;  // the simulated sensor writes 11-bit values only (out-of-range values are injected faults)
 }
 
 }  // namespace taskrec::hal::sim

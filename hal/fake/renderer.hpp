@@ -1,7 +1,9 @@
 #pragma once
-// Renders the kitchen as a Kinect sees it, at 640x480 from the colour camera's intrinsics: the static room
-// (floor, wall, table) once at init(), then per frame the objects and the person's capsules over it, each
-// shape only inside its projected bounding square, then the sensor model: edge dropouts, depth noise
+// Renders the kitchen as a Kinect sees it, at 640x480 from the colour camera's intrinsics. What does not
+// move is rendered once at init(): the room (floor, wall, table) with the objects at home, in one version
+// for each object that may be in the hand (that one left out). Per frame: that background, the object in
+// the hand and the person's capsules over it (each shape only inside its projected box), then the sensor
+// model: edge dropouts, depth noise
 // sigma = a + b z^2, and quantisation to 11-bit disparity through the Kinect's curve. No allocation in
 // render(); deterministic for a seed and frame number.
 #include <array>
@@ -25,6 +27,7 @@ class Renderer {
 
  private:
   void draw(const Shape& s, std::uint8_t* rgb);
+  void draw_object(const Pose& pose, std::size_t k, std::uint8_t* rgb);
   void shade(const Shape& s, Vec3 normal, std::size_t pixel, std::uint8_t* rgb) const;
 
   KinectModel model_;
@@ -35,6 +38,7 @@ class Renderer {
   Vec3 cx_, cy_, cz_;           // camera axes in the world
   std::vector<Vec3> ray_;       // per pixel, world direction with unit optical-axis component
   std::vector<float> inv_ray_length_;
+  // Backgrounds: version h + 1 has every object at home but object h (version 0: all of them).
   std::vector<float> bg_z_, z_;
   std::vector<std::uint8_t> bg_rgb_;
   std::array<float, capacity::kNoiseTableSize> gauss_{};
