@@ -31,3 +31,9 @@ add_executable(taskrec-bench bench/bench_main.cpp bench/bench_dbn.cpp bench/benc
   ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
 target_compile_definitions(taskrec-bench PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 target_link_libraries(taskrec-bench PRIVATE taskrec_tooling taskrec_loop taskrec_hal_fake taskrec_hal_replay)
+
+# taskrec-sim-snapshot: pictures of the simulated kitchen (docs/hal.md).
+add_executable(taskrec-sim-snapshot sim/snapshot_main.cpp)
+target_include_directories(taskrec-sim-snapshot PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(taskrec-sim-snapshot PRIVATE taskrec_runtime_io taskrec_hal_fake ${OpenCV_LIBS})
+target_compile_definitions(taskrec-sim-snapshot PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")

@@ -31,7 +31,7 @@ struct KitchenLayout {
   float wall_y = 3.2f;                             // the back wall
   float person_y = 1.72f;                          // the person stands behind the table, facing the camera
   Vec3 camera{0.0f, 0.0f, 1.45f};                  // the Kinect, on a tripod in front of the table
-  float camera_pitch_rad = 0.36f;                  // about 20.6 degrees down
+  float camera_pitch_rad = 0.30f;                  // about 17 degrees down: the table and the whole person
 };
 
 // The person: capsules and spheres, sizes of an adult of 1.75 m.
