@@ -28,7 +28,7 @@ const std::string kHead = "sequence,task,group,action,object\n";
 
 }  // namespace
 
-TEST_CASE("corpus: rows become sequences; adjacent identical steps merge; the end marker and empty sequences") {
+TEST_CASE("corpus: rows become sequences, adjacent identical steps merge, the end marker and empty sequences") {
   const Corpus c = read(kHead +
                         "s1,tea,p1,take,cup\n"
                         "s1,tea,p1,take,cup\n"      // merges into the step before
