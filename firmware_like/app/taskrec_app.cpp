@@ -109,7 +109,7 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
 }
 
 void summary(std::ostream& s, const AppOptions& o, const std::string& source, const loop::Runtime& rt,
-             double wall_s) {
+             std::int64_t period_us, double wall_s) {
   s << "taskrec: " << o.hal << " " << source << "\n";
   s << "  frames " << rt.frames() << " of " << rt.cycles() << " cycles, " << rt.faults_total() << " faults";
   bool first = true;
@@ -122,7 +122,7 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
   s << (first ? "" : ")") << ", " << rt.overruns_total() << " overruns, " << rt.events_written() << " events\n";
   const auto& c = rt.cycle_timing();
   s << "  cycle p50 " << c.percentile(0.5) << " us, p99 " << c.percentile(0.99) << " us, max " << std::fixed
-    << std::setprecision(0) << c.max_us() << " us of " << 33333 << " us; allocations after start: ";
+    << std::setprecision(0) << c.max_us() << " us of a " << period_us << " us period; allocations after start: ";
   if (rt.allocations_after_start() >= 0) s << rt.allocations_after_start() << "\n";
   else s << "not counted\n";
   s.unsetf(std::ios::fixed);
@@ -265,7 +265,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   runtime.finish(wall);
   recorder.close();
-  if (!o.quiet) summary(o.events == "-" ? err : out, o, source, runtime, wall);
+  if (!o.quiet) summary(o.events == "-" ? err : out, o, source, runtime, config.frame_period_us, wall);
   if (runtime.fault_count(loop::Fault::kEventLost) > 0 && !o.events.empty()) {
     err << "taskrec: " << runtime.fault_count(loop::Fault::kEventLost) << " events could not be written to "
         << o.events << "\n";
