@@ -3,7 +3,9 @@
 #include <chrono>
 
 #include "test_util.hpp"
+#include "firmware_like/io/model_config.hpp"
 #include "tools/common/json_reader.hpp"
+#include "tools/corpus/corpus_model.hpp"
 
 using taskrec::test::run;
 using taskrec::test::Scratch;
@@ -45,6 +47,30 @@ TEST_CASE("taskrec-dbn train: a corpus becomes a model file that filter and pred
   const auto p = run({"predict", "--model", s.path("m.yaml"), "--input", "-", "--steps", "2"}, "take x\n");
   REQUIRE_MESSAGE(p.status == 0, p.err);
   CHECK(p.out.find("\"type\":\"prediction\"") != std::string::npos);
+  // The model file loads into the same model that training from the corpus builds in memory.
+  taskrec::io::ModelConfig loaded;
+  std::string error;
+  REQUIRE_MESSAGE(taskrec::io::load_model_config(s.path("m.yaml"), loaded, error), error);
+  taskrec::corpus::TrainSettings settings;
+  settings.learn.alpha = 0.01;
+  const auto direct = taskrec::corpus::train_model(taskrec::corpus::read_corpus_file(corpus), settings);
+  const auto& a = loaded.model;
+  const auto& b = direct.model;
+  REQUIRE(a.subtasks() == b.subtasks());
+  REQUIRE(a.tasks() == b.tasks());
+  CHECK(a.action_names == b.action_names);
+  CHECK(a.object_names == b.object_names);
+  for (std::size_t i = 0; i < a.tasks(); ++i) {
+    CHECK(a.task_prior[i] == doctest::Approx(b.task_prior[i]).epsilon(1e-12));
+    for (std::size_t x = 0; x < a.subtasks(); ++x) {
+      for (std::size_t y = 0; y < a.subtasks(); ++y) {
+        CHECK(a.subtask_transition(i, x, y) == doctest::Approx(b.subtask_transition(i, x, y)).epsilon(1e-6));
+      }
+      for (std::size_t j = 0; j < a.tasks(); ++j) {
+        CHECK(a.task_transition(i, x, j) == doctest::Approx(b.task_transition(i, x, j)).epsilon(1e-12));
+      }
+    }
+  }
 }
 
 TEST_CASE("taskrec-dbn eval --train --test --json: the schema and the hand-computed values") {
