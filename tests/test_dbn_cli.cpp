@@ -86,7 +86,7 @@ TEST_CASE("filter: one step event per observation, in the documented schema") {
   CHECK(first.at("object").is_string());
 }
 
-TEST_CASE("filter: the segmentation rule skips a repeated pair; soft evidence and unknown labels") {
+TEST_CASE("filter: the segmentation rule skips a repeated pair, soft evidence and unknown labels") {
   const Run r = run({"filter", "--model", kModel, "--engine", "bk"},
                     "take cup\n\n# a comment\ntake cup\n"
                     "{\"action\":{\"release\":0.8,\"take\":0.2},\"object\":{\"cup\":0.6,\"boiler\":0.4}}\n"

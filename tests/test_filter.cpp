@@ -86,7 +86,7 @@ TEST_CASE("exact filter equals enumeration of the unrolled network to 1e-12, den
   }
 }
 
-TEST_CASE("Boyen-Koller: exact in slice 1 and for a single task; its error against exact is reported") {
+TEST_CASE("Boyen-Koller: exact in slice 1 and for a single task, its error against exact is reported") {
   constexpr std::size_t kSlices = 5;
   double worst_task = 0.0, worst_subtask = 0.0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
