@@ -13,6 +13,11 @@ model:
   # per task are all the evidence there is and the paper's figures show near-certain predictions
   # (take knife at 99 % after release apple). docs/dbn.md lists the paper's results against alpha.
   alpha: 0.001
+  # task_switching: how P(T_t | T_{t-1}, S_t) is learned. per_subtask: counted per (task, subtask), the
+  # paper's CPT; a (task, subtask) pair training never showed is uniform over the tasks. pooled: one
+  # switching probability for all, counted over every transition (training never switches, so it is
+  # alpha / (transitions + 2 alpha)); better on long real sessions (docs/real-data.md).
+  task_switching: per_subtask
   # storage: dense | sparse | auto (auto: sparse unless at least half of all transitions are listed).
   storage: auto
   # Observation channels P(O | S) and P(A | S): the classifier reports the true label with probability

@@ -103,3 +103,22 @@ TEST_CASE("learn_label_channel: the confusion matrix of labelled classifier outp
   CHECK(out[2] == Approx(0.5));
   CHECK(learn_label_channel(3, std::vector<LabelledOutput>{{3, 0}}, 1.0, ch) == Status::kInvalidArgument);
 }
+
+TEST_CASE("learn_by_counting: pooled task switching ties every task row to one counted rate") {
+  // The same three sequences: five transitions (t >= 2: 1-2, 2-0; 1-0; 2-1, 1-0), none switching;
+  // alpha = 0.5: sigma = 0.5 / (5 + 1) = 1/12, so P(stay) = 11/12 and the |T| - 1 = 1 other task 1/12.
+  const std::vector<TrainingSequence> seqs = {{0, {1, 2, 0}}, {0, {1, 0}}, {1, {2, 1, 0}}};
+  TaskModel m = vocabulary();
+  LearnOptions o;
+  o.alpha = 0.5;
+  o.task_switching = TaskSwitching::kPooled;
+  std::string detail;
+  REQUIRE(learn_by_counting(seqs, o, m, &detail) == Status::kOk);
+  for (std::size_t s2 = 0; s2 < 3; ++s2)
+    for (std::size_t i = 0; i < 2; ++i) {
+      CHECK(m.task_transition(i, s2, i) == Approx(11.0 / 12.0));
+      CHECK(m.task_transition(i, s2, 1 - i) == Approx(1.0 / 12.0));
+    }
+  // The subtask tables are the same as with per-subtask switching.
+  CHECK(m.subtask_transition(0, 1, 2) == Approx(1.5 / 3.5));
+}

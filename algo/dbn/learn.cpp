@@ -68,10 +68,21 @@ Status learn_by_counting(std::span<const TrainingSequence> sequences, const Lear
   // Every counted task transition stays in its task (one task per sequence): its mass is task_stay.
   m.task_background.assign(S * T, 0.0);
   m.task_stay.assign(S * T, 0.0);
-  for (std::size_t k = 0; k < S * T; ++k) {
-    const double denom = n_into[k] + a * static_cast<double>(T);
-    m.task_background[k] = a / denom;
-    m.task_stay[k] = n_into[k] / denom;
+  if (options.task_switching == TaskSwitching::kPooled) {
+    double transitions = 0.0;
+    for (double n : n_into) transitions += n;
+    const double sigma = T > 1 ? a / (transitions + 2.0 * a) : 0.0;  // no switch is ever counted
+    const double other = T > 1 ? sigma / static_cast<double>(T - 1) : 0.0;
+    for (std::size_t k = 0; k < S * T; ++k) {
+      m.task_background[k] = other;                         // every j, the stay included ...
+      m.task_stay[k] = 1.0 - sigma - other;                 // ... so staying adds the rest
+    }
+  } else {
+    for (std::size_t k = 0; k < S * T; ++k) {
+      const double denom = n_into[k] + a * static_cast<double>(T);
+      m.task_background[k] = a / denom;
+      m.task_stay[k] = n_into[k] / denom;
+    }
   }
   m.task_entry_begin.assign(S + 1, 0);
   m.task_entry_from.clear();

@@ -7,6 +7,13 @@
 //   P(T_t = j | T_{t-1} = i, S_t = s2)     = (n(i, s2, j) + a) / (n(i, s2) + a|T|)     t >= 2
 // A training sequence has one task throughout (the paper's assumption that the task does not change),
 // so n(i, s2, j) counts only j = i; the model still carries the smoothed switching mass.
+//
+// TaskSwitching::kPooled ties the task transition's parameters instead: one switching probability for
+// every (task, subtask), counted over all transitions,
+//   sigma = (n_switch + a) / (n_transitions + 2a),  P(T_t = j | T_{t-1} = i, S_t) = (1 - sigma) [j = i]
+//                                                                                  + sigma / (|T| - 1) [j != i]
+// The per-subtask count gives P(T_t | T_{t-1} = i, S_t) = 1/|T| wherever task i never showed S_t, so a
+// filter on long real sessions re-draws the task at every step training did not show (docs/real-data.md).
 // The smoothing mass is the background of the sparse storage; the counts are its listed entries.
 #include <cstdint>
 #include <span>
@@ -22,8 +29,11 @@ struct TrainingSequence {
   std::vector<std::uint32_t> subtasks;  // subtask indices in time order, normally ending with `nothing`
 };
 
+enum class TaskSwitching : unsigned char { kPerSubtask, kPooled };
+
 struct LearnOptions {
   double alpha = 0.001;           // add-alpha smoothing of every table, > 0
+  TaskSwitching task_switching = TaskSwitching::kPerSubtask;
   double object_confusion = 0.01;  // default observation channels (see LabelChannel)
   double action_confusion = 0.01;
 };

@@ -120,6 +120,11 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   if (!optional_number(c, model, "alpha", 1e-300, 1e6, out.learn.alpha)) return false;
   if (!optional_number(c, model, "object_confusion", 0.0, 0.999999, out.learn.object_confusion)) return false;
   if (!optional_number(c, model, "action_confusion", 0.0, 0.999999, out.learn.action_confusion)) return false;
+  if (const YamlNode* ts = model ? model->find("task_switching") : nullptr) {
+    if (ts->scalar == "per_subtask") out.learn.task_switching = dbn::TaskSwitching::kPerSubtask;
+    else if (ts->scalar == "pooled") out.learn.task_switching = dbn::TaskSwitching::kPooled;
+    else return c.fail(ts->line, "`task_switching` is per_subtask or pooled, found `" + ts->scalar + "`");
+  }
   if (const YamlNode* st = model ? model->find("storage") : nullptr) {
     if (st->scalar == "auto") out.storage = StorageSetting::kAuto;
     else if (st->scalar == "dense") out.storage = StorageSetting::kDense;
@@ -278,7 +283,8 @@ std::string model_to_yaml(const ModelConfig& cfg) {
   os << "model:\n  alpha: " << cfg.learn.alpha << "\n  storage: "
      << (cfg.storage == StorageSetting::kAuto ? "auto" : cfg.storage == StorageSetting::kDense ? "dense" : "sparse")
      << "\n  object_confusion: " << cfg.learn.object_confusion << "\n  action_confusion: "
-     << cfg.learn.action_confusion << "\n";
+     << cfg.learn.action_confusion << "\n  task_switching: "
+     << (cfg.learn.task_switching == dbn::TaskSwitching::kPooled ? "pooled" : "per_subtask") << "\n";
   for (const auto* outputs : {&cfg.object_outputs, &cfg.action_outputs}) {
     if (outputs->empty()) continue;
     os << (outputs == &cfg.object_outputs ? "  object_outputs: [" : "  action_outputs: [");

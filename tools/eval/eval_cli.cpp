@@ -91,6 +91,12 @@ corpus::TrainSettings settings(const Options& o) {
     else if (o.get("--engine") == "bk") s.recognition.engine = dbn::Engine::kBoyenKoller;
     else throw UsageError("`--engine` is exact or bk, found `" + o.get("--engine") + "`");
   }
+  if (o.has("--task-switching")) {
+    const std::string& v = o.get("--task-switching");
+    if (v == "per_subtask") s.learn.task_switching = dbn::TaskSwitching::kPerSubtask;
+    else if (v == "pooled") s.learn.task_switching = dbn::TaskSwitching::kPooled;
+    else throw UsageError("`--task-switching` is per_subtask or pooled, found `" + v + "`");
+  }
   if (o.has("--storage")) {
     const std::string& v = o.get("--storage");
     if (v == "auto") s.storage = io::StorageSetting::kAuto;
@@ -121,7 +127,7 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
 }
 
 int run_train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const Options o = parse(args, {"--corpus", "--out", "--alpha", "--confusion", "--engine", "--storage", "--threshold"}, 0);
+  const Options o = parse(args, {"--corpus", "--out", "--alpha", "--confusion", "--engine", "--storage", "--threshold", "--task-switching"}, 0);
   if (!o.has("--corpus")) throw UsageError("--corpus FILE.csv is required");
   if (!o.has("--out")) throw UsageError("--out MODEL is required");
   const corpus::Corpus c = corpus::read_corpus_file(o.get("--corpus"));
@@ -140,7 +146,8 @@ int run_train(const std::vector<std::string>& args, std::ostream& out, std::ostr
 int run_eval_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const Options o = parse(args,
                           {"--train", "--test", "--corpus", "--folds", "--group-by", "--splits", "--alpha",
-                           "--confusion", "--threshold", "--noise", "--seed", "--json", "--plots", "--title", "--switch"},
+                           "--confusion", "--threshold", "--noise", "--seed", "--json", "--plots", "--title", "--switch",
+                           "--task-switching"},
                           0);
   eval::EvalOptions opt;
   opt.train = settings(o);
