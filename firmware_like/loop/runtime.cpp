@@ -72,6 +72,13 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
     if (fn == &Runtime::stage_frame_event) enabled = config.frame_event_every > 0;
     st.report.enabled = enabled;
   }
+  bool grabs = false;
+  for (std::size_t k = 0; k < stage_count_; ++k) grabs = grabs || (stages_[k].fn == &Runtime::stage_grab && stages_[k].report.enabled);
+  if (!grabs && options.max_cycles == 0) {
+    error = std::string(config.path).append(": the stage table has no `grab` stage with a camera, so no stream can "
+                                            "end the loop: give a number of cycles (--frames N)");
+    return false;
+  }
   cycle_timing_.allocate(static_cast<std::uint32_t>(config.frame_period_us));
   buffers_.allocate();
   frame_ = buffers_.view();

@@ -177,6 +177,14 @@ TEST_CASE("the stage table comes from the config: dividers, unknown stages refus
     CHECK(std::string(rt.stage(2).name) == "skeleton");
     CHECK(rt.stage(2).timing.count() == 3);
   }
+  {
+    auto no_grab = config;
+    no_grab.stages.erase(no_grab.stages.begin());
+    loop::RuntimeOptions forever;
+    loop::Runtime rt;
+    CHECK_FALSE(rt.init(no_grab, &testing::kitchen_model(), set, forever, error));
+    CHECK(error.find("the stage table has no `grab` stage with a camera") != std::string::npos);
+  }
   config.stages[1].name = "segment_objects";
   loop::Runtime rt;
   CHECK_FALSE(rt.init(config, &testing::kitchen_model(), set, ro, error));
