@@ -133,3 +133,28 @@ TEST_CASE("a Kinect that vanishes mid-stream: frames, then counted faults and re
   CHECK(sink.text().find("Kinect 0 lost (freenect_process_events returned -1); reconnecting every 2 grabs") !=
         std::string::npos);
 }
+
+TEST_CASE("a Kinect stream that stalls: the late frame is reported as a gap with the frames lost") {
+  if (!fakenect_loaded()) return;
+  TempDir dir("fakenect-stall");
+  // fakenect replays the recorded gaps in real time: 400 ms of silence before frame 2.
+  testing::record_sim(dir.str(), 4, false, 1000000, 2, 400000);
+  ::setenv("FAKENECT_PATH", dir.str().c_str(), 1);
+  const auto config = testing::default_config();
+  hal::MonotonicClock clock;
+  hal::FreenectCamera kinect(config.kinect, hal::FreenectSettings{}, clock);
+  REQUIRE(kinect.open() == hal::HalStatus::kOk);
+  testing::CameraRun run(kinect, 4);
+  testing::check_seq(run.sink.text());
+  CHECK(run.rt.frames() == 4);
+  // The stall: frame 2 about 433 ms after frame 1, about 12 frames lost. (fakenect paces in real time, so
+  // a loaded machine can add a small gap elsewhere; the stall must be there, once, and named.)
+  CHECK(run.rt.fault_count(loop::Fault::kFrameGap) >= 1);
+  const std::string text = run.sink.text();
+  const auto at = text.find("\"message\":\"frame 2: ");
+  REQUIRE(at != std::string::npos);
+  const auto end = text.find('\n', at);
+  const std::string message = text.substr(at, end - at);
+  CHECK_MESSAGE((message.find("about 12 frames lost") != std::string::npos ||
+                 message.find("about 13 frames lost") != std::string::npos), message);
+}

@@ -98,8 +98,9 @@ inline LoopRun run_replay(const std::string& dir, std::size_t (*allocations)() =
 
 // Records `frames` frames of the short scenario into `dir`, its times shifted by `time_offset_us`
 // (fakenect paces from the recorded times and ignores a gap that starts at time zero).
+// A stall of `stall_us` before frame `stall_at` when stall_us > 0.
 inline void record_sim(const std::string& dir, std::size_t frames, bool with_streams,
-                       std::int64_t time_offset_us = 0) {
+                       std::int64_t time_offset_us = 0, std::size_t stall_at = 0, std::int64_t stall_us = 0) {
   const auto config = default_config();
   const auto scenario = short_scenario();
   hal::VirtualClock clock;
@@ -120,7 +121,7 @@ inline void record_sim(const std::string& dir, std::size_t frames, bool with_str
     hal::GroundTruth g;
     REQUIRE(sim.read(f.number, sk) == hal::HalStatus::kOk);
     REQUIRE(sim.truth(f.number, g) == hal::HalStatus::kOk);
-    f.time_us += time_offset_us;
+    f.time_us += time_offset_us + (stall_us > 0 && k >= stall_at ? stall_us : 0);
     REQUIRE_MESSAGE(writer.write(f, with_streams ? &sk : nullptr, with_streams ? &g : nullptr) == hal::HalStatus::kOk,
                     writer.last_error());
   }
