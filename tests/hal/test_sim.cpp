@@ -44,7 +44,7 @@ std::size_t pixel_of(const Sim& s, hal::sim::Vec3 w) {
 
 }  // namespace
 
-TEST_CASE("the same seed gives the same frames byte for byte; another seed other noise") {
+TEST_CASE("the same seed gives the same frames byte for byte, another seed other noise") {
   Sim a(testing::short_scenario()), b(testing::short_scenario());
   auto other = testing::short_scenario();
   other.seed = 99;
@@ -175,7 +175,7 @@ TEST_CASE("every gesture of the paper is performed, with the hand it uses") {
   }
 }
 
-TEST_CASE("scenario files: the four in config/scenarios load; errors name the file and line") {
+TEST_CASE("scenario files: the four in config/scenarios load, and errors name the file and line") {
   for (const char* name : {"prepare_tea_1", "prepare_tea_2", "prepare_food", "prepare_coffee_milk"}) {
     hal::sim::Scenario s;
     std::string error;
