@@ -36,6 +36,7 @@ class FreenectCamera final : public RgbdCamera {
   const char* last_error() const override { return error_; }
   const char* name() const override { return "kinect"; }
 
+  // Connection attempts, the first open() included.
   std::uint64_t reconnect_attempts() const { return reconnects_; }
   bool connected() const { return device_ != nullptr; }
 
