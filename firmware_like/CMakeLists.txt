@@ -21,7 +21,7 @@ add_library(taskrec_runtime_io STATIC
   io/runtime_config.cpp
   io/scenario_config.cpp
 )
-target_link_libraries(taskrec_runtime_io PUBLIC taskrec_io taskrec_hal_common)
+target_link_libraries(taskrec_runtime_io PUBLIC taskrec_io taskrec_hal_common taskrec_hal_fake)
 target_compile_options(taskrec_runtime_io PRIVATE -fno-exceptions)
 
 # The loop: stage table, timing, faults, events. No allocation after start(), no exceptions.
