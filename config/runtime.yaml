@@ -58,6 +58,12 @@ kinect:
   rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]
   translation_m: [-0.025, 0.0, 0.0]
 
+# The simulated Kinect (--hal sim) in the kitchen's world frame: x to the camera's right, y away from it
+# towards the table (0.95-1.55 m) and the person (1.72 m), z up (the counter top is at 0.90 m).
+sim:
+  camera_position_m: [0.0, 0.0, 1.45]   # metres; y below 0.65 (in front of the table). Default [0, 0, 1.45]
+  camera_pitch_deg: 17.19               # degrees down from horizontal, [-80, 80]. Default 17.19 (0.30 rad)
+
 # The real Kinect through libfreenect (--hal kinect). Two Kinects (issue 6) will each get a section.
 freenect:
   device_index: 0            # libfreenect's index of the device, [0, 15], default 0

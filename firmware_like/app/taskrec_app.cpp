@@ -186,7 +186,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       err << "taskrec: " << error << "\n";
       return 2;
     }
-    sim = std::make_unique<hal::SimKitchen>(scenario, config.kinect, *clock, config.frame_period_us);
+    sim = std::make_unique<hal::SimKitchen>(scenario, config.kinect, *clock, config.frame_period_us, config.sim);
     if (sim->open() != hal::HalStatus::kOk) {
       err << "taskrec: " << sim->last_error() << "\n";
       return 2;

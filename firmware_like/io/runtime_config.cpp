@@ -35,7 +35,7 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
   out = RuntimeConfig{};
   out.path = path;
   const std::string base = folder_of(path);
-  if (!f.mapping(root, "runtime config", {"loop", "kinect", "freenect", "model", "scenario"})) return false;
+  if (!f.mapping(root, "runtime config", {"loop", "kinect", "freenect", "sim", "model", "scenario"})) return false;
   std::string model = "kitchen.yaml", scenario = "scenarios/prepare_tea_2.yaml";
   if (!f.text(&root, "model", model) || !f.text(&root, "scenario", scenario)) return false;
   out.model = resolve(base, model);
@@ -81,6 +81,19 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
     if (m.min_depth_mm >= m.max_depth_mm) return f.fail(k->line, "`min_depth_mm` must be below `max_depth_mm`");
     for (int i = 0; i < 9; ++i) m.rotation[static_cast<std::size_t>(i)] = rot[i];
     for (int i = 0; i < 3; ++i) m.translation[static_cast<std::size_t>(i)] = tr[i];
+  }
+  if (const YamlNode* sim = root.find("sim")) {
+    double position[3] = {out.sim.camera.x, out.sim.camera.y, out.sim.camera.z};
+    double pitch_deg = out.sim.camera_pitch_rad * 180.0 / 3.14159265358979;
+    if (!f.mapping(*sim, "sim", {"camera_position_m", "camera_pitch_deg"}) ||
+        !f.numbers(sim, "camera_position_m", 3, position) || !f.number(sim, "camera_pitch_deg", -80, 80, pitch_deg)) {
+      return false;
+    }
+    if (position[1] > out.sim.table_y0 - 0.3) {
+      return f.fail(sim->line, "`camera_position_m` must stand at least 0.3 m in front of the table (y < 0.65)");
+    }
+    out.sim.camera = {static_cast<float>(position[0]), static_cast<float>(position[1]), static_cast<float>(position[2])};
+    out.sim.camera_pitch_rad = static_cast<float>(pitch_deg * 3.14159265358979 / 180.0);
   }
   if (const YamlNode* fr = root.find("freenect")) {
     if (!f.mapping(*fr, "freenect", {"device_index", "reconnect_every"}) ||

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hal/common/kinect_model.hpp"
+#include "hal/fake/kitchen.hpp"
 
 namespace taskrec::io {
 
@@ -24,6 +25,7 @@ struct RuntimeConfig {
   std::uint32_t frame_event_every = 1;   // a `frame` event every N frames; 0: none
   std::vector<StageSetting> stages;
   hal::KinectModel kinect;
+  hal::sim::KitchenLayout sim;           // the simulated Kinect's pose in the kitchen
   int device_index = 0;                  // libfreenect's device index of the Kinect
   std::uint32_t reconnect_every = 30;    // cycles between reconnection attempts of a lost device
   std::string model;                     // the task model, relative paths from the config's folder

@@ -8,8 +8,8 @@
 namespace taskrec::hal {
 
 SimKitchen::SimKitchen(const sim::Scenario& scenario, const KinectModel& model, const Clock& clock,
-                       std::int64_t period_us)
-    : scenario_(scenario), model_(model), clock_(clock), period_us_(period_us) {}
+                       std::int64_t period_us, const sim::KitchenLayout& layout)
+    : scenario_(scenario), model_(model), clock_(clock), period_us_(period_us), layout_(layout) {}
 
 HalStatus SimKitchen::open() {
   if (scenario_.steps == 0) {

@@ -19,7 +19,9 @@ namespace taskrec::hal {
 
 class SimKitchen final : public RgbdCamera, public SkeletonSource, public GroundTruthSource {
  public:
-  SimKitchen(const sim::Scenario& scenario, const KinectModel& model, const Clock& clock, std::int64_t period_us);
+  // `layout` places the table and the simulated Kinect (config/runtime.yaml `sim:`).
+  SimKitchen(const sim::Scenario& scenario, const KinectModel& model, const Clock& clock, std::int64_t period_us,
+             const sim::KitchenLayout& layout = sim::KitchenLayout{});
 
   HalStatus open() override;
   HalStatus grab(RgbdFrame& frame) override;

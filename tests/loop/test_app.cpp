@@ -48,6 +48,11 @@ TEST_CASE("taskrec: a bad config or scenario names its file and line") {
   CHECK(run({"--config", dir / "runtime.yaml"}, out, err) == 2);
   CHECK(err.find(dir / "runtime.yaml") != std::string::npos);
   CHECK(err.find("`frame_period_us` must be an integer, found `fast`") != std::string::npos);
+  std::string inside = cfg;
+  inside.replace(inside.find("camera_position_m: [0.0, 0.0, 1.45]"), 35, "camera_position_m: [0.0, 1.2, 1.45]");
+  std::ofstream(dir / "inside.yaml") << inside;
+  CHECK(run({"--config", dir / "inside.yaml"}, out, err) == 2);
+  CHECK(err.find("must stand at least 0.3 m in front of the table") != std::string::npos);
   std::ofstream(dir / "s.yaml") << "name: s\nscript: [rest, take cup, take pear]\n";
   CHECK(run({"--scenario", dir / "s.yaml", "--fast"}, out, err) == 2);
   CHECK(err.find(dir / "s.yaml" + ":2: take while holding cup") != std::string::npos);

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   hal::VirtualClock clock;
-  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us);
+  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, config.sim);
   if (sim.open() != hal::HalStatus::kOk) {
     std::cerr << "taskrec-sim-snapshot: " << sim.last_error() << "\n";
     return 2;
