@@ -2,6 +2,7 @@
 # and by the tools; they allocate and return errors as values, and never run inside the loop.
 add_library(taskrec_io STATIC
   io/yaml_lite.cpp
+  io/yaml_fields.cpp
   io/model_config.cpp
 )
 target_include_directories(taskrec_io PUBLIC ${TASKREC_ROOT})
@@ -17,7 +18,6 @@ target_compile_options(taskrec_events PRIVATE -fno-exceptions)
 
 # Readers of the runtime configuration and the simulator's scenarios (start-up code).
 add_library(taskrec_runtime_io STATIC
-  io/yaml_fields.cpp
   io/runtime_config.cpp
   io/scenario_config.cpp
 )

@@ -198,3 +198,14 @@ TEST_CASE("model file: observation channels learned from labelled classifier out
   CHECK(error_for(kHead + "model:\n  action_outputs: [take]\nsequences:\n  - name: a\n    task: tea\n"
                           "    steps: [take cup]\n") == "5: `action_outputs` entries are `TRUE OBSERVED`, found `take`");
 }
+
+TEST_CASE("model file: a misspelt setting is refused, not silently left at its default") {
+  CHECK(error_for(kHead + "model:\n  alpah: 0.1\nsequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n") ==
+        "5: unknown key `alpah` in `model` (known: alpha, task_switching, storage, object_confusion, "
+        "action_confusion, object_outputs, action_outputs)");
+  CHECK(error_for(kHead + "recognition:\n  threshold: 0.7\nsequences:\n  - name: a\n    task: tea\n"
+                          "    steps: [take cup]\n")
+            .rfind("5: unknown key `threshold` in `recognition`", 0) == 0);
+  CHECK(error_for(kHead + "recognition:\n  prediction_steps: 2.5\nsequences:\n  - name: a\n    task: tea\n"
+                          "    steps: [take cup]\n") == "5: `prediction_steps` must be an integer, found `2.5`");
+}

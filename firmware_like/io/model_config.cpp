@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "algo/capacity.hpp"
+#include "firmware_like/io/yaml_fields.hpp"
 
 namespace taskrec::io {
 
@@ -43,40 +44,7 @@ bool parse_step_labels(const dbn::TaskModel& model, const std::string& step, lon
 
 namespace {
 
-struct Context {
-  const std::string& file;
-  std::string& error;
-  bool fail(int line, const std::string& what) {
-    error = file + ":" + std::to_string(line) + ": " + what;
-    return false;
-  }
-};
-
-bool read_number(Context& c, const YamlNode& node, const std::string& field, double lo, double hi, double& out) {
-  if (!node.is_scalar() || node.scalar.empty()) return c.fail(node.line, "`" + field + "` must be a number");
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(node.scalar.c_str(), &end);
-  if (errno != 0 || end == node.scalar.c_str() || *end != '\0') {
-    return c.fail(node.line, "`" + field + "` must be a number, found `" + node.scalar + "`");
-  }
-  if (!(v >= lo && v <= hi)) {
-    std::ostringstream os;
-    os << "`" << field << "` = " << node.scalar << " is outside [" << lo << ", " << hi << "]";
-    return c.fail(node.line, os.str());
-  }
-  out = v;
-  return true;
-}
-
-// Reads an optional number from a mapping into `out` (unchanged when absent).
-bool optional_number(Context& c, const YamlNode* map, const std::string& key, double lo, double hi, double& out) {
-  if (!map) return true;
-  const YamlNode* n = map->find(key);
-  return !n || read_number(c, *n, key, lo, hi, out);
-}
-
-bool read_names(Context& c, const YamlNode& root, const std::string& key, std::size_t capacity,
+bool read_names(YamlFields& c, const YamlNode& root, const std::string& key, std::size_t capacity,
                 std::vector<std::string>& names) {
   const YamlNode* n = root.find(key);
   if (!n) return c.fail(root.line, "missing field `" + key + "`");
@@ -104,7 +72,7 @@ bool read_names(Context& c, const YamlNode& root, const std::string& key, std::s
 }  // namespace
 
 bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig& out, std::string& error) {
-  Context c{file, error};
+  YamlFields c(file, error);
   out = ModelConfig{};
   out.path = file;
   if (!root.is_map()) return c.fail(root.line, "a model file is a mapping");
@@ -116,10 +84,14 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   if (!read_names(c, root, "tasks", capacity::kMaxTasks, m.task_names)) return false;
 
   const YamlNode* model = root.find("model");
-  if (model && !model->is_map()) return c.fail(model->line, "`model` must be a mapping");
-  if (!optional_number(c, model, "alpha", 1e-300, 1e6, out.learn.alpha)) return false;
-  if (!optional_number(c, model, "object_confusion", 0.0, 0.999999, out.learn.object_confusion)) return false;
-  if (!optional_number(c, model, "action_confusion", 0.0, 0.999999, out.learn.action_confusion)) return false;
+  if (model && !c.mapping(*model, "model",
+                          {"alpha", "task_switching", "storage", "object_confusion", "action_confusion",
+                           "object_outputs", "action_outputs"})) {
+    return false;
+  }
+  if (!c.number(model, "alpha", 1e-300, 1e6, out.learn.alpha)) return false;
+  if (!c.number(model, "object_confusion", 0.0, 0.999999, out.learn.object_confusion)) return false;
+  if (!c.number(model, "action_confusion", 0.0, 0.999999, out.learn.action_confusion)) return false;
   if (const YamlNode* ts = model ? model->find("task_switching") : nullptr) {
     if (ts->scalar == "per_subtask") out.learn.task_switching = dbn::TaskSwitching::kPerSubtask;
     else if (ts->scalar == "pooled") out.learn.task_switching = dbn::TaskSwitching::kPooled;
@@ -132,22 +104,24 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
     else return c.fail(st->line, "`storage` is auto, dense or sparse, found `" + st->scalar + "`");
   }
   const YamlNode* rec = root.find("recognition");
-  if (rec && !rec->is_map()) return c.fail(rec->line, "`recognition` must be a mapping");
+  if (rec && !c.mapping(*rec, "recognition",
+                        {"engine", "recognized_threshold", "report_threshold", "correction_floor", "evidence_floor",
+                         "prediction_steps"})) {
+    return false;
+  }
   auto& ro = out.recognition;
   if (const YamlNode* e = rec ? rec->find("engine") : nullptr) {
     if (e->scalar == "exact") ro.engine = dbn::Engine::kExact;
     else if (e->scalar == "bk") ro.engine = dbn::Engine::kBoyenKoller;
     else return c.fail(e->line, "`engine` is exact or bk, found `" + e->scalar + "`");
   }
-  if (!optional_number(c, rec, "recognized_threshold", 0.0, 1.0, ro.recognized_threshold)) return false;
-  if (!optional_number(c, rec, "report_threshold", 0.0, 1.0, ro.report_threshold)) return false;
-  if (!optional_number(c, rec, "correction_floor", 0.0, 1.0, ro.correction_floor)) return false;
-  if (!optional_number(c, rec, "evidence_floor", 1e-300, 1.0, ro.filter.evidence_floor)) return false;
-  double steps = static_cast<double>(out.prediction_steps);
-  if (!optional_number(c, rec, "prediction_steps", 1, static_cast<double>(capacity::kMaxPredictionSteps), steps)) {
+  if (!c.number(rec, "recognized_threshold", 0.0, 1.0, ro.recognized_threshold)) return false;
+  if (!c.number(rec, "report_threshold", 0.0, 1.0, ro.report_threshold)) return false;
+  if (!c.number(rec, "correction_floor", 0.0, 1.0, ro.correction_floor)) return false;
+  if (!c.number(rec, "evidence_floor", 1e-300, 1.0, ro.filter.evidence_floor)) return false;
+  if (!c.count(rec, "prediction_steps", 1, static_cast<long long>(capacity::kMaxPredictionSteps), out.prediction_steps)) {
     return false;
   }
-  out.prediction_steps = static_cast<std::size_t>(steps);
 
   // Subtasks: `nothing` first, then every (action, object) pair in order of first appearance.
   m.subtask_action = {0};

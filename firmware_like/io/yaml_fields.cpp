@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
 
 namespace taskrec::io {
 
@@ -36,8 +37,9 @@ bool YamlFields::number(const YamlNode& node, const std::string& field, double l
     return fail(node.line, "`" + field + "` must be a number, found `" + node.scalar + "`");
   }
   if (!(v >= lo && v <= hi)) {
-    return fail(node.line, "`" + field + "` = " + node.scalar + " is outside [" + std::to_string(lo) + ", " +
-                               std::to_string(hi) + "]");
+    std::ostringstream os;  // %g-like: 1e-300, 0.5, 1e+06
+    os << "`" << field << "` = " << node.scalar << " is outside [" << lo << ", " << hi << "]";
+    return fail(node.line, os.str());
   }
   out = v;
   return true;
