@@ -12,3 +12,24 @@ add_library(taskrec_algo STATIC
 target_include_directories(taskrec_algo PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_algo PUBLIC Eigen3::Eigen)
 target_compile_options(taskrec_algo PRIVATE -fno-exceptions)
+
+# algo/actions/: invariant motion features, gesture HMMs, the sliding-window recogniser and (load-time)
+# Baum-Welch training (issue 5).
+add_library(taskrec_actions STATIC
+  actions/features.cpp
+  actions/hmm.cpp
+  actions/recognizer.cpp
+  actions/train.cpp
+)
+target_include_directories(taskrec_actions PUBLIC ${TASKREC_ROOT})
+target_compile_options(taskrec_actions PRIVATE -fno-exceptions)
+
+# The objects module (issue 4): depth to points, voxel grid, table plane, clusters. Same rules as above.
+add_library(taskrec_objects STATIC
+  objects/depth_to_points.cpp
+  objects/segmenter.cpp
+  objects/plane_fit.cpp
+)
+target_include_directories(taskrec_objects PUBLIC ${TASKREC_ROOT})
+target_link_libraries(taskrec_objects PUBLIC Eigen3::Eigen)
+target_compile_options(taskrec_objects PRIVATE -fno-exceptions)

@@ -72,4 +72,45 @@ inline constexpr std::size_t kMaxInjectedFaults = 32;
 // repeating pattern, small enough to stay in L2 (32 KiB of floats).
 inline constexpr std::size_t kNoiseTableSize = 8192;
 
+// --- Gesture recognition (algo/actions/) -------------------------------------------------------------------
+// States of one left-to-right gesture HMM: 8 cover a gesture of 1-2 s at 30 Hz (4-8 frames a state);
+// 16 leaves room for longer gestures without making the O(states) forward step costly.
+inline constexpr std::size_t kMaxHmmStates = 16;
+// Features per frame: the 9 motion features of algo/actions/features.hpp (4 parts x 2, plus the torso),
+// with room for a second arm pair or extra parts.
+inline constexpr std::size_t kMaxFeatureDims = 16;
+// Gesture models of one recogniser: the paper has 8 gestures, MSRC-12 has 12.
+inline constexpr std::size_t kMaxGestures = 16;
+// States of the threshold (non-gesture) model: every state of every gesture model.
+inline constexpr std::size_t kMaxThresholdStates = kMaxGestures * kMaxHmmStates;
+// Frames of the sliding window: 4 s at 30 Hz, longer than one execution of any of the paper's gestures
+// or of MSRC-12's (a repetition takes about 1 to 3 s).
+inline constexpr std::size_t kMaxWindowFrames = 120;
+
+// --- Objects on the table (algo/objects/) -------------------------------------------------------------------
+// Occupied voxels of one frame. A 640x480 Kinect frame at 1 cm voxels fills at most about 180,000 (a wall
+// 4 m away: 7.6 mm per pixel, under two pixels per voxel); 2^18 covers that and 5 mm voxels on a table
+// scene. Points whose voxel does not fit are counted as dropped, never written past the end.
+inline constexpr std::size_t kMaxVoxels = std::size_t{1} << 18;
+// Slots of the voxel hash: twice the voxels, so open addressing stays at most half full.
+inline constexpr std::size_t kVoxelHashSlots = 2 * kMaxVoxels;
+// Voxels above the table plane that are clustered: the paper's ten objects at 1 m cover about 10,000 at
+// 1 cm; 2^16 leaves room for a chair or a person in the view. Further voxels are counted as dropped.
+inline constexpr std::size_t kMaxObjectVoxels = std::size_t{1} << 16;
+inline constexpr std::size_t kObjectHashSlots = 2 * kMaxObjectVoxels;
+// Clusters kept per frame, the largest first: the paper's table holds 10 objects; 64 leaves room for clutter.
+inline constexpr std::size_t kMaxClusters = 64;
+// Points a RANSAC plane hypothesis is scored on (an even subsample of the downsampled cloud): 4096 give the
+// inlier fraction to about 1 %, and 256 hypotheses then cost about 1 M point tests.
+inline constexpr std::size_t kRansacScoringPoints = 4096;
+// Upper bound of the configured RANSAC iterations: 1024 find a plane holding 20 % of the points with
+// probability 1 - (1 - 0.2^3)^1024 > 0.9997.
+inline constexpr std::size_t kMaxRansacIterations = 1024;
+// Cluster tolerance in voxels (tolerance / voxel size): at most 4, so that the forward neighbourhood of a
+// voxel has at most (9^3 - 1) / 2 = 364 cells.
+inline constexpr std::size_t kMaxToleranceVoxels = 4;
+inline constexpr std::size_t kNeighbourhoodSide = 2 * kMaxToleranceVoxels + 1;
+inline constexpr std::size_t kMaxNeighbourOffsets =
+    (kNeighbourhoodSide * kNeighbourhoodSide * kNeighbourhoodSide - 1) / 2;
+
 }  // namespace taskrec::capacity

@@ -33,3 +33,4 @@ add_subdirectory(corpus)
 # The HAL and loop tests (issue 3), each folder with its own executables.
 add_subdirectory(hal)
 add_subdirectory(loop)
+add_subdirectory(actions)

@@ -1,0 +1,101 @@
+#include "algo/actions/features.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace taskrec::actions {
+namespace {
+
+constexpr std::size_t idx(BodyJoint j) { return static_cast<std::size_t>(j); }
+
+Point3 sub(const Point3& a, const Point3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+double dot(const Point3& a, const Point3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
+Point3 cross(const Point3& a, const Point3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+bool usable(const BodyPose& p) {
+  for (std::size_t j = 0; j < kBodyJoints; ++j) {
+    if (!p.tracked[j]) return false;
+    const Point3& q = p.joint[j];
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) return false;
+  }
+  return true;
+}
+
+// The angle between two directions, robust near 0 and pi (atan2 of |a x b| and a.b); 0 for a zero vector.
+double rotation_angle(const Point3& a, const Point3& b) {
+  const double c = dot(a, b);
+  const double s = norm(cross(a, b));
+  if (s == 0.0 && c == 0.0) return 0.0;
+  return std::atan2(s, c);
+}
+
+// A body's scale below this many metres means a broken skeleton (a real forearm is about 0.25 m).
+constexpr double kMinBodyScale = 1e-6;
+
+}  // namespace
+
+double body_scale(const BodyPose& pose) {
+  if (!usable(pose)) return 0.0;
+  const Point3& t = pose.joint[idx(BodyJoint::kTorso)];
+  const double rf = norm(sub(pose.joint[idx(BodyJoint::kRightHand)], pose.joint[idx(BodyJoint::kRightElbow)]));
+  const double lf = norm(sub(pose.joint[idx(BodyJoint::kLeftHand)], pose.joint[idx(BodyJoint::kLeftElbow)]));
+  const double ru = norm(sub(pose.joint[idx(BodyJoint::kRightElbow)], t));
+  const double lu = norm(sub(pose.joint[idx(BodyJoint::kLeftElbow)], t));
+  return 0.25 * (rf + lf + ru + lu);
+}
+
+MotionFeatures motion_features(const BodyPose& previous, const BodyPose& current) {
+  MotionFeatures f;
+  if (!usable(previous) || !usable(current)) {
+    f.status = FeatureStatus::kMissingJoint;
+    return f;
+  }
+  // The scale of the two frames together: a uniform scaling multiplies both.
+  const double scale = 0.5 * (body_scale(previous) + body_scale(current));
+  if (!(scale > kMinBodyScale)) {
+    f.status = FeatureStatus::kDegenerateBody;
+    return f;
+  }
+  const Point3& t0 = previous.joint[idx(BodyJoint::kTorso)];
+  const Point3& t1 = current.joint[idx(BodyJoint::kTorso)];
+  struct Part {
+    BodyJoint joint;
+    BodyJoint bone_from;  // the bone whose rotation is the orientation feature: bone_from -> joint
+  };
+  constexpr Part kParts[4] = {{BodyJoint::kRightHand, BodyJoint::kRightElbow},
+                              {BodyJoint::kLeftHand, BodyJoint::kLeftElbow},
+                              {BodyJoint::kRightElbow, BodyJoint::kTorso},
+                              {BodyJoint::kLeftElbow, BodyJoint::kTorso}};
+  for (std::size_t k = 0; k < 4; ++k) {
+    const Point3& p0 = previous.joint[idx(kParts[k].joint)];
+    const Point3& p1 = current.joint[idx(kParts[k].joint)];
+    // Relative to the torso: the motion of the part, not of the whole body.
+    const Point3 d = sub(sub(p1, t1), sub(p0, t0));
+    f.value[2 * k] = norm(d) / scale;
+    const Point3 b0 = sub(p0, previous.joint[idx(kParts[k].bone_from)]);
+    const Point3 b1 = sub(p1, current.joint[idx(kParts[k].bone_from)]);
+    f.value[2 * k + 1] = rotation_angle(b0, b1);
+  }
+  f.value[8] = norm(sub(t1, t0)) / scale;
+  f.status = FeatureStatus::kOk;
+  return f;
+}
+
+MotionFeatures MotionFeatureStream::push(const BodyPose& pose) {
+  if (!usable(pose)) {
+    has_previous_ = false;
+    MotionFeatures f;
+    f.status = FeatureStatus::kMissingJoint;
+    return f;
+  }
+  MotionFeatures f;
+  if (has_previous_) f = motion_features(previous_, pose);
+  previous_ = pose;
+  has_previous_ = true;
+  return f;
+}
+
+}  // namespace taskrec::actions

@@ -1,0 +1,72 @@
+#pragma once
+// The invariant motion features of the Human Actions Recognition module (paper Section III-B, after
+// Saveriano and Lee, RO-MAN 2013): per frame and tracked body part, one position feature and one
+// orientation feature, both invariant to a roto-translation of the whole motion and to a uniform scaling.
+//
+// Body parts (docs/actions.md):
+//   right hand, left hand:   position = speed of the hand relative to the torso / body scale;
+//                            orientation = rotation angle of the forearm (elbow -> hand) between frames.
+//   right elbow, left elbow: position = speed of the elbow relative to the torso / body scale;
+//                            orientation = rotation angle of the upper bone (torso -> elbow) between frames.
+//   torso:                   position = speed of the torso / body scale (crouching, bowing, kicking).
+// Body scale: the mean of the two forearm lengths and the two torso-elbow distances of the frame.
+// Speeds are per frame (units: body scales per frame), angles in radians in [0, pi].
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "algo/capacity.hpp"
+
+namespace taskrec::actions {
+
+// Joint order: the paper's five joints, as hal::Joint orders them (algo/ does not include hal/).
+enum class BodyJoint : std::uint8_t { kRightHand = 0, kLeftHand, kRightElbow, kLeftElbow, kTorso };
+inline constexpr std::size_t kBodyJoints = capacity::kSkeletonJoints;
+
+struct Point3 {
+  double x = 0, y = 0, z = 0;
+};
+
+// One skeleton: positions in metres in any right-handed frame; a joint with `tracked[j] == false` is
+// missing (not seen, NaN, or zero from the sensor).
+struct BodyPose {
+  std::array<Point3, kBodyJoints> joint{};
+  std::array<bool, kBodyJoints> tracked{};
+};
+
+// Feature layout: [pos RH, ori RH, pos LH, ori LH, pos RE, ori RE, pos LE, ori LE, pos torso].
+inline constexpr std::size_t kMotionFeatures = 9;
+static_assert(kMotionFeatures <= capacity::kMaxFeatureDims, "features exceed kMaxFeatureDims");
+
+enum class FeatureStatus : std::uint8_t {
+  kOk = 0,
+  kNoPrevious,     // the first frame, or the frame after a gap: no motion can be measured yet
+  kMissingJoint,   // a joint untracked or not finite in this or the previous frame
+  kDegenerateBody, // the body scale is (nearly) zero: joints on top of each other
+};
+
+struct MotionFeatures {
+  std::array<double, kMotionFeatures> value{};
+  FeatureStatus status = FeatureStatus::kNoPrevious;
+  bool ok() const { return status == FeatureStatus::kOk; }
+};
+
+// The body scale of a pose (metres); 0 when a joint it needs is missing.
+double body_scale(const BodyPose& pose);
+
+// Features of the motion from `previous` to `current` (pure: no state).
+MotionFeatures motion_features(const BodyPose& previous, const BodyPose& current);
+
+// Streams poses into features: keeps the last valid pose. No allocation.
+class MotionFeatureStream {
+ public:
+  // The features of this frame; after a frame with a missing joint the next one reports kNoPrevious.
+  MotionFeatures push(const BodyPose& pose);
+  void reset() { has_previous_ = false; }
+
+ private:
+  BodyPose previous_{};
+  bool has_previous_ = false;
+};
+
+}  // namespace taskrec::actions

@@ -1,0 +1,235 @@
+#include "algo/actions/train.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace taskrec::actions {
+namespace {
+
+constexpr std::size_t D = capacity::kMaxFeatureDims;
+
+Status check(const std::vector<FeatureSequence>& sequences, std::size_t dims, std::size_t states) {
+  if (sequences.empty() || dims == 0 || states == 0) return Status::kInvalidArgument;
+  if (dims > capacity::kMaxFeatureDims || states > capacity::kMaxHmmStates) return Status::kCapacityExceeded;
+  for (const auto& s : sequences) {
+    if (s.frames < states || s.values.size() != s.frames * dims) return Status::kInvalidArgument;
+    for (double v : s.values) {
+      if (!std::isfinite(v)) return Status::kInvalidArgument;
+    }
+  }
+  return Status::kOk;
+}
+
+}  // namespace
+
+Status kmeans_initialise(const std::vector<FeatureSequence>& sequences, std::size_t dims,
+                         const TrainingOptions& options, GaussianHmm& out) {
+  const std::size_t S = options.states;
+  if (const Status s = check(sequences, dims, S); s != Status::kOk) return s;
+  std::vector<double> centroid(S * D, 0.0);
+  std::vector<double> n(S, 0.0);
+  std::size_t total_frames = 0;
+  for (const auto& seq : sequences) {
+    total_frames += seq.frames;
+    for (std::size_t t = 0; t < seq.frames; ++t) {
+      const std::size_t k = t * S / seq.frames;
+      n[k] += 1;
+      for (std::size_t d = 0; d < dims; ++d) centroid[k * D + d] += seq.values[t * dims + d];
+    }
+  }
+  for (std::size_t k = 0; k < S; ++k) {
+    for (std::size_t d = 0; d < dims; ++d) centroid[k * D + d] /= n[k];
+  }
+  // The global variance per feature: the distance metric of k-means and the fallback of an empty cluster.
+  std::vector<double> gmean(dims, 0.0), gvar(dims, 0.0);
+  for (const auto& seq : sequences) {
+    for (std::size_t t = 0; t < seq.frames; ++t) {
+      for (std::size_t d = 0; d < dims; ++d) gmean[d] += seq.values[t * dims + d];
+    }
+  }
+  for (std::size_t d = 0; d < dims; ++d) gmean[d] /= static_cast<double>(total_frames);
+  for (const auto& seq : sequences) {
+    for (std::size_t t = 0; t < seq.frames; ++t) {
+      for (std::size_t d = 0; d < dims; ++d) {
+        const double r = seq.values[t * dims + d] - gmean[d];
+        gvar[d] += r * r;
+      }
+    }
+  }
+  for (std::size_t d = 0; d < dims; ++d) {
+    gvar[d] = std::max(gvar[d] / static_cast<double>(total_frames), options.variance_floor);
+  }
+  std::vector<double> sum(S * D), sq(S * D);
+  for (std::size_t it = 0; it <= options.kmeans_iterations; ++it) {
+    std::fill(sum.begin(), sum.end(), 0.0);
+    std::fill(sq.begin(), sq.end(), 0.0);
+    std::fill(n.begin(), n.end(), 0.0);
+    for (const auto& seq : sequences) {
+      for (std::size_t t = 0; t < seq.frames; ++t) {
+        const double* x = &seq.values[t * dims];
+        std::size_t best = 0;
+        double best_d = INFINITY;
+        for (std::size_t k = 0; k < S; ++k) {
+          double dist = 0;
+          for (std::size_t d = 0; d < dims; ++d) {
+            const double r = x[d] - centroid[k * D + d];
+            dist += r * r / gvar[d];
+          }
+          if (dist < best_d) {
+            best_d = dist;
+            best = k;
+          }
+        }
+        n[best] += 1;
+        for (std::size_t d = 0; d < dims; ++d) {
+          sum[best * D + d] += x[d];
+          sq[best * D + d] += x[d] * x[d];
+        }
+      }
+    }
+    if (it == options.kmeans_iterations) break;  // the last pass only gathers the clusters' statistics
+    for (std::size_t k = 0; k < S; ++k) {
+      if (n[k] == 0) continue;  // an empty cluster keeps its centroid
+      for (std::size_t d = 0; d < dims; ++d) centroid[k * D + d] = sum[k * D + d] / n[k];
+    }
+  }
+  const double mean_length = static_cast<double>(total_frames) / static_cast<double>(sequences.size());
+  out = make_left_to_right(S, dims, mean_length / static_cast<double>(S));
+  for (std::size_t k = 0; k < S; ++k) {
+    for (std::size_t d = 0; d < dims; ++d) {
+      out.mu(k, d) = centroid[k * D + d];
+      double v = gvar[d];
+      if (n[k] > 1) {
+        const double m = sum[k * D + d] / n[k];
+        v = sq[k * D + d] / n[k] - m * m;
+      }
+      out.var(k, d) = std::max(v, options.variance_floor);
+    }
+  }
+  return validate(out);
+}
+
+Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const TrainingOptions& options,
+                       GaussianHmm& hmm, double& log_likelihood) {
+  const std::size_t S = hmm.states;
+  const std::size_t dims = hmm.dims;
+  if (const Status s = check(sequences, dims, S); s != Status::kOk) return s;
+  if (const Status s = validate(hmm); s != Status::kOk) return s;
+  std::vector<double> num_a(S * S, 0.0), den_a(S, 0.0), g_sum(S, 0.0), x_sum(S * D, 0.0), x_sq(S * D, 0.0);
+  log_likelihood = 0;
+  std::vector<double> alpha, beta, b, c;
+  for (const auto& seq : sequences) {
+    const std::size_t T = seq.frames;
+    alpha.assign(T * S, 0.0);
+    beta.assign(T * S, 0.0);
+    b.assign(T * S, 0.0);
+    c.assign(T, 0.0);
+    // Emissions scaled by their largest value per frame; the shifts are added back to the likelihood.
+    double shift = 0;
+    for (std::size_t t = 0; t < T; ++t) {
+      double m = -INFINITY;
+      for (std::size_t j = 0; j < S; ++j) {
+        b[t * S + j] = hmm.log_emission(j, &seq.values[t * dims]);
+        m = std::max(m, b[t * S + j]);
+      }
+      for (std::size_t j = 0; j < S; ++j) b[t * S + j] = std::exp(b[t * S + j] - m);
+      shift += m;
+    }
+    for (std::size_t t = 0; t < T; ++t) {
+      double sum = 0;
+      for (std::size_t j = 0; j < S; ++j) {
+        double pre = 0;
+        if (t == 0) {
+          pre = hmm.initial[j];
+        } else {
+          for (std::size_t i = 0; i < S; ++i) pre += alpha[(t - 1) * S + i] * hmm.a(i, j);
+        }
+        alpha[t * S + j] = pre * b[t * S + j];
+        sum += alpha[t * S + j];
+      }
+      if (!(sum > 0)) return Status::kInconsistent;
+      c[t] = sum;
+      for (std::size_t j = 0; j < S; ++j) alpha[t * S + j] /= sum;
+    }
+    // End condition: any state, or the last only (then p = alpha_T(last)).
+    double end_p = 1;
+    for (std::size_t j = 0; j < S; ++j) {
+      beta[(T - 1) * S + j] = (options.end == EndRule::kAnyState || j == S - 1) ? 1.0 : 0.0;
+    }
+    if (options.end == EndRule::kFinalState) {
+      end_p = alpha[(T - 1) * S + S - 1];
+      if (!(end_p > 0)) return Status::kInconsistent;
+    }
+    for (std::size_t t = T - 1; t-- > 0;) {
+      for (std::size_t i = 0; i < S; ++i) {
+        double s = 0;
+        for (std::size_t j = 0; j < S; ++j) s += hmm.a(i, j) * b[(t + 1) * S + j] * beta[(t + 1) * S + j];
+        beta[t * S + i] = s / c[t + 1];
+      }
+    }
+    double ll = shift + std::log(end_p);
+    for (std::size_t t = 0; t < T; ++t) ll += std::log(c[t]);
+    log_likelihood += ll;
+    // gamma_t(j) = alpha_t(j) beta_t(j) / end_p; xi_t(i,j) = alpha_t(i) a_ij b_{t+1}(j) beta_{t+1}(j) / (c_{t+1} end_p).
+    for (std::size_t t = 0; t < T; ++t) {
+      for (std::size_t j = 0; j < S; ++j) {
+        const double g = alpha[t * S + j] * beta[t * S + j] / end_p;
+        g_sum[j] += g;
+        if (t + 1 < T) den_a[j] += g;
+        for (std::size_t d = 0; d < dims; ++d) {
+          const double x = seq.values[t * dims + d];
+          x_sum[j * D + d] += g * x;
+          x_sq[j * D + d] += g * x * x;
+        }
+      }
+      if (t + 1 < T) {
+        for (std::size_t i = 0; i < S; ++i) {
+          for (std::size_t j = i; j < std::min(S, i + 2); ++j) {
+            num_a[i * S + j] += alpha[t * S + i] * hmm.a(i, j) * b[(t + 1) * S + j] * beta[(t + 1) * S + j] /
+                                (c[t + 1] * end_p);
+          }
+        }
+      }
+    }
+  }
+  // M-step. The start stays in state 0 (left-to-right); a state never visited keeps its parameters.
+  for (std::size_t i = 0; i < S; ++i) {
+    if (den_a[i] > 0) {
+      double row = 0;
+      for (std::size_t j = i; j < std::min(S, i + 2); ++j) row += num_a[i * S + j];
+      if (row > 0) {
+        for (std::size_t j = i; j < std::min(S, i + 2); ++j) hmm.a(i, j) = num_a[i * S + j] / row;
+      }
+    }
+    if (g_sum[i] > 0) {
+      for (std::size_t d = 0; d < dims; ++d) {
+        const double m = x_sum[i * D + d] / g_sum[i];
+        hmm.mu(i, d) = m;
+        hmm.var(i, d) = std::max(x_sq[i * D + d] / g_sum[i] - m * m, options.variance_floor);
+      }
+    }
+  }
+  return validate(hmm);
+}
+
+Status train_gesture_hmm(const std::vector<FeatureSequence>& sequences, std::size_t dims,
+                         const TrainingOptions& options, GaussianHmm& out, TrainingReport* report) {
+  if (const Status s = kmeans_initialise(sequences, dims, options, out); s != Status::kOk) return s;
+  std::size_t frames = 0;
+  for (const auto& s : sequences) frames += s.frames;
+  double previous = -INFINITY;
+  for (std::size_t it = 0; it < options.max_iterations; ++it) {
+    double ll = 0;
+    const Status s = baum_welch_step(sequences, options, out, ll);
+    if (s != Status::kOk) return s;
+    if (report) {
+      report->log_likelihood.push_back(ll);
+      report->iterations = it + 1;
+    }
+    if ((ll - previous) / static_cast<double>(frames) < options.tolerance) break;
+    previous = ll;
+  }
+  return Status::kOk;
+}
+
+}  // namespace taskrec::actions
