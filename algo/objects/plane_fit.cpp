@@ -1,0 +1,121 @@
+// The table plane: RANSAC over the downsampled cloud with a seeded SplitMix64 generator (the same frame
+// gives the same plane on every machine; std::uniform_int_distribution is not specified exactly), each
+// hypothesis scored on an even subsample of kRansacScoringPoints, then refined by least squares on all
+// inliers (the normal is the eigenvector of the smallest eigenvalue of their covariance).
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "algo/objects/segmenter.hpp"
+
+namespace taskrec::objects {
+
+namespace {
+
+struct SplitMix64 {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  std::uint32_t below(std::uint32_t n) { return static_cast<std::uint32_t>(next() % n); }
+};
+
+}  // namespace
+
+// One least-squares refit on the points within the plane distance of (n, d); `inliers` is their count.
+void Segmenter::refine_plane(double n[3], double& d, std::uint32_t& inliers) const {
+  const double band = config_.plane_distance_m;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  inliers = 0;
+  for (std::uint32_t i = 0; i < counts_.downsampled_points; ++i) {
+    const float* p = &centroid_[3 * i];
+    const Eigen::Vector3d q(p[0], p[1], p[2]);
+    if (std::abs(n[0] * q[0] + n[1] * q[1] + n[2] * q[2] + d) > band) continue;
+    mean += q;
+    second.noalias() += q * q.transpose();
+    ++inliers;
+  }
+  if (inliers < 3) return;
+  mean /= inliers;
+  const Eigen::Matrix3d cov = second / inliers - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();  // eigenvalues ascending
+  if (!normal.allFinite()) return;
+  const double sign = normal.dot(Eigen::Vector3d(n[0], n[1], n[2])) < 0 ? -1.0 : 1.0;
+  for (int a = 0; a < 3; ++a) n[a] = sign * normal[a];
+  d = -(n[0] * mean[0] + n[1] * mean[1] + n[2] * mean[2]);
+}
+
+Status Segmenter::fit_plane() {
+  plane_ = Plane{};
+  if (config_status_ != Status::kOk) return config_status_;
+  const std::uint32_t n = counts_.downsampled_points;
+  if (n < 3 || n < config_.min_plane_points) return Status::kOk;  // too few points for a table
+
+  const std::uint32_t stride =
+      n > capacity::kRansacScoringPoints ? static_cast<std::uint32_t>(n / capacity::kRansacScoringPoints) : 1;
+  const float band = config_.plane_distance_m;
+  SplitMix64 rng{config_.seed};
+  float best[4] = {0, 0, 0, 0};
+  std::uint32_t best_score = 0;
+  // Adaptive stop, as PCL's RANSAC: once the best inlier fraction w makes it 99 % likely that some
+  // sample so far was all inliers (k >= log(0.01) / log(1 - w^3)), further samples are not drawn; at
+  // least kMinRansacIterations are, so that one lucky early sample does not decide alone.
+  constexpr std::uint32_t kMinRansacIterations = 32;
+  double needed = static_cast<double>(config_.ransac_iterations);
+  const std::uint32_t scored = std::min<std::uint32_t>((n + stride - 1) / stride, capacity::kRansacScoringPoints);
+  for (std::uint32_t it = 0; it < config_.ransac_iterations; ++it) {
+    if (it >= kMinRansacIterations && static_cast<double>(it) >= needed) break;
+    const std::uint32_t i0 = rng.below(n), i1 = rng.below(n), i2 = rng.below(n);
+    if (i0 == i1 || i1 == i2 || i0 == i2) continue;
+    const float* p0 = &centroid_[3 * i0];
+    const float* p1 = &centroid_[3 * i1];
+    const float* p2 = &centroid_[3 * i2];
+    const float u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
+    const float v[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
+    float h[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const float norm = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    if (!(norm > 1e-9f)) continue;  // collinear sample
+    for (float& x : h) x /= norm;
+    const float d = -(h[0] * p0[0] + h[1] * p0[1] + h[2] * p0[2]);
+    std::uint32_t score = 0;
+    for (std::uint32_t i = 0, k = 0; i < n && k < capacity::kRansacScoringPoints; i += stride, ++k) {
+      const float* p = &centroid_[3 * i];
+      score += std::abs(h[0] * p[0] + h[1] * p[1] + h[2] * p[2] + d) <= band;
+    }
+    if (score > best_score) {
+      best_score = score;
+      best[0] = h[0], best[1] = h[1], best[2] = h[2], best[3] = d;
+      const double w = static_cast<double>(score) / scored;
+      const double miss = 1.0 - w * w * w;
+      needed = miss <= 0.0 ? 0.0 : miss >= 1.0 ? needed : std::log(0.01) / std::log(miss);
+    }
+  }
+  if (best_score < 3) return Status::kOk;
+
+  double normal[3] = {best[0], best[1], best[2]};
+  double d = best[3];
+  std::uint32_t inliers = 0;
+  for (std::uint32_t r = 0; r < config_.refine_iterations; ++r) refine_plane(normal, d, inliers);
+  // The inliers of the final plane.
+  inliers = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const float* p = &centroid_[3 * i];
+    inliers += std::abs(normal[0] * p[0] + normal[1] * p[1] + normal[2] * p[2] + d) <= band;
+  }
+  if (inliers < config_.min_plane_points) return Status::kOk;
+  const double sign = d < 0 ? -1.0 : 1.0;  // the camera on the positive side
+  plane_.a = static_cast<float>(sign * normal[0]);
+  plane_.b = static_cast<float>(sign * normal[1]);
+  plane_.c = static_cast<float>(sign * normal[2]);
+  plane_.d = static_cast<float>(sign * d);
+  plane_.found = true;
+  plane_.inliers = inliers;
+  return Status::kOk;
+}
+
+}  // namespace taskrec::objects

@@ -1,0 +1,123 @@
+#pragma once
+// Table-top segmentation of one point cloud (the paper's segment_table and segment_objects, Algorithm 1):
+//   1. voxelize: points inside the workspace crop are averaged per voxel of a fixed grid (PCL's VoxelGrid);
+//   2. fit_plane: the table by RANSAC with a seeded generator, refined by least squares;
+//   3. cluster: the voxels above the plane, joined when their points are within the tolerance, by
+//      connected components over the voxel grid (PCL's EuclideanClusterExtraction on the downsampled
+//      cloud, without a k-d tree: each voxel looks up its forward neighbours, so the cost is linear in the
+//      occupied voxels); clusters smaller than the minimum are dropped.
+// Every buffer is allocated by the constructor; the calls per frame allocate nothing and throw nothing.
+// A frame without a plane or without objects is an empty result with Status::kOk, not a fault.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "algo/capacity.hpp"
+#include "algo/objects/voxel_hash.hpp"
+#include "algo/status.hpp"
+
+namespace taskrec::objects {
+
+struct SegmenterConfig {
+  float voxel_m = 0.01f;           // voxel edge, m; [0.002, 0.2]; 1 cm (the issue)
+  float plane_distance_m = 0.01f;  // a point within this of the plane is on it, m; (0, 0.2]; 1 cm
+  float tolerance_m = 0.02f;       // cluster tolerance, m; (0, 4 voxels]; 2 cm
+  std::uint32_t min_cluster_points = 100;  // smaller clusters are dropped, downsampled points; >= 1
+  std::uint32_t min_plane_points = 300;    // fewer inliers: no plane, downsampled points; >= 3
+  std::uint32_t ransac_iterations = 256;   // plane hypotheses; [1, kMaxRansacIterations]
+  std::uint32_t refine_iterations = 2;     // least-squares refits on the inliers; [0, 10]
+  std::uint64_t seed = 0x7461736b72656321ull;  // RANSAC generator seed: the same frame gives the same plane
+  float max_height_m = 3.0f;       // points farther above the plane are not objects, m; > plane distance
+  // The workspace crop in the camera frame, m: points outside are ignored. The default keeps everything a
+  // Kinect sees (0.3 to 5 m ahead, +-4 m aside).
+  float crop_min[3] = {-4.0f, -4.0f, 0.3f};
+  float crop_max[3] = {4.0f, 4.0f, 5.0f};
+};
+
+// ax + by + cz + d = 0 with (a, b, c) of unit length, oriented so that the camera (the origin) is on the
+// positive side: d > 0, and "above the plane" means a positive signed distance.
+struct Plane {
+  float a = 0, b = 0, c = 0, d = 0;
+  bool found = false;
+  std::uint32_t inliers = 0;  // downsampled points within the plane distance
+  float distance(const float* p) const { return a * p[0] + b * p[1] + c * p[2] + d; }
+};
+
+struct Cluster {
+  std::uint32_t points = 0;  // downsampled points (voxels)
+  float centroid[3] = {0, 0, 0};
+  float min[3] = {0, 0, 0};  // axis-aligned bounds of the downsampled points
+  float max[3] = {0, 0, 0};
+};
+
+struct SegmentationCounts {
+  std::uint32_t input_points = 0;      // finite points given
+  std::uint32_t cropped_points = 0;    // finite points inside the crop
+  std::uint32_t dropped_points = 0;    // points whose voxel did not fit in kMaxVoxels
+  std::uint32_t downsampled_points = 0;
+  std::uint32_t object_voxels = 0;     // voxels above the plane, clustered
+  std::uint32_t dropped_object_voxels = 0;  // above the plane, beyond kMaxObjectVoxels
+  std::uint32_t small_clusters = 0;    // components below the minimum size, dropped
+  std::uint32_t dropped_clusters = 0;  // large enough, beyond kMaxClusters (the smallest go)
+};
+
+class Segmenter {
+ public:
+  // Checks ranges and the grid size (the crop must span at most 2^21 voxels per axis).
+  static Status validate(const SegmenterConfig& config);
+
+  explicit Segmenter(const SegmenterConfig& config);
+
+  // The three stages, in order; segment() runs them all. `xyz` holds `count` points of 3 floats; NaN
+  // points (an organised cloud's holes) are skipped. kInvalidArgument: the configuration did not
+  // validate. kCapacityExceeded: points or voxels were dropped (counted); the result is still valid.
+  Status voxelize(const float* xyz, std::size_t count);
+  Status fit_plane();
+  Status cluster();
+  Status segment(const float* xyz, std::size_t count);
+
+  const SegmenterConfig& config() const { return config_; }
+  const SegmentationCounts& counts() const { return counts_; }
+  // The downsampled cloud, 3 floats per point, counts().downsampled_points of them.
+  const float* downsampled() const { return centroid_.data(); }
+  const Plane& plane() const { return plane_; }
+  std::size_t cluster_count() const { return cluster_count_; }
+  const Cluster& cluster_at(std::size_t k) const { return clusters_[k]; }
+  // The cluster of downsampled point `i`, or -1 (on the plane, below it, or in a dropped cluster).
+  std::int32_t cluster_of(std::size_t i) const { return point_cluster_[i]; }
+
+ private:
+  std::uint32_t find_root(std::uint32_t i);
+  void refine_plane(double n[3], double& d, std::uint32_t& inliers) const;
+
+  SegmenterConfig config_;
+  Status config_status_;
+  float inv_voxel_ = 100.0f;
+  SegmentationCounts counts_;
+
+  // Voxel grid: hash from coordinates to the downsampled point, running sums, then centroids.
+  VoxelHash voxels_;
+  std::vector<float> sum_;              // 3 * kMaxVoxels
+  std::vector<std::uint32_t> members_;  // points per voxel
+  std::vector<std::uint64_t> key_;      // coordinates per voxel
+  std::vector<float> centroid_;         // 3 * kMaxVoxels
+
+  Plane plane_;
+
+  // Clustering: voxels above the plane, union-find over them.
+  VoxelHash object_voxels_;
+  std::vector<std::uint32_t> object_point_;  // object voxel -> downsampled point
+  std::vector<std::uint32_t> parent_;
+  std::vector<std::int32_t> component_;       // root -> component number, -1 for none yet
+  std::vector<std::uint32_t> component_size_;
+  std::vector<double> component_sum_;         // 3 per component
+  std::vector<std::int32_t> component_cluster_;  // component -> kept cluster, -1 for dropped
+  std::vector<std::int32_t> point_cluster_;   // kMaxVoxels
+  std::int64_t offsets_[capacity::kMaxNeighbourOffsets][3] = {};
+  std::size_t offset_count_ = 0;
+  Cluster clusters_[capacity::kMaxClusters];
+  std::int32_t cluster_component_[capacity::kMaxClusters] = {};
+  std::size_t cluster_count_ = 0;
+};
+
+}  // namespace taskrec::objects
