@@ -80,21 +80,34 @@ MotionFeatures motion_features(const BodyPose& previous, const BodyPose& current
     f.value[2 * k + 1] = rotation_angle(b0, b1);
   }
   f.value[8] = norm(sub(t1, t0)) / scale;
+  // Posture invariants of the current frame: how far each hand is from the torso, how bent each elbow is,
+  // how far apart the hands are.
+  const Point3& rh = current.joint[idx(BodyJoint::kRightHand)];
+  const Point3& lh = current.joint[idx(BodyJoint::kLeftHand)];
+  const Point3& re = current.joint[idx(BodyJoint::kRightElbow)];
+  const Point3& le = current.joint[idx(BodyJoint::kLeftElbow)];
+  const double s1 = body_scale(current);
+  f.value[9] = norm(sub(rh, t1)) / s1;
+  f.value[10] = norm(sub(lh, t1)) / s1;
+  f.value[11] = rotation_angle(sub(re, t1), sub(rh, re));
+  f.value[12] = rotation_angle(sub(le, t1), sub(lh, le));
+  f.value[13] = norm(sub(rh, lh)) / s1;
   f.status = FeatureStatus::kOk;
   return f;
 }
 
 MotionFeatures MotionFeatureStream::push(const BodyPose& pose) {
+  MotionFeatures f;
   if (!usable(pose)) {
-    has_previous_ = false;
-    MotionFeatures f;
+    count_ = 0;
     f.status = FeatureStatus::kMissingJoint;
     return f;
   }
-  MotionFeatures f;
-  if (has_previous_) f = motion_features(previous_, pose);
-  previous_ = pose;
-  has_previous_ = true;
+  // history_[next_] is the pose kLag frames ago once the ring is full.
+  if (count_ == kLag) f = motion_features(history_[next_], pose);
+  history_[next_] = pose;
+  next_ = (next_ + 1) % kLag;
+  if (count_ < kLag) ++count_;
   return f;
 }
 

@@ -9,8 +9,12 @@
 //   right elbow, left elbow: position = speed of the elbow relative to the torso / body scale;
 //                            orientation = rotation angle of the upper bone (torso -> elbow) between frames.
 //   torso:                   position = speed of the torso / body scale (crouching, bowing, kicking).
+// Posture invariants of the current frame, added because speeds and rotation angles alone lose where the
+// hands are (MSRC-12 cross-performer accuracy rose from about 50 % to 68 %, docs/actions.md):
+//   the distance of each hand from the torso / body scale, the bend of each elbow (angle between the
+//   torso -> elbow and elbow -> hand bones), the distance between the hands / body scale.
 // Body scale: the mean of the two forearm lengths and the two torso-elbow distances of the frame.
-// Speeds are per frame (units: body scales per frame), angles in radians in [0, pi].
+// Speeds are per step between the two poses (body scales), angles in radians in [0, pi].
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -34,8 +38,10 @@ struct BodyPose {
   std::array<bool, kBodyJoints> tracked{};
 };
 
-// Feature layout: [pos RH, ori RH, pos LH, ori LH, pos RE, ori RE, pos LE, ori LE, pos torso].
-inline constexpr std::size_t kMotionFeatures = 9;
+// Feature layout: [pos RH, ori RH, pos LH, ori LH, pos RE, ori RE, pos LE, ori LE, pos torso,
+//                  |RH - torso|, |LH - torso|, bend R elbow, bend L elbow, |RH - LH|].
+inline constexpr std::size_t kMotionOnlyFeatures = 9;  // the first 9 measure motion (0 for a still pose)
+inline constexpr std::size_t kMotionFeatures = 14;
 static_assert(kMotionFeatures <= capacity::kMaxFeatureDims, "features exceed kMaxFeatureDims");
 
 enum class FeatureStatus : std::uint8_t {
@@ -60,13 +66,18 @@ MotionFeatures motion_features(const BodyPose& previous, const BodyPose& current
 // Streams poses into features: keeps the last valid pose. No allocation.
 class MotionFeatureStream {
  public:
+  // Motion is measured between a frame and the one `kLag` frames before it: at 30 Hz a one-frame step of a
+  // hand is about the Kinect's 2 cm noise, three frames (0.1 s) are well above it.
+  static constexpr std::size_t kLag = 3;
+
   // The features of this frame; after a frame with a missing joint the next one reports kNoPrevious.
   MotionFeatures push(const BodyPose& pose);
-  void reset() { has_previous_ = false; }
+  void reset() { count_ = 0; }
 
  private:
-  BodyPose previous_{};
-  bool has_previous_ = false;
+  std::array<BodyPose, kLag> history_{};  // ring of the last kLag valid poses
+  std::size_t next_ = 0;
+  std::size_t count_ = 0;               // valid poses in a row, up to kLag
 };
 
 }  // namespace taskrec::actions

@@ -62,13 +62,9 @@ double forward_log_likelihood(const GaussianHmm& hmm, std::size_t n, EndRule end
   const std::size_t N = hmm.states;
   double log_likelihood = 0;
   for (std::size_t t = 0; t < n; ++t) {
+    // The shift is the largest log emission among the states a path can be in: a state no path reaches
+    // must not set it, or the reachable ones could underflow to zero.
     double m = -INFINITY;
-    for (std::size_t j = 0; j < N; ++j) {
-      lb[j] = log_b(t, j);
-      if (lb[j] > m) m = lb[j];
-    }
-    if (!std::isfinite(m)) return -INFINITY;
-    double c = 0;
     for (std::size_t j = 0; j < N; ++j) {
       double pre = 0;
       if (t == 0) {
@@ -78,7 +74,14 @@ double forward_log_likelihood(const GaussianHmm& hmm, std::size_t n, EndRule end
         pre = alpha[j] * hmm.a(j, j);
         if (j > 0) pre += alpha[j - 1] * hmm.a(j - 1, j);
       }
-      next[j] = pre * std::exp(lb[j] - m);
+      next[j] = pre;
+      lb[j] = pre > 0 ? log_b(t, j) : -INFINITY;
+      if (lb[j] > m) m = lb[j];
+    }
+    if (!std::isfinite(m)) return -INFINITY;
+    double c = 0;
+    for (std::size_t j = 0; j < N; ++j) {
+      next[j] = next[j] > 0 ? next[j] * std::exp(lb[j] - m) : 0.0;
       c += next[j];
     }
     if (!(c > 0)) return -INFINITY;

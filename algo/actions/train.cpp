@@ -110,7 +110,7 @@ Status kmeans_initialise(const std::vector<FeatureSequence>& sequences, std::siz
 }
 
 Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const TrainingOptions& options,
-                       GaussianHmm& hmm, double& log_likelihood) {
+                       GaussianHmm& hmm, double& log_likelihood, std::size_t* skipped) {
   const std::size_t S = hmm.states;
   const std::size_t dims = hmm.dims;
   if (const Status s = check(sequences, dims, S); s != Status::kOk) return s;
@@ -118,25 +118,19 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
   std::vector<double> num_a(S * S, 0.0), den_a(S, 0.0), g_sum(S, 0.0), x_sum(S * D, 0.0), x_sq(S * D, 0.0);
   log_likelihood = 0;
   std::vector<double> alpha, beta, b, c;
+  std::size_t left_out = 0;
   for (const auto& seq : sequences) {
     const std::size_t T = seq.frames;
     alpha.assign(T * S, 0.0);
     beta.assign(T * S, 0.0);
     b.assign(T * S, 0.0);
     c.assign(T, 0.0);
-    // Emissions scaled by their largest value per frame; the shifts are added back to the likelihood.
+    // Emissions scaled per frame by the largest among the states a path can be in (alpha's support); the
+    // shifts are added back to the likelihood. A state outside the support gets at most 1: its alpha is 0.
     double shift = 0;
+    bool explained = true;
     for (std::size_t t = 0; t < T; ++t) {
       double m = -INFINITY;
-      for (std::size_t j = 0; j < S; ++j) {
-        b[t * S + j] = hmm.log_emission(j, &seq.values[t * dims]);
-        m = std::max(m, b[t * S + j]);
-      }
-      for (std::size_t j = 0; j < S; ++j) b[t * S + j] = std::exp(b[t * S + j] - m);
-      shift += m;
-    }
-    for (std::size_t t = 0; t < T; ++t) {
-      double sum = 0;
       for (std::size_t j = 0; j < S; ++j) {
         double pre = 0;
         if (t == 0) {
@@ -144,11 +138,26 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
         } else {
           for (std::size_t i = 0; i < S; ++i) pre += alpha[(t - 1) * S + i] * hmm.a(i, j);
         }
-        alpha[t * S + j] = pre * b[t * S + j];
+        alpha[t * S + j] = pre;
+        b[t * S + j] = hmm.log_emission(j, &seq.values[t * dims]);
+        if (pre > 0) m = std::max(m, b[t * S + j]);
+      }
+      if (!std::isfinite(m)) {
+        explained = false;
+        break;
+      }
+      double sum = 0;
+      for (std::size_t j = 0; j < S; ++j) {
+        b[t * S + j] = std::exp(std::min(b[t * S + j] - m, 0.0));
+        alpha[t * S + j] *= b[t * S + j];
         sum += alpha[t * S + j];
       }
-      if (!(sum > 0)) return Status::kInconsistent;
+      if (!(sum > 0)) {
+        explained = false;
+        break;
+      }
       c[t] = sum;
+      shift += m;
       for (std::size_t j = 0; j < S; ++j) alpha[t * S + j] /= sum;
     }
     // End condition: any state, or the last only (then p = alpha_T(last)).
@@ -157,8 +166,11 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
       beta[(T - 1) * S + j] = (options.end == EndRule::kAnyState || j == S - 1) ? 1.0 : 0.0;
     }
     if (options.end == EndRule::kFinalState) {
-      end_p = alpha[(T - 1) * S + S - 1];
-      if (!(end_p > 0)) return Status::kInconsistent;
+      end_p = explained ? alpha[(T - 1) * S + S - 1] : 0.0;
+    }
+    if (!explained || !(end_p > 0)) {
+      ++left_out;
+      continue;
     }
     for (std::size_t t = T - 1; t-- > 0;) {
       for (std::size_t i = 0; i < S; ++i) {
@@ -192,6 +204,8 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
       }
     }
   }
+  if (skipped) *skipped = left_out;
+  if (left_out == sequences.size()) return Status::kInconsistent;
   // M-step. The start stays in state 0 (left-to-right); a state never visited keeps its parameters.
   for (std::size_t i = 0; i < S; ++i) {
     if (den_a[i] > 0) {
@@ -220,11 +234,13 @@ Status train_gesture_hmm(const std::vector<FeatureSequence>& sequences, std::siz
   double previous = -INFINITY;
   for (std::size_t it = 0; it < options.max_iterations; ++it) {
     double ll = 0;
-    const Status s = baum_welch_step(sequences, options, out, ll);
+    std::size_t left_out = 0;
+    const Status s = baum_welch_step(sequences, options, out, ll, &left_out);
     if (s != Status::kOk) return s;
     if (report) {
       report->log_likelihood.push_back(ll);
       report->iterations = it + 1;
+      report->left_out = left_out;
     }
     if ((ll - previous) / static_cast<double>(frames) < options.tolerance) break;
     previous = ll;

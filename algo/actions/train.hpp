@@ -26,22 +26,25 @@ struct TrainingOptions {
   std::size_t kmeans_iterations = 10;
   std::size_t max_iterations = 30;  // Baum-Welch iterations at most
   double tolerance = 1e-4;          // stop when the mean log-likelihood per frame gains less than this
-  double variance_floor = 1e-4;     // every variance is at least this (features are O(0.01..1))
+  double variance_floor = 1e-4;     // every variance is at least this
   EndRule end = EndRule::kFinalState;
 };
 
 struct TrainingReport {
   std::vector<double> log_likelihood;  // total over the sequences: after initialisation, then each iteration
   std::size_t iterations = 0;
+  std::size_t left_out = 0;  // sequences the last iteration left out (see baum_welch_step)
 };
 
 // kInvalidArgument: no sequence, a sequence shorter than `states` frames, dims out of range, a non-finite value.
 Status kmeans_initialise(const std::vector<FeatureSequence>& sequences, std::size_t dims,
                          const TrainingOptions& options, GaussianHmm& out);
 
-// One Baum-Welch re-estimation of `hmm` from the sequences; `log_likelihood` gets the total before it.
+// One Baum-Welch re-estimation of `hmm` from the sequences; `log_likelihood` gets the total before it. A
+// sequence the model gives probability zero in double precision (no path ends in the last state, or the
+// emissions underflow) is left out of this iteration and counted in `skipped`; kInconsistent when all are.
 Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const TrainingOptions& options,
-                       GaussianHmm& hmm, double& log_likelihood);
+                       GaussianHmm& hmm, double& log_likelihood, std::size_t* skipped = nullptr);
 
 // Initialisation and Baum-Welch until it converges.
 Status train_gesture_hmm(const std::vector<FeatureSequence>& sequences, std::size_t dims,

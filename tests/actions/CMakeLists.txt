@@ -6,3 +6,17 @@ target_include_directories(taskrec_actions_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_actions_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_actions_tests)
+
+add_executable(taskrec_actions_tool_tests test_msrc12.cpp)
+target_link_libraries(taskrec_actions_tool_tests PRIVATE taskrec_test_main taskrec_actions_tooling)
+target_include_directories(taskrec_actions_tool_tests PRIVATE ${TASKREC_ROOT})
+target_compile_definitions(taskrec_actions_tool_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
+  TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+doctest_discover_tests(taskrec_actions_tool_tests)
+
+# The tool as a process: a folder without MSRC-12 files and an unknown protocol exit 2.
+add_test(NAME "taskrec-train-gestures: a folder without MSRC-12 files exits 2"
+  COMMAND sh -c "\"$1\" --msrc12 /nonexistent --protocol cross-performer; test $? -eq 2" sh
+  $<TARGET_FILE:taskrec-train-gestures>)
+add_test(NAME "taskrec-train-gestures: an unknown protocol exits 2"
+  COMMAND sh -c "\"$1\" --msrc12 . --protocol both; test $? -eq 2" sh $<TARGET_FILE:taskrec-train-gestures>)

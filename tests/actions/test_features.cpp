@@ -61,7 +61,11 @@ TEST_CASE("motion features are invariant to rotation, translation and uniform sc
 TEST_CASE("motion features measure the motion: a still pose gives zeros and a faster one larger speeds") {
   const MotionFeatures still = motion_features(pose_at(5), pose_at(5));
   REQUIRE(still.ok());
-  for (double v : still.value) CHECK(v == doctest::Approx(0.0));
+  for (std::size_t d = 0; d < kMotionOnlyFeatures; ++d) CHECK(still.value[d] == doctest::Approx(0.0));
+  // The posture features do not need motion: the right hand's distance from the torso, in body scales.
+  const BodyPose p = pose_at(5);
+  const double dx = p.joint[0].x - p.joint[4].x, dy = p.joint[0].y - p.joint[4].y, dz = p.joint[0].z - p.joint[4].z;
+  CHECK(still.value[9] == doctest::Approx(std::sqrt(dx * dx + dy * dy + dz * dz) / body_scale(p)));
   const MotionFeatures slow = motion_features(pose_at(5), pose_at(6));
   const MotionFeatures fast = motion_features(pose_at(5), pose_at(8));
   CHECK(fast.value[0] > slow.value[0]);  // right hand speed
@@ -87,13 +91,17 @@ TEST_CASE("missing, NaN and degenerate joints give a status instead of features"
   zero.tracked.fill(true);
   CHECK(motion_features(zero, zero).status == FeatureStatus::kDegenerateBody);
 
+  // The stream measures motion over kLag frames: the first features come with frame kLag.
+  static_assert(MotionFeatureStream::kLag == 3);
   MotionFeatureStream stream;
-  CHECK(stream.push(pose_at(0)).status == FeatureStatus::kNoPrevious);
-  CHECK(stream.push(pose_at(1)).ok());
-  BodyPose gone = pose_at(2);
+  for (int k = 0; k < 3; ++k) CHECK(stream.push(pose_at(k)).status == FeatureStatus::kNoPrevious);
+  const MotionFeatures f3 = stream.push(pose_at(3));
+  REQUIRE(f3.ok());
+  CHECK(f3.value[0] == doctest::Approx(motion_features(pose_at(0), pose_at(3)).value[0]));
+  BodyPose gone = pose_at(4);
   gone.tracked[4] = false;
   CHECK(stream.push(gone).status == FeatureStatus::kMissingJoint);
-  // After a gap the motion is not measured across it.
-  CHECK(stream.push(pose_at(3)).status == FeatureStatus::kNoPrevious);
-  CHECK(stream.push(pose_at(4)).ok());
+  // After a gap the motion is not measured across it: kLag new valid frames first.
+  for (int k = 5; k < 8; ++k) CHECK(stream.push(pose_at(k)).status == FeatureStatus::kNoPrevious);
+  CHECK(stream.push(pose_at(8)).ok());
 }
