@@ -45,3 +45,19 @@ target_link_libraries(taskrec_actions_tooling PUBLIC taskrec_actions)
 
 add_executable(taskrec-train-gestures actions/train_gestures_main.cpp)
 target_link_libraries(taskrec-train-gestures PRIVATE taskrec_actions_tooling taskrec_events)
+
+# Objects (issue 4): readers of real frames (PCD, depth images) and taskrec-perceive.
+add_library(taskrec_perception_io STATIC perception/lzf.cpp perception/pcd_reader.cpp perception/depth_image.cpp)
+target_include_directories(taskrec_perception_io PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(taskrec_perception_io PUBLIC taskrec_objects ${OpenCV_LIBS})
+add_executable(taskrec-perceive perception/perceive_main.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_link_libraries(taskrec-perceive PRIVATE taskrec_perception_io taskrec_events)
+# PCL's pipeline on the same frame, for the comparison in docs/objects.md; only when PCL is installed
+# (Debian's libpcl-dev), never needed by the default build. Found through pkg-config, not find_package(PCL):
+# Debian's PCLConfig.cmake loads VTK's, which fails the whole configuration when MPI is not installed.
+pkg_check_modules(PCL QUIET IMPORTED_TARGET pcl_common pcl_io pcl_filters pcl_segmentation pcl_search pcl_kdtree
+  pcl_sample_consensus)
+if(PCL_FOUND)
+  add_executable(taskrec-pcl-reference perception/pcl_reference_main.cpp)
+  target_link_libraries(taskrec-pcl-reference PRIVATE PkgConfig::PCL)
+endif()

@@ -1,0 +1,23 @@
+# Objects tests (issue 4): synthetic scenes, the PCD and depth-image readers, real frames from
+# ../shared/data (skipped when absent). The allocation test is its own executable because it replaces the
+# global operator new.
+add_executable(taskrec_objects_tests test_segmenter.cpp test_pcd.cpp test_real_data.cpp)
+target_link_libraries(taskrec_objects_tests PRIVATE taskrec_test_main taskrec_perception_io)
+target_include_directories(taskrec_objects_tests PRIVATE ${TASKREC_ROOT})
+target_compile_definitions(taskrec_objects_tests PRIVATE TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+doctest_discover_tests(taskrec_objects_tests)
+
+add_executable(taskrec_objects_alloc_tests test_objects_alloc.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_link_libraries(taskrec_objects_alloc_tests PRIVATE taskrec_test_main taskrec_perception_io)
+target_include_directories(taskrec_objects_alloc_tests PRIVATE ${TASKREC_ROOT})
+target_compile_definitions(taskrec_objects_alloc_tests PRIVATE TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+doctest_discover_tests(taskrec_objects_alloc_tests)
+
+# taskrec-perceive as a process: bad input exits 2 with a message, a good frame prints its JSON.
+add_test(NAME "taskrec-perceive: a missing file exits 2"
+  COMMAND sh -c "\"$1\" /nonexistent/frame.pcd; test $? -eq 2" sh $<TARGET_FILE:taskrec-perceive>)
+add_test(NAME "taskrec-perceive: a depth image without --intrinsics exits 2"
+  COMMAND sh -c "\"$1\" /nonexistent/depth.png 2>&1 | grep -q 'needs --intrinsics' && { \"$1\" /nonexistent/depth.png; test $? -eq 2; }"
+  sh $<TARGET_FILE:taskrec-perceive>)
+add_test(NAME "taskrec-perceive: a tolerance of 5 voxels exits 2"
+  COMMAND sh -c "\"$1\" x.pcd --tolerance 0.05; test $? -eq 2" sh $<TARGET_FILE:taskrec-perceive>)

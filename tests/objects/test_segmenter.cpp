@@ -1,0 +1,216 @@
+// The segmentation on synthetic scenes with known answers: plane coefficients, cluster counts and
+// centroids, the tolerance, the minimum size, empty frames, capacities and bad settings.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "algo/objects/depth_to_points.hpp"
+#include "algo/objects/segmenter.hpp"
+#include "tests/objects/synthetic_scene.hpp"
+
+using namespace taskrec;
+using namespace taskrec::objects;
+using taskrec::test::PlaneFrame;
+using taskrec::test::Scene;
+
+namespace {
+
+
+double centroid_distance(const Cluster& c, const Eigen::Vector3d& p) {
+  return (Eigen::Vector3d(c.centroid[0], c.centroid[1], c.centroid[2]) - p).norm();
+}
+
+}  // namespace
+
+TEST_CASE("a tilted table with two boxes: the plane's coefficients, two clusters at the boxes' centres") {
+  const Eigen::Vector3d normal = Eigen::Vector3d(0.1, -1.0, -0.4).normalized();
+  const PlaneFrame f(normal, 0.8);
+  Scene s;
+  add_plane(s, f, 1.0, 0.004);
+  const Eigen::Vector3d a = add_box(s, f, -0.2, 0.1, 0.08, 0.10, 0.12, 0.015, 0.004);
+  const Eigen::Vector3d b = add_box(s, f, 0.2, -0.1, 0.10, 0.06, 0.20, 0.015, 0.004);
+  Segmenter seg(SegmenterConfig{});
+  REQUIRE(seg.segment(s.xyz.data(), s.size()) == Status::kOk);
+  const Plane& p = seg.plane();
+  REQUIRE(p.found);
+  CHECK(p.d > 0);  // the camera on the positive side
+  CHECK(std::abs(p.a - normal.x()) < 1e-4);
+  CHECK(std::abs(p.b - normal.y()) < 1e-4);
+  CHECK(std::abs(p.c - normal.z()) < 1e-4);
+  CHECK(std::abs(p.d - 0.8) < 1e-4);
+  REQUIRE(seg.cluster_count() == 2);
+  // Largest first: box b (10 x 6 x 20 cm) has more voxels than a (8 x 10 x 12 cm).
+  CHECK(seg.cluster_at(0).points > seg.cluster_at(1).points);
+  CHECK(centroid_distance(seg.cluster_at(0), b) < 0.005);
+  CHECK(centroid_distance(seg.cluster_at(1), a) < 0.005);
+  CHECK(seg.counts().input_points == s.size());
+  // Every downsampled point labelled with a cluster lies in that cluster's bounds.
+  std::size_t labelled = 0, outside = 0;
+  for (std::size_t i = 0; i < seg.counts().downsampled_points; ++i) {
+    const std::int32_t k = seg.cluster_of(i);
+    if (k < 0) continue;
+    ++labelled;
+    const Cluster& c = seg.cluster_at(static_cast<std::size_t>(k));
+    for (std::size_t ax = 0; ax < 3; ++ax) {
+      const float x = seg.downsampled()[3 * i + ax];
+      outside += x < c.min[ax] || x > c.max[ax];
+    }
+  }
+  CHECK(outside == 0);
+  CHECK(labelled == seg.cluster_at(0).points + seg.cluster_at(1).points);
+}
+
+TEST_CASE("the same frame gives the same plane and clusters, bit for bit, in two segmenters") {
+  const PlaneFrame f(Eigen::Vector3d(0, -1, -0.2), 0.7);
+  Scene s;
+  add_plane(s, f, 0.8, 0.005);
+  add_box(s, f, 0.0, 0.0, 0.1, 0.1, 0.1, 0.0, 0.005);
+  Segmenter one(SegmenterConfig{}), two(SegmenterConfig{});
+  REQUIRE(one.segment(s.xyz.data(), s.size()) == Status::kOk);
+  REQUIRE(two.segment(s.xyz.data(), s.size()) == Status::kOk);
+  REQUIRE(one.segment(s.xyz.data(), s.size()) == Status::kOk);  // a second frame in the same segmenter
+  CHECK(one.plane().a == two.plane().a);
+  CHECK(one.plane().b == two.plane().b);
+  CHECK(one.plane().c == two.plane().c);
+  CHECK(one.plane().d == two.plane().d);
+  REQUIRE(one.cluster_count() == 1);
+  REQUIRE(two.cluster_count() == 1);
+  CHECK(one.cluster_at(0).points == two.cluster_at(0).points);
+  CHECK(one.cluster_at(0).centroid[2] == two.cluster_at(0).centroid[2]);
+}
+
+TEST_CASE("a box standing on the table: the part above the plane band is its cluster") {
+  const PlaneFrame f(Eigen::Vector3d(0, -1, 0), 0.5);
+  Scene s;
+  add_plane(s, f, 1.0, 0.004);
+  add_box(s, f, 0.1, 0.1, 0.1, 0.1, 0.15, 0.0, 0.004);
+  Segmenter seg(SegmenterConfig{});
+  REQUIRE(seg.segment(s.xyz.data(), s.size()) == Status::kOk);
+  REQUIRE(seg.cluster_count() == 1);
+  const Cluster& c = seg.cluster_at(0);
+  // Heights above the plane are 1 - 15 cm: the band of 1 cm stays with the table.
+  CHECK(c.min[1] > 0.5f - 0.151f);
+  CHECK(c.max[1] < 0.5f - 0.009f);
+  CHECK(std::abs(c.centroid[1] - (0.5 - 0.08)) < 0.006);
+}
+
+TEST_CASE("the tolerance decides: boxes 1.5 cm apart are one cluster, 3.5 cm apart two") {
+  for (const double gap : {0.015, 0.035}) {
+    const PlaneFrame f(Eigen::Vector3d(0, -1, 0), 0.6);
+    Scene s;
+    add_plane(s, f, 1.0, 0.005);
+    const double w = 0.08;
+    add_box(s, f, -(w + gap) / 2, 0.0, w, w, w, 0.02, 0.004);
+    add_box(s, f, (w + gap) / 2, 0.0, w, w, w, 0.02, 0.004);
+    Segmenter seg(SegmenterConfig{});
+    REQUIRE(seg.segment(s.xyz.data(), s.size()) == Status::kOk);
+    CHECK(seg.cluster_count() == (gap < 0.02 ? 1u : 2u));
+  }
+}
+
+TEST_CASE("clusters below the minimum size are dropped and counted") {
+  const PlaneFrame f(Eigen::Vector3d(0, -1, 0), 0.6);
+  Scene s;
+  add_plane(s, f, 1.0, 0.005);
+  add_box(s, f, 0.2, 0.0, 0.1, 0.1, 0.1, 0.02, 0.004);    // 10 x 10 x 10 voxels: kept
+  add_box(s, f, -0.2, 0.0, 0.03, 0.03, 0.03, 0.02, 0.004);  // about 3 x 3 x 3 voxels: dropped
+  SegmenterConfig c;
+  c.min_cluster_points = 100;
+  Segmenter seg(c);
+  REQUIRE(seg.segment(s.xyz.data(), s.size()) == Status::kOk);
+  CHECK(seg.cluster_count() == 1);
+  CHECK(seg.counts().small_clusters == 1);
+  c.min_cluster_points = 10;
+  Segmenter keep_all(c);
+  REQUIRE(keep_all.segment(s.xyz.data(), s.size()) == Status::kOk);
+  CHECK(keep_all.cluster_count() == 2);
+}
+
+TEST_CASE("frames without a plane or without objects give an empty result, not a fault") {
+  Segmenter seg(SegmenterConfig{});
+  // Nothing at all.
+  CHECK(seg.segment(nullptr, 0) == Status::kOk);
+  CHECK_FALSE(seg.plane().found);
+  CHECK(seg.cluster_count() == 0);
+  // Only holes (an organised cloud with no reading).
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> holes(3 * 100, nan);
+  CHECK(seg.segment(holes.data(), 100) == Status::kOk);
+  CHECK(seg.counts().input_points == 0);
+  CHECK(seg.cluster_count() == 0);
+  // A few scattered points: too few for a table.
+  Scene sparse;
+  for (int k = 0; k < 200; ++k) sparse.add(Eigen::Vector3d(0.01 * (k % 17), 0.013 * (k % 11), 1.0 + 0.007 * k));
+  CHECK(seg.segment(sparse.xyz.data(), sparse.size()) == Status::kOk);
+  CHECK_FALSE(seg.plane().found);
+  CHECK(seg.cluster_count() == 0);
+  // A bare table.
+  Scene bare;
+  add_plane(bare, PlaneFrame(Eigen::Vector3d(0, -1, 0), 0.6), 1.0, 0.005);
+  CHECK(seg.segment(bare.xyz.data(), bare.size()) == Status::kOk);
+  CHECK(seg.plane().found);
+  CHECK(seg.cluster_count() == 0);
+  CHECK(seg.counts().object_voxels == 0);
+}
+
+TEST_CASE("the workspace crop: a box outside it is not seen") {
+  const PlaneFrame f(Eigen::Vector3d(0, -1, 0), 0.6);
+  Scene s;
+  add_plane(s, f, 1.0, 0.005);
+  add_box(s, f, 0.3, 0.0, 0.1, 0.1, 0.1, 0.02, 0.004);
+  add_box(s, f, -0.3, 0.0, 0.1, 0.1, 0.1, 0.02, 0.004);
+  SegmenterConfig c;
+  c.crop_min[0] = -0.1f;  // keeps x >= -0.1: the box at x = -0.3 is outside
+  Segmenter seg(c);
+  REQUIRE(seg.segment(s.xyz.data(), s.size()) == Status::kOk);
+  CHECK(seg.counts().cropped_points < seg.counts().input_points);
+  REQUIRE(seg.cluster_count() == 1);
+  CHECK(seg.cluster_at(0).centroid[0] > 0.2f);
+}
+
+TEST_CASE("more voxels than kMaxVoxels: the rest are dropped and counted, nothing is overrun") {
+  Scene s;  // a 70 x 70 x 70 lattice at 1 cm: 343,000 voxels
+  for (int i = 0; i < 70; ++i)
+    for (int j = 0; j < 70; ++j)
+      for (int k = 0; k < 70; ++k) s.add(Eigen::Vector3d(0.005 + 0.01 * i, 0.005 + 0.01 * j, 1.005 + 0.01 * k));
+  Segmenter seg(SegmenterConfig{});
+  CHECK(seg.segment(s.xyz.data(), s.size()) == Status::kCapacityExceeded);
+  CHECK(seg.counts().downsampled_points == capacity::kMaxVoxels);
+  CHECK(seg.counts().dropped_points == s.size() - capacity::kMaxVoxels);
+}
+
+TEST_CASE("settings out of range are refused") {
+  SegmenterConfig c;
+  CHECK(Segmenter::validate(c) == Status::kOk);
+  c.voxel_m = 0.0f;
+  CHECK(Segmenter::validate(c) == Status::kInvalidArgument);
+  c = SegmenterConfig{};
+  c.tolerance_m = 0.05f;  // 5 voxels of 1 cm
+  CHECK(Segmenter::validate(c) == Status::kInvalidArgument);
+  c = SegmenterConfig{};
+  c.ransac_iterations = static_cast<std::uint32_t>(capacity::kMaxRansacIterations + 1);
+  CHECK(Segmenter::validate(c) == Status::kInvalidArgument);
+  c = SegmenterConfig{};
+  c.crop_max[2] = c.crop_min[2];
+  CHECK(Segmenter::validate(c) == Status::kInvalidArgument);
+  Segmenter bad(c);
+  const float p[3] = {0, 0, 1};
+  CHECK(bad.segment(p, 1) == Status::kInvalidArgument);
+}
+
+TEST_CASE("depth to points: the pinhole model, NaN where there is no reading") {
+  const std::uint16_t depth[2 * 3] = {1000, 0, 2000, 500, 1500, 65535};
+  float xyz[3 * 6];
+  const Intrinsics k{500.0f, 400.0f, 1.0f, 0.5f};
+  CHECK(depth_to_points(depth, 3, 2, k, 0.001f, xyz) == 5);
+  CHECK(xyz[2] == doctest::Approx(1.0));
+  CHECK(xyz[0] == doctest::Approx((0 - 1.0) * 1.0 / 500));
+  CHECK(xyz[1] == doctest::Approx((0 - 0.5) * 1.0 / 400));
+  CHECK(std::isnan(xyz[3]));
+  CHECK(std::isnan(xyz[4]));
+  CHECK(std::isnan(xyz[5]));
+  CHECK(xyz[3 * 4 + 0] == doctest::Approx(0.0));  // u = 1 = cx
+  CHECK(xyz[3 * 4 + 1] == doctest::Approx(0.5 * 1.5 / 400));
+  CHECK(xyz[3 * 5 + 2] == doctest::Approx(65.535));
+}

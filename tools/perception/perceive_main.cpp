@@ -1,0 +1,208 @@
+// taskrec-perceive FILE [--intrinsics fx,fy,cx,cy] [--repeat R] [--voxel M] [--plane-dist M] [--tolerance M]
+//                       [--min-points N]
+// Runs the table-top segmentation on one frame (a PCD file, or a 16-bit depth image in millimetres) and
+// prints one JSON object. Recognition (describe, classify) does not exist yet: `label`, `p` and their
+// timings are null.
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "algo/objects/segmenter.hpp"
+#include "firmware_like/alloc_counter.hpp"
+#include "firmware_like/events/json_writer.hpp"
+#include "tools/perception/point_cloud.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: taskrec-perceive FILE [--intrinsics fx,fy,cx,cy] [--repeat R] [--voxel M] [--plane-dist M]\n"
+    "                        [--tolerance M] [--min-points N]\n"
+    "  FILE: a .pcd (ascii, binary, binary_compressed) or a 16-bit depth PNG/TIFF in mm (needs --intrinsics)\n";
+
+int bad(const std::string& what) {
+  std::cerr << "taskrec-perceive: " << what << "\n" << kUsage;
+  return 2;
+}
+
+bool number(const char* s, double& out) {
+  char* stop = nullptr;
+  out = std::strtod(s, &stop);
+  return stop != s && *stop == '\0';
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  if (s.size() < tail.size()) return false;
+  std::string end = s.substr(s.size() - tail.size());
+  std::transform(end.begin(), end.end(), end.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return end == tail;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace taskrec;
+  if (argc >= 2 && std::string(argv[1]) == "--help") {
+    std::cout << kUsage;
+    return 0;
+  }
+  std::string file;
+  std::string intrinsics_text;
+  long repeat = 1;
+  objects::SegmenterConfig config;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    const bool has_value = k + 1 < argc;
+    double v = 0;
+    if (a == "--intrinsics" && has_value) {
+      intrinsics_text = argv[++k];
+    } else if (a == "--repeat" && has_value) {
+      if (!number(argv[++k], v) || v < 1 || v > 100000 || v != static_cast<long>(v))
+        return bad(std::string("--repeat `").append(argv[k]).append("` is not a whole number in [1, 100000]"));
+      repeat = static_cast<long>(v);
+    } else if ((a == "--voxel" || a == "--plane-dist" || a == "--tolerance") && has_value) {
+      if (!number(argv[++k], v) || !(v > 0))
+        return bad(std::string(a).append(" `").append(argv[k]).append("` is not a positive number of metres"));
+      (a == "--voxel" ? config.voxel_m : a == "--plane-dist" ? config.plane_distance_m : config.tolerance_m) =
+          static_cast<float>(v);
+    } else if (a == "--min-points" && has_value) {
+      if (!number(argv[++k], v) || v < 1 || v > 1e7 || v != static_cast<long>(v))
+        return bad(std::string("--min-points `").append(argv[k]).append("` is not a whole number >= 1"));
+      config.min_cluster_points = static_cast<std::uint32_t>(v);
+    } else if (!a.empty() && a[0] != '-' && file.empty()) {
+      file = a;
+    } else {
+      return bad(std::string("unknown option or missing value `").append(a).append("`"));
+    }
+  }
+  if (file.empty()) return bad("no FILE");
+  if (objects::Segmenter::validate(config) != Status::kOk)
+    return bad("the settings are out of range: --voxel in [0.002, 0.2], --plane-dist in (0, 0.2], "
+               "--tolerance at most 4 voxels");
+
+  tools::PointCloud cloud;
+  std::string error;
+  if (ends_with(file, ".pcd")) {
+    if (!tools::read_pcd(file, cloud, error)) return bad(error);
+  } else {
+    if (intrinsics_text.empty())
+      return bad(std::string(file).append(": a depth image needs --intrinsics fx,fy,cx,cy"));
+    objects::Intrinsics k;
+    if (!tools::parse_intrinsics(intrinsics_text, k, error)) return bad(error);
+    if (!tools::read_depth_image(file, k, cloud, error)) return bad(error);
+  }
+
+  objects::Segmenter segmenter(config);
+  using clock = std::chrono::steady_clock;
+  const auto us = [](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double, std::micro>(b - a).count();
+  };
+  std::vector<double> t_voxel, t_plane, t_cluster, t_total;
+  t_voxel.reserve(static_cast<std::size_t>(repeat));
+  t_plane.reserve(static_cast<std::size_t>(repeat));
+  t_cluster.reserve(static_cast<std::size_t>(repeat));
+  t_total.reserve(static_cast<std::size_t>(repeat));
+  Status status = Status::kOk;
+  const std::size_t allocations_before = allocation_count();
+  for (long r = 0; r < repeat; ++r) {
+    const auto t0 = clock::now();
+    const Status sv = segmenter.voxelize(cloud.xyz.data(), cloud.size());
+    const auto t1 = clock::now();
+    const Status sp = segmenter.fit_plane();
+    const auto t2 = clock::now();
+    const Status sc = segmenter.cluster();
+    const auto t3 = clock::now();
+    status = sv != Status::kOk ? sv : sp != Status::kOk ? sp : sc;
+    t_voxel.push_back(us(t0, t1));
+    t_plane.push_back(us(t1, t2));
+    t_cluster.push_back(us(t2, t3));
+    t_total.push_back(us(t0, t3));
+  }
+  const std::size_t allocations = allocation_count() - allocations_before;
+  if (status != Status::kOk) std::cerr << "taskrec-perceive: warning: " << to_string(status) << "\n";
+
+  std::vector<char> buffer(1 << 16);
+  events::JsonWriter w(buffer.data(), buffer.size());
+  const objects::SegmentationCounts& n = segmenter.counts();
+  const objects::Plane& plane = segmenter.plane();
+  w.begin_object();
+  w.key("input_points");
+  w.integer(n.input_points);
+  w.key("downsampled_points");
+  w.integer(n.downsampled_points);
+  w.key("plane");
+  if (plane.found) {
+    w.begin_array();
+    for (float c : {plane.a, plane.b, plane.c, plane.d}) w.number(c);
+    w.end_array();
+  } else {
+    w.null();
+  }
+  w.key("plane_inliers");
+  w.integer(plane.inliers);
+  w.key("object_voxels");
+  w.integer(n.object_voxels);
+  w.key("clusters");
+  w.begin_array();
+  for (std::size_t k = 0; k < segmenter.cluster_count(); ++k) {
+    const objects::Cluster& c = segmenter.cluster_at(k);
+    w.begin_object();
+    w.key("points");
+    w.integer(c.points);
+    w.key("centroid");
+    w.begin_array();
+    for (float x : c.centroid) w.number(x);
+    w.end_array();
+    w.key("label");  // no classifier yet (issue 4, second part)
+    w.null();
+    w.key("p");
+    w.null();
+    w.end_object();
+  }
+  w.end_array();
+  w.key("timing_us");
+  w.begin_object();
+  w.key("voxel");
+  w.number(median(t_voxel));
+  w.key("plane");
+  w.number(median(t_plane));
+  w.key("cluster");
+  w.number(median(t_cluster));
+  w.key("describe");
+  w.null();
+  w.key("classify");
+  w.null();
+  w.key("total");
+  w.number(median(t_total));
+  w.end_object();
+  w.key("repeats");
+  w.integer(repeat);
+  w.key("allocations");
+  w.integer(static_cast<long long>(allocations));
+  w.key("dropped");
+  w.begin_object();
+  w.key("points");
+  w.integer(n.dropped_points);
+  w.key("object_voxels");
+  w.integer(n.dropped_object_voxels);
+  w.key("small_clusters");
+  w.integer(n.small_clusters);
+  w.key("clusters");
+  w.integer(n.dropped_clusters);
+  w.end_object();
+  w.end_object();
+  if (w.overflowed()) {
+    std::cerr << "taskrec-perceive: the JSON output overflowed its buffer\n";
+    return 1;
+  }
+  std::cout << w.view() << "\n";
+  return 0;
+}
