@@ -21,7 +21,15 @@ Status GestureRecognizer::configure(const GaussianHmm* models, std::size_t count
   for (std::size_t g = 0; g < count; ++g) {
     models_[g] = models[g];
     offset_[g] = total_states_;
-    for (std::size_t j = 0; j < models[g].states; ++j) self_[total_states_ + j] = models[g].a(j, j);
+    for (std::size_t j = 0; j < models[g].states; ++j) {
+      const std::size_t k = total_states_ + j;
+      self_[k] = models[g].a(j, j);
+      log_norm_[k] = 0;
+      for (std::size_t d = 0; d < models[g].dims; ++d) {
+        log_norm_[k] -= 0.5 * (1.8378770664093453 + std::log(models[g].var(j, d)));
+        inv_var_[k][d] = 1 / models[g].var(j, d);
+      }
+    }
     total_states_ += models[g].states;
   }
   count_ = count;
@@ -36,51 +44,135 @@ void GestureRecognizer::reset() {
   result_ = Recognition{};
 }
 
-double GestureRecognizer::cached(std::size_t age_from_oldest, std::size_t state) const {
-  const std::size_t oldest = (head_ + window_ - filled_) % window_;
-  return log_b_[(oldest + age_from_oldest) % window_][state];
+namespace {
+
+// Running product of the forward normalisers as mantissa and binary exponent: no log per frame.
+struct ScaleProduct {
+  double mantissa = 1;
+  long long exponent = 0;
+  void times(double c) {
+    int e = 0;
+    mantissa = std::frexp(mantissa * c, &e);
+    exponent += e;
+  }
+  double log() const { return std::log(mantissa) + static_cast<double>(exponent) * 0.6931471805599453; }
+};
+
+}  // namespace
+
+double GestureRecognizer::gesture_log_likelihood(std::size_t g) const {
+  // The scaled forward algorithm of hmm.hpp (left-to-right, start in state 0, any end state) on the cache.
+  const GaussianHmm& h = models_[g];
+  const std::size_t N = h.states;
+  const std::size_t off = offset_[g];
+  std::array<double, capacity::kMaxHmmStates> alpha{};
+  std::array<double, capacity::kMaxHmmStates> stay{};
+  std::array<double, capacity::kMaxHmmStates> move{};
+  for (std::size_t j = 0; j < N; ++j) {
+    stay[j] = h.a(j, j);
+    move[j] = j + 1 < N ? h.a(j, j + 1) : 0.0;
+  }
+  // The previous frame's normaliser is applied while computing this frame (one pass per frame): alpha holds
+  // the unnormalised forward variables of the previous frame and `inv` 1 / their sum.
+  ScaleProduct scale;
+  double shifts = 0;
+  double inv = 1;
+  for (std::size_t t = 0; t < window_; ++t) {
+    const std::size_t k = slot(t);
+    const double* e = emission_[k].data() + off;
+    double c = 0;
+    if (t == 0) {
+      for (std::size_t j = 0; j < N; ++j) {
+        alpha[j] = h.initial[j] * e[j];
+        c += alpha[j];
+      }
+    } else {
+      double from_left = 0;
+      for (std::size_t j = 0; j < N; ++j) {
+        const double a = (alpha[j] * stay[j] + from_left) * inv * e[j];
+        from_left = alpha[j] * move[j];
+        alpha[j] = a;
+        c += a;
+      }
+    }
+    if (!(c > 0)) return -INFINITY;
+    inv = 1 / c;
+    scale.times(c);
+    shifts += shift_[k][g];
+  }
+  return scale.log() + shifts;
 }
 
-double GestureRecognizer::threshold_log_likelihood(std::size_t n) const {
+double GestureRecognizer::threshold_log_likelihood() const {
   // alpha'_j = b_j (a_jj alpha_j + sum_{i != j} alpha_i (1 - a_ii) / (N - 1)), O(N) per frame through the
   // sum over all i. With one state only it stays in it.
   const std::size_t N = total_states_;
   std::array<double, capacity::kMaxThresholdStates> alpha{};
   const double leave = N > 1 ? 1.0 / static_cast<double>(N - 1) : 0.0;
-  double log_likelihood = 0;
-  for (std::size_t t = 0; t < n; ++t) {
-    double m = -INFINITY;
-    for (std::size_t j = 0; j < N; ++j) m = std::max(m, cached(t, j));
-    if (!std::isfinite(m)) return -INFINITY;
-    double out = 0;
-    if (t > 0) {
-      for (std::size_t i = 0; i < N; ++i) out += alpha[i] * (1 - self_[i]);
-    }
+  // One pass per frame: the normaliser and the mass leaving every state, sum_i alpha_i (1 - a_ii), of the
+  // previous frame are gathered while it is computed.
+  ScaleProduct scale;
+  double shifts = 0;
+  double inv = 1;
+  double out = 0;
+  for (std::size_t t = 0; t < window_; ++t) {
+    const std::size_t k = slot(t);
+    const double* e = threshold_emission_[k].data();
     double c = 0;
+    double next_out = 0;
     for (std::size_t j = 0; j < N; ++j) {
       const double pre = t == 0 ? 1.0 / static_cast<double>(N)
-                                : (N > 1 ? self_[j] * alpha[j] + (out - alpha[j] * (1 - self_[j])) * leave
-                                         : alpha[j]);
-      alpha[j] = pre * std::exp(cached(t, j) - m);
+                                : inv * (N > 1 ? self_[j] * alpha[j] + (out - alpha[j] * (1 - self_[j])) * leave
+                                               : alpha[j]);
+      alpha[j] = pre * e[j];
       c += alpha[j];
+      next_out += alpha[j] * (1 - self_[j]);
     }
     if (!(c > 0)) return -INFINITY;
-    for (std::size_t j = 0; j < N; ++j) alpha[j] /= c;
-    log_likelihood += std::log(c) + m;
+    inv = 1 / c;
+    out = next_out;
+    scale.times(c);
+    shifts += threshold_shift_[k];
   }
-  return log_likelihood;
+  return scale.log() + shifts;
 }
 
 const Recognition& GestureRecognizer::push(const MotionFeatures& features) {
   result_ = Recognition{};
   if (count_ == 0) return result_;
-  auto& slot = log_b_[head_];
   const bool missing = !features.ok();
   missing_[head_] = missing;
-  for (std::size_t g = 0; g < count_; ++g) {
-    for (std::size_t j = 0; j < models_[g].states; ++j) {
-      slot[offset_[g] + j] = missing ? 0.0 : models_[g].log_emission(j, features.value.data());
+  StateRow& e = emission_[head_];
+  StateRow& te = threshold_emission_[head_];
+  if (missing) {
+    // The observation is marginalised: every emission 1.
+    for (std::size_t j = 0; j < total_states_; ++j) e[j] = te[j] = 1.0;
+    for (std::size_t g = 0; g < count_; ++g) shift_[head_][g] = 0;
+    threshold_shift_[head_] = 0;
+  } else {
+    double all = -INFINITY;
+    for (std::size_t g = 0; g < count_; ++g) {
+      double m = -INFINITY;
+      for (std::size_t j = 0; j < models_[g].states; ++j) {
+        // log N(x; mu, diag(var)), as GaussianHmm::log_emission, with the constants of configure().
+        const std::size_t k = offset_[g] + j;
+        double q = 0;
+        for (std::size_t d = 0; d < models_[g].dims; ++d) {
+          const double r = features.value[d] - models_[g].mu(j, d);
+          q += r * r * inv_var_[k][d];
+        }
+        e[k] = log_norm_[k] - 0.5 * q;
+        m = std::max(m, e[offset_[g] + j]);
+      }
+      for (std::size_t j = 0; j < models_[g].states; ++j) e[offset_[g] + j] = std::exp(e[offset_[g] + j] - m);
+      shift_[head_][g] = m;
+      all = std::max(all, m);
     }
+    for (std::size_t g = 0; g < count_; ++g) {
+      const double r = std::exp(shift_[head_][g] - all);
+      for (std::size_t j = 0; j < models_[g].states; ++j) te[offset_[g] + j] = e[offset_[g] + j] * r;
+    }
+    threshold_shift_[head_] = all;
   }
   head_ = (head_ + 1) % window_;
   if (filled_ < window_) ++filled_;
@@ -88,18 +180,14 @@ const Recognition& GestureRecognizer::push(const MotionFeatures& features) {
   for (std::size_t k = 0; k < filled_; ++k) missing_count += missing_[k] ? 1 : 0;
   result_.missing_frames = missing_count;
   if (filled_ < window_) return result_;  // kFilling
+  oldest_ = head_;
   if (static_cast<double>(missing_count) > kMaxMissingShare * static_cast<double>(window_)) {
     result_.state = RecognitionState::kLowConfidence;
     return result_;
   }
-  // Log-likelihoods of every gesture (any end state: the window may cut a gesture) and of the threshold.
   std::array<double, capacity::kMaxGestures + 1> ll{};
-  for (std::size_t g = 0; g < count_; ++g) {
-    const std::size_t off = offset_[g];
-    ll[g] = forward_log_likelihood(models_[g], filled_, EndRule::kAnyState,
-                                   [&](std::size_t t, std::size_t j) { return cached(t, off + j); });
-  }
-  ll[count_] = threshold_log_likelihood(filled_);
+  for (std::size_t g = 0; g < count_; ++g) ll[g] = gesture_log_likelihood(g);
+  ll[count_] = threshold_log_likelihood();
   double m = -INFINITY;
   for (std::size_t g = 0; g <= count_; ++g) m = std::max(m, ll[g]);
   if (!std::isfinite(m)) {

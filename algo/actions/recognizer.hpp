@@ -6,9 +6,12 @@
 // uniformly to any other state: it explains any sequence of gesture fragments about as well as a gesture
 // model, but a real gesture better by its model, so a motion that is no gesture is rejected.
 //
-// The log emissions of each frame are computed once, when the frame arrives, into a ring buffer; a frame then
-// costs O(window x states) per model. Nothing allocates after configure(); the object is large (the emission
-// cache), so create it once at init.
+// The emissions of each frame are computed once, when the frame arrives, into a ring buffer, as
+// exp(log b - shift) with one shift per model and frame (its largest log emission) and, for the threshold
+// model, one per frame (the largest over all models); a frame then costs O(window x states) multiply-adds per
+// model and no exp. A model whose reachable states all fall more than ~745 nats below its best state in some
+// frame gets likelihood 0 (it could not win that window anyway unless every model did: then kLowConfidence).
+// Nothing allocates after configure(); the object is large (the caches), so create it once at init.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -61,8 +64,9 @@ class GestureRecognizer {
   static constexpr double kMaxMissingShare = 0.2;
 
  private:
-  double threshold_log_likelihood(std::size_t n) const;
-  double cached(std::size_t age_from_oldest, std::size_t state) const;
+  double gesture_log_likelihood(std::size_t g) const;
+  double threshold_log_likelihood() const;
+  std::size_t slot(std::size_t age_from_oldest) const { return (oldest_ + age_from_oldest) % window_; }
 
   std::array<GaussianHmm, capacity::kMaxGestures> models_{};
   std::size_t count_ = 0;
@@ -70,10 +74,19 @@ class GestureRecognizer {
   std::array<std::size_t, capacity::kMaxGestures> offset_{};  // first threshold state of each model
   std::size_t total_states_ = 0;
   std::array<double, capacity::kMaxThresholdStates> self_{};  // self-transition of each state
-  // Log emissions of each frame of the window for every state of every model (0 for a missing frame).
-  std::array<std::array<double, capacity::kMaxThresholdStates>, capacity::kMaxWindowFrames> log_b_{};
+  // Emission constants of each state, computed once: -0.5 (D log 2 pi + sum log var), and 1 / var.
+  std::array<double, capacity::kMaxThresholdStates> log_norm_{};
+  std::array<std::array<double, capacity::kMaxFeatureDims>, capacity::kMaxThresholdStates> inv_var_{};
+  using StateRow = std::array<double, capacity::kMaxThresholdStates>;
+  // Per frame of the window: exp(log b - model shift) for every state of every model (1 for a missing
+  // frame), the model shifts, the same rescaled to the frame's common shift for the threshold model.
+  std::array<StateRow, capacity::kMaxWindowFrames> emission_{};
+  std::array<std::array<double, capacity::kMaxGestures>, capacity::kMaxWindowFrames> shift_{};
+  std::array<StateRow, capacity::kMaxWindowFrames> threshold_emission_{};
+  std::array<double, capacity::kMaxWindowFrames> threshold_shift_{};
   std::array<bool, capacity::kMaxWindowFrames> missing_{};
   std::size_t head_ = 0;    // where the next frame goes
+  std::size_t oldest_ = 0;  // the oldest frame of a full window
   std::size_t filled_ = 0;  // frames in the window
   Recognition result_{};
 };

@@ -20,3 +20,9 @@ add_test(NAME "taskrec-train-gestures: a folder without MSRC-12 files exits 2"
   $<TARGET_FILE:taskrec-train-gestures>)
 add_test(NAME "taskrec-train-gestures: an unknown protocol exits 2"
   COMMAND sh -c "\"$1\" --msrc12 . --protocol both; test $? -eq 2" sh $<TARGET_FILE:taskrec-train-gestures>)
+
+# Its own executable: it replaces the global operator new to count allocations.
+add_executable(taskrec_actions_alloc_tests test_actions_alloc.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_link_libraries(taskrec_actions_alloc_tests PRIVATE taskrec_test_main taskrec_actions)
+target_include_directories(taskrec_actions_alloc_tests PRIVATE ${TASKREC_ROOT})
+doctest_discover_tests(taskrec_actions_alloc_tests)

@@ -103,3 +103,68 @@ TEST_CASE("configure refuses too many or inconsistent models") {
   models[1].dims = 3;
   CHECK(r->configure(models.data(), 2, 10) == Status::kInvalidArgument);
 }
+
+TEST_CASE("the window's log-likelihoods equal the forward algorithm of hmm.hpp on the same frames") {
+  std::vector<GaussianHmm> models = {gesture(0), gesture(3), gesture(6)};
+  auto r = std::make_unique<GestureRecognizer>();
+  const std::size_t W = 24;
+  REQUIRE(r->configure(models.data(), models.size(), W) == Status::kOk);
+  std::mt19937 rng(21);
+  std::vector<double> frames;
+  Recognition out;
+  // 2W + 5 frames: the ring buffer has wrapped around.
+  for (std::size_t t = 0; t < 2 * W + 5; ++t) {
+    const MotionFeatures f = frame_of(models[(t / 12) % 3], (t % 12) / 3, rng);
+    frames.insert(frames.end(), f.value.begin(), f.value.begin() + kDims);
+    out = r->push(f);
+  }
+  REQUIRE(out.count == 3);
+  const double* last = frames.data() + (frames.size() / kDims - W) * kDims;
+  for (std::size_t k = 0; k < out.count; ++k) {
+    const GaussianHmm& h = models[out.nbest[k].gesture];
+    CHECK(out.nbest[k].log_likelihood == doctest::Approx(log_likelihood(h, last, kDims, W, EndRule::kAnyState)).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("the threshold model's likelihood equals brute-force enumeration of its ergodic state paths") {
+  // Two gestures of two states: the threshold model has 4 states, pi uniform, a_jj kept, (1 - a_jj) / 3 to
+  // each other state. Its likelihood follows from the posteriors: ll_thr = ll_g + log(p_no / p_g).
+  std::vector<GaussianHmm> models = {make_left_to_right(2, kDims, 3.0), make_left_to_right(2, kDims, 5.0)};
+  for (std::size_t g = 0; g < 2; ++g) {
+    for (std::size_t s = 0; s < 2; ++s) {
+      for (std::size_t d = 0; d < kDims; ++d) {
+        models[g].mu(s, d) = 0.3 * static_cast<double>((g * 2 + s + d) % 3);
+        models[g].var(s, d) = 0.5 + 0.1 * static_cast<double>(s + g);
+      }
+    }
+  }
+  auto r = std::make_unique<GestureRecognizer>();
+  const std::size_t W = 4;
+  REQUIRE(r->configure(models.data(), models.size(), W) == Status::kOk);
+  std::mt19937 rng(4);
+  std::vector<MotionFeatures> frames;
+  Recognition out;
+  for (std::size_t t = 0; t < W; ++t) {
+    frames.push_back(frame_of(models[t % 2], t / 2, rng));
+    out = r->push(frames.back());
+  }
+  REQUIRE(out.count == 2);
+  const double ll_thr = out.nbest[0].log_likelihood + std::log(out.p_no_gesture / out.nbest[0].p);
+  // Brute force over 4^4 paths.
+  const GaussianHmm* state_model[4] = {&models[0], &models[0], &models[1], &models[1]};
+  const std::size_t state_index[4] = {0, 1, 0, 1};
+  double total = 0;
+  for (std::size_t code = 0; code < 256; ++code) {
+    std::size_t s[4] = {code % 4, (code / 4) % 4, (code / 16) % 4, code / 64};
+    double p = 0.25;
+    for (std::size_t t = 0; t < W; ++t) {
+      if (t > 0) {
+        const double self = state_model[s[t - 1]]->a(state_index[s[t - 1]], state_index[s[t - 1]]);
+        p *= s[t] == s[t - 1] ? self : (1 - self) / 3;
+      }
+      p *= std::exp(state_model[s[t]]->log_emission(state_index[s[t]], frames[t].value.data()));
+    }
+    total += p;
+  }
+  CHECK(ll_thr == doctest::Approx(std::log(total)).epsilon(1e-9));
+}

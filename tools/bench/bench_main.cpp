@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
       "usage: taskrec-bench SUITE [--json] [--seconds S] [--model FILE]\n"
       "suites:\n"
       "  dbn   nanoseconds and allocations per filter step: the paper's model and synthetic models\n"
-      "  loop  simulator render time per frame, loop cycle time (empty stage table, all stages), replay speed\n";
+      "  loop  simulator render time per frame, loop cycle time (empty stage table, all stages), replay speed\n"
+      "  hmm   microseconds and allocations per frame: eight gesture HMMs and the threshold model, one frame\n";
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
     std::cerr << usage;
     return argc < 2 ? 2 : 0;
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   try {
     if (suite == "dbn") return taskrec::bench::run_dbn(o);
     if (suite == "loop") return taskrec::bench::run_loop(o);
+    if (suite == "hmm") return taskrec::bench::run_hmm(o);
   } catch (const std::exception& e) {
     std::cerr << "taskrec-bench: " << e.what() << "\n";
     return 1;
