@@ -30,7 +30,9 @@ Status Segmenter::validate(const SegmenterConfig& c) {
   for (int a = 0; a < 3; ++a) {
     if (!(c.crop_max[a] > c.crop_min[a])) return Status::kInvalidArgument;
     const std::int64_t span = voxel_index(c.crop_max[a], inv) - voxel_index(c.crop_min[a], inv) + 1;
-    if (span <= 0 || span >= static_cast<std::int64_t>(kVoxelAxisLimit)) return Status::kInvalidArgument;
+    // Margin for the clustering's neighbour keys, which must not wrap into a real voxel's.
+    const auto limit = static_cast<std::int64_t>(kVoxelAxisLimit - 2 * capacity::kMaxToleranceVoxels);
+    if (span <= 0 || span >= limit) return Status::kInvalidArgument;
   }
   return Status::kOk;
 }
@@ -38,12 +40,12 @@ Status Segmenter::validate(const SegmenterConfig& c) {
 Segmenter::Segmenter(const SegmenterConfig& config)
     : config_(config),
       config_status_(validate(config)),
-      voxels_(capacity::kVoxelHashSlots),
+      voxels_(capacity::kVoxelHashSlots, VoxelHash::Layout::kBlocks),
       sum_(3 * capacity::kMaxVoxels),
       members_(capacity::kMaxVoxels),
       key_(capacity::kMaxVoxels),
       centroid_(3 * capacity::kMaxVoxels),
-      object_voxels_(capacity::kObjectHashSlots),
+      object_voxels_(capacity::kObjectHashSlots, VoxelHash::Layout::kScattered),
       object_point_(capacity::kMaxObjectVoxels),
       parent_(capacity::kMaxObjectVoxels),
       component_(capacity::kMaxObjectVoxels),
@@ -68,10 +70,9 @@ Segmenter::Segmenter(const SegmenterConfig& config)
           gap2 += g * g;
         }
         if (gap2 > tol_voxels * tol_voxels) continue;
-        offsets_[offset_count_][0] = dx;
-        offsets_[offset_count_][1] = dy;
-        offsets_[offset_count_][2] = dz;
-        ++offset_count_;
+        offset_key_[offset_count_++] = (static_cast<std::uint64_t>(static_cast<std::int64_t>(dx)) << (2 * kVoxelAxisBits)) +
+                                       (static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)) << kVoxelAxisBits) +
+                                       static_cast<std::uint64_t>(static_cast<std::int64_t>(dz));
       }
 }
 
@@ -176,20 +177,14 @@ Status Segmenter::cluster() {
 
   // Union of every pair of neighbouring voxels whose points are within the tolerance.
   const float tol2 = config_.tolerance_m * config_.tolerance_m;
-  const std::uint64_t axis_mask = kVoxelAxisLimit - 1;
   for (std::uint32_t j = 0; j < m; ++j) {
     const std::uint32_t pj = object_point_[j];
     const std::uint64_t key = key_[pj];
-    const std::int64_t c[3] = {static_cast<std::int64_t>(key >> (2 * kVoxelAxisBits)),
-                               static_cast<std::int64_t>((key >> kVoxelAxisBits) & axis_mask),
-                               static_cast<std::int64_t>(key & axis_mask)};
     const float* a = &centroid_[3 * pj];
     for (std::size_t o = 0; o < offset_count_; ++o) {
-      const std::int64_t x = c[0] + offsets_[o][0], y = c[1] + offsets_[o][1], z = c[2] + offsets_[o][2];
-      const std::int64_t lim = kVoxelAxisLimit;
-      if (x < 0 || y < 0 || z < 0 || x >= lim || y >= lim || z >= lim) continue;
-      const std::uint32_t k = object_voxels_.find(
-          voxel_key(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(z)));
+      // The packed key is linear in the coordinates; a neighbour off the grid gives a key that no voxel
+      // has (validate() keeps kMaxToleranceVoxels of margin below 2^21 on every axis).
+      const std::uint32_t k = object_voxels_.find(key + offset_key_[o]);
       if (k == VoxelHash::kMissing) continue;
       const float* b = &centroid_[3 * object_point_[k]];
       const float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];

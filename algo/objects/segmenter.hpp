@@ -113,7 +113,7 @@ class Segmenter {
   std::vector<double> component_sum_;         // 3 per component
   std::vector<std::int32_t> component_cluster_;  // component -> kept cluster, -1 for dropped
   std::vector<std::int32_t> point_cluster_;   // kMaxVoxels
-  std::int64_t offsets_[capacity::kMaxNeighbourOffsets][3] = {};
+  std::uint64_t offset_key_[capacity::kMaxNeighbourOffsets] = {};  // forward neighbours as key differences
   std::size_t offset_count_ = 0;
   Cluster clusters_[capacity::kMaxClusters];
   std::int32_t cluster_component_[capacity::kMaxClusters] = {};

@@ -21,9 +21,14 @@ class VoxelHash {
  public:
   static constexpr std::uint32_t kMissing = 0xffffffffu;
 
+  // kBlocks: a 4x4x4 block of voxels owns 64 consecutive slots, for lookups in scan order (the voxel grid
+  // fed an organised cloud row by row). kScattered: every voxel hashed on its own, so that a lookup of an
+  // empty neighbour ends at once on an empty slot (the clustering, where most neighbours are empty).
+  enum class Layout { kBlocks, kScattered };
+
   // `slots` must be a power of two, at least 64.
-  explicit VoxelHash(std::size_t slots) : slots_(slots), mask_(slots - 1) {
-    shift_ = 64 + 6;  // the top bits of the block hash select one of slots / 64 blocks
+  VoxelHash(std::size_t slots, Layout layout) : slots_(slots), mask_(slots - 1), layout_(layout) {
+    shift_ = layout == Layout::kBlocks ? 64 + 6 : 64;  // the top bits select a block or a slot
     for (std::size_t s = slots; s > 1; s >>= 1) --shift_;
   }
 
@@ -77,6 +82,7 @@ class VoxelHash {
   // image order, and the neighbours the clustering looks up, then mostly hit the cache; a plain hash of
   // each voxel scattered them over megabytes and the voxel grid stalled on memory.
   std::size_t home(std::uint64_t key) const {
+    if (layout_ == Layout::kScattered) return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_);
     constexpr std::uint64_t axis = (std::uint64_t{1} << kVoxelAxisBits) - 1;
     const std::uint64_t x = key >> (2 * kVoxelAxisBits), y = (key >> kVoxelAxisBits) & axis, z = key & axis;
     const std::uint64_t block = voxel_key(static_cast<std::uint32_t>(x >> 2), static_cast<std::uint32_t>(y >> 2),
@@ -87,6 +93,7 @@ class VoxelHash {
 
   std::vector<Slot> slots_;
   std::size_t mask_;
+  Layout layout_;
   int shift_ = 64;
   std::uint32_t frame_ = 0;
   std::size_t size_ = 0;

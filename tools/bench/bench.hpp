@@ -14,6 +14,7 @@ struct Options {
 
 int run_dbn(const Options& options);
 int run_loop(const Options& options);
+int run_objects(const Options& options);
 int run_hmm(const Options& options);
 
 }  // namespace taskrec::bench

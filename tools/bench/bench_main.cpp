@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
       "suites:\n"
       "  dbn   nanoseconds and allocations per filter step: the paper's model and synthetic models\n"
       "  loop  simulator render time per frame, loop cycle time (empty stage table, all stages), replay speed\n"
-      "  hmm   microseconds and allocations per frame: eight gesture HMMs and the threshold model, one frame\n";
+      "  hmm   microseconds and allocations per frame: eight gesture HMMs and the threshold model, one frame\n"
+      "  objects  segmentation per frame (voxel, plane, clusters) and allocations on real Kinect frames\n";
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
     std::cerr << usage;
     return argc < 2 ? 2 : 0;
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   try {
     if (suite == "dbn") return taskrec::bench::run_dbn(o);
     if (suite == "loop") return taskrec::bench::run_loop(o);
+    if (suite == "objects") return taskrec::bench::run_objects(o);
     if (suite == "hmm") return taskrec::bench::run_hmm(o);
   } catch (const std::exception& e) {
     std::cerr << "taskrec-bench: " << e.what() << "\n";
