@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <unistd.h>
+
 #include "tools/actions/gesture_eval.hpp"
 #include "tools/actions/msrc12.hpp"
 
@@ -21,7 +23,11 @@ struct TempSequence {
   fs::path dir;
   std::string stem;
   explicit TempSequence(const std::string& csv, const std::string& tags = "") {
-    dir = fs::temp_directory_path() / ("taskrec_msrc12_" + std::to_string(reinterpret_cast<std::uintptr_t>(this)));
+    // Unique across processes (ctest -j, several build folders) and across objects of one process.
+    dir = fs::temp_directory_path() / std::string("taskrec_msrc12_")
+                                          .append(std::to_string(::getpid()))
+                                          .append("_")
+                                          .append(std::to_string(reinterpret_cast<std::uintptr_t>(this)));
     fs::create_directories(dir);
     stem = (dir / "P1_1_3_p07").string();
     std::ofstream(stem + ".csv") << csv;
@@ -130,6 +136,7 @@ TEST_CASE("MSRC-12 shared data: 24 sequences, 240 instances, both protocols well
   CHECK(instances == 240);
   tools::GestureEvalOptions o;
   o.protocol = "cross-performer";
+  o.count_rejections = false;  // keeps the test fast; docs/actions.md reports the figure
   const tools::GestureEvalResult r = tools::evaluate_msrc12(sequences, o);
   CHECK(r.instances == 240);
   // Chance is 1/12; docs/actions.md records the measured figure.

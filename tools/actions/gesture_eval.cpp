@@ -1,8 +1,11 @@
 #include "tools/actions/gesture_eval.hpp"
 
+#include "algo/actions/recognizer.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -37,6 +40,21 @@ int classify(const std::vector<GaussianHmm>& models, const FeatureSequence& x) {
   return best;
 }
 
+// Whether the sliding-window recogniser, its window set to the instance (at most kMaxWindowFrames, the last
+// frames), gives the instance to the threshold model: a true gesture rejected as no gesture.
+bool rejected(actions::GestureRecognizer& recognizer, const std::vector<GaussianHmm>& models,
+              const FeatureSequence& x) {
+  const std::size_t window = std::min(x.frames, capacity::kMaxWindowFrames);
+  if (window == 0 || recognizer.configure(models.data(), models.size(), window) != Status::kOk) return false;
+  actions::MotionFeatures f;
+  f.status = actions::FeatureStatus::kOk;
+  for (std::size_t t = x.frames - window; t < x.frames; ++t) {
+    std::copy_n(&x.values[t * actions::kMotionFeatures], actions::kMotionFeatures, f.value.begin());
+    recognizer.push(f);
+  }
+  return recognizer.last().state == actions::RecognitionState::kRejected;
+}
+
 }  // namespace
 
 GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, const GestureEvalOptions& options) {
@@ -68,8 +86,10 @@ GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, 
     }
     return data;
   };
-  auto record = [&](std::size_t i, int predicted) {
+  auto recognizer = std::make_unique<actions::GestureRecognizer>();
+  auto record = [&](std::size_t i, int predicted, const std::vector<GaussianHmm>& models) {
     ++r.instances;
+    if (options.count_rejections && x[i].frames > 0 && rejected(*recognizer, models, x[i])) ++r.rejected;
     const std::size_t t = column[instances[i].gesture];
     if (predicted < 0) {
       ++r.unclassified;
@@ -89,7 +109,7 @@ GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, 
       }
       for (std::size_t i = 0; i < instances.size(); ++i) {
         if (instances[i].performer != p) continue;
-        record(i, x[i].frames > 0 ? classify(models, x[i]) : -1);
+        record(i, x[i].frames > 0 ? classify(models, x[i]) : -1, models);
       }
     }
   } else {
@@ -102,7 +122,7 @@ GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, 
       const std::size_t t = column[instances[i].gesture];
       models[t] = train_one(training_set(instances[i].gesture, [&](std::size_t k) { return k != i; }),
                             options.training, instances[i].gesture);
-      record(i, x[i].frames > 0 ? classify(models, x[i]) : -1);
+      record(i, x[i].frames > 0 ? classify(models, x[i]) : -1, models);
     }
   }
   return r;

@@ -26,6 +26,7 @@ struct GestureEvalOptions {
   actions::TrainingOptions training = msrc12_training();
   std::size_t before = 30;  // segmentation: frames before the action point
   std::size_t after = 30;   // and after it
+  bool count_rejections = true;  // also run the sliding-window recogniser with its threshold model
 };
 
 struct GestureEvalResult {
@@ -35,6 +36,9 @@ struct GestureEvalResult {
   std::size_t correct = 0;
   std::vector<std::vector<int>> confusion;   // [true][predicted]
   std::size_t unclassified = 0;              // no model explained the instance (counted as wrong)
+  // Instances the sliding-window recogniser (window = the instance) gives to the threshold model: true
+  // gestures rejected as no gesture. Not part of the accuracy, which compares the gesture models only.
+  std::size_t rejected = 0;
   double accuracy() const { return instances ? static_cast<double>(correct) / static_cast<double>(instances) : 0; }
 };
 

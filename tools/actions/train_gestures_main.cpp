@@ -95,6 +95,8 @@ int main(int argc, char** argv) {
     w.number(r.accuracy());
     w.key("unclassified");
     w.integer(static_cast<long long>(r.unclassified));
+    w.key("rejected_by_threshold");
+    w.integer(static_cast<long long>(r.rejected));
     w.key("gestures");
     w.begin_array();
     for (int g : r.gestures) w.string(std::string("G").append(std::to_string(g)));
@@ -115,7 +117,8 @@ int main(int argc, char** argv) {
     std::cout << w.view() << "\n";
   } else {
     std::cout << "protocol " << r.protocol << ": " << r.correct << " of " << r.instances << " instances ("
-              << 100.0 * r.accuracy() << " %), " << r.unclassified << " unclassified\nconfusion (rows true, columns predicted):\n";
+              << 100.0 * r.accuracy() << " %), " << r.unclassified << " unclassified, " << r.rejected
+              << " rejected by the threshold model\nconfusion (rows true, columns predicted):\n";
     for (std::size_t t = 0; t < r.confusion.size(); ++t) {
       std::cout << "G" << r.gestures[t] << (r.gestures[t] < 10 ? " " : "");
       for (int c : r.confusion[t]) std::cout << " " << (c < 10 ? " " : "") << c;
