@@ -21,3 +21,10 @@ add_test(NAME "taskrec-perceive: a depth image without --intrinsics exits 2"
   sh $<TARGET_FILE:taskrec-perceive>)
 add_test(NAME "taskrec-perceive: a tolerance of 5 voxels exits 2"
   COMMAND sh -c "\"$1\" x.pcd --tolerance 0.05; test $? -eq 2" sh $<TARGET_FILE:taskrec-perceive>)
+set(TASKREC_MILK_PCD "${TASKREC_SHARED_DATA}/pcl_kinect_tabletop/milk_cartoon_all_small_clorox.pcd")
+add_test(NAME "taskrec-perceive: the milk-carton frame gives a plane, clusters and 0 allocations (skips without data)"
+  COMMAND sh -c "test ! -e \"$2\" && { echo skipped: $2 absent; exit 0; }; \"$1\" \"$2\" --repeat 3 > \"$3\" && grep -q '\"allocations\":0' \"$3\" && grep -q '\"plane\":\\[' \"$3\" && grep -q '\"centroid\"' \"$3\""
+  sh $<TARGET_FILE:taskrec-perceive> ${TASKREC_MILK_PCD} ${CMAKE_CURRENT_BINARY_DIR}/perceive_milk.json)
+add_test(NAME "taskrec-bench objects: runs and prints figures"
+  COMMAND sh -c "TASKREC_SHARED_DATA=\"$4\" \"$1\" objects --seconds 0.01 --json > \"$2\" && { test ! -e \"$3\" || grep -q '\"allocations_per_frame\":0' \"$2\"; }"
+  sh $<TARGET_FILE:taskrec-bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_objects.json ${TASKREC_MILK_PCD} ${TASKREC_SHARED_DATA})

@@ -214,3 +214,29 @@ TEST_CASE("depth to points: the pinhole model, NaN where there is no reading") {
   CHECK(xyz[3 * 4 + 1] == doctest::Approx(0.5 * 1.5 / 400));
   CHECK(xyz[3 * 5 + 2] == doctest::Approx(65.535));
 }
+
+TEST_CASE("a box in the corner of the crop: neighbours off the grid are not found, the box is one cluster") {
+  const PlaneFrame f(Eigen::Vector3d(0, -1, 0), 0.5);
+  Scene s;
+  for (double x = 0.0005; x < 1.0; x += 0.005)
+    for (double z = 1.0005; z < 2.0; z += 0.005) s.add(Eigen::Vector3d(x, 0.5, z));
+  Eigen::Vector3d sum(0, 0, 0);
+  std::size_t n = 0;
+  for (double x = 0.0005; x < 0.08; x += 0.004)
+    for (double y = 0.40; y < 0.48; y += 0.004)
+      for (double z = 1.0005; z < 1.08; z += 0.004) {
+        s.add(Eigen::Vector3d(x, y, z));
+        sum += Eigen::Vector3d(x, y, z);
+        ++n;
+      }
+  SegmenterConfig c;
+  c.crop_min[0] = 0.0f;  // the box's voxels have coordinate 0 on x and z
+  c.crop_min[2] = 1.0f;
+  Segmenter seg(c);
+  REQUIRE(seg.segment(s.xyz.data(), s.size()) == Status::kOk);
+  REQUIRE(seg.plane().found);
+  REQUIRE(seg.cluster_count() == 1);
+  CHECK(centroid_distance(seg.cluster_at(0), sum / static_cast<double>(n)) < 0.005);
+  CHECK(seg.cluster_at(0).min[0] < 0.005f);
+  CHECK(seg.cluster_at(0).min[2] < 1.005f);
+}

@@ -3,6 +3,7 @@
 // allocations per frame; and depth to points on a 640x480 depth image.
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -94,7 +95,9 @@ void segmentation(const Options& o, const std::string& name, const tools::PointC
 }  // namespace
 
 int run_objects(const Options& o) {
-  const std::string data = std::string(TASKREC_SOURCE_DIR) + "/../shared/data";
+  // The shared real-data folder: $TASKREC_SHARED_DATA, else ../shared/data beside the source tree.
+  const char* env = std::getenv("TASKREC_SHARED_DATA");
+  const std::string data = env && *env ? std::string(env) : std::string(TASKREC_SOURCE_DIR) + "/../shared/data";
   const std::string scene = data + "/pcl_kinect_tabletop/milk_cartoon_all_small_clorox";
   const std::string grabber = data + "/pcl_grabber_sequence/frame_20121214T142255.814212";
   if (!std::filesystem::exists(scene + ".pcd")) {
