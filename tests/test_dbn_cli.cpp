@@ -1,6 +1,8 @@
 // taskrec-dbn, run in-process: the event contract, the segmentation rule, bad input and bad models.
 #include <doctest/doctest.h>
 
+#include "tests/temp_path.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -131,8 +133,7 @@ TEST_CASE("filter: a bad input line names the input and the line, exit status 2"
 }
 
 TEST_CASE("taskrec-dbn: a bad model, a missing file and bad usage exit with status 2 and say why") {
-  const auto dir = std::filesystem::temp_directory_path();
-  const auto model = dir / "taskrec_cli_bad.yaml";
+  const auto model = taskrec::testing::temp_path("cli_bad.yaml");
   std::ofstream(model) << "objects: [cup]\nactions: [take]\ntasks: [tea]\nsequences:\n  - name: a\n    task: tea\n"
                           "    steps: [take cup, take cup]\n";
   Run r = run({"filter", "--model", model.string()}, "take cup\n");
@@ -156,7 +157,7 @@ TEST_CASE("taskrec-dbn: a bad model, a missing file and bad usage exit with stat
 }
 
 TEST_CASE("predict: n-step marginals, the remaining sequence and the expected steps after a prefix") {
-  const auto input = std::filesystem::temp_directory_path() / "taskrec_prefix.txt";
+  const auto input = taskrec::testing::temp_path("prefix.txt");
   std::ofstream(input) << "take cup\nrelease cup\ntake tea_box\nrelease tea_box\ntake boiler\n";
   const Run r = run({"predict", "--model", kModel, "--input", input.string(), "--steps", "3"});
   INFO(r.err);
@@ -181,7 +182,7 @@ TEST_CASE("predict: n-step marginals, the remaining sequence and the expected st
 }
 
 TEST_CASE("paper: summary.json and the figures are written") {
-  const auto dir = std::filesystem::temp_directory_path() / "taskrec_paper_test";
+  const auto dir = taskrec::testing::temp_path("paper_test");
   std::filesystem::remove_all(dir);
   const Run r = run({"paper", "--model", kModel, "--out", dir.string()});
   INFO(r.err);

@@ -2,6 +2,8 @@
 // model files are refused with the file, the line and what is wrong.
 #include <doctest/doctest.h>
 
+#include "tests/temp_path.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -33,7 +35,7 @@ std::vector<std::string> steps_of(const io::ModelConfig& cfg, const io::NamedSeq
 
 // The error for a model file whose text is `text`.
 std::string error_for(const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / "taskrec_bad_model.yaml";
+  const auto path = taskrec::testing::temp_path("bad_model.yaml");
   std::ofstream(path) << text;
   io::ModelConfig cfg;
   std::string error;
@@ -174,7 +176,7 @@ TEST_CASE("model file: model_to_yaml writes what load reads, to the same tables"
 }
 
 TEST_CASE("model file: observation channels learned from labelled classifier outputs") {
-  const auto path = std::filesystem::temp_directory_path() / "taskrec_outputs.yaml";
+  const auto path = taskrec::testing::temp_path("outputs.yaml");
   std::ofstream(path) << kHead
                       << "model:\n  alpha: 1\n  object_outputs: [cup cup, cup boiler, boiler boiler]\n"
                          "sequences:\n  - name: a\n    task: tea\n    steps: [take cup, take boiler]\n";
