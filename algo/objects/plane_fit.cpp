@@ -50,6 +50,25 @@ void Segmenter::refine_plane(double n[3], double& d, std::uint32_t& inliers) con
   d = -(n[0] * mean[0] + n[1] * mean[1] + n[2] * mean[2]);
 }
 
+Status Segmenter::track_plane() {
+  counts_.plane_kept = false;
+  if (config_status_ != Status::kOk) return config_status_;
+  if (previous_plane_.found) {
+    const float band = config_.plane_distance_m;
+    std::uint32_t inliers = 0;
+    for (std::uint32_t i = 0; i < counts_.downsampled_points; ++i)
+      inliers += std::abs(previous_plane_.distance(&centroid_[3 * i])) <= band;
+    if (inliers >= config_.min_plane_points &&
+        static_cast<float>(inliers) >= config_.keep_fraction * static_cast<float>(previous_plane_.inliers)) {
+      plane_ = previous_plane_;
+      plane_.inliers = inliers;
+      counts_.plane_kept = true;
+      return Status::kOk;
+    }
+  }
+  return fit_plane();
+}
+
 Status Segmenter::fit_plane() {
   plane_ = Plane{};
   if (config_status_ != Status::kOk) return config_status_;

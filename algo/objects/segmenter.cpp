@@ -25,6 +25,7 @@ Status Segmenter::validate(const SegmenterConfig& c) {
   if (c.ransac_iterations < 1 || c.ransac_iterations > capacity::kMaxRansacIterations)
     return Status::kInvalidArgument;
   if (c.refine_iterations > 10) return Status::kInvalidArgument;
+  if (!(c.keep_fraction >= 0.0f && c.keep_fraction <= 1.0f)) return Status::kInvalidArgument;
   if (!(c.max_height_m > c.plane_distance_m)) return Status::kInvalidArgument;
   const float inv = 1.0f / c.voxel_m;
   for (int a = 0; a < 3; ++a) {
@@ -87,6 +88,7 @@ Status Segmenter::segment(const float* xyz, std::size_t count) {
 
 Status Segmenter::voxelize(const float* xyz, std::size_t count) {
   counts_ = SegmentationCounts{};
+  if (plane_.found) previous_plane_ = plane_;
   plane_ = Plane{};
   cluster_count_ = 0;
   voxels_.clear();

@@ -26,6 +26,7 @@ struct SegmenterConfig {
   std::uint32_t min_plane_points = 300;    // fewer inliers: no plane, downsampled points; >= 3
   std::uint32_t ransac_iterations = 256;   // plane hypotheses; [1, kMaxRansacIterations]
   std::uint32_t refine_iterations = 2;     // least-squares refits on the inliers; [0, 10]
+  float keep_fraction = 0.9f;  // track_plane() keeps the plane while this share of its inliers remains; [0, 1]
   std::uint64_t seed = 0x7461736b72656321ull;  // RANSAC generator seed: the same frame gives the same plane
   float max_height_m = 3.0f;       // points farther above the plane are not objects, m; > plane distance
   // The workspace crop in the camera frame, m: points outside are ignored. The default keeps everything a
@@ -59,6 +60,7 @@ struct SegmentationCounts {
   std::uint32_t dropped_object_voxels = 0;  // above the plane, beyond kMaxObjectVoxels
   std::uint32_t small_clusters = 0;    // components below the minimum size, dropped
   std::uint32_t dropped_clusters = 0;  // large enough, beyond kMaxClusters (the smallest go)
+  bool plane_kept = false;             // track_plane() kept the previous frame's plane
 };
 
 class Segmenter {
@@ -73,6 +75,10 @@ class Segmenter {
   // validate. kCapacityExceeded: points or voxels were dropped (counted); the result is still valid.
   Status voxelize(const float* xyz, std::size_t count);
   Status fit_plane();
+  // Algorithm 1's segment_table on the first cycle only: the previous frame's plane is kept while it
+  // still fits (at least keep_fraction of its inliers, and min_plane_points, are still within the plane
+  // distance), else fit_plane() runs. counts().plane_kept says which happened.
+  Status track_plane();
   Status cluster();
   Status segment(const float* xyz, std::size_t count);
 
@@ -103,6 +109,7 @@ class Segmenter {
   std::vector<float> centroid_;         // 3 * kMaxVoxels
 
   Plane plane_;
+  Plane previous_plane_;  // the last plane found, for track_plane()
 
   // Clustering: voxels above the plane, union-find over them.
   VoxelHash object_voxels_;

@@ -240,3 +240,34 @@ TEST_CASE("a box in the corner of the crop: neighbours off the grid are not foun
   CHECK(seg.cluster_at(0).min[0] < 0.005f);
   CHECK(seg.cluster_at(0).min[2] < 1.005f);
 }
+
+TEST_CASE("track_plane keeps the table while it fits and fits again when it has moved") {
+  const PlaneFrame f(Eigen::Vector3d(0, -1, -0.3), 0.7);
+  Scene s;
+  add_plane(s, f, 1.0, 0.005);
+  add_box(s, f, 0.1, 0.0, 0.1, 0.1, 0.1, 0.0, 0.004);
+  Segmenter seg(SegmenterConfig{});
+  // First frame: no previous plane, so it is fitted.
+  seg.voxelize(s.xyz.data(), s.size());
+  REQUIRE(seg.track_plane() == Status::kOk);
+  CHECK_FALSE(seg.counts().plane_kept);
+  REQUIRE(seg.plane().found);
+  const Plane first = seg.plane();
+  // The same table again, now with a second box on it: kept, the same coefficients.
+  add_box(s, f, -0.2, 0.1, 0.1, 0.1, 0.1, 0.0, 0.004);
+  seg.voxelize(s.xyz.data(), s.size());
+  REQUIRE(seg.track_plane() == Status::kOk);
+  CHECK(seg.counts().plane_kept);
+  CHECK(seg.plane().d == first.d);
+  REQUIRE(seg.cluster() == Status::kOk);
+  CHECK(seg.cluster_count() == 2);
+  // The camera moved: the table is 10 cm farther. Fitted again, at the new distance.
+  const PlaneFrame g(Eigen::Vector3d(0, -1, -0.3), 0.8);
+  Scene t;
+  add_plane(t, g, 1.0, 0.005);
+  seg.voxelize(t.xyz.data(), t.size());
+  REQUIRE(seg.track_plane() == Status::kOk);
+  CHECK_FALSE(seg.counts().plane_kept);
+  REQUIRE(seg.plane().found);
+  CHECK(std::abs(seg.plane().d - 0.8) < 1e-3);
+}

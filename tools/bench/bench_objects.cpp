@@ -51,7 +51,9 @@ std::vector<double> time_frames(double seconds, Frame&& frame) {
   return t;
 }
 
-void segmentation(const Options& o, const std::string& name, const tools::PointCloud& cloud) {
+// `track`: the plane by track_plane() (kept from the previous frame while it fits, Algorithm 1's
+// segment_table on the first cycle only) instead of fit_plane() on every frame.
+void segmentation(const Options& o, const std::string& name, const tools::PointCloud& cloud, bool track) {
   objects::Segmenter seg(objects::SegmenterConfig{});
   std::vector<double> tv, tp, tc;
   tv.reserve(1 << 16);
@@ -63,7 +65,10 @@ void segmentation(const Options& o, const std::string& name, const tools::PointC
     const auto t0 = clock_type::now();
     seg.voxelize(cloud.xyz.data(), cloud.size());
     const auto t1 = clock_type::now();
-    seg.fit_plane();
+    if (track)
+      seg.track_plane();
+    else
+      seg.fit_plane();
     const auto t2 = clock_type::now();
     seg.cluster();
     const auto t3 = clock_type::now();
@@ -84,7 +89,7 @@ void segmentation(const Options& o, const std::string& name, const tools::PointC
                 quantile(tv, 0.5), quantile(tp, 0.5), quantile(tc, 0.5), quantile(total, 0.5), quantile(total, 0.9),
                 per_frame, total.size());
   } else {
-    std::printf("%-40s %7u %6u %4zu %8.1f %8.1f %8.1f %9.1f %9.1f %8.3g %7zu\n", name.c_str(),
+    std::printf("%-48s %7u %6u %4zu %8.1f %8.1f %8.1f %9.1f %9.1f %8.3g %7zu\n", name.c_str(),
                 seg.counts().input_points, seg.counts().downsampled_points, seg.cluster_count(), quantile(tv, 0.5),
                 quantile(tp, 0.5), quantile(tc, 0.5), quantile(total, 0.5), quantile(total, 0.9), per_frame,
                 total.size());
@@ -106,7 +111,7 @@ int run_objects(const Options& o) {
   }
   if (!o.json) {
     std::printf("segmentation per frame (1 cm voxels, 1 cm plane distance, 2 cm tolerance), microseconds\n");
-    std::printf("%-40s %7s %6s %4s %8s %8s %8s %9s %9s %8s %7s\n", "frame", "points", "voxels", "clus", "voxel",
+    std::printf("%-48s %7s %6s %4s %8s %8s %8s %9s %9s %8s %7s\n", "frame", "points", "voxels", "clus", "voxel",
                 "plane", "cluster", "total", "total p90", "allocs", "frames");
   }
   for (const std::string& pcd : {scene + ".pcd", grabber + ".pcd"}) {
@@ -117,7 +122,9 @@ int run_objects(const Options& o) {
       std::cerr << "taskrec-bench: " << error << "\n";
       return 2;
     }
-    segmentation(o, std::filesystem::path(pcd).filename().string(), cloud);
+    const std::string name = std::filesystem::path(pcd).filename().string();
+    segmentation(o, name, cloud, false);
+    segmentation(o, name + " (plane kept)", cloud, true);
   }
   // Depth to points: the milk scene's depth image, 640 x 480.
   const std::string png = scene + "_depth_mm.png";
