@@ -4,13 +4,13 @@
 
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "tests/temp_path.hpp"
 #include "tools/perception/lzf.hpp"
 #include "tools/perception/point_cloud.hpp"
 
@@ -19,10 +19,9 @@ using namespace taskrec::tools;
 
 namespace {
 
+// Per-process names (tests/temp_path.hpp): two ctest runs, or parallel cases, never share a file.
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "taskrec_objects_tests";
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return taskrec::testing::temp_path(std::string("objects_").append(name)).string();
 }
 
 std::string write(const std::string& name, const std::string& bytes) {
