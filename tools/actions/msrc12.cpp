@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <stdexcept>
 
 namespace taskrec::tools {
@@ -25,18 +24,41 @@ constexpr int kKinectIndex[actions::kBodyJoints] = {11 /*HAND_RIGHT*/, 7 /*HAND_
   throw std::runtime_error(m);
 }
 
+// "P<A>_<B>_<gesture>_p<performer>": true with the two numbers. (By hand rather than std::regex, whose
+// GCC 12 implementation trips -Wmaybe-uninitialized under the sanitizers.)
+bool parse_name(const std::string& name, int& gesture, int& performer) {
+  std::size_t k = 0;
+  auto digits = [&](long& out) {
+    const std::size_t start = k;
+    while (k < name.size() && name[k] >= '0' && name[k] <= '9') ++k;
+    if (k == start || k - start > 6) return false;
+    out = std::stol(name.substr(start, k - start));
+    return true;
+  };
+  auto literal = [&](const char* text) {
+    for (const char* c = text; *c; ++c, ++k) {
+      if (k >= name.size() || name[k] != *c) return false;
+    }
+    return true;
+  };
+  long a = 0, b = 0, g = 0, d = 0;
+  if (!(literal("P") && digits(a) && literal("_") && digits(b) && literal("_") && digits(g) && literal("_p") &&
+        digits(d) && k == name.size())) {
+    return false;
+  }
+  gesture = static_cast<int>(g);
+  performer = static_cast<int>(d);
+  return true;
+}
+
 }  // namespace
 
 Msrc12Sequence read_msrc12_sequence(const std::string& stem) {
   Msrc12Sequence seq;
   seq.name = std::filesystem::path(stem).filename().string();
-  static const std::regex kName(R"(P\d+_\d+_(\d+)_p(\d+))");
-  std::smatch m;
-  if (!std::regex_match(seq.name, m, kName)) {
+  if (!parse_name(seq.name, seq.gesture, seq.performer)) {
     fail(stem + ".csv", 0, "not an MSRC-12 file name (P<A>_<B>_<gesture>_p<performer>)");
   }
-  seq.gesture = std::stoi(m[1].str());
-  seq.performer = std::stoi(m[2].str());
   if (seq.gesture < 1 || seq.gesture > 12) fail(stem + ".csv", 0, "gesture id outside 1..12");
 
   const std::string csv = stem + ".csv";
@@ -125,10 +147,11 @@ std::vector<Msrc12Sequence> read_msrc12_folder(const std::string& dir) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) fail(dir, 0, "not a folder");
   std::vector<std::string> stems;
-  static const std::regex kName(R"(P\d+_\d+_\d+_p\d+\.csv)");
   for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string f = e.path().filename().string();
-    if (std::regex_match(f, kName)) stems.push_back((e.path().parent_path() / e.path().stem()).string());
+    int gesture = 0, performer = 0;
+    if (e.path().extension() == ".csv" && parse_name(e.path().stem().string(), gesture, performer)) {
+      stems.push_back((e.path().parent_path() / e.path().stem()).string());
+    }
   }
   std::sort(stems.begin(), stems.end());
   if (stems.empty()) fail(dir, 0, "no MSRC-12 sequence (P<A>_<B>_<G>_p<D>.csv)");
