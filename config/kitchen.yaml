@@ -16,7 +16,8 @@ model:
   # task_switching: how P(T_t | T_{t-1}, S_t) is learned. per_subtask: counted per (task, subtask), the
   # paper's CPT; a (task, subtask) pair training never showed is uniform over the tasks. pooled: one
   # switching probability for all, counted over every transition (training never switches, so it is
-  # alpha / (transitions + 2 alpha)); better on long real sessions (docs/real-data.md).
+  # alpha / (transitions + 2 alpha)); better on long real sessions (docs/real-data.md). fixed: the same,
+  # with the rate given as `switch_rate` (probability of a switch per slice, [0, 1)).
   task_switching: per_subtask
   # storage: dense | sparse | auto (auto: sparse unless at least half of all transitions are listed).
   storage: auto

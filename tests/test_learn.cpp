@@ -122,3 +122,16 @@ TEST_CASE("learn_by_counting: pooled task switching ties every task row to one c
   // The subtask tables are the same as with per-subtask switching.
   CHECK(m.subtask_transition(0, 1, 2) == Approx(1.5 / 3.5));
 }
+
+TEST_CASE("learn_by_counting: a fixed task switching rate is used as given") {
+  const std::vector<TrainingSequence> seqs = {{0, {1, 2, 0}}, {0, {1, 0}}, {1, {2, 1, 0}}};
+  TaskModel m = vocabulary();
+  LearnOptions o;
+  o.task_switching = TaskSwitching::kFixed;
+  o.switch_rate = 0.25;
+  REQUIRE(learn_by_counting(seqs, o, m) == Status::kOk);
+  CHECK(m.task_transition(0, 1, 0) == Approx(0.75));
+  CHECK(m.task_transition(1, 2, 0) == Approx(0.25));
+  o.switch_rate = 1.0;
+  CHECK(learn_by_counting(seqs, o, m) == Status::kInvalidArgument);
+}

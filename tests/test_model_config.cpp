@@ -203,7 +203,7 @@ TEST_CASE("model file: observation channels learned from labelled classifier out
 
 TEST_CASE("model file: a misspelt setting is refused, not silently left at its default") {
   CHECK(error_for(kHead + "model:\n  alpah: 0.1\nsequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n") ==
-        "5: unknown key `alpah` in `model` (known: alpha, task_switching, storage, object_confusion, "
+        "5: unknown key `alpah` in `model` (known: alpha, task_switching, switch_rate, storage, object_confusion, "
         "action_confusion, object_outputs, action_outputs)");
   CHECK(error_for(kHead + "recognition:\n  threshold: 0.7\nsequences:\n  - name: a\n    task: tea\n"
                           "    steps: [take cup]\n")

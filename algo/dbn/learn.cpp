@@ -68,10 +68,14 @@ Status learn_by_counting(std::span<const TrainingSequence> sequences, const Lear
   // Every counted task transition stays in its task (one task per sequence): its mass is task_stay.
   m.task_background.assign(S * T, 0.0);
   m.task_stay.assign(S * T, 0.0);
-  if (options.task_switching == TaskSwitching::kPooled) {
+  if (options.task_switching != TaskSwitching::kPerSubtask) {
+    if (!(options.switch_rate >= 0.0 && options.switch_rate < 1.0)) {
+      return fail(Status::kInvalidArgument, "switch_rate must be in [0, 1)");
+    }
     double transitions = 0.0;
     for (double n : n_into) transitions += n;
-    const double sigma = T > 1 ? a / (transitions + 2.0 * a) : 0.0;  // no switch is ever counted
+    const double counted = a / (transitions + 2.0 * a);  // no switch is ever counted
+    const double sigma = T < 2 ? 0.0 : options.task_switching == TaskSwitching::kPooled ? counted : options.switch_rate;
     const double other = T > 1 ? sigma / static_cast<double>(T - 1) : 0.0;
     for (std::size_t k = 0; k < S * T; ++k) {
       m.task_background[k] = other;                         // every j, the stay included ...

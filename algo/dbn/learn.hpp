@@ -29,11 +29,13 @@ struct TrainingSequence {
   std::vector<std::uint32_t> subtasks;  // subtask indices in time order, normally ending with `nothing`
 };
 
-enum class TaskSwitching : unsigned char { kPerSubtask, kPooled };
+// kFixed: the same tied form with sigma = LearnOptions::switch_rate, not counted.
+enum class TaskSwitching : unsigned char { kPerSubtask, kPooled, kFixed };
 
 struct LearnOptions {
   double alpha = 0.001;           // add-alpha smoothing of every table, > 0
   TaskSwitching task_switching = TaskSwitching::kPerSubtask;
+  double switch_rate = 0.0;  // kFixed: P(T_t != T_{t-1}), [0, 1)
   double object_confusion = 0.01;  // default observation channels (see LabelChannel)
   double action_confusion = 0.01;
 };

@@ -12,7 +12,6 @@ Predictor::Predictor(const TaskModel& model, std::size_t horizon)
   a_.assign(n, 0.0);
   b_.assign(n, 0.0);
   back_.assign(n * horizon_, 0);
-  task_tmp_.assign(model.tasks(), 0.0);
 }
 
 Status Predictor::marginals(std::span<const double> belief, std::size_t steps, std::span<double> subtasks,

@@ -51,7 +51,6 @@ class Predictor {
   std::size_t horizon_;
   std::vector<double> a_, b_;
   std::vector<unsigned> back_;  // horizon x |S| x |T| predecessor joint indices
-  std::vector<double> task_tmp_;
 };
 
 }  // namespace taskrec::dbn

@@ -85,7 +85,7 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
 
   const YamlNode* model = root.find("model");
   if (model && !c.mapping(*model, "model",
-                          {"alpha", "task_switching", "storage", "object_confusion", "action_confusion",
+                          {"alpha", "task_switching", "switch_rate", "storage", "object_confusion", "action_confusion",
                            "object_outputs", "action_outputs"})) {
     return false;
   }
@@ -95,7 +95,12 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   if (const YamlNode* ts = model ? model->find("task_switching") : nullptr) {
     if (ts->scalar == "per_subtask") out.learn.task_switching = dbn::TaskSwitching::kPerSubtask;
     else if (ts->scalar == "pooled") out.learn.task_switching = dbn::TaskSwitching::kPooled;
-    else return c.fail(ts->line, "`task_switching` is per_subtask or pooled, found `" + ts->scalar + "`");
+    else if (ts->scalar == "fixed") out.learn.task_switching = dbn::TaskSwitching::kFixed;
+    else return c.fail(ts->line, "`task_switching` is per_subtask, pooled or fixed, found `" + ts->scalar + "`");
+  }
+  if (!c.number(model, "switch_rate", 0.0, 0.999999, out.learn.switch_rate)) return false;
+  if (out.learn.task_switching == dbn::TaskSwitching::kFixed && !(model && model->find("switch_rate"))) {
+    return c.fail(model->line, "`task_switching: fixed` needs `switch_rate`");
   }
   if (const YamlNode* st = model ? model->find("storage") : nullptr) {
     if (st->scalar == "auto") out.storage = StorageSetting::kAuto;
@@ -258,7 +263,11 @@ std::string model_to_yaml(const ModelConfig& cfg) {
      << (cfg.storage == StorageSetting::kAuto ? "auto" : cfg.storage == StorageSetting::kDense ? "dense" : "sparse")
      << "\n  object_confusion: " << cfg.learn.object_confusion << "\n  action_confusion: "
      << cfg.learn.action_confusion << "\n  task_switching: "
-     << (cfg.learn.task_switching == dbn::TaskSwitching::kPooled ? "pooled" : "per_subtask") << "\n";
+     << (cfg.learn.task_switching == dbn::TaskSwitching::kPooled  ? "pooled"
+         : cfg.learn.task_switching == dbn::TaskSwitching::kFixed ? "fixed"
+                                                                  : "per_subtask")
+     << "\n";
+  if (cfg.learn.task_switching == dbn::TaskSwitching::kFixed) os << "  switch_rate: " << cfg.learn.switch_rate << "\n";
   for (const auto* outputs : {&cfg.object_outputs, &cfg.action_outputs}) {
     if (outputs->empty()) continue;
     os << (outputs == &cfg.object_outputs ? "  object_outputs: [" : "  action_outputs: [");

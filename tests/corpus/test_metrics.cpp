@@ -212,7 +212,10 @@ TEST_CASE("folds: groups never split, sizes balanced, every sequence tested once
 TEST_CASE("a fixed task switching rate replaces every learned task transition, and the model still validates") {
   const corpus::Corpus train = read(kTrain, "train.csv");
   const io::ModelConfig cfg = corpus::train_model(train, {});
-  const io::ModelConfig sw = with_task_switch_rate(cfg, 0.02);
+  corpus::TrainSettings fixed;
+  fixed.learn.task_switching = dbn::TaskSwitching::kFixed;
+  fixed.learn.switch_rate = 0.02;
+  const io::ModelConfig sw = corpus::train_model(train, fixed);
   const auto& m = sw.model;
   CHECK(m.validate() == Status::kOk);
   for (std::size_t s2 = 0; s2 < m.subtasks(); ++s2) {

@@ -132,26 +132,6 @@ std::vector<TestSequence> make_test_set(const Corpus& test, const io::ModelConfi
   return out;
 }
 
-io::ModelConfig with_task_switch_rate(const io::ModelConfig& cfg, double rate) {
-  io::ModelConfig out = cfg;
-  dbn::TaskModel& m = out.model;
-  const dbn::Storage storage = m.storage;
-  if (dbn::convert_storage(m, dbn::Storage::kSparse) != Status::kOk) throw CorpusError(cfg.path + ": cannot convert to sparse");
-  const std::size_t T = m.tasks(), S = m.subtasks();
-  const double other = T > 1 ? rate / static_cast<double>(T - 1) : 0.0;
-  m.task_background.assign(S * T, other);
-  m.task_stay.assign(S * T, 1.0 - other * static_cast<double>(T));  // other * (T - 1) + stay + other = 1
-  m.task_entry_begin.assign(S + 1, 0);
-  m.task_entry_from.clear();
-  m.task_entry_to.clear();
-  m.task_entry_value.clear();
-  std::string detail;
-  if (dbn::convert_storage(m, storage) != Status::kOk || m.validate(&detail) != Status::kOk) {
-    throw CorpusError(cfg.path + ": the model with a fixed task switching rate does not validate: " + detail);
-  }
-  return out;
-}
-
 EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std::ostream& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   EvalResult r;
@@ -186,7 +166,10 @@ EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std:
     models.push_back(make_bigram(cfg));
     io::ModelConfig switching;
     if (opt.switch_rate > 0) {
-      switching = with_task_switch_rate(cfg, opt.switch_rate);
+      corpus::TrainSettings fixed = opt.train;
+      fixed.learn.task_switching = dbn::TaskSwitching::kFixed;
+      fixed.learn.switch_rate = opt.switch_rate;
+      switching = corpus::train_model(fold.train, fixed);
       models.push_back(make_dbn(switching, {dbn::Engine::kExact, 0.0, false, cfg.recognition.correction_floor}, "dbn_exact_switch"));
     }
     for (std::size_t k = 0; k < models.size(); ++k) {

@@ -31,7 +31,7 @@ struct EvalOptions {
   corpus::TrainSettings train;
   std::vector<double> noise;  // rates for the noise experiment (empty: none)
   // > 0: also run `dbn_exact_switch`, the DBN whose task transition is P(T_t = T_{t-1}) = 1 - switch_rate
-  // whatever S_t (see with_task_switch_rate()).
+  // whatever S_t (learned with dbn::TaskSwitching::kFixed).
   double switch_rate = 0;
   unsigned long long seed = 1;
 };
@@ -55,11 +55,6 @@ struct EvalResult {
   double seconds = 0;
 };
 
-// The learned model with its task transitions replaced by a fixed switching rate: P(T_t = j | T_{t-1} = i,
-// S_t) = 1 - rate for j = i and rate / (|T| - 1) otherwise, for every S_t. (Counting gives 1/|T| for every
-// j when task i never showed S_t in training: the task is redrawn at each such step.) Throws CorpusError
-// when the result does not validate.
-io::ModelConfig with_task_switch_rate(const io::ModelConfig& cfg, double rate);
 
 // Progress (one line per fold) goes to `progress`.
 EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& options, std::ostream& progress);
