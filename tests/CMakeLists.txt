@@ -17,6 +17,7 @@ add_executable(taskrec_tests
   test_paper.cpp
   test_dbn_cli.cpp
   test_json.cpp
+  test_plot.cpp
 )
 target_link_libraries(taskrec_tests PRIVATE taskrec_test_main taskrec_tooling)
 target_compile_definitions(taskrec_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"

@@ -15,6 +15,7 @@ add_library(taskrec_tooling STATIC
   eval/eval_cli.cpp
   eval/metrics.cpp
   eval/models.cpp
+  plot/events_plot.cpp
 )
 target_include_directories(taskrec_tooling PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_tooling PUBLIC taskrec_io taskrec_events taskrec_algo ${OpenCV_LIBS})
@@ -26,6 +27,10 @@ target_compile_definitions(taskrec_tooling PRIVATE TASKREC_SOURCE_DIR="${TASKREC
 
 add_executable(taskrec-dbn dbn/main.cpp)
 target_link_libraries(taskrec-dbn PRIVATE taskrec_tooling)
+
+# taskrec-plot: a run's events as PNG plots (issue 6).
+add_executable(taskrec-plot plot/plot_main.cpp)
+target_link_libraries(taskrec-plot PRIVATE taskrec_tooling)
 
 add_executable(taskrec-bench bench/bench_main.cpp bench/bench_dbn.cpp bench/bench_loop.cpp bench/bench_hmm.cpp
   bench/bench_objects.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
