@@ -9,6 +9,15 @@ target_include_directories(taskrec_io PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_io PUBLIC taskrec_algo)
 target_compile_options(taskrec_io PRIVATE -fno-exceptions)
 
+# Gesture recognition at run time (issue 5): config/gestures.yaml's reader and writer (start-up code) and
+# the per-frame gesture stage (no allocation after init()).
+add_library(taskrec_gestures STATIC
+  io/gesture_config.cpp
+  actions/gesture_stage.cpp
+)
+target_link_libraries(taskrec_gestures PUBLIC taskrec_io taskrec_actions taskrec_hal_common)
+target_compile_options(taskrec_gestures PRIVATE -fno-exceptions)
+
 add_library(taskrec_events STATIC
   events/step_event.cpp
 )
@@ -32,12 +41,19 @@ target_link_libraries(taskrec_loop PUBLIC taskrec_runtime_io taskrec_events task
 target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
 
 # The binary and its testable body: HAL selection, configuration, summary.
+# The live view (OpenCV) and the plots at the end (tools/plot) are host-side parts of the binary, outside
+# the loop: the view draws between cycles, the plots after the last one.
 add_library(taskrec_app STATIC
   app/taskrec_app.cpp
+  app/live_view.cpp
 )
-target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_hal_fake taskrec_hal_replay taskrec_hal_freenect)
+target_include_directories(taskrec_app PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_hal_fake taskrec_hal_replay taskrec_hal_freenect
+  taskrec_app_plots ${OpenCV_LIBS})
 target_compile_definitions(taskrec_app PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 target_compile_options(taskrec_app PRIVATE -fno-exceptions)
+add_library(taskrec_app_plots STATIC app/run_plots.cpp)
+target_link_libraries(taskrec_app_plots PUBLIC taskrec_tooling)
 
 add_executable(taskrec taskrec_main.cpp alloc_counter.cpp)
 target_link_libraries(taskrec PRIVATE taskrec_app)

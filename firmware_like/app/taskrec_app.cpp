@@ -2,10 +2,13 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <memory>
 #include <ostream>
 
+#include "firmware_like/app/live_view.hpp"
+#include "firmware_like/app/run_plots.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
 #include "firmware_like/io/scenario_config.hpp"
@@ -25,7 +28,8 @@ namespace taskrec::app {
 
 const char* usage() {
   return "usage: taskrec [--hal sim|kinect|replay] [--config FILE] [--scenario FILE] [--replay DIR]\n"
-         "               [--record DIR] [--frames N] [--fast] [--events FILE|-] [--quiet] [--help]\n"
+         "               [--record DIR] [--frames N] [--fast] [--events FILE|-] [--out DIR] [--view]\n"
+         "               [--snapshot DIR] [--snapshot-every N] [--quiet] [--help]\n"
          "  --hal sim       the simulated kitchen (default), playing --scenario (default: the config's)\n"
          "  --hal kinect    a Kinect v1 through libfreenect (freenect.device_index in the config)\n"
          "  --hal replay    a recording in fakenect's format (--replay DIR; implied by --replay)\n"
@@ -34,6 +38,9 @@ const char* usage() {
          "  --frames N      stop after N cycles\n"
          "  --fast          simulation and replay as fast as the machine allows (virtual time either way)\n"
          "  --events FILE   write the JSON-lines events to FILE (`-`: stdout; the summary then goes to stderr)\n"
+         "  --out DIR       write the events to DIR/events.jsonl (unless --events) and their plots to DIR/plots\n"
+         "  --view          a live window: colour, depth, clusters, tracked object, skeleton, task bars\n"
+         "  --snapshot DIR  the same picture as DIR/view_FRAME.png every --snapshot-every frames (default 30)\n"
          "  --quiet         no summary\n"
          "With no arguments: the default simulated scenario, in real time, with a summary.\n"
          "Until the objects and actions issues land, the task DBN is fed the simulator's true (action, object)\n"
@@ -83,6 +90,22 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
         err << "taskrec: --frames " << v << ": expected a number of cycles\n";
         return false;
       }
+    } else if (a == "--out") {
+      if (!value(o.out)) return false;
+    } else if (a == "--snapshot") {
+      if (!value(o.snapshot)) return false;
+    } else if (a == "--snapshot-every") {
+      std::string v;
+      if (!value(v)) return false;
+      char* end = nullptr;
+      const unsigned long n = std::strtoul(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || v[0] == '-' || n == 0 || n > 100000) {
+        err << "taskrec: --snapshot-every " << v << ": expected a number of frames in [1, 100000]\n";
+        return false;
+      }
+      o.snapshot_every = static_cast<std::uint32_t>(n);
+    } else if (a == "--view") {
+      o.view = true;
     } else if (a == "--fast") {
       o.fast = true;
     } else if (a == "--quiet") {
@@ -238,6 +261,15 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     bool write_line(std::string_view) override { return true; }
     bool flush() override { return true; }
   } null_sink;
+  if (!o.out.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec) {
+      err << "taskrec: --out " << o.out << ": cannot create the folder: " << ec.message() << "\n";
+      return 2;
+    }
+    if (o.events.empty()) o.events = (std::filesystem::path(o.out) / "events.jsonl").string();
+  }
   if (!o.events.empty()) {
     if (!file_sink.open(o.events, error)) {
       err << "taskrec: " << error << "\n";
@@ -250,6 +282,11 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   set.clock = clock.get();
   set.perf = &perf;
 
+  LiveView view;
+  if ((o.view || !o.snapshot.empty()) && !view.open(o.view, o.snapshot, o.snapshot_every, error)) {
+    err << "taskrec: " << error << "\n";
+    return 2;
+  }
   loop::Runtime runtime;
   loop::RuntimeOptions ro;
   ro.max_cycles = o.frames;
@@ -261,11 +298,36 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   }
   const auto t0 = std::chrono::steady_clock::now();
   runtime.start();
-  runtime.run();
+  bool more = true;
+  while (more) {
+    more = runtime.cycle();
+    if (!view.update(runtime, error)) {
+      err << "taskrec: " << error << "\n";
+      return 1;
+    }
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   runtime.finish(wall);
   recorder.close();
-  if (!o.quiet) summary(o.events == "-" ? err : out, o, source, runtime, config.frame_period_us, wall);
+  std::ostream& report = o.events == "-" ? err : out;
+  if (!o.quiet) summary(report, o, source, runtime, config.frame_period_us, wall);
+  if (view.written() > 0 && !o.quiet) {
+    report << "  view: " << view.written() << " snapshots in " << o.snapshot << " (last " << view.last_path() << ")\n";
+  }
+  if (!o.out.empty() && o.events != "-") {
+    file_sink.flush();
+    std::string plot_error;
+    std::vector<std::string> plots;
+    if (!write_plots(o.events, (std::filesystem::path(o.out) / "plots").string(), plots, plot_error)) {
+      err << "taskrec: " << plot_error << "\n";
+      return 1;
+    }
+    if (!o.quiet) {
+      report << "  events " << o.events << "\n  plots";
+      for (const auto& p : plots) report << " " << p;
+      report << "\n";
+    }
+  }
   if (runtime.fault_count(loop::Fault::kEventLost) > 0 && !o.events.empty()) {
     err << "taskrec: " << runtime.fault_count(loop::Fault::kEventLost) << " events could not be written to "
         << o.events << "\n";

@@ -18,6 +18,10 @@ struct AppOptions {
   unsigned long long frames = 0;
   bool fast = false;
   bool quiet = false;      // no summary
+  std::string out;         // --out DIR: events.jsonl (unless --events) and the plots there
+  bool view = false;       // --view: the live window
+  std::string snapshot;    // --snapshot DIR: the view as PNG files
+  std::uint32_t snapshot_every = 30;
 };
 
 // 0 success, 2 bad arguments or configuration (the message names the file, line or option), 1 a runtime

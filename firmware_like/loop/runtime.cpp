@@ -108,13 +108,13 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
 
 void Runtime::start() {
   started_ = true;
+  allocations_in_cycles_ = 0;
   allocations_at_start_ = options_.allocation_count ? static_cast<long long>(options_.allocation_count()) : -1;
 }
 
 long long Runtime::allocations_after_start() const {
   if (allocations_at_start_ < 0 || !options_.allocation_count) return -1;
-  const std::size_t now = allocations_at_finish_ ? allocations_at_finish_ : options_.allocation_count();
-  return static_cast<long long>(now) - allocations_at_start_;
+  return static_cast<long long>(allocations_in_cycles_);
 }
 
 std::uint64_t Runtime::faults_total() const {
@@ -178,6 +178,7 @@ bool Runtime::cycle() {
   cycle_time_us_ = static_cast<std::int64_t>(cycle_) * config_.frame_period_us;
   hal_.clock->wait_until(cycle_time_us_);
   frame_ok_ = skeleton_ok_ = truth_ok_ = false;
+  const std::size_t allocations_before = options_.allocation_count ? options_.allocation_count() : 0;
   const std::int64_t cycle_start = hal_.perf->now_ns();
   for (std::size_t k = 0; k < stage_count_; ++k) {
     Stage& s = stages_[k];
@@ -193,6 +194,7 @@ bool Runtime::cycle() {
     const std::int64_t permille = spent / config_.frame_period_us;  // ns / us = thousandths of the period
     if (permille > load_max_permille_) load_max_permille_ = permille;
   }
+  if (options_.allocation_count) allocations_in_cycles_ += options_.allocation_count() - allocations_before;
   ++cycle_;
   return !ended_ && !(options_.max_cycles && cycle_ >= options_.max_cycles);
 }
@@ -422,7 +424,6 @@ void Runtime::stage_frame_event() {
 // --- The last event --------------------------------------------------------------------------------------
 
 void Runtime::finish(double wall_s) {
-  allocations_at_finish_ = options_.allocation_count ? options_.allocation_count() : 0;
   begin_event("stats");
   w_->key("hal");
   w_->string(options_.hal_name);

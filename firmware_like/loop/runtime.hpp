@@ -48,6 +48,23 @@ struct StageReport {
   TimingStats timing;
 };
 
+// The objects on the table as the objects stage last saw them (camera frame, metres), labels as indices
+// into the task model's objects (-1 unknown).
+struct SceneObject {
+  float centroid[3] = {0, 0, 0};
+  float min[3] = {0, 0, 0}, max[3] = {0, 0, 0};
+  std::uint32_t points = 0;
+  long label = -1;
+  float p = 0;
+};
+
+struct TrackedObject {
+  bool active = false;
+  float position[3] = {0, 0, 0};
+  long label = -1;
+  float p = 0;
+};
+
 struct DbnSummary {
   bool active = false;
   std::size_t slices = 0;
@@ -81,6 +98,7 @@ class Runtime {
   std::uint64_t faults_total() const;
   std::uint64_t overruns_total() const;
   std::uint64_t events_written() const { return static_cast<std::uint64_t>(seq_); }
+  // Heap allocations inside cycle() since start(); -1 when not counted.
   long long allocations_after_start() const;
   const TimingStats& cycle_timing() const { return cycle_timing_; }
   std::size_t stage_count() const { return stage_count_; }
@@ -88,6 +106,16 @@ class Runtime {
   const DbnSummary& dbn() const { return dbn_; }
   const dbn::TaskModel* model() const { return model_; }
   bool ended() const { return ended_; }
+  // What the last cycle saw, for the live view (read between cycles).
+  const hal::RgbdFrame& frame() const { return frame_; }
+  bool frame_ok() const { return frame_ok_; }
+  const hal::Skeleton& skeleton() const { return skeleton_; }
+  bool skeleton_ok() const { return skeleton_ok_; }
+  const dbn::TaskRecognizer* recognizer() const { return recognizer_.get(); }
+  const io::RuntimeConfig& config() const { return config_; }
+  std::size_t scene_count() const { return scene_count_; }
+  const SceneObject& scene_object(std::size_t k) const { return scene_[k]; }
+  const TrackedObject& tracked() const { return tracked_; }
 
  private:
   using StageFn = void (Runtime::*)();
@@ -143,13 +171,16 @@ class Runtime {
   std::array<long, hal::kGestures> action_map_{};
   int last_action_ = -1, last_object_ = -1;
   DbnSummary dbn_;
+  std::array<SceneObject, capacity::kMaxClusters> scene_{};
+  std::size_t scene_count_ = 0;
+  TrackedObject tracked_;
 
   std::array<std::uint64_t, static_cast<std::size_t>(Fault::kCount)> faults_{};
   std::vector<char> line_;
   std::unique_ptr<events::JsonWriter> w_;
   long long seq_ = 0;
   long long allocations_at_start_ = -1;
-  std::size_t allocations_at_finish_ = 0;
+  std::size_t allocations_in_cycles_ = 0;  // counted inside cycle(): what the app does between cycles is not the loop's
   char message_[capacity::kMaxMessageBytes] = {};
 };
 
