@@ -1,6 +1,7 @@
 #include "firmware_like/app/taskrec_app.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iomanip>
@@ -29,7 +30,7 @@ namespace taskrec::app {
 const char* usage() {
   return "usage: taskrec [--hal sim|kinect|replay] [--config FILE] [--scenario FILE] [--replay DIR]\n"
          "               [--record DIR] [--frames N] [--fast] [--events FILE|-] [--out DIR] [--view]\n"
-         "               [--snapshot DIR] [--snapshot-every N] [--quiet] [--help]\n"
+         "               [--snapshot DIR] [--snapshot-every N] [--device N] [--progress] [--quiet] [--help]\n"
          "  --hal sim       the simulated kitchen (default), playing --scenario (default: the config's)\n"
          "  --hal kinect    a Kinect v1 through libfreenect (freenect.device_index in the config)\n"
          "  --hal replay    a recording in fakenect's format (--replay DIR; implied by --replay)\n"
@@ -41,13 +42,19 @@ const char* usage() {
          "  --out DIR       write the events to DIR/events.jsonl (unless --events) and their plots to DIR/plots\n"
          "  --view          a live window: colour, depth, clusters, tracked object, skeleton, task bars\n"
          "  --snapshot DIR  the same picture as DIR/view_FRAME.png every --snapshot-every frames (default 30)\n"
+         "  --device N      --hal kinect: libfreenect's device index N (default: freenect.device_index)\n"
+         "  --progress      frames, faults and recorded frames on stderr once a second of stream\n"
          "  --quiet         no summary\n"
+         "Ctrl-C ends the run cleanly: the recording is closed and the summary printed.\n"
          "With no arguments: the default simulated scenario, in real time, with a summary.\n"
          "Until the objects and actions issues land, the task DBN is fed the simulator's true (action, object)\n"
          "at each subtask: ORACLE perception, labelled so in every event and in the summary.\n";
 }
 
 namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_interrupt(int) { g_interrupted = 1; }
 
 bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& err, bool& help) {
   help = false;
@@ -104,6 +111,18 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
         return false;
       }
       o.snapshot_every = static_cast<std::uint32_t>(n);
+    } else if (a == "--device") {
+      std::string v;
+      if (!value(v)) return false;
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 0 || n > 15) {
+        err << "taskrec: --device " << v << ": expected libfreenect's device index in [0, 15]\n";
+        return false;
+      }
+      o.device = static_cast<int>(n);
+    } else if (a == "--progress") {
+      o.progress = true;
     } else if (a == "--view") {
       o.view = true;
     } else if (a == "--fast") {
@@ -122,6 +141,10 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
   }
   if (o.hal != "replay" && !o.replay.empty()) {
     err << "taskrec: --replay is for --hal replay\n";
+    return false;
+  }
+  if (o.device >= 0 && o.hal != "kinect") {
+    err << "taskrec: --device is for --hal kinect\n";
     return false;
   }
   if (o.hal != "sim" && !o.scenario.empty()) {
@@ -230,7 +253,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     source = "recording " + o.replay + " (" + std::to_string(replay->frames()) + " frames, " + replay->source() + ")";
   } else {
     hal::FreenectSettings fs;
-    fs.device_index = config.device_index;
+    fs.device_index = o.device >= 0 ? o.device : config.device_index;
     fs.reconnect_every = config.reconnect_every;
     fs.timeout_us = config.watchdog_us;
     kinect = std::make_unique<hal::FreenectCamera>(config.kinect, fs, *clock);
@@ -239,7 +262,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       err << "taskrec: " << kinect->last_error() << " (the loop goes on and retries)\n";
     }
     set.camera = kinect.get();
-    source = "Kinect " + std::to_string(config.device_index);
+    source = "Kinect " + std::to_string(fs.device_index);
   }
   hal::RecordingWriter recorder;
   if (!o.record.empty()) {
@@ -298,14 +321,26 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   }
   const auto t0 = std::chrono::steady_clock::now();
   runtime.start();
+  g_interrupted = 0;
+  const auto previous_handler = std::signal(SIGINT, on_interrupt);
   bool more = true;
-  while (more) {
+  std::uint64_t progress_at = 0;
+  while (more && !g_interrupted) {
     more = runtime.cycle();
+    if (o.progress && runtime.cycles() >= progress_at) {
+      progress_at = runtime.cycles() + static_cast<std::uint64_t>(1000000 / config.frame_period_us);
+      err << "\r" << o.hal << ": " << runtime.frames() << " frames in " << runtime.cycles() << " cycles, "
+          << runtime.faults_total() << " faults" << (set.recorder ? ", recording to " + o.record : std::string())
+          << "   " << std::flush;
+    }
     if (!view.update(runtime, error)) {
       err << "taskrec: " << error << "\n";
       return 1;
     }
   }
+  std::signal(SIGINT, previous_handler);
+  if (o.progress) err << "\n";
+  if (g_interrupted) err << "taskrec: interrupted after " << runtime.cycles() << " cycles\n";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   runtime.finish(wall);
   recorder.close();

@@ -22,6 +22,8 @@ struct AppOptions {
   bool view = false;       // --view: the live window
   std::string snapshot;    // --snapshot DIR: the view as PNG files
   std::uint32_t snapshot_every = 30;
+  int device = -1;         // --device N: libfreenect's device index, overriding the config's
+  bool progress = false;   // --progress: frames and faults on stderr once a second of stream
 };
 
 // 0 success, 2 bad arguments or configuration (the message names the file, line or option), 1 a runtime

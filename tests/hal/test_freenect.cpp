@@ -8,7 +8,9 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
 
+#include "firmware_like/app/taskrec_app.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/freenect/freenect_camera.hpp"
 #include "tests/hal/contract.hpp"
@@ -157,4 +159,39 @@ TEST_CASE("a Kinect stream that stalls: the late frame is reported as a gap with
   const std::string message = text.substr(at, end - at);
   CHECK_MESSAGE((message.find("about 12 frames lost") != std::string::npos ||
                  message.find("about 13 frames lost") != std::string::npos), message);
+}
+
+TEST_CASE("taskrec-record's loop: a Kinect session recorded through libfreenect replays the same frames") {
+  if (!fakenect_loaded()) return;
+  TempDir dir("fakenect-record");
+  record_frames(dir / "source", 8);
+  ::setenv("FAKENECT_PATH", (dir / "source").c_str(), 1);
+  std::ostringstream out, err;
+  // The arguments taskrec-record passes (tools/record/record_main.cpp) for --kinect 0 --out DIR --frames 10.
+  const int rc = app::run_taskrec({"--hal", "kinect", "--progress", "--device", "0", "--record", dir / "rec",
+                                   "--frames", "10"},
+                                  out, err, nullptr);
+  REQUIRE_MESSAGE(rc == 0, err.str());
+  CHECK(err.str().find("recording to " + (dir / "rec")) != std::string::npos);
+  CHECK(out.str().find("frames 8 of 10 cycles") != std::string::npos);
+  const auto config = testing::default_config();
+  hal::ReplayRecording source(dir / "source", config.kinect, nullptr), copy(dir / "rec", config.kinect, nullptr);
+  REQUIRE(source.open() == hal::HalStatus::kOk);
+  REQUIRE_MESSAGE(copy.open() == hal::HalStatus::kOk, copy.last_error());
+  CHECK(copy.frames() == 8);
+  CHECK(copy.source() == "kinect");
+  hal::FrameBuffers a, b;
+  a.allocate();
+  b.allocate();
+  for (int k = 0; k < 8; ++k) {
+    auto fa = a.view();
+    auto fb = b.view();
+    REQUIRE(source.grab(fa) == hal::HalStatus::kOk);
+    REQUIRE(copy.grab(fb) == hal::HalStatus::kOk);
+    CHECK(a.disparity == b.disparity);
+    CHECK(a.rgb == b.rgb);
+  }
+  std::ostringstream o2, e2;
+  CHECK(app::run_taskrec({"--device", "1"}, o2, e2, nullptr) == 2);
+  CHECK(e2.str().find("--device is for --hal kinect") != std::string::npos);
 }
