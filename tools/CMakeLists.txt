@@ -28,6 +28,10 @@ target_compile_definitions(taskrec_tooling PRIVATE TASKREC_SOURCE_DIR="${TASKREC
 add_executable(taskrec-dbn dbn/main.cpp)
 target_link_libraries(taskrec-dbn PRIVATE taskrec_tooling)
 
+# taskrec-record: a hardware session recorded through the runtime's own loop (issue 6).
+add_executable(taskrec-record record/record_main.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_link_libraries(taskrec-record PRIVATE taskrec_app)
+
 # taskrec-plot: a run's events as PNG plots (issue 6).
 add_executable(taskrec-plot plot/plot_main.cpp)
 target_link_libraries(taskrec-plot PRIVATE taskrec_tooling)
