@@ -33,3 +33,11 @@ add_library(taskrec_objects STATIC
 target_include_directories(taskrec_objects PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_objects PUBLIC Eigen3::Eigen)
 target_compile_options(taskrec_objects PRIVATE -fno-exceptions)
+
+# The depth-only skeleton (issue 5): the person, the torso and the hands as geodesic extrema of a subsampled
+# depth graph, for the libfreenect backend. Same rules as above.
+add_library(taskrec_body STATIC
+  body/depth_skeleton.cpp
+)
+target_include_directories(taskrec_body PUBLIC ${TASKREC_ROOT})
+target_compile_options(taskrec_body PRIVATE -fno-exceptions)

@@ -113,4 +113,12 @@ inline constexpr std::size_t kNeighbourhoodSide = 2 * kMaxToleranceVoxels + 1;
 inline constexpr std::size_t kMaxNeighbourOffsets =
     (kNeighbourhoodSide * kNeighbourhoodSide * kNeighbourhoodSide - 1) / 2;
 
+// --- Depth-only skeleton (algo/body/) -----------------------------------------------------------------------
+// Nodes of the subsampled depth graph: a 640x480 frame at the smallest step of 2 pixels (320 x 240); the
+// default step of 4 uses 19,200 of them.
+inline constexpr std::size_t kMaxBodyGraphNodes = (kFrameWidth / 2) * (kFrameHeight / 2);
+// Geodesic extrema per frame: head, two hands and the lower body's ends (Plagemann et al. 2010 use 5); 8
+// leaves room for a person cut by the image border.
+inline constexpr std::size_t kMaxGeodesicExtrema = 8;
+
 }  // namespace taskrec::capacity

@@ -1,0 +1,595 @@
+#include "algo/body/depth_skeleton.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace taskrec::body {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+// A frame with fewer valid nodes than this share of the grid has no usable depth (1 %: a blank frame, a
+// frame of dropouts); a person at 4 m still covers about 3 % of the image.
+constexpr float kMinValidShare = 0.01f;
+// Attached components join across up to this many nodes: the ring of dropouts at an occluding edge (the
+// Kinect reads nothing on many edge pixels) leaves a gap of a node or so between a hand and its forearm.
+constexpr int kSeamRadius = 2;
+constexpr int kDi[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
+constexpr int kDj[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
+
+float dist2(const float* a, const float* b) {
+  const float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+}  // namespace
+
+BodyStatus DepthSkeleton::configure(const DepthSkeletonConfig& c, std::size_t width, std::size_t height) {
+  configured_ = false;
+  const bool ok = c.fx > 0 && c.fy > 0 && std::isfinite(c.cx) && std::isfinite(c.cy) && c.step >= 2 && c.step <= 16 &&
+                  c.min_depth_m > 0 && c.max_depth_m > c.min_depth_m && c.max_edge_m > 0 && c.max_edge_m <= 0.5f &&
+                  c.attach_edge_m >= c.max_edge_m && c.attach_edge_m <= 0.5f && c.max_attach_area_m2 >= 0 &&
+                  c.max_hand_geodesic_m >= 0 &&
+                  c.background_margin_m >= 0 && c.min_person_area_m2 > 0 && c.max_person_extent_m > 0 &&
+                  c.torso_window_m > 0 && c.hand_window_m > 0 && c.forearm_m > 0 && c.extrema >= 3 &&
+                  c.extrema <= capacity::kMaxGeodesicExtrema && c.smoothing > 0 && c.smoothing <= 1 &&
+                  c.max_jump_m > 0 && width >= c.step && height >= c.step;
+  if (!ok) return BodyStatus::kInvalidArgument;
+  const std::size_t gw = width / c.step, gh = height / c.step;
+  if (gw * gh > capacity::kMaxBodyGraphNodes) return BodyStatus::kInvalidArgument;
+  config_ = c;
+  width_ = width, height_ = height, gw_ = gw, gh_ = gh, nodes_ = gw * gh;
+  xyz_.assign(3 * nodes_, 0.0f);
+  background_z_.assign(nodes_, 0.0f);
+  foreground_.assign(nodes_, 0);
+  label_.assign(nodes_, 0);
+  component_area_.assign(nodes_ + 1, 0.0f);
+  attach_.assign(nodes_ + 1, 0);
+  person_.assign(nodes_, 0);
+  seam_.assign(nodes_, 0);
+  queue_.assign(nodes_, 0);
+  geo_torso_.assign(nodes_, kInf);
+  pred_.assign(nodes_, -1);
+  geo_multi_.assign(nodes_, kInf);
+  heap_.assign(nodes_, 0);
+  heap_pos_.assign(nodes_, -1);
+  background_frames_ = 0;
+  configured_ = true;
+  reset();
+  return BodyStatus::kOk;
+}
+
+void DepthSkeleton::reset() {
+  previous_ = Skeleton{};
+  have_previous_ = false;
+  unseen_ = {kHandMemoryFrames, kHandMemoryFrames};
+}
+
+void DepthSkeleton::clear_background() {
+  for (float& z : background_z_) z = 0;
+  background_frames_ = 0;
+}
+
+void DepthSkeleton::build_nodes(const std::uint16_t* depth) {
+  const std::size_t s = config_.step, half = s / 2;
+  const float min_z = config_.min_depth_m, max_z = config_.max_depth_m;
+  const float ifx = 1.0f / config_.fx, ify = 1.0f / config_.fy;
+  for (std::size_t i = 0; i < gh_; ++i) {
+    const std::size_t v = i * s + half;
+    const std::uint16_t* row = depth + v * width_;
+    for (std::size_t j = 0; j < gw_; ++j) {
+      const std::size_t u0 = j * s;
+      std::size_t u = u0 + half;
+      std::uint16_t d = row[u];
+      // A hole at the block's centre: the first reading along the block's middle row.
+      for (std::size_t k = 0; d == 0 && k < s; ++k) {
+        u = u0 + k;
+        d = row[u];
+      }
+      float* p = &xyz_[3 * (i * gw_ + j)];
+      const float z = 0.001f * static_cast<float>(d);
+      if (d == 0 || z < min_z || z > max_z) {
+        p[0] = p[1] = p[2] = 0;
+        continue;
+      }
+      p[0] = (static_cast<float>(u) - config_.cx) * z * ifx;
+      p[1] = (static_cast<float>(v) - config_.cy) * z * ify;
+      p[2] = z;
+    }
+  }
+}
+
+BodyStatus DepthSkeleton::learn_background(const std::uint16_t* depth_mm, std::size_t width, std::size_t height) {
+  if (!configured_ || depth_mm == nullptr || width != width_ || height != height_) return BodyStatus::kInvalidArgument;
+  build_nodes(depth_mm);
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    const float z = xyz_[3 * n + 2];
+    if (z > 0 && (background_z_[n] == 0 || z < background_z_[n])) background_z_[n] = z;
+  }
+  ++background_frames_;
+  return BodyStatus::kOk;
+}
+
+void DepthSkeleton::project(float x, float y, float z, float& u, float& v) const {
+  u = z > 0 ? config_.fx * x / z + config_.cx : -1;
+  v = z > 0 ? config_.fy * y / z + config_.cy : -1;
+}
+
+bool DepthSkeleton::find_person() {
+  const float edge2 = config_.max_edge_m * config_.max_edge_m;
+  const float pixel_area = static_cast<float>(config_.step * config_.step) / (config_.fx * config_.fy);
+  for (std::size_t n = 0; n < nodes_; ++n) label_[n] = 0;
+  std::uint32_t next = 0, best = 0;
+  float best_area = 0;
+  for (std::size_t seed = 0; seed < nodes_; ++seed) {
+    if (!foreground_[seed] || label_[seed] != 0) continue;
+    const std::uint32_t l = ++next;
+    std::size_t head = 0, tail = 0;
+    queue_[tail++] = static_cast<std::uint32_t>(seed);
+    label_[seed] = l;
+    float area = 0, x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
+    while (head < tail) {
+      const std::uint32_t n = queue_[head++];
+      const float* p = &xyz_[3 * n];
+      area += p[2] * p[2] * pixel_area;
+      x0 = std::fmin(x0, p[0]), x1 = std::fmax(x1, p[0]);
+      y0 = std::fmin(y0, p[1]), y1 = std::fmax(y1, p[1]);
+      const int i = static_cast<int>(n / gw_), j = static_cast<int>(n % gw_);
+      for (int k = 0; k < 8; ++k) {
+        const int ii = i + kDi[k], jj = j + kDj[k];
+        if (ii < 0 || jj < 0 || ii >= static_cast<int>(gh_) || jj >= static_cast<int>(gw_)) continue;
+        const std::size_t m = static_cast<std::size_t>(ii) * gw_ + static_cast<std::size_t>(jj);
+        if (!foreground_[m] || label_[m] != 0 || dist2(p, &xyz_[3 * m]) > edge2) continue;
+        label_[m] = l;
+        queue_[tail++] = static_cast<std::uint32_t>(m);
+      }
+    }
+    component_area_[l] = area;
+    attach_[l] = 0;
+    const bool sized = area >= config_.min_person_area_m2 && x1 - x0 <= config_.max_person_extent_m &&
+                       y1 - y0 <= config_.max_person_extent_m;
+    if (sized && area > best_area) best = l, best_area = area;
+  }
+  counts_.components = next;
+  person_label_ = best;
+  counts_.person_area_m2 = best_area;
+  if (best == 0) return false;
+  // Small components in front of the person, beside it in the image: parts of it cut off by an occluding edge.
+  // Three rounds: a hand cut from its forearm, the forearm cut from the upper arm.
+  const float attach2 = config_.attach_edge_m * config_.attach_edge_m;
+  attach_[best] = 1;
+  for (int round = 0; round < 3; ++round)
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    const std::uint32_t l = label_[n];
+    if (l == 0 || l == best || attach_[l] || component_area_[l] > config_.max_attach_area_m2) continue;
+    const float* p = &xyz_[3 * n];
+    const int i = static_cast<int>(n / gw_), j = static_cast<int>(n % gw_);
+    for (int di = -kSeamRadius; di <= kSeamRadius && !attach_[l]; ++di) {
+      for (int dj = -kSeamRadius; dj <= kSeamRadius; ++dj) {
+        const int ii = i + di, jj = j + dj;
+        if (ii < 0 || jj < 0 || ii >= static_cast<int>(gh_) || jj >= static_cast<int>(gw_)) continue;
+        const std::size_t m = static_cast<std::size_t>(ii) * gw_ + static_cast<std::size_t>(jj);
+        if (label_[m] == 0 || label_[m] == l || !attach_[label_[m]]) continue;
+        const float* q = &xyz_[3 * m];
+        if (p[2] < q[2] && dist2(p, q) <= attach2) {
+          attach_[l] = 1;
+          break;
+        }
+      }
+    }
+  }
+  // The person's nodes, listed once for every later pass.
+  person_count_ = 0;
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    const std::uint32_t l = label_[n];
+    person_[n] = l != 0 && (l == best || attach_[l]);
+    seam_[n] = 0;
+    if (person_[n]) queue_[person_count_++] = static_cast<std::uint32_t>(n);
+  }
+  // Seams: person nodes with a node of another of the person's components near them; Dijkstra looks
+  // across kSeamRadius there only.
+  for (std::size_t k = 0; k < person_count_; ++k) {
+    const std::uint32_t n = queue_[k];
+    const int i = static_cast<int>(n / gw_), j = static_cast<int>(n % gw_);
+    for (int di = -kSeamRadius; di <= kSeamRadius && !seam_[n]; ++di) {
+      for (int dj = -kSeamRadius; dj <= kSeamRadius; ++dj) {
+        const int ii = i + di, jj = j + dj;
+        if (ii < 0 || jj < 0 || ii >= static_cast<int>(gh_) || jj >= static_cast<int>(gw_)) continue;
+        const std::size_t m = static_cast<std::size_t>(ii) * gw_ + static_cast<std::size_t>(jj);
+        if (person_[m] && label_[m] != label_[n]) {
+          seam_[n] = 1;
+          break;
+        }
+      }
+    }
+  }
+  counts_.person_nodes = person_count_;
+  return true;
+}
+
+void DepthSkeleton::find_torso(float t[3]) {
+  double sx = 0, sy = 0, sz = 0;
+  for (std::size_t k = 0; k < person_count_; ++k) {
+    const float* p = &xyz_[3 * queue_[k]];
+    sx += p[0], sy += p[1], sz += p[2];
+  }
+  const double inv = 1.0 / static_cast<double>(person_count_);
+  t[0] = static_cast<float>(sx * inv), t[1] = static_cast<float>(sy * inv), t[2] = static_cast<float>(sz * inv);
+  // The mean within the window, three times: the trunk, where most of the body's surface is, pulls the
+  // estimate away from the arms.
+  const float w2 = config_.torso_window_m * config_.torso_window_m;
+  for (int it = 0; it < 3; ++it) {
+    double ax = 0, ay = 0, az = 0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < person_count_; ++k) {
+      const float* p = &xyz_[3 * queue_[k]];
+      if (dist2(p, t) > w2) continue;
+      ax += p[0], ay += p[1], az += p[2];
+      ++n;
+    }
+    if (n == 0) break;
+    const double in = 1.0 / static_cast<double>(n);
+    t[0] = static_cast<float>(ax * in), t[1] = static_cast<float>(ay * in), t[2] = static_cast<float>(az * in);
+  }
+}
+
+std::uint32_t DepthSkeleton::nearest_node(const float p[3]) const {
+  std::uint32_t best = queue_[0];
+  float bd = kInf;
+  for (std::size_t k = 0; k < person_count_; ++k) {
+    const float d = dist2(&xyz_[3 * queue_[k]], p);
+    if (d < bd) bd = d, best = queue_[k];
+  }
+  return best;
+}
+
+void DepthSkeleton::heap_push_or_decrease(std::uint32_t node, const float* dist) {
+  std::size_t i;
+  if (heap_pos_[node] < 0) {
+    i = heap_size_++;
+  } else {
+    i = static_cast<std::size_t>(heap_pos_[node]);
+  }
+  // Sift up.
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 2;
+    if (dist[heap_[parent]] <= dist[node]) break;
+    heap_[i] = heap_[parent];
+    heap_pos_[heap_[i]] = static_cast<std::int32_t>(i);
+    i = parent;
+  }
+  heap_[i] = node;
+  heap_pos_[node] = static_cast<std::int32_t>(i);
+}
+
+std::uint32_t DepthSkeleton::heap_pop(const float* dist) {
+  const std::uint32_t top = heap_[0];
+  heap_pos_[top] = -1;
+  const std::uint32_t last = heap_[--heap_size_];
+  if (heap_size_ > 0) {
+    std::size_t i = 0;
+    for (;;) {
+      const std::size_t l = 2 * i + 1, r = l + 1;
+      std::size_t m = i;
+      float dm = dist[last];
+      if (l < heap_size_ && dist[heap_[l]] < dm) m = l, dm = dist[heap_[l]];
+      if (r < heap_size_ && dist[heap_[r]] < dm) m = r;
+      if (m == i) break;
+      heap_[i] = heap_[m];
+      heap_pos_[heap_[i]] = static_cast<std::int32_t>(i);
+      i = m;
+    }
+    heap_[i] = last;
+    heap_pos_[last] = static_cast<std::int32_t>(i);
+  }
+  return top;
+}
+
+// Dijkstra over the person's nodes from `source`, lowering `dist` where the new source is nearer (the
+// first call starts from dist = infinity). `pred` (may be null) receives the shortest-path tree.
+bool DepthSkeleton::joined(std::uint32_t n, std::uint32_t m, float d2) const {
+  const float e = label_[n] == label_[m] ? config_.max_edge_m : config_.attach_edge_m;
+  return d2 <= e * e;
+}
+
+void DepthSkeleton::dijkstra(std::uint32_t source, float* dist, std::int32_t* pred) {
+  heap_size_ = 0;
+  dist[source] = 0;
+  if (pred) pred[source] = -1;
+  heap_push_or_decrease(source, dist);
+  while (heap_size_ > 0) {
+    const std::uint32_t n = heap_pop(dist);
+    const float* p = &xyz_[3 * n];
+    const int i = static_cast<int>(n / gw_), j = static_cast<int>(n % gw_);
+    const float dn = dist[n];
+    for (int k = 0; k < 8; ++k) {
+      const int ii = i + kDi[k], jj = j + kDj[k];
+      if (ii < 0 || jj < 0 || ii >= static_cast<int>(gh_) || jj >= static_cast<int>(gw_)) continue;
+      const std::uint32_t m = static_cast<std::uint32_t>(ii) * static_cast<std::uint32_t>(gw_) + static_cast<std::uint32_t>(jj);
+      if (!person_[m]) continue;
+      const float d2 = dist2(p, &xyz_[3 * m]);
+      if (!joined(n, m, d2)) continue;
+      const float nd = dn + std::sqrt(d2);
+      if (nd >= dist[m]) continue;
+      dist[m] = nd;
+      if (pred) pred[m] = static_cast<std::int32_t>(n);
+      heap_push_or_decrease(m, dist);
+    }
+    if (!seam_[n]) continue;
+    // Across the seam to the person's other components.
+    for (int di = -kSeamRadius; di <= kSeamRadius; ++di) {
+      for (int dj = -kSeamRadius; dj <= kSeamRadius; ++dj) {
+        const int ii = i + di, jj = j + dj;
+        if (ii < 0 || jj < 0 || ii >= static_cast<int>(gh_) || jj >= static_cast<int>(gw_)) continue;
+        const std::uint32_t m = static_cast<std::uint32_t>(ii) * static_cast<std::uint32_t>(gw_) + static_cast<std::uint32_t>(jj);
+        if (!person_[m] || label_[m] == label_[n]) continue;
+        const float d2 = dist2(p, &xyz_[3 * m]);
+        if (!joined(n, m, d2)) continue;
+        const float nd = dn + std::sqrt(d2);
+        if (nd >= dist[m]) continue;
+        dist[m] = nd;
+        if (pred) pred[m] = static_cast<std::int32_t>(n);
+        heap_push_or_decrease(m, dist);
+      }
+    }
+  }
+}
+
+void DepthSkeleton::find_extrema(std::uint32_t torso_node) {
+  for (std::size_t k = 0; k < person_count_; ++k) {
+    geo_torso_[queue_[k]] = kInf;
+    pred_[queue_[k]] = -1;
+  }
+  dijkstra(torso_node, geo_torso_.data(), pred_.data());
+  for (std::size_t k = 0; k < person_count_; ++k) geo_multi_[queue_[k]] = geo_torso_[queue_[k]];
+  extremum_count_ = 0;
+  // An extremum must stand out of what the sources already cover by more than two edges.
+  const float min_gain = 2.0f * config_.max_edge_m;
+  for (std::size_t e = 0; e < config_.extrema; ++e) {
+    std::uint32_t best = torso_node;
+    float bd = -1;
+    for (std::size_t k = 0; k < person_count_; ++k) {
+      const std::uint32_t n = queue_[k];
+      if (geo_multi_[n] > bd && geo_multi_[n] < kInf) bd = geo_multi_[n], best = n;
+    }
+    if (bd < min_gain) break;
+    Extremum& x = extrema_[extremum_count_];
+    const float* p = &xyz_[3 * best];
+    x.x = p[0], x.y = p[1], x.z = p[2];
+    project(p[0], p[1], p[2], x.u, x.v);
+    x.geodesic_m = geo_torso_[best];
+    x.role = Extremum::kOther;
+    extremum_node_[extremum_count_++] = best;
+    dijkstra(best, geo_multi_.data(), nullptr);
+  }
+}
+
+void DepthSkeleton::hand_centre(std::uint32_t node, float out[3]) const {
+  const float* e = &xyz_[3 * node];
+  const float w2 = config_.hand_window_m * config_.hand_window_m;
+  const float g1 = geo_torso_[node], g = g1 - 2.0f * config_.hand_window_m;
+  double sx = 0, sy = 0, sz = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < person_count_; ++k) {
+    const std::uint32_t m = queue_[k];
+    if (geo_torso_[m] < g || geo_torso_[m] > g1) continue;
+    const float* p = &xyz_[3 * m];
+    if (dist2(p, e) > w2) continue;
+    sx += p[0], sy += p[1], sz += p[2];
+    ++n;
+  }
+  const double inv = 1.0 / static_cast<double>(n);  // n >= 1: the extremum itself
+  out[0] = static_cast<float>(sx * inv), out[1] = static_cast<float>(sy * inv), out[2] = static_cast<float>(sz * inv);
+}
+
+std::uint32_t DepthSkeleton::root_of(std::uint32_t node) const {
+  std::int32_t n = static_cast<std::int32_t>(node);
+  while (pred_[static_cast<std::size_t>(n)] >= 0 && geo_torso_[static_cast<std::size_t>(n)] > config_.root_geodesic_m) {
+    n = pred_[static_cast<std::size_t>(n)];
+  }
+  return static_cast<std::uint32_t>(n);
+}
+
+// The node where the path from `node` back to the torso comes within max_hand_geodesic_m of it.
+std::uint32_t DepthSkeleton::within_arm(std::uint32_t node) const {
+  if (config_.max_hand_geodesic_m <= 0) return node;
+  std::int32_t n = static_cast<std::int32_t>(node);
+  while (pred_[static_cast<std::size_t>(n)] >= 0 && geo_torso_[static_cast<std::size_t>(n)] > config_.max_hand_geodesic_m) {
+    n = pred_[static_cast<std::size_t>(n)];
+  }
+  return static_cast<std::uint32_t>(n);
+}
+
+float DepthSkeleton::elbow_on_path(std::uint32_t hand_node, const float hand[3], float out[3]) const {
+  const float f2 = config_.forearm_m * config_.forearm_m;
+  std::int32_t n = static_cast<std::int32_t>(hand_node);
+  std::int32_t farthest = n;
+  float fd = 0;
+  while (n >= 0) {
+    const float* p = &xyz_[3 * static_cast<std::size_t>(n)];
+    const float d2 = dist2(p, hand);
+    if (d2 >= f2) {
+      out[0] = p[0], out[1] = p[1], out[2] = p[2];
+      return 1.0f;
+    }
+    if (d2 > fd) fd = d2, farthest = n;
+    n = pred_[static_cast<std::size_t>(n)];
+  }
+  // The whole path to the torso is shorter than a forearm (a hand at the chest): the farthest point on it.
+  const float* p = &xyz_[3 * static_cast<std::size_t>(farthest)];
+  out[0] = p[0], out[1] = p[1], out[2] = p[2];
+  return 0.5f;
+}
+
+void DepthSkeleton::behind(float p[3], float depth_m) const {
+  const float r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+  if (r <= 0) return;
+  const float s = (r + depth_m) / r;
+  p[0] *= s, p[1] *= s, p[2] *= s;
+}
+
+namespace {
+
+void smooth(JointEstimate& out, const JointEstimate& prev, bool have_prev, const float m[3], float a, float jump) {
+  const float dx = m[0] - prev.x, dy = m[1] - prev.y, dz = m[2] - prev.z;
+  if (have_prev && dx * dx + dy * dy + dz * dz < jump * jump) {
+    out.x = prev.x + a * dx, out.y = prev.y + a * dy, out.z = prev.z + a * dz;
+  } else {
+    out.x = m[0], out.y = m[1], out.z = m[2];
+  }
+}
+
+float distance_to(const float m[3], const JointEstimate& j) {
+  const float dx = m[0] - j.x, dy = m[1] - j.y, dz = m[2] - j.z;
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+}  // namespace
+
+void DepthSkeleton::assign_and_smooth(const float hand[2][3], const float root_x[2], const bool found[2], const float elbow[2][3],
+                                      const float elbow_conf[2], const float torso[3], Skeleton& out) {
+  // slot[k]: which measurement (0, 1) goes to side k (0 right, 1 left); -1 none.
+  int slot[2] = {-1, -1};
+  const bool known[2] = {have_previous_ && unseen_[0] < kHandMemoryFrames,
+                         have_previous_ && unseen_[1] < kHandMemoryFrames};
+  const int measured = static_cast<int>(found[0]) + static_cast<int>(found[1]);
+  // The person faces the camera: their right hand is on the image's left (smaller x) unless mirrored.
+  // The roots (near the shoulders) tell the sides even when a hand reaches across the body: the person
+  // faces the camera, so their right arm is on the image's left (smaller x) unless the image is mirrored.
+  // Roots nearer each other (or the torso's midline) than kSideMargin leave it to the previous frame.
+  constexpr float kSideMargin = 0.06f;
+  const float sign = config_.mirrored ? -1.0f : 1.0f;
+  if (measured == 2) {
+    const float split = sign * (root_x[1] - root_x[0]);  // > 0: the first is the right hand
+    if (std::fabs(split) < kSideMargin && known[0] && known[1]) {
+      const float keep = distance_to(hand[0], previous_.joints[kRightHand]) + distance_to(hand[1], previous_.joints[kLeftHand]);
+      const float swap = distance_to(hand[1], previous_.joints[kRightHand]) + distance_to(hand[0], previous_.joints[kLeftHand]);
+      slot[0] = keep <= swap ? 0 : 1;
+    } else {
+      slot[0] = split >= 0 ? 0 : 1;
+    }
+    slot[1] = 1 - slot[0];
+  } else if (measured == 1) {
+    const float* m = hand[0];
+    const float side_x = sign * (root_x[0] - torso[0]);  // < 0: the right side
+    int side;
+    if (std::fabs(side_x) >= kSideMargin || !(known[0] || known[1])) {
+      side = side_x < 0 ? 0 : 1;
+    } else if (known[0] && known[1]) {
+      side = distance_to(m, previous_.joints[kRightHand]) <= distance_to(m, previous_.joints[kLeftHand]) ? 0 : 1;
+    } else {
+      const int k = known[0] ? 0 : 1;
+      const JointEstimate& pj = previous_.joints[k == 0 ? kRightHand : kLeftHand];
+      side = distance_to(m, pj) < config_.max_jump_m ? k : 1 - k;
+    }
+    slot[side] = 0;
+  }
+  const float a = config_.smoothing, jump = config_.max_jump_m;
+  for (int side = 0; side < 2; ++side) {
+    const std::size_t hj = side == 0 ? kRightHand : kLeftHand, ej = side == 0 ? kRightElbow : kLeftElbow;
+    const auto s = static_cast<std::size_t>(side);
+    if (slot[side] < 0) {
+      // Not seen: the last position stays (for the assignment and for callers that hold joints), untrusted.
+      out.joints[hj] = previous_.joints[hj];
+      out.joints[ej] = previous_.joints[ej];
+      out.joints[hj].confidence = 0;
+      out.joints[ej].confidence = 0;
+      if (unseen_[s] < kHandMemoryFrames) ++unseen_[s];
+      continue;
+    }
+    const auto m = static_cast<std::size_t>(slot[side]);
+    const bool recent = known[s] && unseen_[s] == 0;
+    smooth(out.joints[hj], previous_.joints[hj], recent, hand[m], a, jump);
+    smooth(out.joints[ej], previous_.joints[ej], recent && previous_.joints[ej].confidence > 0, elbow[m], a, jump);
+    out.joints[hj].confidence = 1.0f;
+    out.joints[ej].confidence = elbow_conf[m];
+    unseen_[s] = 0;
+  }
+  smooth(out.joints[kTorso], previous_.joints[kTorso], have_previous_ && previous_.tracked, torso, a, jump);
+  out.joints[kTorso].confidence = 1.0f;
+  out.tracked = true;
+  previous_ = out;
+  have_previous_ = true;
+}
+
+BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width, std::size_t height, Skeleton& out) {
+  out = Skeleton{};
+  counts_ = TrackCounts{};
+  extremum_count_ = 0;
+  person_label_ = 0;
+  if (!configured_ || depth_mm == nullptr || width != width_ || height != height_) return BodyStatus::kInvalidArgument;
+  build_nodes(depth_mm);
+  const float margin = config_.background_margin_m;
+  const bool bg = background_frames_ > 0;
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    const float z = xyz_[3 * n + 2];
+    const bool valid = z > 0;
+    counts_.valid_nodes += valid;
+    const float b = background_z_[n];
+    foreground_[n] = valid && (!bg || b == 0 || z < b - margin);
+    counts_.foreground_nodes += foreground_[n];
+  }
+  if (static_cast<float>(counts_.valid_nodes) < kMinValidShare * static_cast<float>(nodes_)) {
+    if (previous_.tracked) previous_.tracked = false;
+    return BodyStatus::kNoDepth;
+  }
+  if (!find_person()) {
+    previous_.tracked = false;
+    return BodyStatus::kNoPerson;
+  }
+  float torso[3];
+  find_torso(torso);
+  const std::uint32_t torso_node = nearest_node(torso);
+  find_extrema(torso_node);
+  counts_.extrema = extremum_count_;
+
+  // The head: an extremum above the torso (within 45 degrees of the image's up), near it geodesically; the
+  // one nearest the torso's vertical.
+  int head = -1;
+  float head_dx = kInf;
+  for (std::size_t k = 0; k < extremum_count_; ++k) {
+    const Extremum& x = extrema_[k];
+    const float dx = std::fabs(x.x - torso[0]), dy = x.y - torso[1];
+    if (dy < -0.15f && dx < -dy && x.geodesic_m <= config_.head_max_geodesic_m && dx < head_dx) {
+      head = static_cast<int>(k), head_dx = dx;
+    }
+  }
+  if (head >= 0) extrema_[static_cast<std::size_t>(head)].role = Extremum::kHead;
+  counts_.head = head >= 0;
+  // Hand candidates: the other extrema far enough from the torso and not cut by the image's bottom edge
+  // (where a body that continues below the frame ends); the two farthest are the hands.
+  int hands[2] = {-1, -1};
+  for (std::size_t k = 0; k < extremum_count_; ++k) {
+    Extremum& x = extrema_[k];
+    const float* r = &xyz_[3 * root_of(extremum_node_[k])];
+    x.root_dx = r[0] - torso[0], x.root_dy = r[1] - torso[1];
+    if (static_cast<int>(k) == head || x.geodesic_m < config_.min_hand_geodesic_m) continue;
+    if (extremum_node_[k] / gw_ + 1 >= gh_) continue;
+    if (x.root_dy > 0.05f && std::fabs(x.root_dx) < 0.10f) continue;  // the lower body
+    x.role = Extremum::kHandCandidate;
+    ++counts_.hand_candidates;
+    const int kk = static_cast<int>(k);
+    if (hands[0] < 0 || x.geodesic_m > extrema_[static_cast<std::size_t>(hands[0])].geodesic_m) {
+      hands[1] = hands[0], hands[0] = kk;
+    } else if (hands[1] < 0 || x.geodesic_m > extrema_[static_cast<std::size_t>(hands[1])].geodesic_m) {
+      hands[1] = kk;
+    }
+  }
+  float hand[2][3] = {}, elbow[2][3] = {}, elbow_conf[2] = {0, 0}, root_x[2] = {0, 0};
+  bool found[2] = {false, false};
+  for (int h = 0; h < 2; ++h) {
+    if (hands[h] < 0) continue;
+    const std::uint32_t node = within_arm(extremum_node_[static_cast<std::size_t>(hands[h])]);
+    hand_centre(node, hand[h]);
+    elbow_conf[h] = elbow_on_path(node, hand[h], elbow[h]);
+    behind(hand[h], config_.hand_depth_m);
+    behind(elbow[h], config_.elbow_depth_m);
+    root_x[h] = extrema_[static_cast<std::size_t>(hands[h])].root_dx + torso[0];
+    found[h] = true;
+  }
+  behind(torso, config_.torso_depth_m);
+  assign_and_smooth(hand, root_x, found, elbow, elbow_conf, torso, out);
+  return BodyStatus::kOk;
+}
+
+}  // namespace taskrec::body

@@ -1,0 +1,199 @@
+#pragma once
+// Upper-body joints from depth alone, for the libfreenect backend, which has no skeleton (issue 5).
+//
+// Per frame (docs/depth_skeleton.md):
+//  1. A graph of subsampled pixels: one node per `step` x `step` block, at its 3-D point; 8-neighbours joined
+//     when their 3-D distance is below `max_edge_m` (Plagemann et al. 2010, Baak et al. 2011).
+//  2. Foreground: nodes inside the depth band and, when a background was learned (the empty scene), nearer
+//     than it by `background_margin_m`. In the kitchen the table and the objects are nearer the camera than
+//     the person, so the nearest body alone would be the table: the background is what separates them.
+//  3. The person: the connected foreground component of largest metric area whose size is a person's.
+//  4. The torso: the centroid of the person's nodes, then moved to the mean of the nodes within
+//     `torso_window_m` of it (three times), pushed `torso_depth_m` behind the surface.
+//  5. Geodesic extrema (AGEX): Dijkstra from the torso; the farthest node is an extremum, added as a source;
+//     again, up to `extrema` times. The head is the extremum above the torso; the two geodesically farthest
+//     of the others are the hands; the elbows lie on the hands' geodesic paths at `forearm_m` from the hand.
+//  6. Left and right by the previous frame's hands (the assignment nearer to them), by the image side when
+//     there is none; exponential smoothing over time.
+//
+// configure() allocates every array for its grid; learn_background() and track() never allocate, never
+// throw, read no file or clock. A frame without a person gives a status and an untracked skeleton, never
+// invented joints.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "algo/capacity.hpp"
+
+namespace taskrec::body {
+
+struct DepthSkeletonConfig {
+  // Pinhole intrinsics of the camera the depth image is in (registered to the colour camera on the Kinect).
+  float fx = 525.0f, fy = 525.0f;  // pixels, > 0
+  float cx = 319.5f, cy = 239.5f;  // pixels
+  std::size_t step = 4;            // pixels per graph node in each direction, [2, 16]; 4 gives 160 x 120 nodes
+  float min_depth_m = 0.4f;        // the depth band the person is in, metres; readings outside are background
+  float max_depth_m = 4.0f;
+  float max_edge_m = 0.06f;        // neighbours are joined below this 3-D distance, metres, (0, 0.5]; must
+                                   // exceed sqrt(2) step z / fx at the person's depth (3.3 cm at 4 m, step 4)
+  // A small component in front of the person and beside it in the image (a hand held towards the camera,
+  // cut from its forearm by the depth jump at the occluding edge) is part of the person, joined by the
+  // neighbour pairs nearer than attach_edge_m, [max_edge_m, 0.5].
+  float attach_edge_m = 0.5f;
+  float max_attach_area_m2 = 0.06f;   // such a component is at most this large (a hand and forearm: 0.03)
+  float background_margin_m = 0.06f;  // foreground: nearer than the learned background by this, metres
+  float min_person_area_m2 = 0.04f;   // the person's visible area at least, m^2 (an upper body: about 0.2)
+  float max_person_extent_m = 2.5f;   // and at most this wide or tall, metres (a wall or floor is larger)
+  float torso_window_m = 0.25f;       // radius of the torso's mean, metres
+  float torso_depth_m = 0.10f;        // the torso joint behind the visible surface, metres
+  float hand_window_m = 0.07f;        // the hand: mean of the nodes this near its extremum, metres
+  float hand_depth_m = 0.03f;         // the hand joint behind the visible surface, metres
+  float elbow_depth_m = 0.03f;        // the elbow joint behind the visible surface, metres
+  float forearm_m = 0.28f;            // hand to elbow along the geodesic path, metres
+  float min_hand_geodesic_m = 0.35f;  // an extremum nearer the torso than this (geodesically) is no hand
+  // The hand is at most this far from the torso along the body (torso to shoulder plus the arm, 0.9 m for
+  // an adult); an extremum farther out is an object in the hand, and the hand is where its path passes
+  // this distance. 0: no limit.
+  float max_hand_geodesic_m = 0.95f;
+  float head_max_geodesic_m = 0.75f;  // the head is at most this far from the torso, metres
+  // An extremum's root: where its path to the torso comes within this of the torso, metres (near the
+  // shoulder for a hand). A hand's root is beside or above the torso; a root below it near the midline is
+  // the lower body (cut by the table or the image), never a hand. The roots' sides tell left from right.
+  float root_geodesic_m = 0.25f;
+  std::size_t extrema = 5;            // geodesic extrema searched per frame, [3, capacity::kMaxGeodesicExtrema]
+  float smoothing = 0.7f;             // weight of the new measurement, (0, 1]; 1: no smoothing
+  float max_jump_m = 0.35f;           // a joint that moves farther than this in one frame is not smoothed
+  bool mirrored = false;              // true: the image is mirrored (the person's right hand on the right)
+};
+
+enum class BodyStatus : std::uint8_t {
+  kOk = 0,          // a person: the torso is tracked; each hand and elbow has its own confidence
+  kNoDepth,         // too few depth readings (a blank or zero frame)
+  kNoPerson,        // depth, but no connected body of a person's size
+  kInvalidArgument, // null pointer, a size other than the configured one, or track() before configure()
+};
+
+constexpr const char* to_string(BodyStatus s) {
+  switch (s) {
+    case BodyStatus::kOk: return "ok";
+    case BodyStatus::kNoDepth: return "no_depth";
+    case BodyStatus::kNoPerson: return "no_person";
+    case BodyStatus::kInvalidArgument: return "invalid_argument";
+  }
+  return "unknown";
+}
+
+// The paper's five joints in hal::Joint's order (algo/ does not include hal/): right hand, left hand,
+// right elbow, left elbow, torso. Metres in the camera frame (x right, y down, z forward).
+inline constexpr std::size_t kRightHand = 0, kLeftHand = 1, kRightElbow = 2, kLeftElbow = 3, kTorso = 4;
+struct JointEstimate {
+  float x = 0, y = 0, z = 0;
+  float confidence = 0;  // 1 measured this frame, 0.5 elbow placed without a full forearm of path, 0 not found
+};
+struct Skeleton {
+  std::array<JointEstimate, capacity::kSkeletonJoints> joints{};
+  bool tracked = false;  // a person was found
+};
+
+// One geodesic extremum of the last frame (for pictures and tests).
+struct Extremum {
+  float x = 0, y = 0, z = 0;  // metres, the extremum node's point
+  float u = 0, v = 0;         // its pixel
+  float geodesic_m = 0;       // its geodesic distance from the torso
+  float root_dx = 0, root_dy = 0;  // its root (see root_geodesic_m) relative to the torso, metres
+  enum Role : std::uint8_t { kOther = 0, kHead, kHandCandidate } role = kOther;
+};
+
+struct TrackCounts {
+  std::size_t valid_nodes = 0;       // nodes with a reading in the band
+  std::size_t foreground_nodes = 0;  // of which foreground
+  std::size_t components = 0;
+  std::size_t person_nodes = 0;
+  float person_area_m2 = 0;
+  std::size_t extrema = 0;
+  std::size_t hand_candidates = 0;
+  bool head = false;
+};
+
+class DepthSkeleton {
+ public:
+  // Sizes the graph for width x height frames and allocates every array. kInvalidArgument for a setting out
+  // of its range or a grid above capacity::kMaxBodyGraphNodes. The only call that allocates.
+  BodyStatus configure(const DepthSkeletonConfig& config, std::size_t width, std::size_t height);
+  // Adds a frame of the empty scene to the background (per node the nearest reading seen); call it on a few
+  // frames before the person enters. Without it, every reading in the band is foreground.
+  BodyStatus learn_background(const std::uint16_t* depth_mm, std::size_t width, std::size_t height);
+  void clear_background();
+  bool has_background() const { return background_frames_ > 0; }
+  // Forgets the previous frame's joints (a new person, a cut in the stream).
+  void reset();
+
+  // One frame of depth in millimetres (0: no reading). Writes `out` on every call: on anything but kOk,
+  // tracked = false and every confidence 0.
+  BodyStatus track(const std::uint16_t* depth_mm, std::size_t width, std::size_t height, Skeleton& out);
+
+  const TrackCounts& counts() const { return counts_; }
+  std::size_t extremum_count() const { return extremum_count_; }
+  const Extremum& extremum(std::size_t k) const { return extrema_[k]; }
+  // Per node of the last frame: 1 the person, 0 not (for pictures); grid_width() x grid_height() nodes.
+  bool person_node(std::size_t node) const { return person_label_ != 0 && person_[node] != 0; }
+  std::size_t grid_width() const { return gw_; }
+  std::size_t grid_height() const { return gh_; }
+  const DepthSkeletonConfig& config() const { return config_; }
+  // The pixel a camera-frame point projects to.
+  void project(float x, float y, float z, float& u, float& v) const;
+
+ private:
+  void build_nodes(const std::uint16_t* depth_mm);
+  bool find_person();
+  void find_torso(float t[3]);
+  std::uint32_t nearest_node(const float p[3]) const;
+  void dijkstra(std::uint32_t source, float* dist, std::int32_t* pred);
+  void find_extrema(std::uint32_t torso_node);
+  void hand_centre(std::uint32_t node, float out[3]) const;
+  std::uint32_t within_arm(std::uint32_t node) const;
+  bool joined(std::uint32_t n, std::uint32_t m, float d2) const;
+  float elbow_on_path(std::uint32_t hand_node, const float hand[3], float out[3]) const;
+  void behind(float p[3], float depth_m) const;
+  std::uint32_t root_of(std::uint32_t node) const;
+  void assign_and_smooth(const float hand[2][3], const float root_x[2], const bool found[2], const float elbow[2][3],
+                         const float elbow_conf[2], const float torso[3], Skeleton& out);
+  void heap_push_or_decrease(std::uint32_t node, const float* dist);
+  std::uint32_t heap_pop(const float* dist);
+
+  DepthSkeletonConfig config_;
+  std::size_t width_ = 0, height_ = 0, gw_ = 0, gh_ = 0, nodes_ = 0;
+  bool configured_ = false;
+  std::size_t background_frames_ = 0;
+  // Per node (configure() sizes them).
+  std::vector<float> xyz_;            // 3 per node, metres; z = 0 no reading
+  std::vector<float> background_z_;   // nearest reading of the empty scene, 0 none
+  std::vector<std::uint8_t> foreground_;
+  std::vector<std::uint32_t> label_;  // connected component, 0 none
+  std::vector<float> component_area_;    // per component label, m^2
+  std::vector<std::uint8_t> attach_;     // per component label: joined to the person
+  std::vector<std::uint8_t> person_;     // per node: the person's component or one attached to it
+  std::vector<std::uint8_t> seam_;       // per node: a person node within kSeamRadius of another component's
+  std::vector<std::uint32_t> queue_;  // BFS queue, then the person's node list
+  std::vector<float> geo_torso_;      // geodesic distance from the torso
+  std::vector<std::int32_t> pred_;    // the torso tree's predecessor, -1 at the root
+  std::vector<float> geo_multi_;      // distance from the torso and the extrema found so far (AGEX)
+  std::vector<std::uint32_t> heap_;   // indexed binary min-heap of nodes
+  std::vector<std::int32_t> heap_pos_;  // a node's slot in heap_, -1 not in it
+  std::size_t heap_size_ = 0;
+  std::uint32_t person_label_ = 0;
+  std::size_t person_count_ = 0;
+  std::array<Extremum, capacity::kMaxGeodesicExtrema> extrema_{};
+  std::array<std::uint32_t, capacity::kMaxGeodesicExtrema> extremum_node_{};
+  std::size_t extremum_count_ = 0;
+  TrackCounts counts_;
+  Skeleton previous_;
+  bool have_previous_ = false;
+  // Frames since each hand (right, left) was last measured; its last position stays in previous_ for the
+  // left/right assignment while this is below kHandMemoryFrames.
+  std::array<std::uint32_t, 2> unseen_{};
+  static constexpr std::uint32_t kHandMemoryFrames = 15;  // half a second at 30 Hz
+};
+
+}  // namespace taskrec::body
