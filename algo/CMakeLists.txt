@@ -20,6 +20,8 @@ add_library(taskrec_actions STATIC
   actions/hmm.cpp
   actions/recognizer.cpp
   actions/train.cpp
+  actions/spotter.cpp
+  actions/gesture_pipeline.cpp
 )
 target_include_directories(taskrec_actions PUBLIC ${TASKREC_ROOT})
 target_compile_options(taskrec_actions PRIVATE -fno-exceptions)

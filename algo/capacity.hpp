@@ -86,6 +86,9 @@ inline constexpr std::size_t kMaxThresholdStates = kMaxGestures * kMaxHmmStates;
 // Frames of the sliding window: 4 s at 30 Hz, longer than one execution of any of the paper's gestures
 // or of MSRC-12's (a repetition takes about 1 to 3 s).
 inline constexpr std::size_t kMaxWindowFrames = 120;
+// Frames of the joints' moving average before the features (algo/actions/features.hpp PoseSmoother): 8
+// frames are 0.27 s at 30 Hz, longer than that would blur the strokes of a cut (3 in about 1.2 s).
+inline constexpr std::size_t kMaxSmoothingFrames = 8;
 
 // --- Objects on the table (algo/objects/) -------------------------------------------------------------------
 // Occupied voxels of one frame. A 640x480 Kinect frame at 1 cm voxels fills at most about 180,000 (a wall

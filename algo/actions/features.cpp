@@ -96,6 +96,41 @@ MotionFeatures motion_features(const BodyPose& previous, const BodyPose& current
   return f;
 }
 
+void PoseSmoother::configure(std::size_t frames) {
+  frames_ = frames < 1 ? 1 : (frames > capacity::kMaxSmoothingFrames ? capacity::kMaxSmoothingFrames : frames);
+  reset();
+}
+
+void PoseSmoother::reset() {
+  valid_.fill(0);
+  next_ = 0;
+}
+
+BodyPose PoseSmoother::push(const BodyPose& pose) {
+  BodyPose out = pose;
+  for (std::size_t j = 0; j < kBodyJoints; ++j) {
+    const Point3& p = pose.joint[j];
+    const bool ok = pose.tracked[j] && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+    if (!ok) {
+      valid_[j] = 0;
+      continue;
+    }
+    ring_[j][next_] = p;
+    if (valid_[j] < frames_) ++valid_[j];
+    Point3 sum;
+    for (std::size_t k = 0; k < valid_[j]; ++k) {
+      const Point3& q = ring_[j][(next_ + frames_ - k) % frames_];
+      sum.x += q.x;
+      sum.y += q.y;
+      sum.z += q.z;
+    }
+    const double n = static_cast<double>(valid_[j]);
+    out.joint[j] = {sum.x / n, sum.y / n, sum.z / n};
+  }
+  next_ = (next_ + 1) % frames_;
+  return out;
+}
+
 MotionFeatures MotionFeatureStream::push(const BodyPose& pose) {
   MotionFeatures f;
   if (!usable(pose)) {

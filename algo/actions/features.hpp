@@ -63,6 +63,25 @@ double body_scale(const BodyPose& pose);
 // Features of the motion from `previous` to `current` (pure: no state).
 MotionFeatures motion_features(const BodyPose& previous, const BodyPose& current);
 
+// A causal moving average of each joint over the last `frames` frames in which it was tracked without a
+// gap (the Kinect's joints jitter by about 2 cm from frame to frame; five frames cut that by sqrt(5) at a
+// delay of two frames). A joint missing now stays missing (nothing is invented), and after a gap its
+// average starts again from its first new sample. No allocation.
+class PoseSmoother {
+ public:
+  // frames in [1, kMaxSmoothingFrames]; 1 passes the poses through. Out of range: clamped.
+  void configure(std::size_t frames);
+  void reset();
+  BodyPose push(const BodyPose& pose);
+  std::size_t frames() const { return frames_; }
+
+ private:
+  std::size_t frames_ = 1;
+  std::array<std::array<Point3, capacity::kMaxSmoothingFrames>, kBodyJoints> ring_{};
+  std::array<std::size_t, kBodyJoints> valid_{};  // samples in a row, up to frames_
+  std::size_t next_ = 0;
+};
+
 // Streams poses into features: keeps the last valid pose. No allocation.
 class MotionFeatureStream {
  public:

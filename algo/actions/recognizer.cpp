@@ -38,6 +38,13 @@ Status GestureRecognizer::configure(const GaussianHmm* models, std::size_t count
   return Status::kOk;
 }
 
+Status GestureRecognizer::set_calibration(double threshold_bias, double temperature) {
+  if (!std::isfinite(threshold_bias) || !std::isfinite(temperature) || temperature < 0) return Status::kInvalidArgument;
+  threshold_bias_ = threshold_bias;
+  temperature_ = temperature;
+  return Status::kOk;
+}
+
 void GestureRecognizer::reset() {
   head_ = 0;
   filled_ = 0;
@@ -187,7 +194,11 @@ const Recognition& GestureRecognizer::push(const MotionFeatures& features) {
   }
   std::array<double, capacity::kMaxGestures + 1> ll{};
   for (std::size_t g = 0; g < count_; ++g) ll[g] = gesture_log_likelihood(g);
-  ll[count_] = threshold_log_likelihood();
+  const double observed = static_cast<double>(window_ - missing_count);
+  result_.log_likelihood_no_gesture = threshold_log_likelihood();
+  ll[count_] = result_.log_likelihood_no_gesture + threshold_bias_ * observed;
+  const double beta = temperature_ > 0 ? 1.0 / (temperature_ * std::max(1.0, observed)) : 1.0;
+  for (std::size_t g = 0; g <= count_; ++g) ll[g] *= beta;  // the log-likelihoods are reported unscaled below
   double m = -INFINITY;
   for (std::size_t g = 0; g <= count_; ++g) m = std::max(m, ll[g]);
   if (!std::isfinite(m)) {
@@ -197,7 +208,7 @@ const Recognition& GestureRecognizer::push(const MotionFeatures& features) {
   double z = 0;
   for (std::size_t g = 0; g <= count_; ++g) z += std::exp(ll[g] - m);
   for (std::size_t g = 0; g < count_; ++g) {
-    result_.nbest[g] = {static_cast<std::uint8_t>(g), std::exp(ll[g] - m) / z, ll[g]};
+    result_.nbest[g] = {static_cast<std::uint8_t>(g), std::exp(ll[g] - m) / z, ll[g] / beta};
   }
   result_.count = count_;
   result_.p_no_gesture = std::exp(ll[count_] - m) / z;

@@ -41,6 +41,7 @@ struct Recognition {
   int best = -1;                     // the recognised gesture, -1 unless state == kGesture
   double confidence = 0;             // p of the best gesture when state == kGesture, else 0
   double p_no_gesture = 0;           // the threshold model's posterior
+  double log_likelihood_no_gesture = 0;  // the threshold model's, before threshold_bias
   std::size_t missing_frames = 0;    // frames of the window without features
   std::array<GestureScore, capacity::kMaxGestures> nbest{};  // by decreasing p, `count` of them
   std::size_t count = 0;
@@ -56,6 +57,19 @@ class GestureRecognizer {
   // Adds one frame (features with status != kOk count as missing) and scores the window.
   const Recognition& push(const MotionFeatures& features);
   const Recognition& last() const { return result_; }
+
+  // Calibration (docs/actions.md, "Threshold model calibration"), both chosen on training data by
+  // taskrec-train-gestures and stored in config/gestures.yaml:
+  //   threshold_bias: nats per frame added to the threshold model's log-likelihood (the log of a prior weight
+  //     per frame): > 0 rejects more, < 0 lets more pass. A gesture is reported when its log-likelihood beats
+  //     the threshold model's + threshold_bias x (frames of the window with features). Default 0.
+  //   temperature: nats per frame; the n-best probabilities are the posterior with every log-likelihood
+  //     divided by temperature x (frames with features), so they stay soft whatever the window length
+  //     (soft evidence for the DBN). 0 (the default) keeps the exact posterior of the models.
+  // kInvalidArgument for a non-finite bias or a negative or non-finite temperature (nothing changes).
+  Status set_calibration(double threshold_bias, double temperature);
+  double threshold_bias() const { return threshold_bias_; }
+  double temperature() const { return temperature_; }
 
   std::size_t gestures() const { return count_; }
   std::size_t window() const { return window_; }
@@ -88,6 +102,8 @@ class GestureRecognizer {
   std::size_t head_ = 0;    // where the next frame goes
   std::size_t oldest_ = 0;  // the oldest frame of a full window
   std::size_t filled_ = 0;  // frames in the window
+  double threshold_bias_ = 0;
+  double temperature_ = 0;
   Recognition result_{};
 };
 

@@ -30,6 +30,8 @@ float ease(float s) {
 // The part of [a, b] that s has covered, eased.
 float span(float s, float a, float b) { return ease((s - a) / (b - a)); }
 Vec3 lerp(Vec3 a, Vec3 b, float u) { return a + (b - a) * u; }
+// `to` moved away from (amplitude > 1) or towards `from`; exactly `to` at amplitude 1 (the default person).
+Vec3 scaled_from(Vec3 from, Vec3 to, float amplitude) { return amplitude == 1.0f ? to : from + (to - from) * amplitude; }
 
 // The elbow of a two-link arm, bending towards `pole`; `hand` is pulled in when out of reach.
 void solve_arm(Vec3 shoulder, Vec3& hand, Vec3 pole, float l1, float l2, Vec3& elbow) {
@@ -130,7 +132,7 @@ Vec3 Choreography::right_hand(const Segment& seg, const ScriptStep& step, float 
       if (s < 0.25f) return lerp(from, board, span(s, 0, 0.25f));
       if (s < 0.85f) {
         const float phase = (s - 0.25f) / 0.6f;  // three strokes
-        return board - Vec3{0, 0, 0.06f * 0.5f * (1.0f - std::cos(phase * 3 * 2 * kPi))};
+        return board - Vec3{0, 0, 0.06f * body_.gesture_amplitude * 0.5f * (1.0f - std::cos(phase * 3 * 2 * kPi))};
       }
       return lerp(board, hold_, span(s, 0.85f, 1.0f));
     }
@@ -144,17 +146,18 @@ Vec3 Choreography::left_hand(const Segment& seg, const ScriptStep& step, float s
   const float py = layout_.person_y;
   switch (step.gesture) {
     case Gesture::kPoint: {
-      const Vec3 at{0.22f, py - 0.52f, body_.shoulder_z - 0.12f};
+      const Vec3 at = scaled_from(left_rest_, {0.22f, py - 0.52f, body_.shoulder_z - 0.12f}, body_.gesture_amplitude);
       return s < 0.4f ? lerp(from, at, span(s, 0, 0.4f)) : lerp(at, left_rest_, span(s, 0.6f, 1.0f));
     }
     case Gesture::kStop: {
-      const Vec3 palm{body_.shoulder_half_width + 0.06f, py - 0.38f, body_.shoulder_z + 0.08f};
+      const Vec3 palm = scaled_from(left_rest_, {body_.shoulder_half_width + 0.06f, py - 0.38f, body_.shoulder_z + 0.08f},
+                                    body_.gesture_amplitude);
       return s < 0.35f ? lerp(from, palm, span(s, 0, 0.35f)) : lerp(palm, left_rest_, span(s, 0.7f, 1.0f));
     }
     case Gesture::kStart: {
       const Vec3 up{body_.shoulder_half_width + 0.10f, py - 0.25f, body_.shoulder_z + 0.05f};
       if (s < 0.25f) return lerp(from, up, span(s, 0, 0.25f));
-      if (s < 0.75f) return up + Vec3{0.08f * std::sin((s - 0.25f) / 0.5f * 2 * 2 * kPi), 0, 0};
+      if (s < 0.75f) return up + Vec3{0.08f * body_.gesture_amplitude * std::sin((s - 0.25f) / 0.5f * 2 * 2 * kPi), 0, 0};
       return lerp(up, left_rest_, span(s, 0.75f, 1.0f));
     }
     default:

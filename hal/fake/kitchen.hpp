@@ -43,6 +43,9 @@ struct BodySpec {
   float head_radius = 0.10f;
   float upper_arm = 0.30f, forearm = 0.28f;  // shoulder-elbow, elbow-hand centre
   float arm_radius = 0.045f, hand_radius = 0.045f;
+  // Style (simulated users, tools/actions/sim_users.hpp): scales the cutting strokes, the start wave and how
+  // far the point and stop gestures reach out from the rest pose; 1 is the default person, [0.5, 1.5].
+  float gesture_amplitude = 1.0f;
 };
 
 // Where object `k` rests on the table: its default place, standing on the top.

@@ -1,5 +1,7 @@
 // taskrec-train-gestures --msrc12 DIR --protocol cross-performer|leave-one-out [--json] [--states N]
 //                        [--before F] [--after F]
+// taskrec-train-gestures --sim [--users N] [--train-users K] [--repetitions R] [--seed S] [--window W]
+//                        [--spotting] [--out config/gestures.yaml] [--json]
 // Trains one left-to-right HMM per gesture (k-means initialisation, Baum-Welch) and prints the held-out
 // accuracy and confusion matrix. Exit status 2: a bad option or a malformed data file (the message names the
 // file and line).
@@ -10,8 +12,12 @@
 #include <string>
 #include <vector>
 
+#include <fstream>
+
 #include "firmware_like/events/json_writer.hpp"
+#include "hal/ground_truth.hpp"
 #include "tools/actions/gesture_eval.hpp"
+#include "tools/actions/sim_gesture_eval.hpp"
 
 namespace {
 
@@ -20,7 +26,147 @@ const char* kUsage =
     "                              [--states N] [--before FRAMES] [--after FRAMES] [--variance-floor V]\n"
     "  --states N       states per gesture HMM (default 8, at most 16)\n"
     "  --before/--after frames kept before/after each tagged action point (default 30/30)\n"
-    "  --variance-floor V  smallest emission variance (default 0.05)\n";
+    "  --variance-floor V  smallest emission variance (default 0.05)\n"
+    "usage: taskrec-train-gestures --sim [--users N] [--train-users K] [--repetitions R] [--seed S]\n"
+    "                              [--window W] [--states N] [--spotting] [--out FILE] [--json]\n"
+    "  simulated users (tools/actions/sim_users.hpp): the first K of N train (default 5 of 8), the others\n"
+    "  are held out; R repetitions of each of the eight gestures (default 5); --spotting also spots the\n"
+    "  gestures in continuous streams of the held-out users with a W-frame window (default 45); --out writes\n"
+    "  the models and their calibration (config/gestures.yaml's format)\n";
+
+void write_confusion(taskrec::events::JsonWriter& w, const std::vector<std::vector<int>>& confusion) {
+  w.key("confusion");
+  w.begin_array();
+  for (const auto& row : confusion) {
+    w.begin_array();
+    for (int c : row) w.integer(c);
+    w.end_array();
+  }
+  w.end_array();
+}
+
+int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::string& out_path, int argc, char** argv) {
+  taskrec::tools::SimEvalResult r;
+  try {
+    r = taskrec::tools::evaluate_sim(o);
+  } catch (const std::exception& e) {
+    std::cerr << "taskrec-train-gestures: " << e.what() << "\n";
+    return 2;
+  }
+  if (!out_path.empty()) {
+    std::string comment =
+        "Gesture HMMs of the paper's eight gestures (issue 5, docs/actions.md), written by taskrec-train-gestures:\n ";
+    for (int k = 0; k < argc; ++k) comment.append(" ").append(argv[k]);
+    comment.append("\nTrained on " + std::to_string(r.train_users) + " simulated users (" +
+                   std::to_string(r.train_instances) + " repetitions), " + std::to_string(r.users - r.train_users) +
+                   " held out: segmented accuracy " + std::to_string(r.segmented.hits) + "/" +
+                   std::to_string(r.segmented.total) + ".\n"
+                   "Read at init by firmware_like/io/gesture_config.hpp (the format is documented there):\n"
+                   "left-to-right models, start in state 0; stay = self-transitions; mean, variance per state\n"
+                   "over the 14 invariant features of algo/actions/features.hpp.");
+    std::ofstream f(out_path);
+    f << taskrec::io::gesture_config_to_yaml(r.config, comment);
+    if (!f) {
+      std::cerr << "taskrec-train-gestures: cannot write " << out_path << "\n";
+      return 2;
+    }
+  }
+  if (json) {
+    std::vector<char> buffer(1 << 16);
+    taskrec::events::JsonWriter w(buffer.data(), buffer.size());
+    w.begin_object();
+    w.key("protocol");
+    w.string("sim");
+    w.key("users");
+    w.integer(static_cast<long long>(r.users));
+    w.key("train_users");
+    w.integer(static_cast<long long>(r.train_users));
+    w.key("repetitions");
+    w.integer(static_cast<long long>(r.repetitions));
+    w.key("instances");
+    w.integer(static_cast<long long>(r.segmented.total));
+    w.key("accuracy");
+    w.number(r.segmented.rate());
+    w.key("gestures");
+    w.begin_array();
+    for (const char* n : taskrec::hal::kGestureNames) w.string(n);
+    w.end_array();
+    write_confusion(w, r.confusion);
+    w.key("threshold_bias");
+    w.number(r.threshold_bias);
+    w.key("gestures_pass");
+    w.number(r.gestures_pass.rate());
+    w.key("non_gestures_rejected");
+    w.number(r.non_gestures_rejected.rate());
+    w.key("gestures_pass_unbiased");
+    w.number(r.gestures_pass_raw.rate());
+    w.key("non_gestures_rejected_unbiased");
+    w.number(r.non_gestures_rejected_raw.rate());
+    w.key("non_gestures");
+    w.integer(static_cast<long long>(r.non_gestures_rejected.total));
+    w.key("temperature");
+    w.number(r.temperature);
+    w.key("nll");
+    w.number(r.nll);
+    w.key("ece");
+    w.number(r.ece);
+    w.key("nll_exact");
+    w.number(r.nll_exact);
+    w.key("ece_exact");
+    w.number(r.ece_exact);
+    if (o.spotting) {
+      w.key("spotting");
+      w.begin_object();
+      w.key("true_gestures");
+      w.integer(static_cast<long long>(r.true_gestures));
+      w.key("detections");
+      w.integer(static_cast<long long>(r.detections));
+      w.key("matched");
+      w.integer(static_cast<long long>(r.matched));
+      w.key("precision");
+      w.number(r.precision());
+      w.key("recall");
+      w.number(r.recall());
+      w.key("f1");
+      w.number(r.f1());
+      w.key("mean_start_offset");
+      w.number(r.mean_start_offset);
+      w.key("mean_end_offset");
+      w.number(r.mean_end_offset);
+      w.key("frames");
+      w.integer(static_cast<long long>(r.stream_frames));
+      w.end_object();
+    }
+    w.end_object();
+    if (w.overflowed()) {
+      std::cerr << "taskrec-train-gestures: the JSON result overflowed its buffer\n";
+      return 1;
+    }
+    std::cout << w.view() << "\n";
+    return 0;
+  }
+  std::cout << "sim: " << r.train_users << " training users (" << r.train_instances << " repetitions), "
+            << r.users - r.train_users << " held out: " << r.segmented.hits << " of " << r.segmented.total
+            << " segmented repetitions (" << 100.0 * r.segmented.rate() << " %)\nconfusion (rows true, columns predicted):\n";
+  for (std::size_t t = 0; t < r.confusion.size(); ++t) {
+    std::cout << taskrec::hal::kGestureNames[t];
+    for (std::size_t k = std::string(taskrec::hal::kGestureNames[t]).size(); k < 8; ++k) std::cout << ' ';
+    for (int c : r.confusion[t]) std::cout << " " << (c < 10 ? " " : "") << c;
+    std::cout << "\n";
+  }
+  std::cout << "threshold model: bias " << r.threshold_bias << " nats/frame; held out, " << r.gestures_pass.hits << "/"
+            << r.gestures_pass.total << " gestures pass (" << r.gestures_pass_raw.hits << " unbiased), "
+            << r.non_gestures_rejected.hits << "/" << r.non_gestures_rejected.total << " non-gestures rejected ("
+            << r.non_gestures_rejected_raw.hits << " unbiased)\n";
+  std::cout << "soft evidence: temperature " << r.temperature << " nats/frame: NLL " << r.nll << ", ECE " << r.ece
+            << " (exact posterior: NLL " << r.nll_exact << ", ECE " << r.ece_exact << ")\n";
+  if (o.spotting) {
+    std::cout << "spotting: " << r.matched << " of " << r.true_gestures << " gestures found, " << r.detections
+              << " detections: precision " << r.precision() << ", recall " << r.recall() << ", F1 " << r.f1()
+              << "; start " << r.mean_start_offset << ", end " << r.mean_end_offset << " frames from the truth\n";
+  }
+  return 0;
+}
 
 std::size_t parse_count(const std::string& option, const char* text) {
   char* e = nullptr;
@@ -36,7 +182,12 @@ std::size_t parse_count(const std::string& option, const char* text) {
 int main(int argc, char** argv) {
   std::string dir;
   bool json = false;
+  bool sim = false;
+  std::string out_path;
   taskrec::tools::GestureEvalOptions o;
+  taskrec::tools::SimEvalOptions so;
+  so.spotting = false;
+  bool states_given = false;
   try {
     for (int k = 1; k < argc; ++k) {
       const std::string a = argv[k];
@@ -46,12 +197,35 @@ int main(int argc, char** argv) {
         return 0;
       } else if (a == "--json") {
         json = true;
+      } else if (a == "--sim") {
+        sim = true;
+      } else if (a == "--spotting") {
+        so.spotting = true;
+      } else if (a == "--users" && has_value) {
+        so.users = parse_count(a, argv[++k]);
+      } else if (a == "--train-users" && has_value) {
+        so.train_users = parse_count(a, argv[++k]);
+      } else if (a == "--repetitions" && has_value) {
+        so.repetitions = parse_count(a, argv[++k]);
+      } else if (a == "--seed" && has_value) {
+        so.seed = parse_count(a, argv[++k]);
+      } else if (a == "--window" && has_value) {
+        so.runtime.window = parse_count(a, argv[++k]);
+      } else if (a == "--smoothing" && has_value) {
+        so.runtime.smoothing = parse_count(a, argv[++k]);
+      } else if (a == "--noise" && has_value) {
+        so.noise_sigma_m = std::strtof(argv[++k], nullptr);
+      } else if (a == "--dropout" && has_value) {
+        so.dropout_per_frame = std::strtof(argv[++k], nullptr);
+      } else if (a == "--out" && has_value) {
+        out_path = argv[++k];
       } else if (a == "--msrc12" && has_value) {
         dir = argv[++k];
       } else if (a == "--protocol" && has_value) {
         o.protocol = argv[++k];
       } else if (a == "--states" && has_value) {
         o.training.states = parse_count(a, argv[++k]);
+        states_given = true;
       } else if (a == "--variance-floor" && has_value) {
         char* e = nullptr;
         o.training.variance_floor = std::strtod(argv[++k], &e);
@@ -64,7 +238,20 @@ int main(int argc, char** argv) {
         throw std::invalid_argument(std::string("unknown option or missing value `").append(a).append("`"));
       }
     }
-    if (dir.empty()) throw std::invalid_argument("--msrc12 DIR is required");
+    if (o.training.states < 1 || o.training.states > taskrec::capacity::kMaxHmmStates) {
+      throw std::invalid_argument("--states must be in 1..16");
+    }
+    if (sim) {
+      if (!dir.empty()) throw std::invalid_argument("--sim and --msrc12 exclude each other");
+      if (states_given) so.training.states = o.training.states;
+      so.training.variance_floor = o.training.variance_floor;
+      if (so.runtime.window < 1 || so.runtime.window > taskrec::capacity::kMaxWindowFrames) {
+        throw std::invalid_argument("--window must be in 1..120");
+      }
+      if (so.users > 64 || so.repetitions > 50) throw std::invalid_argument("--users is at most 64, --repetitions 50");
+    } else if (dir.empty()) {
+      throw std::invalid_argument("--msrc12 DIR or --sim is required");
+    }
     if (o.protocol != "cross-performer" && o.protocol != "leave-one-out") {
       throw std::invalid_argument(std::string("unknown protocol `").append(o.protocol).append("`"));
     }
@@ -75,6 +262,7 @@ int main(int argc, char** argv) {
     std::cerr << "taskrec-train-gestures: " << e.what() << "\n" << kUsage;
     return 2;
   }
+  if (sim) return run_sim(so, json, out_path, argc, argv);
   taskrec::tools::GestureEvalResult r;
   try {
     const auto sequences = taskrec::tools::read_msrc12_folder(dir);
@@ -101,14 +289,7 @@ int main(int argc, char** argv) {
     w.begin_array();
     for (int g : r.gestures) w.string(std::string("G").append(std::to_string(g)));
     w.end_array();
-    w.key("confusion");
-    w.begin_array();
-    for (const auto& row : r.confusion) {
-      w.begin_array();
-      for (int c : row) w.integer(c);
-      w.end_array();
-    }
-    w.end_array();
+    write_confusion(w, r.confusion);
     w.end_object();
     if (w.overflowed()) {
       std::cerr << "taskrec-train-gestures: the JSON result overflowed its buffer\n";

@@ -1,0 +1,46 @@
+#pragma once
+// The gesture models of the runtime (issue 5): config/gestures.yaml, written by taskrec-train-gestures and
+// read at init. Start-up code: allocates, reports errors as values "<file>:<line>: <what>" naming the
+// field, never throws. The format (config/gestures.yaml's header documents it too):
+//
+//   gestures:
+//     features: 14            # values per frame (algo/actions/features.hpp kMotionFeatures)
+//     window: 45              # frames of the sliding window, [1, 120]
+//     smoothing: 5            # frames of the joints' moving average before the features, [1, 8]
+//     threshold_bias: 0.4     # nats per frame added to the threshold model, [-50, 50]
+//     temperature: 0.3        # nats per frame of the n-best posteriors, [0, 1000]; 0 = exact posterior
+//     idle: rest              # the gesture never spotted as an event ("" none)
+//     spotter: {min_frames, max_gap, switch_frames}   # algo/actions/spotter.hpp, as a block mapping
+//     models:
+//       - name: take
+//         states: 8
+//         stay: [a_00, a_11, ...]     # self-transition of each state, (0, 1]; the last state's is 1
+//         mean:                       # one flow list of `features` numbers per state
+//           - [...]
+//         variance:                   # the same, every value > 0
+//           - [...]
+#include <string>
+#include <vector>
+
+#include "algo/actions/gesture_pipeline.hpp"
+#include "algo/actions/hmm.hpp"
+#include "firmware_like/io/yaml_lite.hpp"
+
+namespace taskrec::io {
+
+struct GestureConfig {
+  std::string path;
+  std::vector<std::string> names;            // one per model, in the file's order
+  std::vector<actions::GaussianHmm> models;  // left-to-right, start in state 0
+  actions::GesturePipelineOptions options;   // window, calibration, spotter (idle from `idle`)
+  std::string idle;                          // the name of options.spotter.idle_gesture, "" none
+};
+
+// Reads a gesture file. Returns false with `error` set ("<file>:<line>: <what>") on any problem.
+bool load_gesture_config(const std::string& path, GestureConfig& out, std::string& error);
+bool gesture_config_from_yaml(const YamlNode& root, const std::string& file, GestureConfig& out,
+                              std::string& error);
+// The file's text; `comment` (lines, without '#') goes first. Numbers keep 9 significant digits.
+std::string gesture_config_to_yaml(const GestureConfig& config, const std::string& comment);
+
+}  // namespace taskrec::io

@@ -1,0 +1,85 @@
+#pragma once
+// The simulated-user protocol of taskrec-train-gestures --sim (issue 5, docs/actions.md): users from
+// tools/actions/sim_users.hpp, the first `train_users` for training, the others held out.
+//   1. segmented: one HMM per gesture (k-means + Baum-Welch) on the training users' repetitions; every
+//      held-out repetition classified by the highest whole-instance likelihood (final-state end rule);
+//   2. threshold calibration: the per-frame bias of the threshold model that best separates, on the
+//      training users, their repetitions (must pass) from non-gestures (must be rejected): the second half
+//      of one repetition followed by the first half of a repetition of another gesture, in feature space;
+//      the pass and rejection rates are then measured on the held-out users, with and without the bias;
+//   3. soft evidence: the temperature (nats per frame) that minimises the negative log-likelihood of the
+//      true label of the training repetitions; reported on the held-out ones (NLL, expected calibration
+//      error over 10 confidence bins);
+//   4. spotting: each held-out user performs the repetitions again as one continuous stream (another seed)
+//      with idle rests between gestures; the runtime pipeline (algo/actions/gesture_pipeline.hpp, through
+//      firmware_like/actions/gesture_stage.hpp) spots the seven non-rest gestures; a detection is right when
+//      it has the true label and its [start, end] overlaps the true gesture, each truth matched once.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "algo/actions/train.hpp"
+#include "firmware_like/io/gesture_config.hpp"
+
+namespace taskrec::tools {
+
+struct SimEvalOptions {
+  std::size_t users = 8;
+  std::size_t train_users = 5;
+  std::size_t repetitions = 5;
+  std::uint64_t seed = 2026;
+  std::size_t idle_min = 15, idle_max = 45;  // frames of idle rest between two gestures of a stream
+  actions::TrainingOptions training = [] {
+    actions::TrainingOptions o;
+    o.states = 8;
+    o.variance_floor = 0.05;
+    return o;
+  }();
+  actions::GesturePipelineOptions runtime = [] {
+    actions::GesturePipelineOptions o;
+    o.window = 45;
+    o.smoothing = 8;
+    return o;
+  }();
+  bool spotting = true;
+  float noise_sigma_m = 0.012f;       // SimUser::noise_sigma_m of every user
+  float dropout_per_frame = 0.004f;   // SimUser::dropout_per_frame of every user
+};
+
+struct RateCount {
+  std::size_t hits = 0, total = 0;
+  double rate() const { return total ? static_cast<double>(hits) / static_cast<double>(total) : 0; }
+};
+
+struct SimEvalResult {
+  std::size_t users = 0, train_users = 0, repetitions = 0;
+  std::size_t train_instances = 0;
+  // Segmented, held-out users: confusion[true][predicted] over the eight gestures.
+  RateCount segmented;
+  std::vector<std::vector<int>> confusion;
+  // Threshold model, held out: true repetitions that pass it, non-gestures it rejects; raw = bias 0.
+  double threshold_bias = 0;
+  RateCount gestures_pass, non_gestures_rejected, gestures_pass_raw, non_gestures_rejected_raw;
+  // Soft evidence on the held-out repetitions at the chosen temperature (and at 0: the exact posterior).
+  double temperature = 0;
+  double nll = 0, nll_exact = 0;      // mean -log p(true gesture)
+  double ece = 0, ece_exact = 0;      // expected calibration error, 10 bins of the top probability
+  double mean_confidence = 0;         // mean top probability
+  // Spotting on the held-out users' continuous streams (the seven gestures other than rest).
+  std::size_t true_gestures = 0, detections = 0, matched = 0;
+  double mean_start_offset = 0, mean_end_offset = 0;  // detection - truth, frames, over the matched
+  double precision() const { return detections ? static_cast<double>(matched) / static_cast<double>(detections) : 0; }
+  double recall() const { return true_gestures ? static_cast<double>(matched) / static_cast<double>(true_gestures) : 0; }
+  double f1() const {
+    const double p = precision(), r = recall();
+    return p + r > 0 ? 2 * p * r / (p + r) : 0;
+  }
+  std::size_t stream_frames = 0;
+  // What taskrec-train-gestures writes to config/gestures.yaml.
+  io::GestureConfig config;
+};
+
+// Throws std::runtime_error when a model cannot be trained or the options are inconsistent.
+SimEvalResult evaluate_sim(const SimEvalOptions& options);
+
+}  // namespace taskrec::tools
