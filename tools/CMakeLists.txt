@@ -72,3 +72,13 @@ if(PCL_FOUND)
   add_executable(taskrec-pcl-reference perception/pcl_reference_main.cpp)
   target_link_libraries(taskrec-pcl-reference PRIVATE PkgConfig::PCL)
 endif()
+
+# The depth-only skeleton (issue 5): the check against the simulator's ground truth and
+# taskrec-depth-skeleton (real depth images, pictures for docs/depth_skeleton.md).
+add_library(taskrec_body_tooling STATIC body/sim_check.cpp)
+target_include_directories(taskrec_body_tooling PUBLIC ${TASKREC_ROOT})
+target_link_libraries(taskrec_body_tooling PUBLIC taskrec_body taskrec_hal_depth_skeleton taskrec_runtime_io taskrec_hal_fake)
+add_executable(taskrec-depth-skeleton body/depth_skeleton_main.cpp)
+target_include_directories(taskrec-depth-skeleton PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(taskrec-depth-skeleton PRIVATE taskrec_body_tooling ${OpenCV_LIBS})
+target_compile_definitions(taskrec-depth-skeleton PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")

@@ -1,0 +1,19 @@
+# The depth-only skeleton (issue 5): bad input, the simulator's ground truth, the real Skeltrack frames
+# (skipped when ../shared/data is absent), and the per-frame allocation count in its own executable.
+add_executable(taskrec_body_tests test_depth_skeleton.cpp test_sim_skeleton.cpp test_skeltrack.cpp
+  test_depth_skeleton_source.cpp)
+target_link_libraries(taskrec_body_tests PRIVATE taskrec_test_main taskrec_body_tooling taskrec_hal_depth_skeleton
+  ${OpenCV_LIBS})
+target_include_directories(taskrec_body_tests PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(taskrec_body_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
+  TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+doctest_discover_tests(taskrec_body_tests)
+
+add_executable(taskrec_body_alloc_tests test_body_alloc.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_link_libraries(taskrec_body_alloc_tests PRIVATE taskrec_test_main taskrec_body_tooling)
+target_include_directories(taskrec_body_alloc_tests PRIVATE ${TASKREC_ROOT})
+target_compile_definitions(taskrec_body_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+doctest_discover_tests(taskrec_body_alloc_tests)
+
+add_test(NAME "taskrec-depth-skeleton: a missing file exits 2"
+  COMMAND sh -c "\"$1\" /nonexistent/depth.png; test $? -eq 2" sh $<TARGET_FILE:taskrec-depth-skeleton>)
