@@ -92,6 +92,10 @@ MotionFeatures motion_features(const BodyPose& previous, const BodyPose& current
   f.value[11] = rotation_angle(sub(re, t1), sub(rh, re));
   f.value[12] = rotation_angle(sub(le, t1), sub(lh, le));
   f.value[13] = norm(sub(rh, lh)) / s1;
+  // Where each hand is relative to the other arm: the angle at the torso between the hand and the other
+  // upper arm (a hand held in front of the body vs hanging at its side, a hand raised vs lowered).
+  f.value[14] = rotation_angle(sub(rh, t1), sub(le, t1));
+  f.value[15] = rotation_angle(sub(lh, t1), sub(re, t1));
   f.status = FeatureStatus::kOk;
   return f;
 }

@@ -41,7 +41,7 @@ struct BodyPose {
 // Feature layout: [pos RH, ori RH, pos LH, ori LH, pos RE, ori RE, pos LE, ori LE, pos torso,
 //                  |RH - torso|, |LH - torso|, bend R elbow, bend L elbow, |RH - LH|].
 inline constexpr std::size_t kMotionOnlyFeatures = 9;  // the first 9 measure motion (0 for a still pose)
-inline constexpr std::size_t kMotionFeatures = 14;
+inline constexpr std::size_t kMotionFeatures = 16;
 static_assert(kMotionFeatures <= capacity::kMaxFeatureDims, "features exceed kMaxFeatureDims");
 
 enum class FeatureStatus : std::uint8_t {

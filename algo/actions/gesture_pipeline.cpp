@@ -9,7 +9,9 @@ Status GesturePipeline::configure(const GaussianHmm* models, std::size_t count,
   if (s != Status::kOk) return s;
   s = recognizer_.set_calibration(options.threshold_bias, options.temperature);
   if (s != Status::kOk) return s;
-  s = spotter_.configure(count, options.window, options.spotter);
+  SpotterOptions spotting = options.spotter;
+  spotting.temperature = options.temperature;
+  s = spotter_.configure(models, count, spotting);
   if (s != Status::kOk) return s;
   smoother_.configure(options.smoothing);
   reset();
@@ -29,7 +31,7 @@ const GestureFrame& GesturePipeline::push(std::uint64_t frame, const BodyPose& p
   out_.frame = frame;
   out_.features = f.status;
   out_.recognition = &recognizer_.push(f);
-  out_.has_event = spotter_.push(frame, *out_.recognition, out_.event);
+  out_.has_event = spotter_.push(frame, f, out_.event);
   return out_;
 }
 

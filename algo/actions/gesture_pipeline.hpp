@@ -1,6 +1,7 @@
 #pragma once
-// The whole per-frame gesture path of the runtime (issue 5): pose -> invariant features -> sliding-window
-// recogniser with the calibrated threshold model -> spotter. firmware_like/actions/gesture_stage.hpp feeds it
+// The whole per-frame gesture path of the runtime (issue 5): pose -> smoothing -> invariant features ->
+// (a) the sliding-window recogniser with its calibrated threshold model: the per-frame n-best list (the
+// DBN's soft evidence), and (b) the spotter's Viterbi network: one event per gesture execution. firmware_like/actions/gesture_stage.hpp feeds it
 // hal::Skeleton frames; tools and tests feed it BodyPose directly. Nothing allocates after configure(); the
 // object is large (the recogniser's caches), create it once at init.
 #include <cstddef>
@@ -17,9 +18,9 @@ namespace taskrec::actions {
 struct GesturePipelineOptions {
   std::size_t window = 45;       // frames of the sliding window, [1, kMaxWindowFrames]
   std::size_t smoothing = 1;     // frames of the joints' moving average (PoseSmoother), [1, kMaxSmoothingFrames]
-  double threshold_bias = 0;     // GestureRecognizer::set_calibration
-  double temperature = 0;
-  SpotterOptions spotter{};
+  double threshold_bias = 0;     // of the window's threshold model: GestureRecognizer::set_calibration
+  double temperature = 0;        // of the window's n-best and of the events' (SpotterOptions::temperature)
+  SpotterOptions spotter{};      // idle gesture, min_frames, the filler's own threshold_bias
 };
 
 // One frame's output: the recognition of the window ending at this frame (n-best, p_no_gesture, state) and,

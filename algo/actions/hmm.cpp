@@ -30,6 +30,19 @@ Status validate(const GaussianHmm& hmm) {
   return Status::kOk;
 }
 
+Status validate_model_set(const GaussianHmm* models, std::size_t count) {
+  if (models == nullptr || count == 0) return Status::kInvalidArgument;
+  if (count > capacity::kMaxGestures) return Status::kCapacityExceeded;
+  std::size_t total = 0;
+  for (std::size_t g = 0; g < count; ++g) {
+    const Status s = validate(models[g]);
+    if (s != Status::kOk) return s;
+    if (models[g].dims != models[0].dims) return Status::kInvalidArgument;
+    total += models[g].states;
+  }
+  return total > capacity::kMaxThresholdStates ? Status::kCapacityExceeded : Status::kOk;
+}
+
 double log_likelihood(const GaussianHmm& hmm, const double* frames, std::size_t stride, std::size_t n,
                       EndRule end) {
   return forward_log_likelihood(hmm, n, end, [&](std::size_t t, std::size_t j) {

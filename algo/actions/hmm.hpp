@@ -45,6 +45,9 @@ struct GaussianHmm {
 
 // Sizes in range, probabilities non-negative, rows summing to one, variances positive.
 Status validate(const GaussianHmm& hmm);
+// A set of gesture models for one recogniser: each valid, all over the same dims, their states summing to
+// at most kMaxThresholdStates (kCapacityExceeded). `count` must be in [1, kMaxGestures].
+Status validate_model_set(const GaussianHmm* models, std::size_t count);
 
 // Where a path may end: anywhere (a window that holds part of a gesture), or in the last state (a
 // segmented instance that holds the whole gesture).

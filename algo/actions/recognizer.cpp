@@ -9,14 +9,8 @@ Status GestureRecognizer::configure(const GaussianHmm* models, std::size_t count
   count_ = 0;
   if (count == 0 || window == 0 || models == nullptr) return Status::kInvalidArgument;
   if (count > capacity::kMaxGestures || window > capacity::kMaxWindowFrames) return Status::kCapacityExceeded;
-  std::size_t total = 0;
-  for (std::size_t g = 0; g < count; ++g) {
-    const Status s = validate(models[g]);
-    if (s != Status::kOk) return s;
-    if (models[g].dims != models[0].dims) return Status::kInvalidArgument;
-    total += models[g].states;
-  }
-  if (total > capacity::kMaxThresholdStates) return Status::kCapacityExceeded;
+  const Status valid = validate_model_set(models, count);
+  if (valid != Status::kOk) return valid;
   total_states_ = 0;
   for (std::size_t g = 0; g < count; ++g) {
     models_[g] = models[g];

@@ -1,100 +1,214 @@
 #include "algo/actions/spotter.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace taskrec::actions {
 
-Status GestureSpotter::configure(std::size_t gestures, std::size_t window, const SpotterOptions& options) {
-  if (gestures == 0 || gestures > capacity::kMaxGestures || window == 0) return Status::kInvalidArgument;
-  if (options.min_frames < 1 || options.min_frames > 1000 || options.max_gap > 30 || options.switch_frames < 1 ||
-      options.switch_frames > 1000 || options.idle_gesture < -1 ||
-      options.idle_gesture >= static_cast<int>(gestures)) {
+Status GestureSpotter::configure(const GaussianHmm* models, std::size_t count, const SpotterOptions& options) {
+  count_ = 0;
+  if (models == nullptr || count == 0) return Status::kInvalidArgument;
+  if (count > capacity::kMaxGestures) return Status::kCapacityExceeded;
+  if (options.min_frames < 1 || options.min_frames > 1000 || options.idle_gesture < -1 ||
+      options.idle_gesture >= static_cast<int>(count) || !std::isfinite(options.threshold_bias) ||
+      std::fabs(options.threshold_bias) > 50 || !std::isfinite(options.temperature) || options.temperature < 0) {
     return Status::kInvalidArgument;
   }
-  gestures_ = gestures;
-  window_ = window;
+  const Status valid = validate_model_set(models, count);
+  if (valid != Status::kOk) return valid;
+  dims_ = models[0].dims;
+  total_ = 0;
+  for (std::size_t g = 0; g < count; ++g) {
+    const GaussianHmm& h = models[g];
+    const std::size_t N = h.states;
+    // The last state of a trained model keeps itself forever (it ends the segmented instance); in a stream
+    // it must be left, at the model's mean rate of leaving a state.
+    double stay = 0.5;
+    if (N > 1) {
+      stay = 0;
+      for (std::size_t i = 0; i + 1 < N; ++i) stay += h.a(i, i);
+      stay /= static_cast<double>(N - 1);
+      stay = std::clamp(stay, 0.05, 0.95);
+    }
+    offset_[g] = total_;
+    states_[g] = N;
+    final_stay_[g] = std::log(stay);
+    final_exit_[g] = std::log(1 - stay);
+    for (std::size_t j = 0; j < N; ++j) {
+      const std::size_t k = total_ + j;
+      owner_[k] = static_cast<std::uint8_t>(g);
+      const bool last = j + 1 == N;
+      const double a = last ? stay : h.a(j, j);
+      log_stay_[k] = a > 0 ? std::log(a) : -INFINITY;
+      log_next_[k] = !last && h.a(j, j + 1) > 0 ? std::log(h.a(j, j + 1)) : -INFINITY;
+      filler_stay_[k] = log_stay_[k];
+      filler_exit_[k] = a < 1 ? std::log(1 - a) : -INFINITY;
+      log_norm_[k] = 0;
+      for (std::size_t d = 0; d < dims_; ++d) {
+        log_norm_[k] -= 0.5 * (1.8378770664093453 + std::log(h.var(j, d)));
+        mean_[k][d] = h.mu(j, d);
+        inv_var_[k][d] = 1 / h.var(j, d);
+      }
+    }
+    total_ += N;
+  }
+  count_ = count;
   options_ = options;
   reset();
   return Status::kOk;
 }
 
 void GestureSpotter::reset() {
-  run_ = Run{};
-  other_ = Run{};
-  gap_ = 0;
+  gesture_.fill(-INFINITY);
+  filler_.fill(-INFINITY);
+  start_.fill(0);
+  hub_ = 0;
+  started_ = false;
+  active_ = false;
+  label_ = -1;
 }
 
-void GestureSpotter::open(Run& run, std::uint64_t frame, int label) const {
-  run = Run{};
-  run.active = true;
-  run.label = label;
-  run.start = run.last = frame;
-}
-
-bool GestureSpotter::close(Run& run, GestureEvent& event) const {
-  const bool report = run.active && run.frames >= options_.min_frames;
-  if (report) {
-    event = GestureEvent{};
-    event.count = gestures_;
-    for (std::size_t g = 0; g < gestures_; ++g) {
-      event.nbest[g] = {static_cast<std::uint8_t>(g), run.p_sum[g] / static_cast<double>(run.frames), 0.0};
-    }
-    std::sort(event.nbest.begin(), event.nbest.begin() + static_cast<std::ptrdiff_t>(gestures_),
-              [](const GestureScore& a, const GestureScore& b) { return a.p > b.p; });
-    event.gesture = event.nbest[0].gesture;
-    event.confidence = event.nbest[0].p;
-    event.start_frame = run.start;
-    event.end_frame = run.last;
-    event.window_start_frame = run.start + 1 >= window_ ? run.start + 1 - window_ : 0;
+void GestureSpotter::fill_event(GestureEvent& e) const {
+  e = GestureEvent{};
+  e.count = count_;
+  e.start_frame = run_start_;
+  e.end_frame = run_end_;
+  const double frames = static_cast<double>(run_end_ - run_start_ + 1);
+  const double beta = options_.temperature > 0 ? 1.0 / (options_.temperature * frames) : 1.0;
+  double m = end_filler_;
+  for (std::size_t g = 0; g < count_; ++g) m = std::max(m, end_scores_[g]);
+  double z = std::exp(beta * (end_filler_ - m));
+  const double filler = z;
+  for (std::size_t g = 0; g < count_; ++g) {
+    const double p = std::exp(beta * (end_scores_[g] - m));
+    e.nbest[g] = {static_cast<std::uint8_t>(g), p, end_scores_[g]};
+    z += p;
   }
-  run = Run{};
+  for (std::size_t g = 0; g < count_; ++g) e.nbest[g].p /= z;
+  e.p_no_gesture = filler / z;
+  std::sort(e.nbest.begin(), e.nbest.begin() + static_cast<std::ptrdiff_t>(count_),
+            [](const GestureScore& a, const GestureScore& b) { return a.p > b.p; });
+  e.gesture = label_;
+  for (std::size_t g = 0; g < count_; ++g) {
+    if (e.nbest[g].gesture == label_) e.confidence = e.nbest[g].p;
+  }
+}
+
+bool GestureSpotter::close(GestureEvent& event) {
+  const bool report = active_ && label_ != options_.idle_gesture &&
+                      run_end_ - run_start_ + 1 >= options_.min_frames;
+  if (report) fill_event(event);
+  active_ = false;
   return report;
 }
 
-bool GestureSpotter::push(std::uint64_t frame, const Recognition& r, GestureEvent& event) {
-  if (gestures_ == 0) return false;
-  const bool candidate = r.state == RecognitionState::kGesture && r.best >= 0 && r.best != options_.idle_gesture;
-  bool reported = false;
-  if (!candidate) {
-    if (run_.active && ++gap_ > options_.max_gap) {
-      reported = close(run_, event);
-      other_ = Run{};
-      gap_ = 0;
+bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, GestureEvent& event) {
+  if (count_ == 0) return false;
+  const bool missing = !features.ok();
+  std::array<double, kStates> lb{};
+  for (std::size_t k = 0; k < total_; ++k) {
+    if (missing) {
+      lb[k] = 0;  // marginalised
+      continue;
     }
-  } else if (!run_.active) {
-    open(run_, frame, r.best);
-    gap_ = 0;
-  } else if (r.best == run_.label) {
-    run_.last = frame;
-    gap_ = 0;
-    other_ = Run{};
-  } else {
-    // Another gesture leads: gather it apart until it has led for switch_frames frames in a row.
-    if (!other_.active || other_.label != r.best) open(other_, frame, r.best);
-    other_.last = frame;
-    gap_ = 0;
-    if (other_.frames + 1 >= options_.switch_frames) {
-      reported = close(run_, event);
-      run_ = other_;
-      other_ = Run{};
+    double q = 0;
+    for (std::size_t d = 0; d < dims_; ++d) {
+      const double r = features.value[d] - mean_[k][d];
+      q += r * r * inv_var_[k][d];
+    }
+    lb[k] = log_norm_[k] - 0.5 * q;
+  }
+  const double hub = started_ ? hub_ : 0.0;
+  started_ = true;
+  const double entry = -std::log(static_cast<double>(count_ + 1));  // into a gesture or into the filler
+  const double filler_entry = entry - std::log(static_cast<double>(total_));
+  const double between = total_ > 1 ? -std::log(static_cast<double>(total_ - 1)) : -INFINITY;
+  // The filler: the best and second-best score of leaving a state, so that "from any other state" is O(1).
+  double best = -INFINITY, second = -INFINITY;
+  std::size_t best_k = 0;
+  for (std::size_t k = 0; k < total_; ++k) {
+    const double l = filler_[k] + filler_exit_[k];
+    if (l > best) {
+      second = best;
+      best = l;
+      best_k = k;
+    } else if (l > second) {
+      second = l;
     }
   }
-  if (candidate) {
-    Run& into = run_.active && run_.label == r.best ? run_ : other_;
-    if (into.active) {
-      ++into.frames;
-      for (std::size_t k = 0; k < r.count; ++k) into.p_sum[r.nbest[k].gesture] += r.nbest[k].p;
+  double filler_max = -INFINITY;
+  double leave_sum = 0;
+  for (std::size_t k = 0; k < total_; ++k) {
+    const double other = (k == best_k ? second : best) + between;
+    const double from = std::max({filler_[k] + filler_stay_[k], other, hub + filler_entry});
+    filler_[k] = from + lb[k] + options_.threshold_bias;
+    filler_max = std::max(filler_max, filler_[k]);
+    leave_sum += filler_exit_[k] > -INFINITY ? std::exp(filler_exit_[k]) : 0.0;
+  }
+  const double filler_exit = std::log(std::max(leave_sum / static_cast<double>(total_), 1e-6));
+  // The gestures, last state first so that each state still sees its left neighbour's previous score.
+  double new_hub = filler_max + filler_exit;
+  for (std::size_t g = 0; g < count_; ++g) {
+    const std::size_t off = offset_[g], N = states_[g];
+    for (std::size_t j = N; j-- > 0;) {
+      const std::size_t k = off + j;
+      double from = gesture_[k] + log_stay_[k];
+      std::uint64_t start = start_[k];
+      if (j > 0) {
+        const double step = gesture_[k - 1] + log_next_[k - 1];
+        if (step > from) {
+          from = step;
+          start = start_[k - 1];
+        }
+      } else if (hub + entry > from) {
+        from = hub + entry;
+        start = frame;
+      }
+      gesture_[k] = from + lb[k];
+      start_[k] = start;
     }
+    new_hub = std::max(new_hub, gesture_[off + N - 1] + final_exit_[g]);
+  }
+  // Renormalise: the best state of the network scores 0.
+  double m = filler_max;
+  std::size_t best_state = kStates;  // kStates: the filler
+  for (std::size_t k = 0; k < total_; ++k) {
+    if (gesture_[k] > m) {
+      m = gesture_[k];
+      best_state = k;
+    }
+  }
+  for (std::size_t k = 0; k < total_; ++k) {
+    gesture_[k] -= m;
+    filler_[k] -= m;
+  }
+  hub_ = new_hub - m;
+  // The end-point rule.
+  bool candidate = false;
+  int g = -1;
+  if (best_state < kStates) {
+    g = owner_[best_state];
+    candidate = best_state == offset_[static_cast<std::size_t>(g)] + states_[static_cast<std::size_t>(g)] - 1;
+  }
+  bool reported = false;
+  if (candidate) {
+    const std::uint64_t start = start_[best_state];
+    if (!(active_ && g == label_ && start == run_start_)) {
+      if (active_) reported = close(event);
+      active_ = true;
+      label_ = g;
+      run_start_ = start;
+    }
+    run_end_ = frame;
+    for (std::size_t h = 0; h < count_; ++h) end_scores_[h] = gesture_[offset_[h] + states_[h] - 1];
+    end_filler_ = filler_max - m;
+  } else if (active_) {
+    reported = close(event);
   }
   if (reported) event.reported_frame = frame;
   return reported;
 }
 
-bool GestureSpotter::flush(GestureEvent& event) {
-  const bool reported = close(run_, event);
-  other_ = Run{};
-  gap_ = 0;
-  return reported;
-}
+bool GestureSpotter::flush(GestureEvent& event) { return close(event); }
 
 }  // namespace taskrec::actions

@@ -1,20 +1,27 @@
 #pragma once
-// Gesture spotting on a continuous stream (issue 5): from the per-frame recognition of the sliding window,
-// one event per execution of a gesture, with its start and end frame and an n-best list.
+// Gesture spotting on a continuous stream (issue 5): one event per execution of a gesture, with its start
+// and end frame and an n-best list, from a Viterbi pass over a network of all models (Lee and Kim 1999,
+// Section 4): every gesture HMM and the threshold (filler) model hang between one hub state; a path leaves
+// the hub into the first state of a gesture or into any filler state and returns to it from a gesture's
+// last state or from the filler. Unlike the sliding window, a gesture may start at any frame, so a window
+// that holds the end of one gesture and the start of the next does not have to be explained by one model.
 //
-// The end-point rule of Lee and Kim (1999): a frame is a *candidate* while the best gesture model beats the
-// (calibrated) threshold model and is not the idle gesture (rest); a run of candidate frames is one execution,
-// reported when it ends, i.e. after `max_gap` + 1 frames that are no candidate. A run whose best gesture
-// changes and stays changed for `switch_frames` frames is split there (two gestures without a rest between).
-// Runs shorter than `min_frames` are dropped (a few frames where a fragment of motion looked like a gesture).
-// The event's label is the gesture with the largest summed posterior over the run, its n-best list the
-// posteriors averaged over the run. start_frame is the first candidate frame; the window that first beat
-// the threshold model began up to `window` - 1 frames earlier, which `window_start_frame` reports.
+// Per frame, O(all states): log emissions (the same Gaussians as the recogniser), the left-to-right steps,
+// the ergodic filler through the best and second-best leaving scores, the hub. Each gesture state carries
+// the frame at which its path entered the gesture (its start). The end-point rule: a frame is a candidate
+// of gesture g while the best state of the whole network is g's last state; a run of candidates of one
+// (g, start) is one execution, reported on the first frame after it (start = the path's entry frame,
+// end = the run's last frame). The idle gesture (rest) competes but is never reported; runs shorter than
+// `min_frames` from start to end are dropped. The filler's emissions get `threshold_bias` nats per frame
+// (GestureRecognizer::set_calibration). The n-best of an event: the last-state scores of every gesture and
+// the filler's best at the end frame, divided by temperature x (end - start + 1) (exact when 0), softmaxed.
 // Fixed arrays; nothing allocates.
 #include <array>
 #include <cstddef>
 #include <cstdint>
 
+#include "algo/actions/features.hpp"
+#include "algo/actions/hmm.hpp"
 #include "algo/actions/recognizer.hpp"
 #include "algo/capacity.hpp"
 #include "algo/status.hpp"
@@ -22,52 +29,62 @@
 namespace taskrec::actions {
 
 struct SpotterOptions {
-  int idle_gesture = -1;           // model index never reported as an event (rest), -1 none
-  std::size_t min_frames = 4;      // [1, 1000] frames: shorter runs are dropped
-  std::size_t max_gap = 2;         // [0, 30] frames that are no candidate inside one run
-  std::size_t switch_frames = 8;   // [1, 1000] frames of another best gesture that split a run
+  int idle_gesture = -1;          // model index never reported as an event (rest), -1 none
+  std::size_t min_frames = 8;     // [1, 1000] shortest execution reported, start to end
+  double threshold_bias = 0;      // nats per frame added to the filler's emissions, [-50, 50]
+  double temperature = 0;         // nats per frame of the event's n-best (0: exact posterior)
 };
 
 struct GestureEvent {
-  int gesture = -1;                 // model index
-  std::uint64_t start_frame = 0;    // first candidate frame of the run
-  std::uint64_t end_frame = 0;      // last candidate frame of the run
-  std::uint64_t window_start_frame = 0;  // first frame of the window at start_frame
-  std::uint64_t reported_frame = 0; // the frame whose push() reported it
-  double confidence = 0;            // nbest[0].p
-  std::array<GestureScore, capacity::kMaxGestures> nbest{};  // mean posterior over the run, decreasing
+  int gesture = -1;                  // model index
+  std::uint64_t start_frame = 0;     // the frame the path entered the gesture
+  std::uint64_t end_frame = 0;       // the last frame its last state led the network
+  std::uint64_t reported_frame = 0;  // the frame whose push() reported it
+  double confidence = 0;             // nbest[0].p
+  double p_no_gesture = 0;           // the filler's share
+  std::array<GestureScore, capacity::kMaxGestures> nbest{};  // decreasing p, `count` of them
   std::size_t count = 0;
 };
 
 class GestureSpotter {
  public:
-  // kInvalidArgument for options out of range or gestures not in [1, kMaxGestures].
-  Status configure(std::size_t gestures, std::size_t window, const SpotterOptions& options);
+  // Copies what it needs of the models (validated, same dims). kInvalidArgument / kCapacityExceeded.
+  Status configure(const GaussianHmm* models, std::size_t count, const SpotterOptions& options);
   void reset();
-  // Feeds the recognition of `frame` (frames in increasing order). Returns true when an execution ended;
-  // `event` then holds it.
-  bool push(std::uint64_t frame, const Recognition& recognition, GestureEvent& event);
-  // Ends a run in progress (end of the stream): true and the event when there was one long enough.
+  // Feeds frame `frame` (increasing); features with status != kOk are marginalised (no evidence).
+  // Returns true when an execution ended; `event` then holds it.
+  bool push(std::uint64_t frame, const MotionFeatures& features, GestureEvent& event);
+  // Ends a run in progress (end of the stream).
   bool flush(GestureEvent& event);
 
  private:
-  struct Run {
-    bool active = false;
-    int label = -1;
-    std::uint64_t start = 0, last = 0;
-    std::size_t frames = 0;
-    std::array<double, capacity::kMaxGestures> p_sum{};
-  };
-  bool close(Run& run, GestureEvent& event) const;
-  void open(Run& run, std::uint64_t frame, int label) const;
+  static constexpr std::size_t kStates = capacity::kMaxThresholdStates;
+  bool close(GestureEvent& event);
+  void fill_event(GestureEvent& event) const;
 
-  std::size_t gestures_ = 0;
-  std::size_t window_ = 1;
+  std::size_t count_ = 0;
+  std::size_t total_ = 0;  // gesture states; the filler has as many, mirroring them
+  std::size_t dims_ = 0;
   SpotterOptions options_{};
-  Run run_{};
-  // Frames of another best gesture in a row inside the run, gathered as a run of their own.
-  Run other_{};
-  std::size_t gap_ = 0;
+  std::array<std::size_t, capacity::kMaxGestures> offset_{}, states_{};
+  std::array<double, capacity::kMaxGestures> final_stay_{}, final_exit_{};  // log, of each last state
+  std::array<std::uint8_t, kStates> owner_{};
+  std::array<double, kStates> log_stay_{}, log_next_{};   // left-to-right steps (log), -inf none
+  std::array<double, kStates> filler_stay_{}, filler_leave_{};  // log a_kk, log (1 - a_kk) / (N - 1)
+  std::array<double, kStates> filler_exit_{};                   // log (1 - a_kk), used for the best leaver
+  std::array<double, kStates> log_norm_{};
+  std::array<std::array<double, capacity::kMaxFeatureDims>, kStates> mean_{}, inv_var_{};
+  // Viterbi scores (log, renormalised so the best is 0 every frame) and each gesture state's start frame.
+  std::array<double, kStates> gesture_{}, filler_{};
+  std::array<std::uint64_t, kStates> start_{};
+  double hub_ = 0;
+  bool started_ = false;
+  // The candidate run.
+  bool active_ = false;
+  int label_ = -1;
+  std::uint64_t run_start_ = 0, run_end_ = 0;
+  std::array<double, capacity::kMaxGestures> end_scores_{};  // last-state scores at run_end_
+  double end_filler_ = 0;
 };
 
 }  // namespace taskrec::actions

@@ -94,10 +94,9 @@ bool gesture_config_from_yaml(const YamlNode& root, const std::string& file, Ges
   if (!f.number(g, "temperature", 0, 1000, o.temperature)) return false;
   if (!f.text(g, "idle", out.idle)) return false;
   if (const YamlNode* sp = g->find("spotter")) {
-    if (!f.mapping(*sp, "gestures.spotter", {"min_frames", "max_gap", "switch_frames"})) return false;
+    if (!f.mapping(*sp, "gestures.spotter", {"min_frames", "threshold_bias"})) return false;
     if (!f.count(sp, "min_frames", 1, 1000, o.spotter.min_frames)) return false;
-    if (!f.count(sp, "max_gap", 0, 30, o.spotter.max_gap)) return false;
-    if (!f.count(sp, "switch_frames", 1, 1000, o.spotter.switch_frames)) return false;
+    if (!f.number(sp, "threshold_bias", -50, 50, o.spotter.threshold_bias)) return false;
   }
   const YamlNode* models = g->find("models");
   if (models == nullptr) return f.fail(g->line, "`gestures.models` is required");
@@ -169,9 +168,8 @@ std::string gesture_config_to_yaml(const GestureConfig& c, const std::string& co
   s += "  temperature: " + num(o.temperature) + "      # nats per frame of the n-best posteriors (0: exact)\n";
   s += "  idle: \"" + c.idle + "\"             # never spotted as an event\n";
   s += "  spotter:\n";
-  s += "    min_frames: " + std::to_string(o.spotter.min_frames) + "          # shorter candidate runs are dropped\n";
-  s += "    max_gap: " + std::to_string(o.spotter.max_gap) + "             # non-candidate frames inside one run\n";
-  s += "    switch_frames: " + std::to_string(o.spotter.switch_frames) + "       # frames of another best gesture that split a run\n";
+  s += "    min_frames: " + std::to_string(o.spotter.min_frames) + "          # shorter executions are not reported\n";
+  s += "    threshold_bias: " + num(o.spotter.threshold_bias) + "   # nats per frame added to the filler model\n";
   s += "  models:\n";
   for (std::size_t k = 0; k < c.models.size(); ++k) {
     const actions::GaussianHmm& h = c.models[k];

@@ -10,7 +10,9 @@
 //     threshold_bias: 0.4     # nats per frame added to the threshold model, [-50, 50]
 //     temperature: 0.3        # nats per frame of the n-best posteriors, [0, 1000]; 0 = exact posterior
 //     idle: rest              # the gesture never spotted as an event ("" none)
-//     spotter: {min_frames, max_gap, switch_frames}   # algo/actions/spotter.hpp, as a block mapping
+//     spotter:                # algo/actions/spotter.hpp
+//       min_frames: 8         # shortest execution reported, [1, 1000]
+//       threshold_bias: 0     # nats per frame added to the spotting network's filler, [-50, 50]
 //     models:
 //       - name: take
 //         states: 8

@@ -195,6 +195,44 @@ double choose_bias(std::vector<double> pos, std::vector<double> neg) {
   return std::clamp(bias, -50.0, 50.0);
 }
 
+// Matches the events of one stream against its non-rest repetitions: a detection is right when it has the
+// true label and its [start, end] overlaps the true gesture; each truth is matched once.
+void score_spotting(const SimRecording& rec, const std::vector<actions::GestureEvent>& events, SpotCounts& c) {
+  std::vector<const SimStep*> truth;
+  for (const SimStep& st : rec.steps) {
+    if (st.instance && st.gesture != hal::Gesture::kRest) truth.push_back(&st);
+  }
+  std::vector<bool> used(truth.size(), false);
+  c.true_gestures += truth.size();
+  c.detections += events.size();
+  for (const auto& e : events) {
+    bool found = false, overlaps_same = false, overlaps_other = false;
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      const SimStep& t = *truth[k];
+      const bool overlap = e.start_frame < t.start + t.frames && e.end_frame >= t.start;
+      if (!overlap) continue;
+      const bool same = e.gesture == static_cast<int>(t.gesture);
+      overlaps_same = overlaps_same || same;
+      overlaps_other = overlaps_other || !same;
+      if (used[k] || !same) continue;
+      used[k] = true;
+      found = true;
+      ++c.matched;
+      c.start_offset_sum += static_cast<double>(e.start_frame) - static_cast<double>(t.start);
+      c.end_offset_sum += static_cast<double>(e.end_frame) - static_cast<double>(t.start + t.frames - 1);
+      break;
+    }
+    if (found) continue;
+    if (overlaps_same) {
+      ++c.duplicates;
+    } else if (overlaps_other) {
+      ++c.wrong_label;
+    } else {
+      ++c.false_alarms;
+    }
+  }
+}
+
 }  // namespace
 
 SimEvalResult evaluate_sim(const SimEvalOptions& o) {
@@ -255,7 +293,9 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
     }
     r.train_instances += data.size();
     GaussianHmm h;
-    const Status s = actions::train_gesture_hmm(data, D, o.training, h);
+    actions::TrainingOptions training = o.training;
+    if (static_cast<int>(g) == kRest) training.states = std::min(training.states, o.rest_states);
+    const Status s = actions::train_gesture_hmm(data, D, training, h);
     if (s != Status::kOk) {
       throw std::runtime_error(std::string("training the model of `").append(hal::kGestureNames[g]).append("` failed: ")
                                    .append(to_string(s)));
@@ -271,6 +311,7 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
   }
   cfg.idle = hal::kGestureNames[kRest];
   cfg.options = o.runtime;
+  cfg.options.spotter.idle_gesture = kRest;
   {
     io::YamlNode root;
     std::string error;
@@ -365,15 +406,50 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
     cfg.options.threshold_bias = std::strtod(buf, nullptr);
   }
 
-  // 4. Spotting on continuous streams of the held-out users, through the runtime's stage.
+  // 4. Spotting on continuous streams: the filler's bias chosen on the training users' streams (the
+  // largest F1 over a grid, by the spotter alone on the runtime's features), then the held-out users'
+  // streams through the runtime's own stage.
   if (o.spotting) {
-    auto stage = std::make_unique<runtime::GestureStage>();
-    if (stage->init(cfg) != Status::kOk) throw std::runtime_error("the gesture stage refused the trained models");
-    double start_offset = 0, end_offset = 0;
-    for (std::size_t u = o.train_users; u < users.size(); ++u) {
+    auto stream_of = [&](std::size_t u) {
       SimUser again = users[u];
       again.seed ^= 0x9e3779b97f4a7c15ULL;  // the same person, another performance
-      const SimRecording rec = simulate_user(again, o.repetitions, o.idle_min, o.idle_max);
+      return simulate_user(again, o.repetitions, o.idle_min, o.idle_max);
+    };
+    std::vector<SimRecording> train_streams;
+    for (std::size_t u = 0; u < o.train_users; ++u) train_streams.push_back(stream_of(u));
+    auto spotter = std::make_unique<actions::GestureSpotter>();
+    double best_f1 = -1;
+    for (int k = 0; k <= 16; ++k) {
+      const double bias = -8.0 + 0.5 * k;  // nats per frame
+      actions::SpotterOptions so = cfg.options.spotter;
+      so.threshold_bias = bias;
+      so.temperature = cfg.options.temperature;
+      if (spotter->configure(models.data(), models.size(), so) != Status::kOk) {
+        throw std::runtime_error("the spotter refused the trained models");
+      }
+      SpotCounts c;
+      for (const auto& rec : train_streams) {
+        const auto f = stream_features(rec, cfg.options.smoothing);
+        std::vector<actions::GestureEvent> events;
+        spotter->reset();
+        actions::GestureEvent e;
+        for (std::size_t t = 0; t < f.size(); ++t) {
+          if (spotter->push(t, f[t], e)) events.push_back(e);
+        }
+        if (spotter->flush(e)) events.push_back(e);
+        score_spotting(rec, events, c);
+      }
+      if (c.f1() > best_f1 + 1e-12) {
+        best_f1 = c.f1();
+        r.spot_bias = bias;
+        r.spot_train_f1 = c.f1();
+      }
+    }
+    cfg.options.spotter.threshold_bias = r.spot_bias;
+    auto stage = std::make_unique<runtime::GestureStage>();
+    if (stage->init(cfg) != Status::kOk) throw std::runtime_error("the gesture stage refused the trained models");
+    for (std::size_t u = o.train_users; u < users.size(); ++u) {
+      const SimRecording rec = stream_of(u);
       r.stream_frames += rec.skeleton.size();
       std::vector<actions::GestureEvent> events;
       stage->reset();
@@ -383,29 +459,7 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
       }
       actions::GestureEvent last;
       if (stage->flush(last)) events.push_back(last);
-      std::vector<const SimStep*> truth;
-      for (const SimStep& st : rec.steps) {
-        if (st.instance && st.gesture != hal::Gesture::kRest) truth.push_back(&st);
-      }
-      std::vector<bool> used(truth.size(), false);
-      r.true_gestures += truth.size();
-      r.detections += events.size();
-      for (const auto& e : events) {
-        for (std::size_t k = 0; k < truth.size(); ++k) {
-          const SimStep& t = *truth[k];
-          const bool overlap = e.start_frame < t.start + t.frames && e.end_frame >= t.start;
-          if (used[k] || e.gesture != static_cast<int>(t.gesture) || !overlap) continue;
-          used[k] = true;
-          ++r.matched;
-          start_offset += static_cast<double>(e.start_frame) - static_cast<double>(t.start);
-          end_offset += static_cast<double>(e.end_frame) - static_cast<double>(t.start + t.frames - 1);
-          break;
-        }
-      }
-    }
-    if (r.matched > 0) {
-      r.mean_start_offset = start_offset / static_cast<double>(r.matched);
-      r.mean_end_offset = end_offset / static_cast<double>(r.matched);
+      score_spotting(rec, events, r.spotting);
     }
   }
   return r;

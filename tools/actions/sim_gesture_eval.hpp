@@ -32,16 +32,19 @@ struct SimEvalOptions {
   actions::TrainingOptions training = [] {
     actions::TrainingOptions o;
     o.states = 8;
-    o.variance_floor = 0.05;
+    o.variance_floor = 0.1;  // of each feature's variance (training runs on standardised features)
     return o;
   }();
   actions::GesturePipelineOptions runtime = [] {
     actions::GesturePipelineOptions o;
     o.window = 45;
-    o.smoothing = 8;
+    o.smoothing = 5;
     return o;
   }();
   bool spotting = true;
+  // States of the rest model: rest is stillness in any posture, with no order in time, which a long
+  // left-to-right chain would cut into arbitrary pieces.
+  std::size_t rest_states = 4;
   float noise_sigma_m = 0.012f;       // SimUser::noise_sigma_m of every user
   float dropout_per_frame = 0.004f;   // SimUser::dropout_per_frame of every user
 };
@@ -49,6 +52,22 @@ struct SimEvalOptions {
 struct RateCount {
   std::size_t hits = 0, total = 0;
   double rate() const { return total ? static_cast<double>(hits) / static_cast<double>(total) : 0; }
+};
+
+struct SpotCounts {
+  std::size_t true_gestures = 0, detections = 0, matched = 0;
+  // The unmatched detections: on a gesture already found (a second report of one execution), on other
+  // gestures only (a wrong label), on rest only (a false alarm).
+  std::size_t duplicates = 0, wrong_label = 0, false_alarms = 0;
+  double start_offset_sum = 0, end_offset_sum = 0;  // detection - truth, frames, over the matched
+  double precision() const { return detections ? static_cast<double>(matched) / static_cast<double>(detections) : 0; }
+  double recall() const { return true_gestures ? static_cast<double>(matched) / static_cast<double>(true_gestures) : 0; }
+  double f1() const {
+    const double p = precision(), r = recall();
+    return p + r > 0 ? 2 * p * r / (p + r) : 0;
+  }
+  double mean_start_offset() const { return matched ? start_offset_sum / static_cast<double>(matched) : 0; }
+  double mean_end_offset() const { return matched ? end_offset_sum / static_cast<double>(matched) : 0; }
 };
 
 struct SimEvalResult {
@@ -65,15 +84,10 @@ struct SimEvalResult {
   double nll = 0, nll_exact = 0;      // mean -log p(true gesture)
   double ece = 0, ece_exact = 0;      // expected calibration error, 10 bins of the top probability
   double mean_confidence = 0;         // mean top probability
-  // Spotting on the held-out users' continuous streams (the seven gestures other than rest).
-  std::size_t true_gestures = 0, detections = 0, matched = 0;
-  double mean_start_offset = 0, mean_end_offset = 0;  // detection - truth, frames, over the matched
-  double precision() const { return detections ? static_cast<double>(matched) / static_cast<double>(detections) : 0; }
-  double recall() const { return true_gestures ? static_cast<double>(matched) / static_cast<double>(true_gestures) : 0; }
-  double f1() const {
-    const double p = precision(), r = recall();
-    return p + r > 0 ? 2 * p * r / (p + r) : 0;
-  }
+  // Spotting on the held-out users' continuous streams (the seven gestures other than rest), with the
+  // filler bias chosen on the training users' streams (and the F1 it had there).
+  SpotCounts spotting;
+  double spot_bias = 0, spot_train_f1 = 0;
   std::size_t stream_frames = 0;
   // What taskrec-train-gestures writes to config/gestures.yaml.
   io::GestureConfig config;

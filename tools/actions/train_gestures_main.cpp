@@ -117,22 +117,33 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
     if (o.spotting) {
       w.key("spotting");
       w.begin_object();
+      const auto& c = r.spotting;
+      w.key("filler_bias");
+      w.number(r.spot_bias);
+      w.key("train_f1");
+      w.number(r.spot_train_f1);
       w.key("true_gestures");
-      w.integer(static_cast<long long>(r.true_gestures));
+      w.integer(static_cast<long long>(c.true_gestures));
       w.key("detections");
-      w.integer(static_cast<long long>(r.detections));
+      w.integer(static_cast<long long>(c.detections));
       w.key("matched");
-      w.integer(static_cast<long long>(r.matched));
+      w.integer(static_cast<long long>(c.matched));
       w.key("precision");
-      w.number(r.precision());
+      w.number(c.precision());
       w.key("recall");
-      w.number(r.recall());
+      w.number(c.recall());
       w.key("f1");
-      w.number(r.f1());
+      w.number(c.f1());
+      w.key("repeated");
+      w.integer(static_cast<long long>(c.duplicates));
+      w.key("wrong_label");
+      w.integer(static_cast<long long>(c.wrong_label));
+      w.key("on_rest");
+      w.integer(static_cast<long long>(c.false_alarms));
       w.key("mean_start_offset");
-      w.number(r.mean_start_offset);
+      w.number(c.mean_start_offset());
       w.key("mean_end_offset");
-      w.number(r.mean_end_offset);
+      w.number(c.mean_end_offset());
       w.key("frames");
       w.integer(static_cast<long long>(r.stream_frames));
       w.end_object();
@@ -161,9 +172,13 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
   std::cout << "soft evidence: temperature " << r.temperature << " nats/frame: NLL " << r.nll << ", ECE " << r.ece
             << " (exact posterior: NLL " << r.nll_exact << ", ECE " << r.ece_exact << ")\n";
   if (o.spotting) {
-    std::cout << "spotting: " << r.matched << " of " << r.true_gestures << " gestures found, " << r.detections
-              << " detections: precision " << r.precision() << ", recall " << r.recall() << ", F1 " << r.f1()
-              << "; start " << r.mean_start_offset << ", end " << r.mean_end_offset << " frames from the truth\n";
+    const auto& c = r.spotting;
+    std::cout << "spotting: filler bias " << r.spot_bias << " nats/frame (F1 " << r.spot_train_f1
+              << " on the training users' streams); held out, " << c.matched << " of " << c.true_gestures
+              << " gestures found, " << c.detections << " detections: precision " << c.precision() << ", recall "
+              << c.recall() << ", F1 " << c.f1() << " (unmatched: " << c.duplicates << " repeated, " << c.wrong_label
+              << " wrong label, " << c.false_alarms << " on rest); start " << c.mean_start_offset() << ", end "
+              << c.mean_end_offset() << " frames from the truth\n";
   }
   return 0;
 }
@@ -188,6 +203,7 @@ int main(int argc, char** argv) {
   taskrec::tools::SimEvalOptions so;
   so.spotting = false;
   bool states_given = false;
+  bool floor_given = false;
   try {
     for (int k = 1; k < argc; ++k) {
       const std::string a = argv[k];
@@ -211,6 +227,10 @@ int main(int argc, char** argv) {
         so.seed = parse_count(a, argv[++k]);
       } else if (a == "--window" && has_value) {
         so.runtime.window = parse_count(a, argv[++k]);
+      } else if (a == "--min-frames" && has_value) {
+        so.runtime.spotter.min_frames = parse_count(a, argv[++k]);
+      } else if (a == "--rest-states" && has_value) {
+        so.rest_states = parse_count(a, argv[++k]);
       } else if (a == "--smoothing" && has_value) {
         so.runtime.smoothing = parse_count(a, argv[++k]);
       } else if (a == "--noise" && has_value) {
@@ -229,6 +249,7 @@ int main(int argc, char** argv) {
       } else if (a == "--variance-floor" && has_value) {
         char* e = nullptr;
         o.training.variance_floor = std::strtod(argv[++k], &e);
+        floor_given = true;
         if (*e != '\0' || !(o.training.variance_floor > 0)) throw std::invalid_argument("--variance-floor expects a positive number");
       } else if (a == "--before" && has_value) {
         o.before = parse_count(a, argv[++k]);
@@ -244,7 +265,7 @@ int main(int argc, char** argv) {
     if (sim) {
       if (!dir.empty()) throw std::invalid_argument("--sim and --msrc12 exclude each other");
       if (states_given) so.training.states = o.training.states;
-      so.training.variance_floor = o.training.variance_floor;
+      if (floor_given) so.training.variance_floor = o.training.variance_floor;
       if (so.runtime.window < 1 || so.runtime.window > taskrec::capacity::kMaxWindowFrames) {
         throw std::invalid_argument("--window must be in 1..120");
       }
