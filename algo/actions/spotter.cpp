@@ -9,7 +9,7 @@ Status GestureSpotter::configure(const GaussianHmm* models, std::size_t count, c
   count_ = 0;
   if (models == nullptr || count == 0) return Status::kInvalidArgument;
   if (count > capacity::kMaxGestures) return Status::kCapacityExceeded;
-  if (options.min_frames < 1 || options.min_frames > 1000 || options.idle_gesture < -1 ||
+  if (options.min_frames < 1 || options.min_frames > 1000 || options.release_frames > 30 || options.idle_gesture < -1 ||
       options.idle_gesture >= static_cast<int>(count) || !std::isfinite(options.threshold_bias) ||
       std::fabs(options.threshold_bias) > 50 || !std::isfinite(options.temperature) || options.temperature < 0) {
     return Status::kInvalidArgument;
@@ -66,6 +66,7 @@ void GestureSpotter::reset() {
   started_ = false;
   active_ = false;
   label_ = -1;
+  away_ = 0;
 }
 
 void GestureSpotter::fill_event(GestureEvent& e) const {
@@ -99,6 +100,7 @@ bool GestureSpotter::close(GestureEvent& event) {
                       run_end_ - run_start_ + 1 >= options_.min_frames;
   if (report) fill_event(event);
   active_ = false;
+  away_ = 0;
   return report;
 }
 
@@ -191,18 +193,23 @@ bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, G
     candidate = best_state == offset_[static_cast<std::size_t>(g)] + states_[static_cast<std::size_t>(g)] - 1;
   }
   bool reported = false;
+  const bool same_path = active_ && g == label_ && start_[best_state] == run_start_;
+  if (candidate && !same_path) {
+    if (active_) reported = close(event);
+    active_ = true;
+    label_ = g;
+    run_start_ = start_[best_state];
+  }
   if (candidate) {
-    const std::uint64_t start = start_[best_state];
-    if (!(active_ && g == label_ && start == run_start_)) {
-      if (active_) reported = close(event);
-      active_ = true;
-      label_ = g;
-      run_start_ = start;
-    }
+    away_ = 0;
     run_end_ = frame;
     for (std::size_t h = 0; h < count_; ++h) end_scores_[h] = gesture_[offset_[h] + states_[h] - 1];
     end_filler_ = filler_max - m;
-  } else if (active_) {
+  } else if (same_path) {
+    // The lead went back to an earlier state of the same path (one stroke of a cut): the run stays open.
+    away_ = 0;
+  } else if (active_ && ++away_ > options_.release_frames) {
+    // Another path (another gesture, another start, the filler) has led for release_frames + 1 frames.
     reported = close(event);
   }
   if (reported) event.reported_frame = frame;

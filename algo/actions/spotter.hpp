@@ -10,8 +10,10 @@
 // the ergodic filler through the best and second-best leaving scores, the hub. Each gesture state carries
 // the frame at which its path entered the gesture (its start). The end-point rule: a frame is a candidate
 // of gesture g while the best state of the whole network is g's last state; a run of candidates of one
-// (g, start) is one execution, reported on the first frame after it (start = the path's entry frame,
-// end = the run's last frame). The idle gesture (rest) competes but is never reported; runs shorter than
+// (g, start) is one execution, reported once another path (another gesture, another start of g, the
+// filler) has led for more than `release_frames` frames in a row: start = the path's entry frame, end =
+// the last frame its last state led. While the lead goes back to an earlier state of the same path (one
+// stroke of a cut), or returns to the path within release_frames, the run stays open. The idle gesture (rest) competes but is never reported; runs shorter than
 // `min_frames` from start to end are dropped. The filler's emissions get `threshold_bias` nats per frame
 // (GestureRecognizer::set_calibration). The n-best of an event: the last-state scores of every gesture and
 // the filler's best at the end frame, divided by temperature x (end - start + 1) (exact when 0), softmaxed.
@@ -31,6 +33,7 @@ namespace taskrec::actions {
 struct SpotterOptions {
   int idle_gesture = -1;          // model index never reported as an event (rest), -1 none
   std::size_t min_frames = 8;     // [1, 1000] shortest execution reported, start to end
+  std::size_t release_frames = 4; // [0, 30] frames another path may lead before the run is closed
   double threshold_bias = 0;      // nats per frame added to the filler's emissions, [-50, 50]
   double temperature = 0;         // nats per frame of the event's n-best (0: exact posterior)
 };
@@ -83,6 +86,7 @@ class GestureSpotter {
   bool active_ = false;
   int label_ = -1;
   std::uint64_t run_start_ = 0, run_end_ = 0;
+  std::size_t away_ = 0;  // frames in a row another path has led
   std::array<double, capacity::kMaxGestures> end_scores_{};  // last-state scores at run_end_
   double end_filler_ = 0;
 };

@@ -12,6 +12,7 @@
 //     idle: rest              # the gesture never spotted as an event ("" none)
 //     spotter:                # algo/actions/spotter.hpp
 //       min_frames: 8         # shortest execution reported, [1, 1000]
+//       release_frames: 4     # frames another path may lead before an execution ends, [0, 30]
 //       threshold_bias: 0     # nats per frame added to the spotting network's filler, [-50, 50]
 //     models:
 //       - name: take

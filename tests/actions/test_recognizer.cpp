@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "tests/actions/synthetic_gestures.hpp"
 #include "algo/actions/recognizer.hpp"
 
 using namespace taskrec::actions;
@@ -16,24 +17,10 @@ namespace {
 
 constexpr std::size_t kDims = kMotionFeatures;
 
-// Gesture g: 4 states, each raising a different pair of features.
-GaussianHmm gesture(std::size_t g) {
-  GaussianHmm h = make_left_to_right(4, kDims, 8.0);
-  for (std::size_t s = 0; s < 4; ++s) {
-    for (std::size_t d = 0; d < kDims; ++d) {
-      h.mu(s, d) = ((d + g + s) % kDims < 2) ? 1.0 : 0.0;
-      h.var(s, d) = 0.05;
-    }
-  }
-  return h;
-}
+GaussianHmm gesture(std::size_t g) { return taskrec::testing::synthetic_gesture(g); }
 
 MotionFeatures frame_of(const GaussianHmm& h, std::size_t s, std::mt19937& rng) {
-  std::normal_distribution<double> n(0, 1);
-  MotionFeatures f;
-  f.status = FeatureStatus::kOk;
-  for (std::size_t d = 0; d < kDims; ++d) f.value[d] = h.mu(s, d) + std::sqrt(h.var(s, d)) * n(rng);
-  return f;
+  return taskrec::testing::sample_frame(h, s, rng);
 }
 
 }  // namespace

@@ -419,8 +419,8 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
     for (std::size_t u = 0; u < o.train_users; ++u) train_streams.push_back(stream_of(u));
     auto spotter = std::make_unique<actions::GestureSpotter>();
     double best_f1 = -1;
-    for (int k = 0; k <= 16; ++k) {
-      const double bias = -8.0 + 0.5 * k;  // nats per frame
+    for (int k = 0; k <= 20; ++k) {
+      const double bias = -16.0 + 1.0 * k;  // nats per frame
       actions::SpotterOptions so = cfg.options.spotter;
       so.threshold_bias = bias;
       so.temperature = cfg.options.temperature;

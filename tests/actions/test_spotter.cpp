@@ -1,0 +1,178 @@
+// The spotting network and the pose smoother on synthetic models and poses: where the gestures were put in
+// the stream is the truth.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tests/actions/synthetic_gestures.hpp"
+#include "algo/actions/spotter.hpp"
+
+using namespace taskrec::actions;
+using taskrec::Status;
+
+namespace {
+
+
+// Gesture g (states raise features 3g + s, 3g + s + 1); g = 100: the idle model, every feature 0.
+GaussianHmm gesture(std::size_t g) { return taskrec::testing::synthetic_gesture(g < 100 ? g : 0, 3, g >= 100); }
+
+MotionFeatures frame_of(const GaussianHmm& h, std::size_t s, std::mt19937& rng) {
+  return taskrec::testing::sample_frame(h, s, rng);
+}
+
+struct Truth {
+  int gesture;
+  std::uint64_t start, end;
+};
+
+}  // namespace
+
+TEST_CASE("the spotter reports each gesture of a stream once, with its label, start and end") {
+  // Models 0..2 are gestures, model 3 is idle; the stream: idle, g, idle, g, ... in a seeded order.
+  std::vector<GaussianHmm> models = {gesture(0), gesture(1), gesture(2), gesture(100)};
+  auto spotter = std::make_unique<GestureSpotter>();
+  SpotterOptions o;
+  o.idle_gesture = 3;
+  o.min_frames = 8;
+  REQUIRE(spotter->configure(models.data(), models.size(), o) == Status::kOk);
+  std::mt19937 rng(11);
+  std::vector<Truth> truth;
+  std::vector<GestureEvent> events;
+  std::uint64_t t = 0;
+  GestureEvent e;
+  auto push = [&](const MotionFeatures& f) {
+    if (spotter->push(t, f, e)) events.push_back(e);
+    ++t;
+  };
+  const int order[] = {0, 2, 1, 1, 0, 2, 2, 0, 1};
+  for (int g : order) {
+    const std::size_t idle = 10 + rng() % 20;
+    for (std::size_t k = 0; k < idle; ++k) push(frame_of(models[3], k * 4 / idle, rng));
+    const std::size_t frames = 24 + rng() % 16;  // 6-10 frames a state
+    truth.push_back({g, t, t + frames - 1});
+    for (std::size_t k = 0; k < frames; ++k) push(frame_of(models[static_cast<std::size_t>(g)], k * 4 / frames, rng));
+  }
+  for (int k = 0; k < 20; ++k) push(frame_of(models[3], 3, rng));
+  if (spotter->flush(e)) events.push_back(e);
+
+  std::string seen;
+  for (const auto& ev : events) {
+    seen += std::to_string(ev.gesture) + " " + std::to_string(ev.start_frame) + "-" + std::to_string(ev.end_frame) + "; ";
+  }
+  INFO("events: " << seen);
+  REQUIRE(events.size() == truth.size());
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    CAPTURE(k);
+    CHECK(events[k].gesture == truth[k].gesture);
+    CHECK(std::llabs(static_cast<long long>(events[k].start_frame) - static_cast<long long>(truth[k].start)) <= 3);
+    CHECK(std::llabs(static_cast<long long>(events[k].end_frame) - static_cast<long long>(truth[k].end)) <= 3);
+    CHECK(events[k].reported_frame > events[k].end_frame);
+    REQUIRE(events[k].count == models.size());
+    CHECK(events[k].nbest[0].gesture == truth[k].gesture);
+    double sum = events[k].p_no_gesture;
+    for (std::size_t j = 0; j < events[k].count; ++j) sum += events[k].nbest[j].p;
+    CHECK(sum == doctest::Approx(1.0));
+  }
+}
+
+TEST_CASE("the spotter reports nothing on idle motion and on missing frames") {
+  std::vector<GaussianHmm> models = {gesture(0), gesture(1), gesture(100)};
+  auto spotter = std::make_unique<GestureSpotter>();
+  SpotterOptions o;
+  o.idle_gesture = 2;
+  REQUIRE(spotter->configure(models.data(), models.size(), o) == Status::kOk);
+  std::mt19937 rng(3);
+  GestureEvent e;
+  std::size_t reported = 0;
+  MotionFeatures none;  // status kNoPrevious: no evidence
+  for (std::uint64_t t = 0; t < 400; ++t) {
+    reported += spotter->push(t, t % 100 < 60 ? frame_of(models[2], 1, rng) : none, e) ? 1 : 0;
+  }
+  reported += spotter->flush(e) ? 1 : 0;
+  CHECK(reported == 0);
+}
+
+TEST_CASE("a temperature softens the events' n-best and a filler bias below zero lets more gestures pass") {
+  std::vector<GaussianHmm> models = {gesture(0), gesture(1), gesture(100)};
+  auto run = [&](double bias, double temperature) {
+    auto spotter = std::make_unique<GestureSpotter>();
+    SpotterOptions o;
+    o.idle_gesture = 2;
+    o.threshold_bias = bias;
+    o.temperature = temperature;
+    REQUIRE(spotter->configure(models.data(), models.size(), o) == Status::kOk);
+    std::mt19937 rng(8);
+    std::vector<GestureEvent> events;
+    GestureEvent e;
+    std::uint64_t t = 0;
+    for (int rep = 0; rep < 4; ++rep) {
+      for (int k = 0; k < 20; ++k) {
+        if (spotter->push(t++, frame_of(models[2], 0, rng), e)) events.push_back(e);
+      }
+      for (std::size_t k = 0; k < 32; ++k) {
+        if (spotter->push(t++, frame_of(models[0], k / 8, rng), e)) events.push_back(e);
+      }
+    }
+    if (spotter->flush(e)) events.push_back(e);
+    return events;
+  };
+  const auto exact = run(0, 0);
+  const auto soft = run(0, 1.0);
+  REQUIRE(!exact.empty());
+  REQUIRE(!soft.empty());
+  CHECK(exact[0].gesture == 0);
+  CHECK(soft[0].gesture == 0);
+  CHECK(soft[0].confidence < exact[0].confidence);
+  CHECK(soft[0].confidence > 0.3);
+  CHECK(run(-5, 0).size() >= run(5, 0).size());
+}
+
+TEST_CASE("the spotter refuses bad options and inconsistent models") {
+  std::vector<GaussianHmm> models = {gesture(0), gesture(1)};
+  auto spotter = std::make_unique<GestureSpotter>();
+  SpotterOptions o;
+  o.idle_gesture = 2;  // no such model
+  CHECK(spotter->configure(models.data(), models.size(), o) == Status::kInvalidArgument);
+  o.idle_gesture = -1;
+  o.threshold_bias = NAN;
+  CHECK(spotter->configure(models.data(), models.size(), o) == Status::kInvalidArgument);
+  o.threshold_bias = 0;
+  models[1].dims = 3;
+  CHECK(spotter->configure(models.data(), models.size(), o) == Status::kInvalidArgument);
+}
+
+TEST_CASE("the pose smoother averages each joint over its last samples and keeps a missing joint missing") {
+  PoseSmoother s;
+  s.configure(4);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n(0, 0.02);
+  double raw = 0, smooth = 0;
+  for (int t = 0; t < 400; ++t) {
+    BodyPose p;
+    p.tracked.fill(true);
+    for (std::size_t j = 0; j < kBodyJoints; ++j) p.joint[j] = {1.0 + n(rng), 2.0, 3.0};
+    const BodyPose o = s.push(p);
+    if (t >= 4) {
+      raw += std::pow(p.joint[0].x - 1.0, 2);
+      smooth += std::pow(o.joint[0].x - 1.0, 2);
+    }
+  }
+  // Four independent samples: the variance falls to a quarter (within sampling error).
+  CHECK(smooth / raw == doctest::Approx(0.25).epsilon(0.2));
+  BodyPose gap;
+  gap.tracked.fill(true);
+  gap.tracked[2] = false;
+  for (std::size_t j = 0; j < kBodyJoints; ++j) gap.joint[j] = {5.0, 5.0, 5.0};
+  const BodyPose o = s.push(gap);
+  CHECK_FALSE(o.tracked[2]);
+  // After the gap joint 2 starts again from its first new sample, not from the old ones.
+  BodyPose back = gap;
+  back.tracked[2] = true;
+  CHECK(s.push(back).joint[2].x == doctest::Approx(5.0));
+  // Its tracked neighbours keep averaging over the old samples too.
+  CHECK(o.joint[0].x < 5.0);
+}
