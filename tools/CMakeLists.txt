@@ -82,3 +82,6 @@ add_executable(taskrec-depth-skeleton body/depth_skeleton_main.cpp)
 target_include_directories(taskrec-depth-skeleton PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec-depth-skeleton PRIVATE taskrec_body_tooling ${OpenCV_LIBS})
 target_compile_definitions(taskrec-depth-skeleton PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+# taskrec-bench skeleton (tools/bench/bench_skeleton.cpp) measures the depth skeleton.
+target_sources(taskrec-bench PRIVATE bench/bench_skeleton.cpp)
+target_link_libraries(taskrec-bench PRIVATE taskrec_body_tooling)

@@ -14,6 +14,9 @@ constexpr float kMinValidShare = 0.01f;
 // Attached components join across up to this many nodes: the ring of dropouts at an occluding edge (the
 // Kinect reads nothing on many edge pixels) leaves a gap of a node or so between a hand and its forearm.
 constexpr int kSeamRadius = 2;
+// A step across a seam costs this many times its length, so that a path keeps to the surface where it can
+// (an object in the hand reaches the torso along the arm, not by a jump to the chest behind it).
+constexpr float kSeamCost = 2.0f;
 constexpr int kDi[8] = {-1, -1, -1, 0, 0, 1, 1, 1};
 constexpr int kDj[8] = {-1, 0, 1, -1, 1, -1, 0, 1};
 
@@ -29,9 +32,9 @@ BodyStatus DepthSkeleton::configure(const DepthSkeletonConfig& c, std::size_t wi
   const bool ok = c.fx > 0 && c.fy > 0 && std::isfinite(c.cx) && std::isfinite(c.cy) && c.step >= 2 && c.step <= 16 &&
                   c.min_depth_m > 0 && c.max_depth_m > c.min_depth_m && c.max_edge_m > 0 && c.max_edge_m <= 0.5f &&
                   c.attach_edge_m >= c.max_edge_m && c.attach_edge_m <= 0.5f && c.max_attach_area_m2 >= 0 &&
-                  c.max_hand_geodesic_m >= 0 &&
+                  c.shoulder_geodesic_m > 0 && c.upper_arm_m > 0 && c.object_slack_m >= 0 &&
                   c.background_margin_m >= 0 && c.min_person_area_m2 > 0 && c.max_person_extent_m > 0 &&
-                  c.torso_window_m > 0 && c.hand_window_m > 0 && c.forearm_m > 0 && c.extrema >= 3 &&
+                  c.torso_plateau > 0 && c.torso_plateau <= 1 && c.hand_window_m > 0 && c.forearm_m > 0 && c.extrema >= 3 &&
                   c.extrema <= capacity::kMaxGeodesicExtrema && c.smoothing > 0 && c.smoothing <= 1 &&
                   c.max_jump_m > 0 && width >= c.step && height >= c.step;
   if (!ok) return BodyStatus::kInvalidArgument;
@@ -53,6 +56,7 @@ BodyStatus DepthSkeleton::configure(const DepthSkeletonConfig& c, std::size_t wi
   geo_multi_.assign(nodes_, kInf);
   heap_.assign(nodes_, 0);
   heap_pos_.assign(nodes_, -1);
+  path_.assign(nodes_, 0);
   background_frames_ = 0;
   configured_ = true;
   reset();
@@ -207,30 +211,67 @@ bool DepthSkeleton::find_person() {
   return true;
 }
 
+// The torso: the middle of the trunk, its widest part. A distance transform over the person's nodes (chamfer,
+// 1 and sqrt 2), zero on the silhouette, on depth edges inside it (an arm in front of the chest) and on the
+// image border, in metres at each node's depth; the torso is the mean of the nodes within torso_plateau of
+// the largest distance. The head and the arms are narrower than the trunk; a trunk cut by the table or by the
+// image's bottom edge keeps its centre a half width above the cut.
 void DepthSkeleton::find_torso(float t[3]) {
-  double sx = 0, sy = 0, sz = 0;
-  for (std::size_t k = 0; k < person_count_; ++k) {
-    const float* p = &xyz_[3 * queue_[k]];
-    sx += p[0], sy += p[1], sz += p[2];
-  }
-  const double inv = 1.0 / static_cast<double>(person_count_);
-  t[0] = static_cast<float>(sx * inv), t[1] = static_cast<float>(sy * inv), t[2] = static_cast<float>(sz * inv);
-  // The mean within the window, three times: the trunk, where most of the body's surface is, pulls the
-  // estimate away from the arms.
-  const float w2 = config_.torso_window_m * config_.torso_window_m;
-  for (int it = 0; it < 3; ++it) {
-    double ax = 0, ay = 0, az = 0;
-    std::size_t n = 0;
-    for (std::size_t k = 0; k < person_count_; ++k) {
-      const float* p = &xyz_[3 * queue_[k]];
-      if (dist2(p, t) > w2) continue;
-      ax += p[0], ay += p[1], az += p[2];
-      ++n;
+  float* d = geo_multi_.data();  // free until find_extrema()
+  const float edge2 = config_.max_edge_m * config_.max_edge_m;
+  const int gw = static_cast<int>(gw_), gh = static_cast<int>(gh_);
+  for (int i = 0; i < gh; ++i) {
+    for (int j = 0; j < gw; ++j) {
+      const std::size_t n = static_cast<std::size_t>(i * gw + j);
+      if (!person_[n]) {
+        d[n] = 0;
+        continue;
+      }
+      bool boundary = i == 0 || j == 0 || i + 1 == gh || j + 1 == gw;
+      for (int k = 0; k < 8 && !boundary; ++k) {
+        const std::size_t m = static_cast<std::size_t>((i + kDi[k]) * gw + j + kDj[k]);
+        boundary = !person_[m] || dist2(&xyz_[3 * n], &xyz_[3 * m]) > edge2;
+      }
+      d[n] = boundary ? 0.0f : kInf;
     }
-    if (n == 0) break;
-    const double in = 1.0 / static_cast<double>(n);
-    t[0] = static_cast<float>(ax * in), t[1] = static_cast<float>(ay * in), t[2] = static_cast<float>(az * in);
   }
+  constexpr float kDiag = 1.41421356f;
+  for (int i = 1; i < gh - 1; ++i) {
+    for (int j = 1; j < gw - 1; ++j) {
+      float& v = d[i * gw + j];
+      if (v == 0) continue;
+      v = std::fmin(v, std::fmin(d[(i - 1) * gw + j] + 1, d[i * gw + j - 1] + 1));
+      v = std::fmin(v, std::fmin(d[(i - 1) * gw + j - 1] + kDiag, d[(i - 1) * gw + j + 1] + kDiag));
+    }
+  }
+  for (int i = gh - 2; i >= 1; --i) {
+    for (int j = gw - 2; j >= 1; --j) {
+      float& v = d[i * gw + j];
+      if (v == 0) continue;
+      v = std::fmin(v, std::fmin(d[(i + 1) * gw + j] + 1, d[i * gw + j + 1] + 1));
+      v = std::fmin(v, std::fmin(d[(i + 1) * gw + j + 1] + kDiag, d[(i + 1) * gw + j - 1] + kDiag));
+    }
+  }
+  // In metres: a node's width is step z / fx.
+  const float scale = static_cast<float>(config_.step) / config_.fx;
+  float best = 0;
+  for (std::size_t k = 0; k < person_count_; ++k) {
+    const std::uint32_t n = queue_[k];
+    d[n] *= xyz_[3 * n + 2] * scale;
+    best = std::fmax(best, d[n]);
+  }
+  const float floor = config_.torso_plateau * best;
+  double sx = 0, sy = 0, sz = 0;
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < person_count_; ++k) {
+    const std::uint32_t n = queue_[k];
+    if (d[n] < floor) continue;
+    const float* p = &xyz_[3 * n];
+    sx += p[0], sy += p[1], sz += p[2];
+    ++count;
+  }
+  const double inv = 1.0 / static_cast<double>(count);  // count >= 1: the node of the largest distance
+  t[0] = static_cast<float>(sx * inv), t[1] = static_cast<float>(sy * inv), t[2] = static_cast<float>(sz * inv);
 }
 
 std::uint32_t DepthSkeleton::nearest_node(const float p[3]) const {
@@ -325,7 +366,7 @@ void DepthSkeleton::dijkstra(std::uint32_t source, float* dist, std::int32_t* pr
         if (!person_[m] || label_[m] == label_[n]) continue;
         const float d2 = dist2(p, &xyz_[3 * m]);
         if (!joined(n, m, d2)) continue;
-        const float nd = dn + std::sqrt(d2);
+        const float nd = dn + kSeamCost * std::sqrt(d2);
         if (nd >= dist[m]) continue;
         dist[m] = nd;
         if (pred) pred[m] = static_cast<std::int32_t>(n);
@@ -364,10 +405,14 @@ void DepthSkeleton::find_extrema(std::uint32_t torso_node) {
   }
 }
 
-void DepthSkeleton::hand_centre(std::uint32_t node, float out[3]) const {
+// The mean of the nodes near `node`: the hand's end (`inside` false: the nodes within the window that are
+// geodesically nearer the torso, a tip's hand) or its middle (`inside` true: the window's nodes on either side
+// along the path, the chain's hand).
+void DepthSkeleton::hand_centre(std::uint32_t node, float out[3], bool inside) const {
   const float* e = &xyz_[3 * node];
   const float w2 = config_.hand_window_m * config_.hand_window_m;
-  const float g1 = geo_torso_[node], g = g1 - 2.0f * config_.hand_window_m;
+  const float g1 = geo_torso_[node] + (inside ? config_.hand_window_m : 0.0f);
+  const float g = geo_torso_[node] - (inside ? config_.hand_window_m : 2.0f * config_.hand_window_m);
   double sx = 0, sy = 0, sz = 0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < person_count_; ++k) {
@@ -390,14 +435,28 @@ std::uint32_t DepthSkeleton::root_of(std::uint32_t node) const {
   return static_cast<std::uint32_t>(n);
 }
 
-// The node where the path from `node` back to the torso comes within max_hand_geodesic_m of it.
-std::uint32_t DepthSkeleton::within_arm(std::uint32_t node) const {
-  if (config_.max_hand_geodesic_m <= 0) return node;
-  std::int32_t n = static_cast<std::int32_t>(node);
-  while (pred_[static_cast<std::size_t>(n)] >= 0 && geo_torso_[static_cast<std::size_t>(n)] > config_.max_hand_geodesic_m) {
-    n = pred_[static_cast<std::size_t>(n)];
+// The arm chain on the path from `tip` to the torso (see object_slack_m): true, with the chain's hand and
+// elbow nodes, when the tip lies more than object_slack_m beyond the chain's hand.
+bool DepthSkeleton::arm_chain(std::uint32_t tip, std::uint32_t& hand, std::uint32_t& elbow) {
+  if (config_.object_slack_m <= 0) return false;
+  std::size_t len = 0;
+  for (std::int32_t n = static_cast<std::int32_t>(tip); n >= 0 && len < nodes_; n = pred_[static_cast<std::size_t>(n)]) {
+    path_[len++] = static_cast<std::uint32_t>(n);
   }
-  return static_cast<std::uint32_t>(n);
+  // From the torso end outwards: path_[len - 1] is the torso node.
+  std::size_t k = len;
+  while (k > 0 && geo_torso_[path_[k - 1]] < config_.shoulder_geodesic_m) --k;
+  if (k == 0) return false;
+  const float* shoulder = &xyz_[3 * path_[k - 1]];
+  const float u2 = config_.upper_arm_m * config_.upper_arm_m, f2 = config_.forearm_m * config_.forearm_m;
+  while (k > 0 && dist2(&xyz_[3 * path_[k - 1]], shoulder) < u2) --k;
+  if (k == 0) return false;
+  elbow = path_[k - 1];
+  const float* e = &xyz_[3 * elbow];
+  while (k > 0 && dist2(&xyz_[3 * path_[k - 1]], e) < f2) --k;
+  if (k == 0) return false;
+  hand = path_[k - 1];
+  return geo_torso_[tip] - geo_torso_[hand] > config_.object_slack_m;
 }
 
 float DepthSkeleton::elbow_on_path(std::uint32_t hand_node, const float hand[3], float out[3]) const {
@@ -556,15 +615,14 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
   }
   if (head >= 0) extrema_[static_cast<std::size_t>(head)].role = Extremum::kHead;
   counts_.head = head >= 0;
-  // Hand candidates: the other extrema far enough from the torso and not cut by the image's bottom edge
-  // (where a body that continues below the frame ends); the two farthest are the hands.
+  // Hand candidates: the other extrema far enough from the torso whose root is not the lower body's (where
+  // a body cut by the table or by the image's bottom edge ends); the two farthest are the hands.
   int hands[2] = {-1, -1};
   for (std::size_t k = 0; k < extremum_count_; ++k) {
     Extremum& x = extrema_[k];
     const float* r = &xyz_[3 * root_of(extremum_node_[k])];
     x.root_dx = r[0] - torso[0], x.root_dy = r[1] - torso[1];
     if (static_cast<int>(k) == head || x.geodesic_m < config_.min_hand_geodesic_m) continue;
-    if (extremum_node_[k] / gw_ + 1 >= gh_) continue;
     if (x.root_dy > 0.05f && std::fabs(x.root_dx) < 0.10f) continue;  // the lower body
     x.role = Extremum::kHandCandidate;
     ++counts_.hand_candidates;
@@ -579,9 +637,18 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
   bool found[2] = {false, false};
   for (int h = 0; h < 2; ++h) {
     if (hands[h] < 0) continue;
-    const std::uint32_t node = within_arm(extremum_node_[static_cast<std::size_t>(hands[h])]);
-    hand_centre(node, hand[h]);
-    elbow_conf[h] = elbow_on_path(node, hand[h], elbow[h]);
+    const std::uint32_t tip = extremum_node_[static_cast<std::size_t>(hands[h])];
+    std::uint32_t chain_hand = tip, chain_elbow = tip;
+    if (arm_chain(tip, chain_hand, chain_elbow)) {
+      // An object in the hand: the chain's joints.
+      hand_centre(chain_hand, hand[h], true);
+      const float* e = &xyz_[3 * chain_elbow];
+      elbow[h][0] = e[0], elbow[h][1] = e[1], elbow[h][2] = e[2];
+      elbow_conf[h] = 1.0f;
+    } else {
+      hand_centre(tip, hand[h], false);
+      elbow_conf[h] = elbow_on_path(tip, hand[h], elbow[h]);
+    }
     behind(hand[h], config_.hand_depth_m);
     behind(elbow[h], config_.elbow_depth_m);
     root_x[h] = extrema_[static_cast<std::size_t>(hands[h])].root_dx + torso[0];

@@ -8,8 +8,8 @@
 //     than it by `background_margin_m`. In the kitchen the table and the objects are nearer the camera than
 //     the person, so the nearest body alone would be the table: the background is what separates them.
 //  3. The person: the connected foreground component of largest metric area whose size is a person's.
-//  4. The torso: the centroid of the person's nodes, then moved to the mean of the nodes within
-//     `torso_window_m` of it (three times), pushed `torso_depth_m` behind the surface.
+//  4. The torso: the middle of the trunk, the widest part of the person (a distance transform from the
+//     silhouette and the depth edges), pushed `torso_depth_m` behind the surface.
 //  5. Geodesic extrema (AGEX): Dijkstra from the torso; the farthest node is an extremum, added as a source;
 //     again, up to `extrema` times. The head is the extremum above the torso; the two geodesically farthest
 //     of the others are the hands; the elbows lie on the hands' geodesic paths at `forearm_m` from the hand.
@@ -45,17 +45,21 @@ struct DepthSkeletonConfig {
   float background_margin_m = 0.06f;  // foreground: nearer than the learned background by this, metres
   float min_person_area_m2 = 0.04f;   // the person's visible area at least, m^2 (an upper body: about 0.2)
   float max_person_extent_m = 2.5f;   // and at most this wide or tall, metres (a wall or floor is larger)
-  float torso_window_m = 0.25f;       // radius of the torso's mean, metres
-  float torso_depth_m = 0.10f;        // the torso joint behind the visible surface, metres
+  float torso_plateau = 0.8f;         // the torso: mean of the nodes at least this share of the largest
+                                      // distance from the silhouette, (0, 1]
+  float torso_depth_m = 0.12f;        // the torso joint behind the visible surface, metres (half a trunk)
   float hand_window_m = 0.07f;        // the hand: mean of the nodes this near its extremum, metres
   float hand_depth_m = 0.03f;         // the hand joint behind the visible surface, metres
   float elbow_depth_m = 0.03f;        // the elbow joint behind the visible surface, metres
   float forearm_m = 0.28f;            // hand to elbow along the geodesic path, metres
   float min_hand_geodesic_m = 0.35f;  // an extremum nearer the torso than this (geodesically) is no hand
-  // The hand is at most this far from the torso along the body (torso to shoulder plus the arm, 0.9 m for
-  // an adult); an extremum farther out is an object in the hand, and the hand is where its path passes
-  // this distance. 0: no limit.
-  float max_hand_geodesic_m = 0.95f;
+  // The arm as a chain along the hand's geodesic path, for an object in the hand (which moves the extremum
+  // to the object's far end): the shoulder where the path is shoulder_geodesic_m from the torso, the elbow
+  // the first path node upper_arm_m (3-D) from it, the hand the first node forearm_m beyond the elbow. When
+  // the extremum lies more than object_slack_m beyond that hand, the chain's hand and elbow are taken.
+  float shoulder_geodesic_m = 0.22f;
+  float upper_arm_m = 0.30f;          // shoulder to elbow, metres (an adult: 0.28 to 0.33)
+  float object_slack_m = 0.05f;       // metres; 0: no chain
   float head_max_geodesic_m = 0.75f;  // the head is at most this far from the torso, metres
   // An extremum's root: where its path to the torso comes within this of the torso, metres (near the
   // shoulder for a hand). A hand's root is beside or above the torso; a root below it near the midline is
@@ -151,8 +155,8 @@ class DepthSkeleton {
   std::uint32_t nearest_node(const float p[3]) const;
   void dijkstra(std::uint32_t source, float* dist, std::int32_t* pred);
   void find_extrema(std::uint32_t torso_node);
-  void hand_centre(std::uint32_t node, float out[3]) const;
-  std::uint32_t within_arm(std::uint32_t node) const;
+  void hand_centre(std::uint32_t node, float out[3], bool inside) const;
+  bool arm_chain(std::uint32_t tip, std::uint32_t& hand, std::uint32_t& elbow);
   bool joined(std::uint32_t n, std::uint32_t m, float d2) const;
   float elbow_on_path(std::uint32_t hand_node, const float hand[3], float out[3]) const;
   void behind(float p[3], float depth_m) const;
@@ -181,6 +185,7 @@ class DepthSkeleton {
   std::vector<float> geo_multi_;      // distance from the torso and the extrema found so far (AGEX)
   std::vector<std::uint32_t> heap_;   // indexed binary min-heap of nodes
   std::vector<std::int32_t> heap_pos_;  // a node's slot in heap_, -1 not in it
+  std::vector<std::uint32_t> path_;     // one hand's path, from the extremum to the torso
   std::size_t heap_size_ = 0;
   std::uint32_t person_label_ = 0;
   std::size_t person_count_ = 0;

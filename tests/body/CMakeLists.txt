@@ -17,3 +17,6 @@ doctest_discover_tests(taskrec_body_alloc_tests)
 
 add_test(NAME "taskrec-depth-skeleton: a missing file exits 2"
   COMMAND sh -c "\"$1\" /nonexistent/depth.png; test $? -eq 2" sh $<TARGET_FILE:taskrec-depth-skeleton>)
+add_test(NAME "taskrec-bench skeleton: runs, tracks and allocates nothing per frame"
+  COMMAND sh -c "TASKREC_SHARED_DATA=\"$3\" \"$1\" skeleton --seconds 0.01 --json > \"$2\" && grep -q '\"case\":\"sim prepare_tea_1\"' \"$2\" && ! grep -v '\"allocations_per_frame\":0}' \"$2\""
+  sh $<TARGET_FILE:taskrec-bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_skeleton.json ${TASKREC_SHARED_DATA})

@@ -1,6 +1,6 @@
 // The real Skeltrack frames (../shared/data/skeltrack_user_depth, one person's upper body, background
 // removed): on each the tracker finds the person, a torso and two hand candidates; the hands lie on the
-// person and farther from the torso than the torso's window, the head (when found) above the torso. Skipped,
+// person and more than 20 cm from the torso, the head (when found) above the torso. Skipped,
 // with a message, when the folder is absent.
 #include <doctest/doctest.h>
 
@@ -58,7 +58,7 @@ TEST_CASE("skeltrack frames: a torso and two hand candidates on each of the 12 f
       const auto& j = s.joints[h];
       REQUIRE(j.confidence > 0);
       const float dx = j.x - torso.x, dy = j.y - torso.y, dz = j.z - torso.z;
-      CHECK(std::sqrt(dx * dx + dy * dy + dz * dz) > c.torso_window_m);
+      CHECK(std::sqrt(dx * dx + dy * dy + dz * dz) > 0.2f);  // a hand is an arm's end, not on the chest
     }
     // The right hand on the image's left (the person faces the camera, the image is not mirrored).
     float ur, vr, ul, vl;

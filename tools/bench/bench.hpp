@@ -16,5 +16,6 @@ int run_dbn(const Options& options);
 int run_loop(const Options& options);
 int run_objects(const Options& options);
 int run_hmm(const Options& options);
+int run_skeleton(const Options& options);
 
 }  // namespace taskrec::bench

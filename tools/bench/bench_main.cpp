@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
       "  dbn   nanoseconds and allocations per filter step: the paper's model and synthetic models\n"
       "  loop  simulator render time per frame, loop cycle time (empty stage table, all stages), replay speed\n"
       "  hmm   microseconds and allocations per frame: eight gesture HMMs and the threshold model, one frame\n"
-      "  objects  segmentation per frame (voxel, plane, clusters) and allocations on real Kinect frames\n";
+      "  objects  segmentation per frame (voxel, plane, clusters) and allocations on real Kinect frames\n"
+      "  skeleton  depth-only skeleton: track() per frame and allocations, simulated and Skeltrack frames\n";
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0) {
     std::cerr << usage;
     return argc < 2 ? 2 : 0;
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     if (suite == "loop") return taskrec::bench::run_loop(o);
     if (suite == "objects") return taskrec::bench::run_objects(o);
     if (suite == "hmm") return taskrec::bench::run_hmm(o);
+    if (suite == "skeleton") return taskrec::bench::run_skeleton(o);
   } catch (const std::exception& e) {
     std::cerr << "taskrec-bench: " << e.what() << "\n";
     return 1;
