@@ -31,6 +31,10 @@ add_library(taskrec_objects STATIC
   objects/depth_to_points.cpp
   objects/segmenter.cpp
   objects/plane_fit.cpp
+  objects/descriptor.cpp
+  objects/svm.cpp
+  objects/recognizer.cpp
+  objects/tracker.cpp
 )
 target_include_directories(taskrec_objects PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_objects PUBLIC Eigen3::Eigen)

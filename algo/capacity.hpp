@@ -124,4 +124,26 @@ inline constexpr std::size_t kMaxBodyGraphNodes = (kFrameWidth / 2) * (kFrameHei
 // leaves room for a person cut by the image border.
 inline constexpr std::size_t kMaxGeodesicExtrema = 8;
 
+// --- Object recognition and tracking (algo/objects/) -------------------------------------------------------
+// Object classes of the recogniser's SVM: the paper's 10 objects, with room for 6 more in own kitchens.
+inline constexpr std::size_t kMaxObjectClasses = 16;
+// Pairwise SVM decision functions: one per pair of classes (one-vs-one).
+inline constexpr std::size_t kMaxClassPairs = kMaxObjectClasses * (kMaxObjectClasses - 1) / 2;
+// Support vectors of the SVM: the trainer keeps about 20-40 % of 10 x 150 training views; 4096 also holds a
+// model trained on 16 classes x 500 views. A model with more is refused at configure().
+inline constexpr std::size_t kMaxSupportVectors = 4096;
+// Voxels of one described cluster: the paper's largest object, the 40 x 25 cm board, shows about 1,000 at
+// 1 cm; 8192 hold a forearm with the object in it. A larger cluster is not described (kCapacityExceeded).
+inline constexpr std::size_t kMaxDescribedVoxels = 8192;
+inline constexpr std::size_t kDescriptorHashSlots = 2 * kMaxDescribedVoxels;
+// Particles of the object tracker: the issue asks for at least 200; 1024 is the most that still fits the
+// 1 ms budget at about 0.5 us per particle with a 128-point template.
+inline constexpr std::size_t kMaxParticles = 1024;
+// Template points of the tracked object (its downsampled points at the last recognition, evenly thinned):
+// 128 cover the boiler's visible side at 1.5 cm spacing.
+inline constexpr std::size_t kMaxTemplatePoints = 128;
+// Side of the tracker's occupancy grid around the predicted position, voxels: 64 voxels of 1 cm cover the
+// largest object (the 40 cm board) plus 12 cm of motion either side in one frame.
+inline constexpr std::size_t kTrackerGridSide = 64;
+
 }  // namespace taskrec::capacity

@@ -61,8 +61,19 @@ target_link_libraries(taskrec-train-gestures PRIVATE taskrec_actions_tooling tas
 add_library(taskrec_perception_io STATIC perception/lzf.cpp perception/pcd_reader.cpp perception/depth_image.cpp)
 target_include_directories(taskrec_perception_io PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_perception_io PUBLIC taskrec_objects ${OpenCV_LIBS})
+# The recogniser's model file (start-up code, yaml_lite), the simulated training views and the SVM training.
+add_library(taskrec_objects_model_io STATIC perception/objects_model_io.cpp)
+target_include_directories(taskrec_objects_model_io PUBLIC ${TASKREC_ROOT})
+target_link_libraries(taskrec_objects_model_io PUBLIC taskrec_io taskrec_objects)
+add_library(taskrec_objects_training STATIC perception/sim_views.cpp perception/svm_train.cpp)
+target_include_directories(taskrec_objects_training PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(taskrec_objects_training PUBLIC taskrec_objects_model_io taskrec_hal_fake ${OpenCV_LIBS})
+add_executable(taskrec-train-objects perception/train_objects_main.cpp)
+target_link_libraries(taskrec-train-objects PRIVATE taskrec_objects_training)
+target_compile_definitions(taskrec-train-objects PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 add_executable(taskrec-perceive perception/perceive_main.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
-target_link_libraries(taskrec-perceive PRIVATE taskrec_perception_io taskrec_events)
+target_link_libraries(taskrec-perceive PRIVATE taskrec_perception_io taskrec_objects_model_io taskrec_events)
+target_compile_definitions(taskrec-perceive PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 # PCL's pipeline on the same frame, for the comparison in docs/objects.md; only when PCL is installed
 # (Debian's libpcl-dev), never needed by the default build. Found through pkg-config, not find_package(PCL):
 # Debian's PCLConfig.cmake loads VTK's, which fails the whole configuration when MPI is not installed.

@@ -143,6 +143,19 @@ Status Segmenter::voxelize(const float* xyz, std::size_t count) {
   return counts_.dropped_points ? Status::kCapacityExceeded : Status::kOk;
 }
 
+std::int32_t Segmenter::voxel_of(const float* p) const {
+  const float* lo = config_.crop_min;
+  const float* hi = config_.crop_max;
+  if (!(in_range(p[0], lo[0], hi[0]) && in_range(p[1], lo[1], hi[1]) && in_range(p[2], lo[2], hi[2]))) return -1;
+  std::uint32_t c[3];
+  for (int a = 0; a < 3; ++a) {  // the same arithmetic as voxelize(), so the same point gives the same voxel
+    const float t = p[a] * inv_voxel_ - static_cast<float>(voxel_index(lo[a], inv_voxel_));
+    c[a] = t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
+  }
+  const std::uint32_t v = voxels_.find(voxel_key(c[0], c[1], c[2]));
+  return v == VoxelHash::kMissing ? -1 : static_cast<std::int32_t>(v);
+}
+
 std::uint32_t Segmenter::find_root(std::uint32_t i) {
   while (parent_[i] != i) {
     parent_[i] = parent_[parent_[i]];  // path halving

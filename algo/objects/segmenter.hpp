@@ -91,6 +91,9 @@ class Segmenter {
   const Cluster& cluster_at(std::size_t k) const { return clusters_[k]; }
   // The cluster of downsampled point `i`, or -1 (on the plane, below it, or in a dropped cluster).
   std::int32_t cluster_of(std::size_t i) const { return point_cluster_[i]; }
+  // The downsampled point whose voxel holds `p` this frame, or -1 (NaN, outside the crop, or a voxel
+  // that was dropped): how the recogniser gives each cluster the colours of its input points.
+  std::int32_t voxel_of(const float* p) const;
 
  private:
   std::uint32_t find_root(std::uint32_t i);

@@ -28,3 +28,15 @@ add_test(NAME "taskrec-perceive: the milk-carton frame gives a plane, clusters a
 add_test(NAME "taskrec-bench objects: runs and prints figures"
   COMMAND sh -c "TASKREC_SHARED_DATA=\"$4\" \"$1\" objects --seconds 0.01 --json > \"$2\" && { test ! -e \"$3\" || grep -q '\"allocations_per_frame\":0' \"$2\"; }"
   sh $<TARGET_FILE:taskrec-bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_objects.json ${TASKREC_MILK_PCD} ${TASKREC_SHARED_DATA})
+
+# The recogniser and the tracker (issue 4, second part): descriptor, SVM against OpenCV, the model file,
+# tracking on a simulated scenario, and a small training run of taskrec-train-objects end to end.
+add_executable(taskrec_objects_model_tests test_descriptor.cpp test_svm.cpp test_tracker.cpp)
+target_link_libraries(taskrec_objects_model_tests PRIVATE taskrec_test_main taskrec_objects_training taskrec_runtime_io)
+target_include_directories(taskrec_objects_model_tests PRIVATE ${TASKREC_ROOT})
+target_compile_definitions(taskrec_objects_model_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+doctest_discover_tests(taskrec_objects_model_tests)
+add_test(NAME "taskrec-train-objects: a small training run writes a model that taskrec-perceive reads"
+  COMMAND sh -c "\"$1\" --views 8 --test 3 --layouts 1 --out \"$2\" > \"$3\" && grep -q 'held-out accuracy' \"$3\" && grep -q '^support_vectors:' \"$2\""
+  sh $<TARGET_FILE:taskrec-train-objects> ${CMAKE_CURRENT_BINARY_DIR}/small_objects_svm.yaml
+  ${CMAKE_CURRENT_BINARY_DIR}/small_train.txt)

@@ -1,0 +1,304 @@
+#include "algo/objects/descriptor.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace taskrec::objects {
+
+namespace {
+
+// Keys: floor(p / voxel) + 2^20 per axis, packed as the segmenter's (21 bits each); the offset keeps
+// every coordinate of a Kinect frame (+-10 km at 1 cm) non-negative, and neighbour keys are key sums.
+constexpr std::int64_t kKeyBias = std::int64_t{1} << 20;
+
+std::uint64_t offset_key(int dx, int dy, int dz) {
+  return (static_cast<std::uint64_t>(static_cast<std::int64_t>(dx)) << (2 * kVoxelAxisBits)) +
+         (static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)) << kVoxelAxisBits) +
+         static_cast<std::uint64_t>(static_cast<std::int64_t>(dz));
+}
+
+float clamp01(float v) { return v < 0 ? 0 : (v > 1 ? 1 : v); }
+
+}  // namespace
+
+Status Descriptor::validate(const DescriptorConfig& c) {
+  if (!(c.voxel_m >= 0.003f && c.voxel_m <= 0.05f)) return Status::kInvalidArgument;
+  if (c.radius_voxels < 1 || c.radius_voxels > 3) return Status::kInvalidArgument;
+  if (c.min_neighbours < 3) return Status::kInvalidArgument;
+  if (!(c.edge_radius_m > 0 && c.plane_radius_m > c.edge_radius_m && c.sphere_ratio > 1))
+    return Status::kInvalidArgument;
+  return Status::kOk;
+}
+
+Descriptor::Descriptor(const DescriptorConfig& config)
+    : config_(config),
+      config_status_(validate(config)),
+      hash_(capacity::kDescriptorHashSlots, VoxelHash::Layout::kScattered),
+      key_(capacity::kMaxDescribedVoxels),
+      sum_(6 * capacity::kMaxDescribedVoxels),
+      members_(capacity::kMaxDescribedVoxels),
+      centroid_(3 * capacity::kMaxDescribedVoxels),
+      normal_(3 * capacity::kMaxDescribedVoxels),
+      type_(capacity::kMaxDescribedVoxels),
+      colour_(kColours * capacity::kMaxDescribedVoxels) {}
+
+void Descriptor::colour_weights(const float rgb[3], float w[kColours]) {
+  for (std::size_t k = 0; k < kColours; ++k) w[k] = 0;
+  const float mx = std::max(rgb[0], std::max(rgb[1], rgb[2]));
+  const float mn = std::min(rgb[0], std::min(rgb[1], rgb[2]));
+  const float s = mx > 0 ? (mx - mn) / mx : 0.0f;
+  // Chromatic share: saturation from 0.15 (grey) to 0.25 (a colour); a nearly black voxel has no hue.
+  const float chroma = mx < 20.0f ? 0.0f : clamp01((s - 0.15f) / 0.1f);
+  const float light = clamp01((mx / 255.0f - 0.25f) / 0.5f);
+  w[kLightColour] = (1 - chroma) * light;
+  w[kDarkColour] = (1 - chroma) * (1 - light);
+  if (chroma <= 0) return;
+  float h = 0;  // hue in degrees [0, 360)
+  const float d = mx - mn;
+  if (mx == rgb[0]) {
+    h = 60.0f * std::fmod((rgb[1] - rgb[2]) / d + 6.0f, 6.0f);
+  } else if (mx == rgb[1]) {
+    h = 60.0f * ((rgb[2] - rgb[0]) / d + 2.0f);
+  } else {
+    h = 60.0f * ((rgb[0] - rgb[1]) / d + 4.0f);
+  }
+  // Linear between the two nearest of the 12 hue centres 0, 30, .. 330 degrees.
+  const float x = h / 30.0f;
+  const float f = std::floor(x);
+  const float t = x - f;
+  const auto lo = static_cast<std::size_t>(static_cast<int>(f) % 12), hi = (lo + 1) % 12;
+  w[lo] += chroma * (1 - t);
+  w[hi] += chroma * t;
+}
+
+Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_t count, float* out) {
+  for (std::size_t k = 0; k < kDescriptorLength; ++k) out[k] = 0;
+  voxels_ = 0;
+  if (config_status_ != Status::kOk) return config_status_;
+  hash_.clear();
+  // The canonical frame: origin at the points' centroid, axes their principal axes (largest first). The
+  // voxel grid is laid in this frame, so that a rotation of the cloud rotates the frame with it and the
+  // same grid cuts the object (up to the axes' signs, which the grid's symmetries absorb, and the order
+  // of equal axes).
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  std::size_t finite = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const float* p = xyz + 3 * i;
+    if (!(p[0] == p[0] && p[1] == p[1] && p[2] == p[2])) continue;
+    origin += Eigen::Vector3d(p[0], p[1], p[2]);
+    ++finite;
+  }
+  if (finite == 0) return Status::kInvalidArgument;
+  origin /= static_cast<double>(finite);
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < count; ++i) {
+    const float* p = xyz + 3 * i;
+    if (!(p[0] == p[0] && p[1] == p[1] && p[2] == p[2])) continue;
+    const Eigen::Vector3d d = Eigen::Vector3d(p[0], p[1], p[2]) - origin;
+    scatter += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> frame;
+  frame.computeDirect(scatter / static_cast<double>(finite));
+  Eigen::Matrix3f to_local;  // rows: the principal axes, largest first
+  for (int a = 0; a < 3; ++a) to_local.row(a) = frame.eigenvectors().col(2 - a).transpose().cast<float>();
+  const Eigen::Vector3f o = origin.cast<float>();
+  const float inv = 1.0f / config_.voxel_m;
+  bool dropped = false;
+  std::uint32_t n = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const float* raw = xyz + 3 * i;
+    if (!(raw[0] == raw[0] && raw[1] == raw[1] && raw[2] == raw[2])) continue;
+    const Eigen::Vector3f local = to_local * (Eigen::Vector3f(raw[0], raw[1], raw[2]) - o);
+    const float p[3] = {local.x(), local.y(), local.z()};
+    std::uint32_t c[3];
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) {
+      const float f = std::floor(p[a] * inv);
+      if (!(f > -1e6f && f < 1e6f)) inside = false;
+      c[a] = static_cast<std::uint32_t>(static_cast<std::int64_t>(f) + kKeyBias);
+    }
+    if (!inside) continue;
+    const std::uint64_t key = voxel_key(c[0], c[1], c[2]);
+    bool inserted = false;
+    const std::uint32_t v = n < capacity::kMaxDescribedVoxels ? hash_.find_or_insert(key, n, inserted) : hash_.find(key);
+    if (v == VoxelHash::kMissing) {
+      dropped = true;
+      continue;
+    }
+    if (inserted) {
+      for (int a = 0; a < 6; ++a) sum_[6 * v + static_cast<std::size_t>(a)] = 0;
+      members_[v] = 0;
+      key_[v] = key;
+      ++n;
+    }
+    float* s = &sum_[6 * v];
+    s[0] += p[0], s[1] += p[1], s[2] += p[2];
+    if (rgb) s[3] += rgb[3 * i], s[4] += rgb[3 * i + 1], s[5] += rgb[3 * i + 2];
+    ++members_[v];
+  }
+  voxels_ = n;
+  if (n == 0) return Status::kInvalidArgument;
+
+  // Centroids, colours, and the size cues from the centroids' covariance.
+  double mean[3] = {0, 0, 0};
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const float w = 1.0f / static_cast<float>(members_[v]);
+    float col[3];
+    for (int a = 0; a < 3; ++a) {
+      centroid_[3 * v + static_cast<std::size_t>(a)] = sum_[6 * v + static_cast<std::size_t>(a)] * w;
+      col[a] = sum_[6 * v + 3 + static_cast<std::size_t>(a)] * w;
+      mean[a] += centroid_[3 * v + static_cast<std::size_t>(a)];
+    }
+    if (rgb) colour_weights(col, &colour_[kColours * v]);
+  }
+  for (double& m : mean) m /= n;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const Eigen::Vector3d d(centroid_[3 * v] - mean[0], centroid_[3 * v + 1] - mean[1], centroid_[3 * v + 2] - mean[2]);
+    cov += d * d.transpose();
+  }
+  cov /= n;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  // Eigen sorts eigenvalues in increasing order: the largest axis is column 2.
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::Vector3d axis = eig.eigenvectors().col(2 - a);
+    double lo = 1e30, hi = -1e30;
+    for (std::uint32_t v = 0; v < n; ++v) {
+      const double t = axis.x() * centroid_[3 * v] + axis.y() * centroid_[3 * v + 1] + axis.z() * centroid_[3 * v + 2];
+      lo = std::min(lo, t), hi = std::max(hi, t);
+    }
+    out[kSizeOffset + static_cast<std::size_t>(a)] = static_cast<float>(std::sqrt(std::max(0.0, eig.eigenvalues()(2 - a))));
+    out[kSizeOffset + 3 + static_cast<std::size_t>(a)] = static_cast<float>(hi - lo);
+  }
+  out[kSizeOffset + 6] = std::sqrt(static_cast<float>(n)) * config_.voxel_m;
+
+  // Normals: the smallest principal axis of the neighbourhood's centroids.
+  const int r = config_.radius_voxels;
+  const float reach2 = (static_cast<float>(r) + 0.5f) * (static_cast<float>(r) + 0.5f) * config_.voxel_m * config_.voxel_m;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const float* p = &centroid_[3 * v];
+    Eigen::Matrix3f c = Eigen::Matrix3f::Zero();
+    Eigen::Vector3f m = Eigen::Vector3f::Zero();
+    std::uint32_t k = 0;
+    for (int dx = -r; dx <= r; ++dx)
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dz = -r; dz <= r; ++dz) {
+          const std::uint32_t u = hash_.find(key_[v] + offset_key(dx, dy, dz));
+          if (u == VoxelHash::kMissing) continue;
+          const float* q = &centroid_[3 * u];
+          const Eigen::Vector3f d(q[0] - p[0], q[1] - p[1], q[2] - p[2]);
+          if (d.squaredNorm() > reach2) continue;
+          m += d;
+          c += d * d.transpose();
+          ++k;
+        }
+    float* nv = &normal_[3 * v];
+    if (k < config_.min_neighbours) {
+      type_[v] = static_cast<std::uint8_t>(SurfaceType::kNoise);
+      nv[0] = nv[1] = nv[2] = 0;
+      continue;
+    }
+    m /= static_cast<float>(k);
+    c = c / static_cast<float>(k) - m * m.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> e;
+    e.computeDirect(c);
+    const Eigen::Vector3f nrm = e.eigenvectors().col(0);
+    nv[0] = nrm.x(), nv[1] = nrm.y(), nv[2] = nrm.z();
+    type_[v] = static_cast<std::uint8_t>(SurfaceType::kPlane);  // refined below
+  }
+
+  // RSD: for neighbours at least a voxel away, r = d / (2 sin(alpha / 2)); r_min and r_max are the 10th
+  // and 90th percentiles (the extremes of noisy normals are outliers).
+  constexpr std::size_t kMaxRadii = 7 * 7 * 7;
+  float radii[kMaxRadii];
+  const float min_d2 = 0.99f * config_.voxel_m * config_.voxel_m;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    if (type_[v] == static_cast<std::uint8_t>(SurfaceType::kNoise)) continue;
+    const float* p = &centroid_[3 * v];
+    const float* nv = &normal_[3 * v];
+    std::size_t k = 0;
+    for (int dx = -r; dx <= r; ++dx)
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dz = -r; dz <= r; ++dz) {
+          const std::uint32_t u = hash_.find(key_[v] + offset_key(dx, dy, dz));
+          if (u == VoxelHash::kMissing || type_[u] == static_cast<std::uint8_t>(SurfaceType::kNoise)) continue;
+          const float* q = &centroid_[3 * u];
+          const float ex = q[0] - p[0], ey = q[1] - p[1], ez = q[2] - p[2];
+          const float d2 = ex * ex + ey * ey + ez * ez;
+          if (d2 < min_d2 || d2 > reach2) continue;
+          const float* nu = &normal_[3 * u];
+          const float cosa = std::min(1.0f, std::fabs(nv[0] * nu[0] + nv[1] * nu[1] + nv[2] * nu[2]));
+          // 2 sin(alpha / 2) = sqrt(2 (1 - cos alpha)); a radius over 1 m counts as flat.
+          const float chord = std::sqrt(2.0f * (1.0f - cosa));
+          const float d = std::sqrt(d2);
+          radii[k++] = chord * 1.0f > d ? d / chord : 1.0f;
+        }
+    if (k < 3) {
+      type_[v] = static_cast<std::uint8_t>(SurfaceType::kNoise);
+      continue;
+    }
+    const std::size_t lo = k / 10, hi = k - 1 - k / 10;
+    std::nth_element(radii, radii + lo, radii + k);
+    const float r_min = radii[lo];
+    std::nth_element(radii, radii + hi, radii + k);
+    const float r_max = radii[hi];
+    SurfaceType t = SurfaceType::kPlane;
+    if (r_min < config_.edge_radius_m) {
+      t = SurfaceType::kEdge;
+    } else if (r_min > config_.plane_radius_m) {
+      t = SurfaceType::kPlane;
+    } else if (r_max < config_.sphere_ratio * r_min) {
+      t = SurfaceType::kSphere;
+    } else {
+      t = SurfaceType::kCylinder;
+    }
+    type_[v] = static_cast<std::uint8_t>(t);
+  }
+
+  // Transitions and co-occurrences over the 26-neighbourhood: occupied pairs once each (the 13 forward
+  // offsets), an occupied voxel and an empty cell once per empty cell.
+  double shape_total = 0, pair_total = 0;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const std::size_t tv = type_[v];
+    const float* cv = &colour_[kColours * v];
+    if (rgb)
+      for (std::size_t a = 0; a < kColours; ++a) out[kColourOffset + a] += cv[a];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const std::uint32_t u = hash_.find(key_[v] + offset_key(dx, dy, dz));
+          if (u == VoxelHash::kMissing) {
+            out[kShapeOffset + pair_bin(0, tv, kSurfaceTypes) - 1] += 1;
+            shape_total += 1;
+            continue;
+          }
+          const bool forward = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
+          if (!forward) continue;
+          out[kShapeOffset + pair_bin(tv, type_[u], kSurfaceTypes) - 1] += 1;
+          shape_total += 1;
+          pair_total += 1;
+          if (!rgb) continue;
+          const float* cu = &colour_[kColours * u];
+          for (std::size_t a = 0; a < kColours; ++a) {
+            if (cv[a] == 0) continue;
+            for (std::size_t b = 0; b < kColours; ++b) {
+              if (cu[b] == 0) continue;
+              // The unordered pair {a, b}: a symmetric matrix folded onto its upper triangle.
+              out[kColourPairOffset + pair_bin(a, b, kColours)] += cv[a] * cu[b];
+            }
+          }
+        }
+  }
+  if (shape_total > 0)
+    for (std::size_t k = 0; k < kShapeBins; ++k) out[kShapeOffset + k] = static_cast<float>(out[kShapeOffset + k] / shape_total);
+  for (std::size_t k = 0; k < kColours; ++k) out[kColourOffset + k] /= static_cast<float>(n);
+  if (pair_total > 0)
+    for (std::size_t k = 0; k < kColourPairBins; ++k)
+      out[kColourPairOffset + k] = static_cast<float>(out[kColourPairOffset + k] / pair_total);
+  return dropped ? Status::kCapacityExceeded : Status::kOk;
+}
+
+}  // namespace taskrec::objects

@@ -1,0 +1,99 @@
+#include "algo/objects/recognizer.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace taskrec::objects {
+
+ObjectRecognizer::ObjectRecognizer()
+    : colour_sum_(3 * capacity::kMaxVoxels),
+      colour_count_(capacity::kMaxVoxels),
+      points_(3 * capacity::kMaxObjectVoxels),
+      rgb_(3 * capacity::kMaxObjectVoxels) {}
+
+Status ObjectRecognizer::configure(const ObjectModel& model) {
+  if (model.classes != model.svm.classes) return Status::kInvalidArgument;
+  if (Descriptor::validate(model.descriptor) != Status::kOk) return Status::kInvalidArgument;
+  if (model.svm.dims != kDescriptorLength) return Status::kInvalidArgument;
+  const Status s = svm_.configure(model.svm);
+  if (s != Status::kOk) return s;
+  model_ = model;
+  descriptor_ = Descriptor(model.descriptor);  // the only allocation: at configure, like the SVM's
+  return Status::kOk;
+}
+
+Status ObjectRecognizer::gather(const float* xyz, const std::uint8_t* rgb, std::size_t count, const Segmenter& seg) {
+  segmenter_ = &seg;
+  clusters_ = seg.cluster_count();
+  const std::size_t n = seg.counts().downsampled_points;
+  const Plane& plane = seg.plane();
+  // Counting sort of the clusters' points.
+  std::size_t size[capacity::kMaxClusters] = {};
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t k = seg.cluster_of(i);
+    if (k >= 0) ++size[k];
+  }
+  begin_[0] = 0;
+  for (std::size_t k = 0; k < clusters_; ++k) begin_[k + 1] = begin_[k] + size[k];
+  if (clusters_ == 0) return Status::kOk;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (seg.cluster_of(i) < 0) continue;
+    colour_sum_[3 * i] = colour_sum_[3 * i + 1] = colour_sum_[3 * i + 2] = 0;
+    colour_count_[i] = 0;
+  }
+  if (rgb) {
+    // Only points above the plane can be in a cluster: the plane test saves most voxel lookups.
+    const float floor = 0.5f * seg.config().plane_distance_m;
+    for (std::size_t i = 0; i < count; ++i) {
+      const float* p = xyz + 3 * i;
+      if (!(plane.distance(p) > floor)) continue;  // false for NaN too
+      const std::int32_t v = seg.voxel_of(p);
+      if (v < 0 || seg.cluster_of(static_cast<std::size_t>(v)) < 0) continue;
+      const auto u = static_cast<std::size_t>(v);
+      colour_sum_[3 * u] += rgb[3 * i];
+      colour_sum_[3 * u + 1] += rgb[3 * i + 1];
+      colour_sum_[3 * u + 2] += rgb[3 * i + 2];
+      ++colour_count_[u];
+    }
+  }
+  std::size_t at[capacity::kMaxClusters];
+  for (std::size_t k = 0; k < clusters_; ++k) at[k] = begin_[k];
+  const float* c = seg.downsampled();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t k = seg.cluster_of(i);
+    if (k < 0) continue;
+    const std::size_t j = at[k]++;
+    std::memcpy(&points_[3 * j], c + 3 * i, 3 * sizeof(float));
+    const float w = colour_count_[i] ? 1.0f / static_cast<float>(colour_count_[i]) : 0.0f;
+    for (int a = 0; a < 3; ++a)
+      rgb_[3 * j + static_cast<std::size_t>(a)] =
+          static_cast<std::uint8_t>(std::lround(colour_sum_[3 * i + static_cast<std::size_t>(a)] * w));
+  }
+  return Status::kOk;
+}
+
+Status ObjectRecognizer::describe(std::size_t k, float* out) {
+  if (k >= clusters_) return Status::kInvalidArgument;
+  return descriptor_.compute(cluster_points(k), &rgb_[3 * begin_[k]], cluster_size(k), out);
+}
+
+Status ObjectRecognizer::classify(const float* descriptor, ClassProbability* best, std::size_t n) {
+  return svm_.classify(descriptor, prob_, best, n);
+}
+
+void ObjectRecognizer::centre(std::size_t k, int label, float out[3]) const {
+  const Cluster& c = segmenter_->cluster_at(k);
+  for (int a = 0; a < 3; ++a) out[a] = c.centroid[a];
+  if (label < 0 || static_cast<std::size_t>(label) >= model_.classes) return;
+  const Plane& pl = segmenter_->plane();
+  const float n[3] = {pl.a, pl.b, pl.c};
+  const float along = n[0] * c.centroid[0] + n[1] * c.centroid[1] + n[2] * c.centroid[2];
+  float h[3] = {c.centroid[0] - along * n[0], c.centroid[1] - along * n[1], c.centroid[2] - along * n[2]};
+  const float len = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+  if (len > 0)
+    for (float& v : h) v /= len;
+  for (int a = 0; a < 3; ++a)
+    out[a] += model_.centre_forward[label] * h[a] + model_.centre_up[label] * n[a];
+}
+
+}  // namespace taskrec::objects

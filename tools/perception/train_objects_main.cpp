@@ -1,0 +1,194 @@
+// taskrec-train-objects [--views N] [--test N] [--layouts L] [--kernel rbf|linear] [--seed S] [--out FILE]
+// Renders simulated views of the kitchen's ten objects (tools/perception/sim_views.hpp), segments them,
+// describes the object's cluster, trains the SVM (cv::ml::SVM, C chosen by cross-validation, Platt scaling
+// on cross-validated decision values), writes the model (config/objects_svm.yaml by default), and prints
+// the held-out accuracy, the confusion matrix and the expected calibration error on other views.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "algo/objects/recognizer.hpp"
+#include "hal/fake/kitchen.hpp"
+#include "tools/perception/objects_model_io.hpp"
+#include "tools/perception/sim_views.hpp"
+#include "tools/perception/svm_train.hpp"
+
+#ifndef TASKREC_SOURCE_DIR
+#define TASKREC_SOURCE_DIR "."
+#endif
+
+namespace {
+
+const char* kUsage =
+    "usage: taskrec-train-objects [--views N] [--test N] [--layouts L] [--kernel rbf|linear] [--seed S] [--out FILE]\n"
+    "  --views N   training views per object (default 120)    --test N  held-out views per object (default 40)\n"
+    "  --layouts L camera placements 1-3 (default 3)            --out     default config/objects_svm.yaml\n";
+
+int bad(const std::string& what) {
+  std::cerr << "taskrec-train-objects: " << what << "\n" << kUsage;
+  return 2;
+}
+
+bool whole(const char* s, long lo, long hi, long& out) {
+  char* stop = nullptr;
+  out = std::strtol(s, &stop, 10);
+  return stop != s && *stop == '\0' && out >= lo && out <= hi;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace taskrec;
+  long views = 120, test = 40, layouts = 3, seed = 1;
+  std::string out = std::string(TASKREC_SOURCE_DIR) + "/config/objects_svm.yaml";
+  tools::SvmTrainOptions options;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    const bool v = k + 1 < argc;
+    if (a == "--help") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--views" && v) {
+      if (!whole(argv[++k], 5, 100000, views)) return bad("--views must be a whole number in [5, 100000]");
+    } else if (a == "--test" && v) {
+      if (!whole(argv[++k], 1, 100000, test)) return bad("--test must be a whole number in [1, 100000]");
+    } else if (a == "--layouts" && v) {
+      if (!whole(argv[++k], 1, 3, layouts)) return bad("--layouts must be 1, 2 or 3");
+    } else if (a == "--seed" && v) {
+      if (!whole(argv[++k], 0, 1L << 40, seed)) return bad("--seed must be a whole number");
+    } else if (a == "--kernel" && v) {
+      const std::string kname = argv[++k];
+      if (kname != "rbf" && kname != "linear") return bad("--kernel must be rbf or linear");
+      options.kernel = kname == "rbf" ? objects::SvmKernel::kRbf : objects::SvmKernel::kLinear;
+    } else if (a == "--out" && v) {
+      out = argv[++k];
+    } else {
+      return bad("unknown option or missing value `" + a + "`");
+    }
+  }
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const std::size_t classes = hal::sim::kKitchenObjects, dims = objects::kDescriptorLength;
+  tools::ViewGenerator generator(static_cast<int>(layouts), static_cast<std::uint64_t>(seed));
+  std::uint64_t rng_train = 0x1000 + static_cast<std::uint64_t>(seed), rng_test = 0x5eed0000ull + 977 * static_cast<std::uint64_t>(seed);
+  std::vector<float> x, xt;
+  std::vector<int> y, yt;
+  std::vector<double> forward(classes, 0), up(classes, 0);
+  std::vector<int> found(classes, 0), missed_train(classes, 0), missed_test(classes, 0);
+  for (std::size_t c = 0; c < classes; ++c) {
+    for (long i = 0; i < views; ++i) {
+      const tools::ObjectView view = generator.render(static_cast<int>(c), rng_train);
+      if (!view.found) {
+        ++missed_train[c];
+        continue;
+      }
+      x.insert(x.end(), view.descriptor, view.descriptor + dims);
+      y.push_back(static_cast<int>(c));
+      forward[c] += view.forward;
+      up[c] += view.up;
+      ++found[c];
+    }
+    for (long i = 0; i < test; ++i) {
+      const tools::ObjectView view = generator.render(static_cast<int>(c), rng_test);
+      if (!view.found) {
+        ++missed_test[c];
+        continue;
+      }
+      xt.insert(xt.end(), view.descriptor, view.descriptor + dims);
+      yt.push_back(static_cast<int>(c));
+    }
+  }
+  const auto t1 = clock::now();
+  for (std::size_t c = 0; c < classes; ++c)
+    if (found[c] < 5) return bad(std::string("too few training views of ") + hal::sim::kObjects[c].name + " were segmented");
+
+  objects::ObjectModel model;
+  model.classes = classes;
+  for (std::size_t c = 0; c < classes; ++c) {
+    std::strncpy(model.names[c], hal::sim::kObjects[c].name, capacity::kMaxNameLength - 1);
+    model.centre_forward[c] = static_cast<float>(forward[c] / found[c]);
+    model.centre_up[c] = static_cast<float>(up[c] / found[c]);
+  }
+  tools::SvmTrainReport report;
+  std::string error;
+  if (!tools::train_svm(x, y, dims, classes, options, model.svm, report, error)) {
+    std::cerr << "taskrec-train-objects: " << error << "\n";
+    return 1;
+  }
+  const auto t2 = clock::now();
+
+  // Held-out views: accuracy (a view whose object was not segmented counts as wrong), confusion, ECE.
+  objects::ObjectRecognizer recognizer;
+  if (recognizer.configure(model) != Status::kOk) {
+    std::cerr << "taskrec-train-objects: the trained model does not configure\n";
+    return 1;
+  }
+  std::vector<std::vector<int>> confusion(classes, std::vector<int>(classes, 0));
+  constexpr int kBins = 10;
+  double bin_conf[kBins] = {}, bin_right[kBins] = {};
+  int bin_n[kBins] = {};
+  std::size_t right = 0;
+  double nll = 0;
+  for (std::size_t i = 0; i < yt.size(); ++i) {
+    objects::ClassProbability best[1];
+    recognizer.classify(&xt[i * dims], best, 1);
+    const int truth = yt[i];
+    ++confusion[static_cast<std::size_t>(truth)][static_cast<std::size_t>(best[0].label)];
+    const bool ok = best[0].label == truth;
+    right += ok;
+    const int b = std::min(kBins - 1, static_cast<int>(best[0].p * kBins));
+    bin_conf[b] += best[0].p;
+    bin_right[b] += ok;
+    ++bin_n[b];
+    nll -= std::log(std::max(1e-12f, recognizer.probabilities()[truth]));
+  }
+  std::size_t missed = 0, total = yt.size();
+  for (int m : missed_test) missed += static_cast<std::size_t>(m), total += static_cast<std::size_t>(m);
+  double ece = 0;
+  for (int b = 0; b < kBins; ++b)
+    if (bin_n[b]) ece += std::fabs(bin_right[b] - bin_conf[b]) / static_cast<double>(yt.size());
+  const auto t3 = clock::now();
+
+  std::string comment =
+      "The object recogniser's model (issue 4), written by taskrec-train-objects; do not edit by hand.\n"
+      "Trained on " + std::to_string(y.size()) + " simulated views (" + std::to_string(views) +
+      " per object, " + std::to_string(layouts) + " camera placements, random place and yaw on the table,\n"
+      "Kinect noise and disparity quantisation), C = " + std::to_string(report.c) +
+      ", 5-fold cross-validated accuracy " + std::to_string(report.cv_accuracy) + ".\n"
+      "Held-out accuracy " + std::to_string(static_cast<double>(right) / static_cast<double>(total)) + " on " +
+      std::to_string(total) + " other views, expected calibration error " + std::to_string(ece) + ".\n"
+      "Read by tools/perception/objects_model_io.cpp (load_objects_model), evaluated by algo/objects/svm.cpp.";
+  if (!tools::write_objects_model(out, model, comment, error)) {
+    std::cerr << "taskrec-train-objects: " << error << "\n";
+    return 1;
+  }
+  const auto s = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  std::printf("views: %zu train (%d not segmented), %zu held-out (%zu not segmented); %zu support vectors\n", y.size(),
+              [&] { int m = 0; for (int v : missed_train) m += v; return m; }(), total, missed,
+              model.svm.support_count());
+  std::printf("svm: %s kernel, C %g, gamma %g, 5-fold CV accuracy %.4f, probability power %.3f\n",
+              options.kernel == objects::SvmKernel::kRbf ? "rbf" : "linear", report.c, report.gamma, report.cv_accuracy,
+              report.power);
+  std::printf("held-out accuracy: %.4f (%zu / %zu; views not segmented count as wrong)\n",
+              static_cast<double>(right) / static_cast<double>(total), right, total);
+  std::printf("expected calibration error (10 bins of the top probability): %.4f; mean NLL %.4f\n", ece,
+              nll / static_cast<double>(yt.size()));
+  std::printf("confusion (rows truth, columns predicted; last column not segmented):\n%16s", "");
+  for (std::size_t c = 0; c < classes; ++c) std::printf(" %5.5s", hal::sim::kObjects[c].name);
+  std::printf("  miss\n");
+  for (std::size_t c = 0; c < classes; ++c) {
+    std::printf("%16s", hal::sim::kObjects[c].name);
+    for (std::size_t d = 0; d < classes; ++d) std::printf(" %5d", confusion[c][d]);
+    std::printf(" %5d\n", missed_test[c]);
+  }
+  std::printf("centre offsets (forward, up) m:");
+  for (std::size_t c = 0; c < classes; ++c) std::printf(" %s (%.3f, %.3f)", model.names[c], model.centre_forward[c], model.centre_up[c]);
+  std::printf("\ntime: render+describe %.1f s, train %.1f s, evaluate %.2f s; wrote %s\n", s(t0, t1), s(t1, t2), s(t2, t3),
+              out.c_str());
+  return 0;
+}
