@@ -17,6 +17,8 @@ TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions opti
   predicted_task_.assign(T, 0.0);
   predicted_subtask_.assign(S, 0.0);
   likelihood_.assign(S, 0.0);
+  weight_.assign(S, 0.0);
+  background_.assign(T, 0.0);
   object_likelihood_.assign(model.objects(), 0.0);
   action_likelihood_.assign(model.actions(), 0.0);
   reset();
@@ -67,31 +69,29 @@ UpdateResult TaskFilter::update(const Evidence& e) {
   }
   // joint = prediction x likelihood / p(e_t), the task marginal in the same pass; the subtask marginal
   // is the predicted one times the same weight.
+  // The same pass sums the background term of the next propagation (sparse storage).
   const double scale = 1.0 / (z * predicted_mass_);
-  std::fill(task_.begin(), task_.end(), 0.0);
   for (std::size_t s = 0; s < S; ++s) {
-    const double w = likelihood_[s] * scale;
-    const double* p = &predicted_[s * T];
-    double* j = &joint_[s * T];
-    for (std::size_t i = 0; i < T; ++i) {
-      j[i] = p[i] * w;
-      task_[i] += j[i];
-    }
+    weight_[s] = likelihood_[s] * scale;
     subtask_[s] = likelihood_[s] * predicted_subtask_[s] / z;
   }
+  weigh(model_, predicted_.data(), weight_.data(), joint_.data(), task_.data(), background_.data());
+  bool background_known = true;
   if (engine_ == Engine::kBoyenKoller) {
     // Projection onto the clusters {T} and {S}: keep the marginals, forget their correlation.
     for (std::size_t s = 0; s < S; ++s)
       for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = subtask_[s] * task_[i];
+    background_known = false;
   }
   log_likelihood_ += std::log(z);
   ++slices_;
-  predict_next();
+  predict_next(background_known);
   return result;
 }
 
-void TaskFilter::predict_next() {
-  propagate(model_, joint_.data(), predicted_.data(), predicted_task_.data(), predicted_subtask_.data());
+void TaskFilter::predict_next(bool background_known) {
+  propagate(model_, joint_.data(), predicted_.data(), predicted_task_.data(), predicted_subtask_.data(),
+            background_known ? background_.data() : nullptr);
   // Rows sum to one, so the mass is one up to rounding; dividing it out keeps long runs on the simplex.
   double mass = 0.0;
   for (double p : predicted_subtask_) mass += p;

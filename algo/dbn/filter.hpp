@@ -58,7 +58,8 @@ class TaskFilter {
   std::span<const double> predicted_subtasks() const { return predicted_subtask_; }
 
  private:
-  void predict_next();
+  // `background_known`: background_ holds the background term of joint_ (see propagate()).
+  void predict_next(bool background_known);
 
   const TaskModel& model_;
   Engine engine_;
@@ -72,6 +73,8 @@ class TaskFilter {
   std::vector<double> predicted_, predicted_task_, predicted_subtask_;
   double predicted_mass_ = 1.0;
   std::vector<double> likelihood_, object_likelihood_, action_likelihood_;
+  std::vector<double> weight_;      // per subtask: likelihood / p(e_t) / predicted mass
+  std::vector<double> background_;  // per task: the background term of joint_ (sparse storage)
 };
 
 }  // namespace taskrec::dbn

@@ -4,6 +4,7 @@
 #include <array>
 
 #include "algo/capacity.hpp"
+#include "algo/simd.hpp"
 
 namespace taskrec::dbn {
 
@@ -11,33 +12,32 @@ namespace {
 
 using TaskRow = std::array<double, capacity::kMaxTasks>;
 
-constexpr std::size_t kBlock = 8;
+// Tasks per gathered block: 16 doubles are four AVX2 or two AVX-512 registers of sums, which stay in
+// registers across all predecessors of a destination (measured on |T| = 64, |S| = 2048: blocks of 16 beat
+// 8, 32 and 64, which spill).
+constexpr std::size_t kBlock = 16;
+constexpr std::size_t kSmallBlock = 4;
+
+// Sums over tasks with eight independent partial sums (one AVX-512 or two AVX2 registers), so that the
+// additions do not wait for each other.
+constexpr std::size_t kLanes = 8;
 
 inline double sum_of(const double* a, std::size_t n) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  double lane[kLanes] = {};
   std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += a[i];
-    s1 += a[i + 1];
-    s2 += a[i + 2];
-    s3 += a[i + 3];
-  }
-  for (; i < n; ++i) s0 += a[i];
-  return (s0 + s1) + (s2 + s3);
+  for (; i + kLanes <= n; i += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) lane[l] += a[i + l];
+  for (; i < n; ++i) lane[0] += a[i];
+  return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
 }
 
-// Four independent partial sums, so that the additions do not wait for each other.
 inline double dot(const double* a, const double* b, std::size_t n) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  double lane[kLanes] = {};
   std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
-  }
-  for (; i < n; ++i) s0 += a[i] * b[i];
-  return (s0 + s1) + (s2 + s3);
+  for (; i + kLanes <= n; i += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) lane[l] += a[i + l] * b[i + l];
+  for (; i < n; ++i) lane[0] += a[i] * b[i];
+  return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
 }
 
 // row[i0 .. i0+B) = background + sum over the listed predecessors k of joint(from[k], .) * value(k, .).
@@ -45,28 +45,14 @@ template <std::size_t B>
 inline void gather_block(const double* joint, std::size_t T, const std::uint32_t* from, const float* values,
                          std::uint32_t begin, std::uint32_t end, std::size_t i0, const double* background,
                          double* row) {
-  double even[B], odd[B];
-  for (std::size_t i = 0; i < B; ++i) {
-    even[i] = background[i0 + i];
-    odd[i] = 0.0;
+  double sum[B];
+  for (std::size_t i = 0; i < B; ++i) sum[i] = background[i0 + i];
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const double* __restrict b = joint + std::size_t{from[k]} * T + i0;
+    const float* __restrict v = values + std::size_t{k} * T + i0;
+    for (std::size_t i = 0; i < B; ++i) sum[i] += b[i] * static_cast<double>(v[i]);
   }
-  std::uint32_t k = begin;
-  for (; k + 1 < end; k += 2) {
-    const double* __restrict b0 = joint + std::size_t{from[k]} * T + i0;
-    const double* __restrict b1 = joint + std::size_t{from[k + 1]} * T + i0;
-    const float* __restrict v0 = values + std::size_t{k} * T + i0;
-    const float* __restrict v1 = v0 + T;
-    for (std::size_t i = 0; i < B; ++i) {
-      even[i] += b0[i] * static_cast<double>(v0[i]);
-      odd[i] += b1[i] * static_cast<double>(v1[i]);
-    }
-  }
-  if (k < end) {
-    const double* __restrict b0 = joint + std::size_t{from[k]} * T + i0;
-    const float* __restrict v0 = values + std::size_t{k} * T + i0;
-    for (std::size_t i = 0; i < B; ++i) even[i] += b0[i] * static_cast<double>(v0[i]);
-  }
-  for (std::size_t i = 0; i < B; ++i) row[i0 + i] = even[i] + odd[i];
+  for (std::size_t i = 0; i < B; ++i) row[i0 + i] = sum[i];
 }
 
 // row(i) = sum_s joint(s, i) P(s2 | s, i); `background(i)` = sum_s joint(s, i) q(s, i) for sparse storage.
@@ -83,14 +69,15 @@ inline void gather_row(const TaskModel& m, const double* joint, const double* ba
     }
     return;
   }
-  // Blocks of kBlock tasks whose sums stay in registers across all predecessors of s2 (a plain loop over
-  // the row would store and reload it once per predecessor, since `row` might alias `joint`), with two
-  // sets of sums over alternate predecessors so that the chains of dependent additions are half as long.
+  // Blocks of tasks whose sums stay in registers across all predecessors of s2 (a plain loop over the row
+  // would store and reload it once per predecessor, since `row` might alias `joint`).
   const std::uint32_t begin = m.listed_begin[s2], end = m.listed_begin[s2 + 1];
   const std::uint32_t* from = m.listed_from.data();
   const float* values = m.listed_value.data();
   std::size_t i0 = 0;
   for (; i0 + kBlock <= T; i0 += kBlock) gather_block<kBlock>(joint, T, from, values, begin, end, i0, background, row);
+  for (; i0 + kSmallBlock <= T; i0 += kSmallBlock)
+    gather_block<kSmallBlock>(joint, T, from, values, begin, end, i0, background, row);
   for (; i0 < T; ++i0) gather_block<1>(joint, T, from, values, begin, end, i0, background, row);
 }
 
@@ -117,20 +104,46 @@ inline void task_row(const TaskModel& m, std::size_t s2, const double* row, doub
 
 }  // namespace
 
-void propagate(const TaskModel& m, const double* joint, double* out, double* tasks, double* subtasks) {
+TASKREC_SIMD_CLONES
+void weigh(const TaskModel& m, const double* prior, const double* weight, double* joint, double* tasks,
+           double* background) {
   const std::size_t T = m.tasks(), S = m.subtasks();
-  TaskRow background{};
-  if (m.storage == Storage::kSparse) {
+  std::fill(tasks, tasks + T, 0.0);
+  const bool sparse = m.storage == Storage::kSparse;
+  if (sparse) std::fill(background, background + T, 0.0);
+  for (std::size_t s = 0; s < S; ++s) {
+    const double w = weight[s];
+    const double* __restrict p = prior + s * T;
+    double* __restrict j = joint + s * T;
+    for (std::size_t i = 0; i < T; ++i) {
+      j[i] = p[i] * w;
+      tasks[i] += j[i];
+    }
+    if (sparse) {
+      const double* __restrict q = &m.subtask_background[s * T];
+      for (std::size_t i = 0; i < T; ++i) background[i] += j[i] * q[i];
+    }
+  }
+}
+
+TASKREC_SIMD_CLONES
+void propagate(const TaskModel& m, const double* joint, double* out, double* tasks, double* subtasks,
+               const double* known_background) {
+  const std::size_t T = m.tasks(), S = m.subtasks();
+  TaskRow own{};
+  const double* background = known_background;
+  if (m.storage == Storage::kSparse && !background) {
     for (std::size_t s = 0; s < S; ++s) {
       const double* b = joint + s * T;
       const double* q = &m.subtask_background[s * T];
-      for (std::size_t i = 0; i < T; ++i) background[i] += b[i] * q[i];
+      for (std::size_t i = 0; i < T; ++i) own[i] += b[i] * q[i];
     }
   }
+  if (!background) background = own.data();
   if (tasks) std::fill(tasks, tasks + T, 0.0);
   TaskRow row;
   for (std::size_t s2 = 0; s2 < S; ++s2) {
-    gather_row(m, joint, background.data(), s2, row.data());
+    gather_row(m, joint, background, s2, row.data());
     double* o = out + s2 * T;
     task_row(m, s2, row.data(), o);
     if (tasks) {

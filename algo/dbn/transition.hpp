@@ -12,9 +12,18 @@
 namespace taskrec::dbn {
 
 // `out` must not alias `joint`. With `tasks` and `subtasks` it also writes the (unnormalised) marginals
-// of `out` in the same pass. Does not allocate.
+// of `out` in the same pass. `background`, for sparse storage: the background term
+// b(i) = sum_s joint(s, i) q(s, i) when the caller has it already (from weigh()); computed here, in a
+// pass over the joint of its own, when null. Does not allocate.
 void propagate(const TaskModel& model, const double* joint, double* out, double* tasks = nullptr,
-               double* subtasks = nullptr);
+               double* subtasks = nullptr, const double* background = nullptr);
+
+// The evidence update's pass: joint(s, .) = prior(s, .) * weight[s] for every s, with the task marginal
+// tasks[i] = sum_s joint(s, i) and, for sparse storage, the background term of propagate() for this
+// joint (|T| values, for propagate's `background`), so that a filter step passes over the joint once
+// instead of twice. Does not allocate.
+void weigh(const TaskModel& model, const double* prior, const double* weight, double* joint, double* tasks,
+           double* background);
 
 // The max-product counterpart, for the most probable path: out(s2, j) = max_{i,s} joint(s,i) P(s2|s,i)
 // P(j|i,s2), and arg[s2 * |T| + j] the joint index s * |T| + i that attains it. Does not allocate.
