@@ -22,15 +22,44 @@ loop:
     - name: skeleton         # the HAL's skeleton source
       divider: 1
       budget_us: 200
-    - name: oracle_perception  # INTERIM until issues 4 and 5: the simulator's true (action, object) at the
-      divider: 1               # end of each subtask gesture steps the task DBN. Not perception: labelled
-      budget_us: 2000          # "oracle" in every event and summary.
+    - name: gestures         # the eight gesture HMMs and the spotter on the skeleton: `action` events; the
+      divider: 1             # point gesture raises the recognition signal
+      budget_us: 500
+    - name: objects          # on the first cycle and on each point gesture: segmentation (plane, clusters)
+      divider: 1             # and the SVM over every cluster: the `objects` event
+      budget_us: 8000
+    - name: track            # the particle filter on the object in the right hand: `tracked` events
+      divider: 1
+      budget_us: 1500
+    - name: task             # a spotted take/release/pour/cut with the tracked object's class probabilities
+      divider: 1             # -> the task DBN (`observation`, `step`); the corrected object label goes back
+      budget_us: 1000        # to the tracked object
+    - name: oracle_perception  # only without real perception (no gesture models, or a HAL without a skeleton):
+      divider: 1               # the simulator's true (action, object) steps the DBN instead, labelled
+      budget_us: 2000          # "oracle" in every event and summary. Disabled when `task` runs.
     - name: record           # --record DIR: the frame, skeleton and truth in fakenect's format
       divider: 1
       budget_us: 10000
     - name: frame_event      # the `frame` event (every `frame_event_every` frames)
       divider: 1
       budget_us: 1000
+
+# Perception (issues 4-6). Relative paths are from this file's folder; an empty path turns the stage off.
+perception:
+  gestures: gestures.yaml    # the gesture HMMs, written by taskrec-train-gestures
+  objects: objects_svm.yaml  # the object SVM, written by taskrec-train-objects
+  voxel_m: 0.01              # segmentation voxel, m, [0.002, 0.2], default 0.01
+  plane_distance_m: 0.01     # a point this near the table plane is on it, m, [0.001, 0.2], default 0.01
+  tolerance_m: 0.02          # cluster tolerance, m, [0.002, 0.8] (at most 4 voxels), default 0.02
+  min_cluster_points: 30     # smaller clusters are dropped, downsampled points, [1, 1e6], default 30: the
+                             # knife seen edge-on has ~40 at 1 cm voxels
+  max_depth_m: 1.9           # the workspace: points farther along the optical axis are not segmented, m,
+                             # [0.5, 8]. 1.9 keeps the table and cuts the floor (nearest at z = 2 m from
+                             # the simulated tripod), whose plane would otherwise outvote the table
+  particles: 256             # the tracker's particles, [1, 4096] (capacity kMaxParticles), default 256
+  grasp_radius_m: 0.15       # the object whose centre is this near the right hand is taken, m, [0.01, 1]
+  track_window_m: 0.25       # half size of the cube around the tracked object given to the tracker, m
+  track_stride: 2            # pixel stride in that window, [1, 16], default 2
 
 # The Kinect v1's optics and depth coding (hal/common/kinect_model.hpp). Depth is delivered in millimetres
 # along the optical axis, registered to the colour image.

@@ -36,8 +36,10 @@ target_compile_options(taskrec_runtime_io PRIVATE -fno-exceptions)
 # The loop: stage table, timing, faults, events. No allocation after start(), no exceptions.
 add_library(taskrec_loop STATIC
   loop/runtime.cpp
+  loop/runtime_perception.cpp
 )
-target_link_libraries(taskrec_loop PUBLIC taskrec_runtime_io taskrec_events taskrec_hal_replay)
+target_link_libraries(taskrec_loop PUBLIC taskrec_runtime_io taskrec_events taskrec_hal_replay taskrec_gestures
+  taskrec_objects taskrec_objects_model_io)
 target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
 
 # The binary and its testable body: HAL selection, configuration, summary.

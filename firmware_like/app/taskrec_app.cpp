@@ -1,5 +1,6 @@
 #include "firmware_like/app/taskrec_app.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -175,7 +176,8 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
   const auto& d = rt.dbn();
   if (d.active && rt.model()) {
     const auto& tasks = rt.model()->task_names;
-    s << "  task (ORACLE perception: the simulator's true action and object, not recognised ones): ";
+    if (std::string(rt.perception()) == "real") s << "  task (recognised gestures and objects): ";
+    else s << "  task (ORACLE perception: the simulator's true action and object, not recognised ones): ";
     if (d.first_recognized >= 0) {
       s << tasks[static_cast<std::size_t>(d.first_recognized)] << " recognised at slice " << d.first_slice;
     } else {
@@ -184,6 +186,18 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
     if (d.top >= 0) s << "; at the end " << tasks[static_cast<std::size_t>(d.top)] << " p=" << std::setprecision(3)
                       << d.p_top;
     s << " after " << d.slices << " slices\n";
+  }
+  const auto& ob = rt.observations();
+  if (std::string(rt.perception()) == "real") {
+    s << "  observations: " << ob.observations << " from " << ob.gestures << " spotted gestures, "
+      << ob.segmentations << " segmentations, " << ob.corrections << " object labels corrected by the DBN";
+    if (ob.true_subtasks > 0 || ob.scored > 0) {
+      const std::size_t den = std::max(ob.true_subtasks, ob.scored);
+      s << "; right " << ob.correct << " of " << den << " true subtasks (" << std::setprecision(3)
+        << 100.0 * static_cast<double>(ob.correct) / static_cast<double>(den) << " %; actions " << ob.action_correct
+        << ", objects " << ob.object_correct << ")";
+    }
+    s << "\n";
   }
   s << "  wall " << std::setprecision(3) << wall_s << " s";
   if (wall_s > 0) s << " (" << std::setprecision(4) << static_cast<double>(rt.cycles()) / wall_s << " cycles/s)";
@@ -221,7 +235,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   else clock = std::make_unique<hal::PacedVirtualClock>();
   hal::MonotonicPerfCounter perf;
   hal::sim::Scenario scenario;
-  std::unique_ptr<hal::SimKitchen> sim;
+  std::unique_ptr<hal::SimKitchen> sim, person_sim;
   std::unique_ptr<hal::ReplayRecording> replay;
   std::unique_ptr<hal::FreenectCamera> kinect;
   loop::HalSet set;
@@ -240,6 +254,21 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     set.camera = sim.get();
     set.skeleton = sim.get();
     set.truth = sim.get();
+    if (config.person_camera.present) {
+      // The paper's second Kinect: the same scene rendered from the person camera's pose; the skeleton
+      // comes from it, in its frame, and the loop brings it into the table camera's frame.
+      hal::sim::KitchenLayout person = config.sim;
+      person.camera = config.person_camera.position;
+      person.camera_yaw_rad = config.person_camera.yaw_rad;
+      person.camera_pitch_rad = config.person_camera.pitch_rad;
+      person_sim = std::make_unique<hal::SimKitchen>(scenario, config.kinect, *clock, config.frame_period_us, person);
+      if (person_sim->open() != hal::HalStatus::kOk) {
+        err << "taskrec: person camera: " << person_sim->last_error() << "\n";
+        return 2;
+      }
+      set.person_camera = person_sim.get();
+      set.skeleton = person_sim.get();
+    }
     source = "scenario " + scenario.name + " (" + path + ")";
   } else if (o.hal == "replay") {
     replay = std::make_unique<hal::ReplayRecording>(o.replay, config.kinect, clock.get());

@@ -8,6 +8,8 @@ namespace taskrec::io {
 
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 std::string folder_of(const std::string& path) {
   const auto slash = path.rfind('/');
   return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
@@ -35,7 +37,10 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
   out = RuntimeConfig{};
   out.path = path;
   const std::string base = folder_of(path);
-  if (!f.mapping(root, "runtime config", {"loop", "kinect", "freenect", "sim", "model", "scenario"})) return false;
+  if (!f.mapping(root, "runtime config", {"loop", "kinect", "freenect", "sim", "model", "scenario", "perception",
+                                           "person_camera"})) {
+    return false;
+  }
   std::string model = "kitchen.yaml", scenario = "scenarios/prepare_tea_2.yaml";
   if (!f.text(&root, "model", model) || !f.text(&root, "scenario", scenario)) return false;
   out.model = resolve(base, model);
@@ -84,16 +89,58 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
   }
   if (const YamlNode* sim = root.find("sim")) {
     double position[3] = {out.sim.camera.x, out.sim.camera.y, out.sim.camera.z};
-    double pitch_deg = out.sim.camera_pitch_rad * 180.0 / 3.14159265358979;
-    if (!f.mapping(*sim, "sim", {"camera_position_m", "camera_pitch_deg"}) ||
-        !f.numbers(sim, "camera_position_m", 3, position) || !f.number(sim, "camera_pitch_deg", -80, 80, pitch_deg)) {
+    double pitch_deg = out.sim.camera_pitch_rad * 180.0 / kPi, yaw_deg = 0;
+    if (!f.mapping(*sim, "sim", {"camera_position_m", "camera_pitch_deg", "camera_yaw_deg"}) ||
+        !f.numbers(sim, "camera_position_m", 3, position) || !f.number(sim, "camera_pitch_deg", -80, 80, pitch_deg) ||
+        !f.number(sim, "camera_yaw_deg", -180, 180, yaw_deg)) {
       return false;
     }
+    out.sim.camera_yaw_rad = static_cast<float>(yaw_deg * kPi / 180.0);
     if (position[1] > out.sim.table_y0 - 0.3) {
       return f.fail(sim->line, "`camera_position_m` must stand at least 0.3 m in front of the table (y < 0.65)");
     }
     out.sim.camera = {static_cast<float>(position[0]), static_cast<float>(position[1]), static_cast<float>(position[2])};
-    out.sim.camera_pitch_rad = static_cast<float>(pitch_deg * 3.14159265358979 / 180.0);
+    out.sim.camera_pitch_rad = static_cast<float>(pitch_deg * kPi / 180.0);
+  }
+  if (const YamlNode* p = root.find("perception")) {
+    PerceptionSettings& ps = out.perception;
+    std::string gestures, objects;
+    double voxel = ps.voxel_m, plane = ps.plane_distance_m, tolerance = ps.tolerance_m, depth = ps.max_depth_m,
+           grasp = ps.grasp_radius_m, window = ps.track_window_m;
+    if (!f.mapping(*p, "perception", {"gestures", "objects", "voxel_m", "plane_distance_m", "tolerance_m",
+                                      "min_cluster_points", "max_depth_m", "particles", "grasp_radius_m",
+                                      "track_window_m", "track_stride"}) ||
+        !f.text(p, "gestures", gestures) || !f.text(p, "objects", objects) ||
+        !f.number(p, "voxel_m", 0.002, 0.2, voxel) || !f.number(p, "plane_distance_m", 0.001, 0.2, plane) ||
+        !f.number(p, "tolerance_m", 0.002, 0.8, tolerance) ||
+        !f.count(p, "min_cluster_points", 1, 1000000, ps.min_cluster_points) ||
+        !f.number(p, "max_depth_m", 0.5, 8, depth) || !f.count(p, "particles", 1, 4096, ps.particles) ||
+        !f.number(p, "grasp_radius_m", 0.01, 1, grasp) || !f.number(p, "track_window_m", 0.05, 1, window) ||
+        !f.count(p, "track_stride", 1, 16, ps.track_stride)) {
+      return false;
+    }
+    ps.gestures = resolve(base, gestures);
+    ps.objects = resolve(base, objects);
+    ps.voxel_m = static_cast<float>(voxel);
+    ps.plane_distance_m = static_cast<float>(plane);
+    ps.tolerance_m = static_cast<float>(tolerance);
+    ps.max_depth_m = static_cast<float>(depth);
+    ps.grasp_radius_m = static_cast<float>(grasp);
+    ps.track_window_m = static_cast<float>(window);
+  }
+  if (const YamlNode* pc = root.find("person_camera")) {
+    PersonCamera& c = out.person_camera;
+    double position[3] = {c.position.x, c.position.y, c.position.z};
+    double yaw_deg = 0, pitch_deg = 0;
+    if (!f.mapping(*pc, "person_camera", {"device_index", "position_m", "yaw_deg", "pitch_deg"}) ||
+        !f.count(pc, "device_index", 0, 15, c.device_index) || !f.numbers(pc, "position_m", 3, position) ||
+        !f.number(pc, "yaw_deg", -180, 180, yaw_deg) || !f.number(pc, "pitch_deg", -80, 80, pitch_deg)) {
+      return false;
+    }
+    c.present = true;
+    c.position = {static_cast<float>(position[0]), static_cast<float>(position[1]), static_cast<float>(position[2])};
+    c.yaw_rad = static_cast<float>(yaw_deg * kPi / 180.0);
+    c.pitch_rad = static_cast<float>(pitch_deg * kPi / 180.0);
   }
   if (const YamlNode* fr = root.find("freenect")) {
     if (!f.mapping(*fr, "freenect", {"device_index", "reconnect_every"}) ||

@@ -18,6 +18,31 @@ struct StageSetting {
   int line = 0;
 };
 
+// The perception stages (issues 4-6): the model files and the settings of segmentation and tracking.
+struct PerceptionSettings {
+  std::string gestures;            // the gesture HMMs (config/gestures.yaml), "" = no gesture stage
+  std::string objects;             // the object SVM (config/objects_svm.yaml), "" = no object recognition
+  float voxel_m = 0.01f;           // segmentation voxel, m
+  float plane_distance_m = 0.01f;  // table plane inlier distance, m
+  float tolerance_m = 0.02f;       // cluster tolerance, m
+  std::uint32_t min_cluster_points = 30;  // smaller clusters are dropped, downsampled points
+  float max_depth_m = 2.5f;        // the workspace crop: points farther from the camera are ignored, m
+  std::uint32_t particles = 256;   // the tracker's particles
+  float grasp_radius_m = 0.15f;    // an object whose centre is this near the right hand is the one taken, m
+  float track_window_m = 0.25f;    // half size of the cube around the tracked object given to the tracker, m
+  std::uint32_t track_stride = 2;  // pixel stride of the tracker's points in its window
+};
+
+// The second Kinect of the paper's set-up, watching the person (config `person_camera:`): its device and
+// its pose in the kitchen frame, the same frame as the table camera's pose (`sim:`). The loop brings its
+// skeleton into the table camera's frame through the two poses; the simulator renders it from this pose.
+struct PersonCamera {
+  bool present = false;
+  int device_index = 1;
+  hal::sim::Vec3 position{1.6f, 1.2f, 1.5f};
+  float yaw_rad = 0, pitch_rad = 0;
+};
+
 struct RuntimeConfig {
   std::string path;
   std::int64_t frame_period_us = 33333;  // the Kinect's 30 Hz
@@ -30,6 +55,8 @@ struct RuntimeConfig {
   std::uint32_t reconnect_every = 30;    // cycles between reconnection attempts of a lost device
   std::string model;                     // the task model, relative paths from the config's folder
   std::string scenario;                  // the default scenario of --hal sim
+  PerceptionSettings perception;
+  PersonCamera person_camera;
 
   const StageSetting* stage(const std::string& name) const {
     for (const auto& s : stages) if (s.name == name) return &s;

@@ -25,6 +25,7 @@ enum class Fault : std::uint8_t {
   kRecordFailed,       // --record could not write a frame
   kEventLost,          // an event the sink refused or that did not fit its buffer
   kEvidenceRejected,   // the task DBN refused an observation (unknown label, inconsistent)
+  kPerception,         // segmentation dropped points or voxels beyond capacity (counted, result still used)
   kCount
 };
 static_assert(static_cast<std::size_t>(Fault::kCount) <= capacity::kMaxFaultKinds);
@@ -32,7 +33,8 @@ static_assert(static_cast<std::size_t>(Fault::kCount) <= capacity::kMaxFaultKind
 inline constexpr const char* kFaultNames[] = {
     "frame_missing", "frame_gap",        "stalled",          "device_lost",    "corrupt_file",
     "missing_file",  "frozen_timestamp", "time_not_increasing", "zero_depth", "depth_out_of_range",
-    "skeleton_missing", "skeleton_invalid", "record_failed", "event_lost",     "evidence_rejected"};
+    "skeleton_missing", "skeleton_invalid", "record_failed", "event_lost",     "evidence_rejected",
+    "perception"};
 static_assert(sizeof kFaultNames / sizeof kFaultNames[0] == static_cast<std::size_t>(Fault::kCount));
 
 }  // namespace taskrec::loop

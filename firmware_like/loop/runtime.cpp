@@ -1,5 +1,6 @@
 #include "firmware_like/loop/runtime.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -29,12 +30,23 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
     error = "loop: the HAL needs a clock, a performance counter and an event sink";
     return false;
   }
+  model_ = model ? &model->model : nullptr;
+  // Perception only where its stages are in the table: a table without them needs no model files.
+  const bool wants_perception = config.stage("gestures") || config.stage("objects") || config.stage("track") ||
+                                config.stage("task");
+  if (wants_perception && !init_perception(model, error)) return false;
+  const bool real = gestures_ && hal_.skeleton && model;
   // The stage table: the configuration's rows, in its order, bound to the stages the loop has.
-  static constexpr std::size_t kKnown = 6;
+  static constexpr std::size_t kKnown = 11;
   const std::array<std::pair<const char*, StageFn>, kKnown> known = {{
       {"grab", &Runtime::stage_grab},
+      {"grab_person", &Runtime::stage_grab_person},
       {"check", &Runtime::stage_check},
       {"skeleton", &Runtime::stage_skeleton},
+      {"gestures", &Runtime::stage_gestures},
+      {"objects", &Runtime::stage_objects},
+      {"track", &Runtime::stage_track},
+      {"task", &Runtime::stage_task},
       {"oracle_perception", &Runtime::stage_oracle},
       {"record", &Runtime::stage_record},
       {"frame_event", &Runtime::stage_frame_event},
@@ -66,8 +78,14 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
     st.report.timing.allocate(s.budget_us);
     bool enabled = true;
     if (fn == &Runtime::stage_grab) enabled = hal_.camera != nullptr;
+    if (fn == &Runtime::stage_grab_person) enabled = hal_.person_camera != nullptr;
     if (fn == &Runtime::stage_skeleton) enabled = hal_.skeleton != nullptr;
-    if (fn == &Runtime::stage_oracle) enabled = hal_.truth != nullptr && model != nullptr;
+    // Real perception, when the loop has it, feeds the DBN; the oracle only stands in without it.
+    if (fn == &Runtime::stage_oracle) enabled = hal_.truth != nullptr && model != nullptr && !real;
+    if (fn == &Runtime::stage_gestures) enabled = gestures_ && hal_.skeleton;
+    if (fn == &Runtime::stage_objects) enabled = object_recognizer_ && hal_.camera;
+    if (fn == &Runtime::stage_track) enabled = tracker_ && hal_.camera && hal_.skeleton;
+    if (fn == &Runtime::stage_task) enabled = real;
     if (fn == &Runtime::stage_record) enabled = hal_.recorder != nullptr;
     if (fn == &Runtime::stage_frame_event) enabled = config.frame_event_every > 0;
     st.report.enabled = enabled;
@@ -82,16 +100,33 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
   cycle_timing_.allocate(static_cast<std::uint32_t>(config.frame_period_us));
   buffers_.allocate();
   frame_ = buffers_.view();
+  person_transform_ = hal_.person_camera != nullptr && config.person_camera.present;
+  if (person_transform_) {
+    person_buffers_.allocate();
+    person_frame_ = person_buffers_.view();
+    // Both poses in the kitchen frame: p_world = A_p^T p_person + c_p, p_table = A_t (p_world - c_t).
+    hal::sim::Vec3 tx, ty, tz, px, py, pz;
+    hal::sim::camera_axes(config.sim.camera_yaw_rad, config.sim.camera_pitch_rad, tx, ty, tz);
+    hal::sim::camera_axes(config.person_camera.yaw_rad, config.person_camera.pitch_rad, px, py, pz);
+    const hal::sim::Vec3 ta[3] = {tx, ty, tz}, pa[3] = {px, py, pz};
+    const hal::sim::Vec3 d = config.person_camera.position - config.sim.camera;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        const hal::sim::Vec3 pj = pa[j];
+        person_r_[3 * i + j] = hal::sim::dot(ta[i], pj);
+      }
+      person_t_[i] = hal::sim::dot(ta[i], d);
+    }
+  }
   line_.assign(capacity::kMaxEventBytes, 0);
   w_ = std::make_unique<events::JsonWriter>(line_.data(), line_.size());
 
-  model_ = model ? &model->model : nullptr;
-  if (model && hal_.truth) {
+  if (model && (hal_.truth || real)) {
     recognizer_ = std::make_unique<dbn::TaskRecognizer>(model->model, model->recognition);
     dbn_.active = true;
     // Scene objects and gestures -> the model's labels; a name the model lacks maps to -1 (its evidence is
     // then `unknown`, reported as such).
-    object_map_.assign(hal_.truth->object_count(), -1);
+    object_map_.assign(hal_.truth ? hal_.truth->object_count() : 0, -1);
     for (std::size_t k = 0; k < object_map_.size(); ++k) {
       object_map_[k] = io::find_name(model->model.object_names, hal_.truth->object_name(k));
     }
@@ -238,6 +273,20 @@ void Runtime::stage_grab() {
   }
 }
 
+void Runtime::stage_grab_person() {
+  person_ok_ = false;
+  const hal::HalStatus s = hal_.person_camera->grab(person_frame_);
+  switch (s) {
+    case hal::HalStatus::kOk: person_ok_ = true; return;
+    case hal::HalStatus::kEndOfStream: return;  // the table camera's stream ends the run
+    case hal::HalStatus::kNoFrame: fault(Fault::kFrameMissing, to_string(s), hal_.person_camera->last_error()); return;
+    case hal::HalStatus::kCorrupt: fault(Fault::kCorruptFile, to_string(s), hal_.person_camera->last_error()); return;
+    case hal::HalStatus::kMissingFile: fault(Fault::kMissingFile, to_string(s), hal_.person_camera->last_error()); return;
+    case hal::HalStatus::kDeviceLost:
+    case hal::HalStatus::kInvalidArgument: fault(Fault::kDeviceLost, to_string(s), hal_.person_camera->last_error()); return;
+  }
+}
+
 void Runtime::stage_check() {
   if (!frame_ok_) return;
   const hal::RgbdFrame& f = frame_;
@@ -307,6 +356,14 @@ void Runtime::stage_skeleton() {
       return;
     }
   }
+  if (person_transform_) {
+    for (auto& q : skeleton_.joints) {
+      const float p[3] = {q.x, q.y, q.z};
+      q.x = person_r_[0] * p[0] + person_r_[1] * p[1] + person_r_[2] * p[2] + person_t_[0];
+      q.y = person_r_[3] * p[0] + person_r_[4] * p[1] + person_r_[5] * p[2] + person_t_[1];
+      q.z = person_r_[6] * p[0] + person_r_[7] * p[1] + person_r_[8] * p[2] + person_t_[2];
+    }
+  }
   skeleton_ok_ = true;
 }
 
@@ -338,7 +395,12 @@ void Runtime::stage_oracle() {
   else w_->null();
   emit();
 
-  const dbn::StepReport r = recognizer_->observe(evidence_);
+  step_dbn(evidence_);
+}
+
+void Runtime::step_dbn(const dbn::Evidence& evidence) {
+  last_report_ = recognizer_->observe(evidence);
+  const dbn::StepReport& r = last_report_;
   if (r.status != Status::kOk) {
     std::snprintf(message_, sizeof message_, "frame %llu: the task DBN refused the observation: %s",
                   static_cast<unsigned long long>(frame_.number), to_string(r.status));
@@ -428,7 +490,7 @@ void Runtime::finish(double wall_s) {
   w_->key("hal");
   w_->string(options_.hal_name);
   w_->key("perception");
-  w_->string(dbn_.active ? "oracle" : "none");
+  w_->string(perception());
   w_->key("cycles");
   w_->integer(static_cast<long long>(cycle_));
   w_->key("frames");
@@ -508,6 +570,34 @@ void Runtime::finish(double wall_s) {
     else w_->null();
     w_->key("first_slice");
     w_->integer(static_cast<long long>(dbn_.first_slice));
+    w_->end_object();
+  }
+  if (gestures_ || object_recognizer_) {
+    w_->key("observations");
+    w_->begin_object();
+    w_->key("observations");
+    w_->integer(static_cast<long long>(obs_.observations));
+    w_->key("scored");
+    w_->integer(static_cast<long long>(obs_.scored));
+    w_->key("correct");
+    w_->integer(static_cast<long long>(obs_.correct));
+    w_->key("action_correct");
+    w_->integer(static_cast<long long>(obs_.action_correct));
+    w_->key("object_correct");
+    w_->integer(static_cast<long long>(obs_.object_correct));
+    w_->key("true_subtasks");
+    w_->integer(static_cast<long long>(obs_.true_subtasks));
+    w_->key("accuracy");
+    // Right observations over the subtasks really performed: a missed or extra one counts against it.
+    const std::size_t denominator = std::max(obs_.true_subtasks, obs_.scored);
+    if (denominator > 0) w_->number(std::round(static_cast<double>(obs_.correct) / static_cast<double>(denominator) * 10000) / 10000);
+    else w_->null();
+    w_->key("gestures");
+    w_->integer(static_cast<long long>(obs_.gestures));
+    w_->key("segmentations");
+    w_->integer(static_cast<long long>(obs_.segmentations));
+    w_->key("corrections");
+    w_->integer(static_cast<long long>(obs_.corrections));
     w_->end_object();
   }
   w_->key("events");

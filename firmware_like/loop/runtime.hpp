@@ -10,6 +10,10 @@
 #include <vector>
 
 #include "algo/dbn/recognizer.hpp"
+#include "algo/objects/recognizer.hpp"
+#include "algo/objects/segmenter.hpp"
+#include "algo/objects/tracker.hpp"
+#include "firmware_like/actions/gesture_stage.hpp"
 #include "firmware_like/events/json_writer.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
@@ -33,6 +37,9 @@ struct HalSet {
   const hal::PerfCounter* perf = nullptr;
   hal::EventSink* sink = nullptr;
   hal::RecordingWriter* recorder = nullptr;  // --record
+  // The person camera (config `person_camera:`): grabbed by `grab_person`; the skeleton source is then in
+  // its frame, and the loop brings the joints into the table camera's frame.
+  hal::RgbdCamera* person_camera = nullptr;
 };
 
 struct RuntimeOptions {
@@ -65,6 +72,20 @@ struct TrackedObject {
   float p = 0;
 };
 
+// The observations the perception stages gave the task DBN, scored against the simulator's ground truth
+// (when the HAL has one): an observation is right when its most probable action and object are the true
+// subtask's at the middle frame of the gesture.
+struct ObservationSummary {
+  std::size_t observations = 0;   // (action, object) observations formed from spotted gestures
+  std::size_t scored = 0;         // of them, with a ground truth to compare with
+  std::size_t correct = 0;
+  std::size_t action_correct = 0, object_correct = 0;
+  std::size_t true_subtasks = 0;  // subtask gestures the person really performed (ground truth)
+  std::size_t gestures = 0;       // spotted gesture events (every gesture, control ones included)
+  std::size_t segmentations = 0;  // runs of segmentation and recognition (first cycle, point gestures)
+  std::size_t corrections = 0;    // object labels the DBN's correction changed
+};
+
 struct DbnSummary {
   bool active = false;
   std::size_t slices = 0;
@@ -77,6 +98,7 @@ struct DbnSummary {
 
 class Runtime {
  public:
+  static constexpr std::size_t kHandRing = 256;  // frames of right-hand positions: longer than a gesture
   Runtime();
   ~Runtime();
   Runtime(const Runtime&) = delete;
@@ -111,11 +133,16 @@ class Runtime {
   bool frame_ok() const { return frame_ok_; }
   const hal::Skeleton& skeleton() const { return skeleton_; }
   bool skeleton_ok() const { return skeleton_ok_; }
+  const hal::RgbdFrame& person_frame() const { return person_frame_; }
+  bool person_frame_ok() const { return person_ok_; }
   const dbn::TaskRecognizer* recognizer() const { return recognizer_.get(); }
   const io::RuntimeConfig& config() const { return config_; }
   std::size_t scene_count() const { return scene_count_; }
   const SceneObject& scene_object(std::size_t k) const { return scene_[k]; }
   const TrackedObject& tracked() const { return tracked_; }
+  const ObservationSummary& observations() const { return obs_; }
+  // "real" when the gesture and object stages feed the DBN, "oracle" for oracle_perception, "none".
+  const char* perception() const;
 
  private:
   using StageFn = void (Runtime::*)();
@@ -124,10 +151,24 @@ class Runtime {
     StageFn fn = nullptr;
   };
   void stage_grab();
+  void stage_grab_person();
   void stage_check();
   void stage_skeleton();
   void stage_oracle();
+  void stage_gestures();
+  void stage_objects();
+  void stage_track();
+  void stage_task();
   void stage_record();
+  bool init_perception(const io::ModelConfig* model, std::string& error);
+  void on_gesture(const actions::GestureEvent& e);
+  void start_tracking(std::size_t scene_index, const float* shift);
+  long reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t& at) const;
+  void stop_tracking();
+  std::size_t gather_track_points();
+  void emit_objects_event();
+  void emit_tracked_event(const objects::TrackEstimate& e);
+  void step_dbn(const dbn::Evidence& evidence);
   void stage_frame_event();
 
   void fault(Fault kind, const char* status, const char* message);
@@ -145,6 +186,11 @@ class Runtime {
 
   hal::FrameBuffers buffers_;
   hal::RgbdFrame frame_;
+  hal::FrameBuffers person_buffers_;
+  hal::RgbdFrame person_frame_;
+  bool person_ok_ = false;
+  bool person_transform_ = false;
+  float person_r_[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, person_t_[3] = {0, 0, 0};  // p_table = R p_person + t
   hal::Skeleton skeleton_;
   hal::GroundTruth truth_;
   bool frame_ok_ = false, skeleton_ok_ = false, truth_ok_ = false;
@@ -171,9 +217,49 @@ class Runtime {
   std::array<long, hal::kGestures> action_map_{};
   int last_action_ = -1, last_object_ = -1;
   DbnSummary dbn_;
+  dbn::StepReport last_report_{};
   std::array<SceneObject, capacity::kMaxClusters> scene_{};
   std::size_t scene_count_ = 0;
   TrackedObject tracked_;
+
+  // Real perception (issues 4-6): gestures -> actions, segmentation + SVM -> objects, the tracker.
+  using ObjectRow = std::array<double, capacity::kMaxObjects>;  // probabilities over the model's objects
+  std::unique_ptr<runtime::GestureStage> gestures_;
+  std::vector<long> gesture_action_;       // gesture model -> model action, -1 for control gestures
+  int point_gesture_ = -1;                 // the recognition signal
+  std::unique_ptr<objects::Segmenter> segmenter_;
+  std::unique_ptr<objects::ObjectRecognizer> object_recognizer_;
+  std::unique_ptr<objects::Tracker> tracker_;
+  std::vector<long> svm_to_model_;         // SVM class -> model object
+  std::vector<float> points_;              // the frame's organised cloud, 3 per pixel
+  std::vector<float> track_points_;        // the tracker's window of the frame
+  std::array<ObjectRow, capacity::kMaxClusters> scene_p_{};
+  // Each scene object's shape, relative to its centre, for starting the tracker on it later.
+  std::vector<float> templates_;           // kMaxClusters x kMaxTemplatePoints x 3
+  std::array<std::size_t, capacity::kMaxClusters> template_count_{};
+  ObjectRow tracked_p_{};
+  long tracked_scene_ = -1;                // the scene object being carried, -1 none (or unknown)
+  long released_scene_ = -1;               // just put down: not taken again before the hand leaves it
+  std::uint32_t lost_frames_ = 0;
+  bool segment_requested_ = true;          // the first cycle, then each point gesture
+  bool hand_ok_ = false;
+  float hand_[3] = {0, 0, 0};
+  bool has_pending_ = false;
+  actions::GestureEvent pending_{};
+  // The simulator's truth of recent frames, to score observations at the middle of their gesture.
+  struct TruthRow {
+    std::uint64_t frame = ~0ull;
+    int gesture = -1, object = -1;
+  };
+  std::vector<TruthRow> truth_ring_;
+  struct HandRow {
+    std::uint64_t frame = ~0ull;
+    bool ok = false;
+    float p[3] = {0, 0, 0};
+  };
+  std::vector<HandRow> hand_ring_;
+  int last_true_action_ = -1, last_true_object_ = -1;
+  ObservationSummary obs_;
 
   std::array<std::uint64_t, static_cast<std::size_t>(Fault::kCount)> faults_{};
   std::vector<char> line_;

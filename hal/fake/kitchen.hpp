@@ -2,6 +2,7 @@
 // The simulated kitchen: the paper's ten objects with the sizes and colours of the real things, the table,
 // the person's body dimensions and the camera pose. A scenario (scenario.hpp) says what the person does.
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 #include "algo/capacity.hpp"
@@ -32,7 +33,17 @@ struct KitchenLayout {
   float person_y = 1.72f;                          // the person stands behind the table, facing the camera
   Vec3 camera{0.0f, 0.0f, 1.45f};                  // the Kinect, on a tripod in front of the table
   float camera_pitch_rad = 0.30f;                  // about 17 degrees down: the table and the whole person
+  float camera_yaw_rad = 0.0f;                     // about z from +y (0: looking along +y, at the person)
 };
+
+// The camera's axes in the world for a yaw about z and a pitch down: x right, y down, z forward (the colour
+// camera's frame). p_camera = (dot(p - camera, x), dot(p - camera, y), dot(p - camera, z)).
+inline void camera_axes(float yaw, float pitch, Vec3& x, Vec3& y, Vec3& z) {
+  const float c = std::cos(pitch), s = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
+  x = {cy, -sy, 0};
+  z = {sy * c, cy * c, -s};
+  y = cross(z, x);
+}
 
 // The person: capsules and spheres, sizes of an adult of 1.75 m.
 struct BodySpec {

@@ -42,10 +42,7 @@ void Renderer::init(const KinectModel& model, const KitchenLayout& layout, const
   layout_ = layout;
   body_ = body;
   scenario_ = &scenario;
-  const float c = std::cos(layout.camera_pitch_rad), s = std::sin(layout.camera_pitch_rad);
-  cx_ = {1, 0, 0};
-  cz_ = {0, c, -s};
-  cy_ = {0, -s, -c};
+  camera_axes(layout.camera_yaw_rad, layout.camera_pitch_rad, cx_, cy_, cz_);
   light_ = normalized(Vec3{0.3f, -1.0f, 1.4f});
   ray_.resize(kPixels);
   inv_ray_length_.resize(kPixels);

@@ -46,6 +46,17 @@ inline io::RuntimeConfig default_config() {
   return c;
 }
 
+// The default configuration without the perception stages: the DBN is fed the simulator's truth by
+// oracle_perception. For the tests of the loop's mechanics (timing, faults, replay), which must not depend
+// on how well gestures and objects are recognised.
+inline io::RuntimeConfig oracle_config() {
+  io::RuntimeConfig c = default_config();
+  std::erase_if(c.stages, [](const io::StageSetting& s) {
+    return s.name == "gestures" || s.name == "objects" || s.name == "track" || s.name == "task";
+  });
+  return c;
+}
+
 inline hal::sim::Scenario scenario_text(const std::string& text) {
   hal::sim::Scenario s;
   std::string error;

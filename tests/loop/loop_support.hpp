@@ -43,8 +43,7 @@ inline void collect(const loop::Runtime& rt, const hal::MemoryEventSink& sink, L
 }
 
 inline LoopRun run_sim(const hal::sim::Scenario& scenario, const std::string& record_dir = "",
-                       std::size_t (*allocations)() = nullptr) {
-  const auto config = default_config();
+                       std::size_t (*allocations)() = nullptr, const io::RuntimeConfig& config = oracle_config()) {
   hal::VirtualClock clock;
   hal::MonotonicPerfCounter perf;
   hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us);
@@ -73,8 +72,8 @@ inline LoopRun run_sim(const hal::sim::Scenario& scenario, const std::string& re
   return out;
 }
 
-inline LoopRun run_replay(const std::string& dir, std::size_t (*allocations)() = nullptr) {
-  const auto config = default_config();
+inline LoopRun run_replay(const std::string& dir, std::size_t (*allocations)() = nullptr,
+                          const io::RuntimeConfig& config = oracle_config()) {
   hal::VirtualClock clock;
   hal::MonotonicPerfCounter perf;
   hal::ReplayRecording replay(dir, config.kinect, &clock);
@@ -139,7 +138,7 @@ struct CameraRun {
     loop::RuntimeOptions ro;
     ro.max_cycles = cycles;
     std::string error;
-    REQUIRE_MESSAGE(rt.init(default_config(), nullptr, set, ro, error), error);
+    REQUIRE_MESSAGE(rt.init(oracle_config(), nullptr, set, ro, error), error);
     rt.start();
     rt.run();
     rt.finish(0.0);

@@ -66,14 +66,16 @@ TEST_CASE("taskrec: a simulated run writes its events, the last being stats, and
   REQUIRE_MESSAGE(run({"--scenario", dir / "s.yaml", "--fast", "--events", dir / "e.jsonl", "--record", dir / "rec"},
                       out, err) == 0,
                   err);
-  CHECK(out.find("ORACLE perception") != std::string::npos);
+  CHECK(out.find("task (recognised gestures and objects)") != std::string::npos);
+  CHECK(out.find("observations: ") != std::string::npos);
   CHECK(out.find("frames 110 of 111 cycles, 0 faults") != std::string::npos);
   const std::string events = testing::read_text(dir / "e.jsonl");
   testing::check_seq(events);
   const auto last = testing::lines(events).back();
   for (const char* key : {"\"type\":\"stats\"", "\"frames\":110", "\"faults\":0", "\"overruns\":",
                           "\"allocations_after_start\":null", "\"cycle_us\":{\"p50\":", "\"p99\":", "\"max\":",
-                          "\"stages\":{\"grab\":", "\"wall_s\":", "\"perception\":\"oracle\""}) {
+                          "\"stages\":{\"grab\":", "\"wall_s\":", "\"perception\":\"real\"",
+                          "\"observations\":{\"observations\":"}) {
     CHECK_MESSAGE(last.find(key) != std::string::npos, key);
   }
   // The recording replays through the binary with the same events.

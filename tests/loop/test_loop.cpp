@@ -121,7 +121,7 @@ struct ScriptedPerf final : hal::PerfCounter {
 }  // namespace
 
 TEST_CASE("a forced overrun is counted exactly once, against the stage that overran") {
-  const auto config = testing::default_config();
+  const auto config = testing::oracle_config();
   const auto scenario = testing::short_scenario();
   hal::VirtualClock clock;
   hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us);
@@ -156,7 +156,7 @@ TEST_CASE("a forced overrun is counted exactly once, against the stage that over
 }
 
 TEST_CASE("the stage table comes from the config: dividers, unknown stages refused with file and line") {
-  auto config = testing::default_config();
+  auto config = testing::oracle_config();
   config.stages[2].divider = 3;  // skeleton every third cycle
   const auto scenario = testing::short_scenario();
   hal::VirtualClock clock;
@@ -189,6 +189,6 @@ TEST_CASE("the stage table comes from the config: dividers, unknown stages refus
   loop::Runtime rt;
   CHECK_FALSE(rt.init(config, &testing::kitchen_model(), set, ro, error));
   CHECK(error.find("runtime.yaml:") != std::string::npos);
-  CHECK(error.find(": unknown stage `segment_objects` (the loop has: grab, check, skeleton, oracle_perception, "
-                   "record, frame_event)") != std::string::npos);
+  CHECK(error.find(": unknown stage `segment_objects` (the loop has: grab, grab_person, check, skeleton, gestures, "
+                   "objects, track, task, oracle_perception, record, frame_event)") != std::string::npos);
 }

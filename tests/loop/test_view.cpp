@@ -63,16 +63,15 @@ TEST_CASE("live view: the colour panel is the frame the loop saw and no reading 
 
 TEST_CASE("taskrec --out and --snapshot: events, three plots and a snapshot every N frames") {
   testing::TempDir dir("view-run");
-  std::ofstream(dir / "s.yaml") << "name: s\nseed: 3\nscript: [start 10, point 10, take cup 20, release cup 20, "
-                                   "point 10, take tea_box 20, release tea_box 20]\n";
   std::ostringstream o, e;
-  const int rc = app::run_taskrec({"--scenario", dir / "s.yaml", "--fast", "--out", dir / "out", "--snapshot",
-                                   dir / "snap", "--snapshot-every", "50"},
+  // The README's main command with a snapshot every 250 frames: frames 0, 250 and 500 of 646.
+  const int rc = app::run_taskrec({"--fast", "--out", dir / "out", "--snapshot", dir / "snap", "--snapshot-every",
+                                   "250"},
                                   o, e, nullptr);
   REQUIRE_MESSAGE(rc == 0, e.str());
   const std::string out = o.str();
-  CHECK(out.find("view: 3 snapshots") != std::string::npos);  // frames 0, 50 and 100 of 110
-  for (const char* name : {"view_000000.png", "view_000050.png", "view_000100.png"}) {
+  CHECK(out.find("view: 3 snapshots") != std::string::npos);
+  for (const char* name : {"view_000000.png", "view_000250.png", "view_000500.png"}) {
     CHECK_FALSE(cv::imread((std::filesystem::path(dir / "snap") / name).string()).empty());
   }
   CHECK(std::filesystem::exists(std::filesystem::path(dir / "out") / "events.jsonl"));

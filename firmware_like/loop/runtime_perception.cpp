@@ -1,0 +1,531 @@
+// The perception stages of the loop (issue 6, the paper's Fig. 1): gestures (the HMMs and the spotter on
+// the skeleton), objects (segmentation and the SVM, on the first cycle and on each point gesture), track
+// (the particle filter on the object in the right hand) and task (the (action, object) observation of a
+// spotted gesture -> the task DBN -> the corrected object label fed back to the tracked object). Nothing
+// here allocates after init(); faults are counted and reported as events.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+#include "algo/objects/depth_to_points.hpp"
+#include "firmware_like/events/step_event.hpp"
+#include "firmware_like/io/gesture_config.hpp"
+#include "tools/perception/objects_model_io.hpp"
+#include "firmware_like/loop/runtime.hpp"
+
+namespace taskrec::loop {
+
+namespace {
+
+constexpr std::size_t kTruthRing = 512;
+constexpr std::size_t kHandRing = Runtime::kHandRing;  // frames of truth kept: longer than any gesture's report delay
+
+float distance(const float* a, const float* b) {
+  const float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+long argmax(const double* v, std::size_t n, double& best) {
+  long k = -1;
+  best = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (v[i] > best) {
+      best = v[i];
+      k = static_cast<long>(i);
+    }
+  }
+  return k;
+}
+
+double rounded(double v) { return std::round(v * 10000.0) / 10000.0; }
+
+}  // namespace
+
+const char* Runtime::perception() const {
+  if (gestures_ && recognizer_ && hal_.skeleton) return "real";
+  return dbn_.active ? "oracle" : "none";
+}
+
+bool Runtime::init_perception(const io::ModelConfig* model, std::string& error) {
+  const io::PerceptionSettings& ps = config_.perception;
+  if (!ps.gestures.empty()) {
+    io::GestureConfig gc;
+    if (!io::load_gesture_config(ps.gestures, gc, error)) return false;
+    gestures_ = std::make_unique<runtime::GestureStage>();
+    if (gestures_->init(gc) != Status::kOk) {
+      error = ps.gestures + ": the gesture models do not fit the recogniser (capacity or dimensions)";
+      return false;
+    }
+    gesture_action_.assign(gc.names.size(), -1);
+    for (std::size_t g = 0; g < gc.names.size(); ++g) {
+      if (model) gesture_action_[g] = io::find_name(model->model.action_names, gc.names[g]);
+      if (gc.names[g] == "point") point_gesture_ = static_cast<int>(g);
+    }
+  }
+  if (!ps.objects.empty()) {
+    auto om = std::make_unique<objects::ObjectModel>();
+    if (!tools::load_objects_model(ps.objects, *om, error)) return false;
+    object_recognizer_ = std::make_unique<objects::ObjectRecognizer>();
+    if (object_recognizer_->configure(*om) != Status::kOk) {
+      error = ps.objects + ": the object model does not fit the recogniser (capacity or dimensions)";
+      return false;
+    }
+    svm_to_model_.assign(om->classes, -1);
+    for (std::size_t c = 0; c < om->classes; ++c) {
+      if (model) svm_to_model_[c] = io::find_name(model->model.object_names, om->names[c]);
+    }
+    objects::SegmenterConfig sc;
+    sc.voxel_m = ps.voxel_m;
+    sc.plane_distance_m = ps.plane_distance_m;
+    sc.tolerance_m = ps.tolerance_m;
+    sc.min_cluster_points = ps.min_cluster_points;
+    sc.crop_max[2] = ps.max_depth_m;
+    sc.max_height_m = 0.6f;  // taller than the tallest kitchen object (the 27 cm boiler), lower than a person
+    if (objects::Segmenter::validate(sc) != Status::kOk) {
+      error = config_.path + ": perception: the segmentation settings are out of range (voxel, tolerance)";
+      return false;
+    }
+    segmenter_ = std::make_unique<objects::Segmenter>(sc);
+    objects::TrackerConfig tc;
+    tc.particles = ps.particles;
+    tc.voxel_m = std::clamp(ps.voxel_m, 0.005f, 0.02f);
+    if (objects::Tracker::validate(tc) != Status::kOk) {
+      error = config_.path + ": perception: `particles` must be at most " + std::to_string(capacity::kMaxParticles);
+      return false;
+    }
+    tracker_ = std::make_unique<objects::Tracker>(tc);
+    points_.assign(3 * hal::kPixels, std::numeric_limits<float>::quiet_NaN());
+    track_points_.assign(3 * hal::kPixels, 0.0f);
+    templates_.assign(capacity::kMaxClusters * capacity::kMaxTemplatePoints * 3, 0.0f);
+  }
+  truth_ring_.assign(kTruthRing, TruthRow{});
+  hand_ring_.assign(kHandRing, HandRow{});
+  return true;
+}
+
+// --- gestures: the skeleton through the HMMs and the spotter ---------------------------------------------
+
+void Runtime::stage_gestures() {
+  if (!frame_ok_) return;
+  if (hal_.truth && !truth_ok_) truth_ok_ = hal_.truth->truth(frame_.number, truth_) == hal::HalStatus::kOk;
+  if (truth_ok_) {
+    TruthRow& row = truth_ring_[frame_.number % kTruthRing];
+    row.frame = frame_.number;
+    row.gesture = static_cast<int>(truth_.gesture);
+    row.object = truth_.gesture_object;
+    if (truth_.subtask_action >= 0 &&
+        (truth_.subtask_action != last_true_action_ || truth_.subtask_object != last_true_object_)) {
+      last_true_action_ = truth_.subtask_action;
+      last_true_object_ = truth_.subtask_object;
+      ++obs_.true_subtasks;
+    }
+  }
+  hal::Skeleton sk = skeleton_;
+  if (!skeleton_ok_) {
+    sk.tracked = false;  // a missing skeleton is a missing frame for the HMMs, never an invented one
+    sk.frame = frame_.number;
+  }
+  const auto& rh = sk[hal::Joint::kRightHand];
+  hand_ok_ = skeleton_ok_ && sk.tracked && rh.confidence > 0;
+  if (hand_ok_) {
+    hand_[0] = rh.x;
+    hand_[1] = rh.y;
+    hand_[2] = rh.z;
+  }
+  HandRow& h = hand_ring_[frame_.number % kHandRing];
+  h.frame = frame_.number;
+  h.ok = hand_ok_;
+  std::copy(hand_, hand_ + 3, h.p);
+  const actions::GestureFrame& g = gestures_->push(sk);
+  if (g.has_event) on_gesture(g.event);
+}
+
+void Runtime::on_gesture(const actions::GestureEvent& e) {
+  ++obs_.gestures;
+  begin_frame_event("action");
+  w_->key("gesture");
+  w_->string(gestures_->name(e.gesture));
+  w_->key("start_frame");
+  w_->integer(static_cast<long long>(e.start_frame));
+  w_->key("end_frame");
+  w_->integer(static_cast<long long>(e.end_frame));
+  w_->key("confidence");
+  w_->number(rounded(e.confidence));
+  w_->key("nbest");
+  w_->begin_array();
+  for (std::size_t k = 0; k < e.count && k < 4; ++k) {
+    w_->begin_object();
+    w_->key("gesture");
+    w_->string(gestures_->name(e.nbest[k].gesture));
+    w_->key("p");
+    w_->number(rounded(e.nbest[k].p));
+    w_->end_object();
+  }
+  w_->end_array();
+  emit();
+  if (e.gesture == point_gesture_) segment_requested_ = true;
+  const long action = e.gesture >= 0 && static_cast<std::size_t>(e.gesture) < gesture_action_.size()
+                          ? gesture_action_[static_cast<std::size_t>(e.gesture)]
+                          : -1;
+  if (action >= 0 && recognizer_) {
+    pending_ = e;
+    has_pending_ = true;
+  }
+}
+
+// --- objects: segmentation and recognition, on the first cycle and on each point gesture ----------------
+
+void Runtime::stage_objects() {
+  if (!frame_ok_ || !segment_requested_) return;
+  segment_requested_ = false;
+  ++obs_.segmentations;
+  const hal::Intrinsics& k = config_.kinect.rgb;
+  const objects::Intrinsics in{static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx),
+                               static_cast<float>(k.cy)};
+  objects::depth_to_points(frame_.depth_mm, hal::kWidth, hal::kHeight, in, 0.001f, points_.data());
+  objects::Segmenter& seg = *segmenter_;
+  Status s = seg.voxelize(points_.data(), hal::kPixels);
+  if (s == Status::kOk || s == Status::kCapacityExceeded) s = seg.track_plane();
+  if (s == Status::kOk || s == Status::kCapacityExceeded) s = seg.cluster();
+  if (s != Status::kOk) {
+    std::snprintf(message_, sizeof message_, "frame %llu: segmentation: %s (points or voxels dropped, counted)",
+                  static_cast<unsigned long long>(frame_.number), to_string(s));
+    fault(Fault::kPerception, to_string(s), message_);
+  }
+  object_recognizer_->gather(points_.data(), frame_.has_rgb ? frame_.rgb : nullptr, hal::kPixels, seg);
+  // The clusters that are the person (an arm reaching over the table joins the body, a hand resting on the
+  // table is a cluster of its own) hold a joint: they are not objects.
+  const auto holds_body = [&](const objects::Cluster& c) {
+    if (!skeleton_ok_ || !skeleton_.tracked) return false;
+    for (hal::Joint j : {hal::Joint::kTorso, hal::Joint::kRightElbow, hal::Joint::kLeftElbow, hal::Joint::kRightHand,
+                         hal::Joint::kLeftHand}) {
+      const auto& q = skeleton_[j];
+      if (q.confidence <= 0) continue;
+      const float p[3] = {q.x, q.y, q.z};
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) inside = inside && p[a] > c.min[a] - 0.05f && p[a] < c.max[a] + 0.05f;
+      if (inside) return true;
+    }
+    return false;
+  };
+  if (tracked_.active) tracked_scene_ = -1;  // the scene is renumbered; the carried object keeps its own row
+  released_scene_ = -1;
+  scene_count_ = 0;
+  const dbn::TaskModel* m = model_;
+  const std::size_t n_objects = m ? m->objects() : 0;
+  std::array<float, objects::kDescriptorLength> descriptor{};
+  std::array<objects::ClassProbability, capacity::kMaxObjectClasses> best{};
+  for (std::size_t c = 0; c < seg.cluster_count(); ++c) {
+    const objects::Cluster& cl = seg.cluster_at(c);
+    if (holds_body(cl)) continue;
+    if (object_recognizer_->describe(c, descriptor.data()) != Status::kOk) continue;
+    if (object_recognizer_->classify(descriptor.data(), best.data(), 1) != Status::kOk) continue;
+    const std::size_t n = scene_count_++;
+    SceneObject& o = scene_[n];
+    object_recognizer_->centre(c, best[0].label, o.centroid);
+    std::copy(cl.min, cl.min + 3, o.min);
+    std::copy(cl.max, cl.max + 3, o.max);
+    o.points = cl.points;
+    ObjectRow& row = scene_p_[n];
+    row.fill(0.0);
+    const float* prob = object_recognizer_->probabilities();
+    for (std::size_t j = 0; j < svm_to_model_.size(); ++j) {
+      if (svm_to_model_[j] >= 0 && static_cast<std::size_t>(svm_to_model_[j]) < n_objects) {
+        row[static_cast<std::size_t>(svm_to_model_[j])] += prob[j];
+      }
+    }
+    double p = 0;
+    o.label = argmax(row.data(), n_objects, p);
+    o.p = static_cast<float>(p);
+    // The shape relative to the centre, thinned evenly to the template's capacity.
+    const float* pts = object_recognizer_->cluster_points(c);
+    const std::size_t count = object_recognizer_->cluster_size(c);
+    const std::size_t keep = std::min(count, capacity::kMaxTemplatePoints);
+    float* t = &templates_[n * capacity::kMaxTemplatePoints * 3];
+    for (std::size_t i = 0; i < keep; ++i) {
+      const std::size_t src = i * count / keep;
+      for (int a = 0; a < 3; ++a) t[3 * i + static_cast<std::size_t>(a)] = pts[3 * src + static_cast<std::size_t>(a)] - o.centroid[a];
+    }
+    template_count_[n] = keep;
+  }
+  emit_objects_event();
+}
+
+void Runtime::emit_objects_event() {
+  begin_frame_event("objects");
+  w_->key("plane");
+  const objects::Plane& pl = segmenter_->plane();
+  if (pl.found) {
+    w_->begin_array();
+    for (float v : {pl.a, pl.b, pl.c, pl.d}) w_->number(rounded(v));
+    w_->end_array();
+  } else {
+    w_->null();
+  }
+  w_->key("clusters");
+  w_->integer(static_cast<long long>(segmenter_->cluster_count()));
+  w_->key("objects");
+  w_->begin_array();
+  for (std::size_t n = 0; n < scene_count_; ++n) {
+    const SceneObject& o = scene_[n];
+    w_->begin_object();
+    w_->key("label");
+    if (o.label >= 0 && model_) w_->string(model_->object_names[static_cast<std::size_t>(o.label)]);
+    else w_->null();
+    w_->key("p");
+    w_->number(rounded(o.p));
+    w_->key("points");
+    w_->integer(o.points);
+    w_->key("centre");
+    w_->begin_array();
+    for (float v : o.centroid) w_->number(std::round(v * 1000.0) / 1000.0);
+    w_->end_array();
+    w_->end_object();
+  }
+  w_->end_array();
+  emit();
+}
+
+// --- track: the object in the right hand ------------------------------------------------------------------
+
+void Runtime::start_tracking(std::size_t n, const float* shift) {
+  const float* t = &templates_[n * capacity::kMaxTemplatePoints * 3];
+  const std::size_t count = template_count_[n];
+  float centre[3];
+  for (std::size_t a = 0; a < 3; ++a) centre[a] = scene_[n].centroid[a] + shift[a];
+  float* abs = track_points_.data();
+  for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t a = 0; a < 3; ++a) abs[3 * i + a] = t[3 * i + a] + centre[a];
+  }
+  if (tracker_->init(centre, abs, count, hand_ok_ ? hand_ : nullptr) != Status::kOk) return;
+  tracked_.active = true;
+  std::copy(centre, centre + 3, tracked_.position);
+  tracked_.label = scene_[n].label;
+  tracked_.p = scene_[n].p;
+  tracked_p_ = scene_p_[n];
+  tracked_scene_ = static_cast<long>(n);
+  lost_frames_ = 0;
+}
+
+void Runtime::stop_tracking() {
+  if (!tracked_.active) return;
+  tracked_.active = false;
+  if (tracked_scene_ >= 0) {
+    // Put down where it was last seen, with the label it has now (the DBN's correction included).
+    SceneObject& o = scene_[static_cast<std::size_t>(tracked_scene_)];
+    std::copy(tracked_.position, tracked_.position + 3, o.centroid);
+    o.label = tracked_.label;
+    o.p = tracked_.p;
+    scene_p_[static_cast<std::size_t>(tracked_scene_)] = tracked_p_;
+    released_scene_ = tracked_scene_;
+  }
+  tracked_scene_ = -1;
+}
+
+std::size_t Runtime::gather_track_points() {
+  // The pixels of the cube of half size w around the object's last position, back-projected.
+  const hal::Intrinsics& k = config_.kinect.rgb;
+  const float w = config_.perception.track_window_m;
+  const float* c = tracked_.position;
+  const float z0 = std::max(c[2] - w, 0.3f), z1 = c[2] + w;
+  const auto u_of = [&](float x, float z) { return static_cast<long>(k.fx * x / z + k.cx); };
+  const auto v_of = [&](float y, float z) { return static_cast<long>(k.fy * y / z + k.cy); };
+  const long u0 = std::clamp(std::min(u_of(c[0] - w, z0), u_of(c[0] - w, z1)), 0L, static_cast<long>(hal::kWidth) - 1);
+  const long u1 = std::clamp(std::max(u_of(c[0] + w, z0), u_of(c[0] + w, z1)), 0L, static_cast<long>(hal::kWidth) - 1);
+  const long v0 = std::clamp(std::min(v_of(c[1] - w, z0), v_of(c[1] - w, z1)), 0L, static_cast<long>(hal::kHeight) - 1);
+  const long v1 = std::clamp(std::max(v_of(c[1] + w, z0), v_of(c[1] + w, z1)), 0L, static_cast<long>(hal::kHeight) - 1);
+  const long stride = static_cast<long>(config_.perception.track_stride);
+  const float ifx = static_cast<float>(1.0 / k.fx), ify = static_cast<float>(1.0 / k.fy);
+  std::size_t n = 0;
+  float* out = track_points_.data();
+  for (long v = v0; v <= v1; v += stride) {
+    const std::uint16_t* row = frame_.depth_mm + static_cast<std::size_t>(v) * hal::kWidth;
+    for (long u = u0; u <= u1; u += stride) {
+      const float z = static_cast<float>(row[u]) * 0.001f;
+      if (!(z >= z0 && z <= z1)) continue;
+      out[3 * n] = (static_cast<float>(u) - static_cast<float>(k.cx)) * z * ifx;
+      out[3 * n + 1] = (static_cast<float>(v) - static_cast<float>(k.cy)) * z * ify;
+      out[3 * n + 2] = z;
+      ++n;
+    }
+  }
+  return n;
+}
+
+void Runtime::stage_track() {
+  if (!frame_ok_ || !tracked_.active) return;
+  const std::size_t n = gather_track_points();
+  objects::TrackEstimate e;
+  if (tracker_->step(track_points_.data(), n, hand_ok_ ? hand_ : nullptr, e) != Status::kOk) {
+    stop_tracking();
+    return;
+  }
+  std::copy(e.position, e.position + 3, tracked_.position);
+  lost_frames_ = e.lost ? lost_frames_ + 1 : 0;
+  emit_tracked_event(e);
+  if (lost_frames_ > 15) stop_tracking();  // half a second without the object: it is not in the hand
+}
+
+void Runtime::emit_tracked_event(const objects::TrackEstimate& e) {
+  begin_frame_event("tracked");
+  w_->key("label");
+  if (tracked_.label >= 0 && model_) w_->string(model_->object_names[static_cast<std::size_t>(tracked_.label)]);
+  else w_->null();
+  w_->key("p");
+  w_->number(rounded(tracked_.p));
+  w_->key("position");
+  w_->begin_array();
+  for (float v : e.position) w_->number(std::round(v * 1000.0) / 1000.0);
+  w_->end_array();
+  w_->key("score");
+  w_->number(rounded(e.score));
+  w_->key("lost");
+  w_->boolean(e.lost);
+  if (truth_ok_ && truth_.in_hand >= 0) {
+    w_->key("truth");
+    w_->string(hal_.truth->object_name(static_cast<std::size_t>(truth_.in_hand)));
+  }
+  emit();
+}
+
+// --- task: the observation of a spotted gesture into the DBN ----------------------------------------------
+
+long Runtime::reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t& at) const {
+  long best_n = -1;
+  float best = config_.perception.grasp_radius_m;
+  if (to >= from + kHandRing) from = to - kHandRing + 1;
+  for (std::uint64_t f = from; f <= to; ++f) {
+    const HandRow& h = hand_ring_[f % kHandRing];
+    if (h.frame != f || !h.ok) continue;
+    for (std::size_t n = 0; n < scene_count_; ++n) {
+      if (template_count_[n] == 0) continue;
+      const float d = distance(h.p, scene_[n].centroid);
+      if (d < best) {
+        best = d;
+        best_n = static_cast<long>(n);
+        at = f;
+      }
+    }
+  }
+  return best_n;
+}
+
+void Runtime::stage_task() {
+  if (!has_pending_) return;
+  has_pending_ = false;
+  const actions::GestureEvent& e = pending_;
+  const dbn::TaskModel& m = *model_;
+  dbn::Evidence ev;
+  ev.reset(m.objects(), m.actions());
+  // The action: the spotter's n-best over the gestures the DBN knows, renormalised.
+  double sum = 0;
+  for (std::size_t k = 0; k < e.count; ++k) {
+    const std::size_t g = e.nbest[k].gesture;
+    const long a = g < gesture_action_.size() ? gesture_action_[g] : -1;
+    if (a >= 0) {
+      ev.action[static_cast<std::size_t>(a)] += e.nbest[k].p;
+      sum += e.nbest[k].p;
+    }
+  }
+  if (sum > 0) {
+    for (std::size_t a = 0; a < ev.actions; ++a) ev.action[a] /= sum;
+  } else {
+    ev.set_action(gesture_action_[static_cast<std::size_t>(e.gesture)]);
+  }
+  // The object: for a take, the table object the hand came nearest to during the gesture, which the
+  // tracker then follows from there (moved with the hand since); otherwise the object in the hand, else
+  // the nearest one the hand reached.
+  const long take = io::find_name(m.action_names, "take");
+  const long action = gesture_action_[static_cast<std::size_t>(e.gesture)];
+  const ObjectRow* row = nullptr;
+  if (action == take || !tracked_.active) {
+    std::uint64_t grasp_frame = 0;
+    const long n = reached_object(e.start_frame, frame_.number, grasp_frame);
+    if (n >= 0 && action == take) {
+      stop_tracking();
+      const HandRow& then = hand_ring_[grasp_frame % kHandRing];
+      float shift[3] = {0, 0, 0};
+      if (hand_ok_) {
+        for (int a = 0; a < 3; ++a) shift[a] = hand_[a] - then.p[a];
+      }
+      start_tracking(static_cast<std::size_t>(n), shift);
+    }
+    if (n >= 0) row = &scene_p_[static_cast<std::size_t>(n)];
+  }
+  if (tracked_.active) row = &tracked_p_;
+  if (row) {
+    double total = 0;
+    for (std::size_t o = 0; o < ev.objects; ++o) total += (*row)[o];
+    if (total > 0) {
+      for (std::size_t o = 0; o < ev.objects; ++o) ev.object[o] = (*row)[o] / total;
+    } else {
+      ev.set_object(dbn::Evidence::kUnknown);
+    }
+  } else {
+    ev.set_object(dbn::Evidence::kUnknown);
+  }
+  ++obs_.observations;
+  const long top_action = ev.top_action(), top_object = ev.top_object();
+  begin_frame_event("observation");
+  w_->key("perception");
+  w_->string("real");
+  w_->key("action");
+  w_->string(top_action >= 0 ? std::string_view(m.action_names[static_cast<std::size_t>(top_action)]) : "unknown");
+  w_->key("object");
+  w_->string(top_object >= 0 ? std::string_view(m.object_names[static_cast<std::size_t>(top_object)]) : "unknown");
+  w_->key("start_frame");
+  w_->integer(static_cast<long long>(e.start_frame));
+  w_->key("end_frame");
+  w_->integer(static_cast<long long>(e.end_frame));
+  // The truth, when the HAL has one: the true gesture of the frames the detection spans (start to end)
+  // that has the observed action, else the one at its middle frame. As issue 5 counts a detection: it overlaps the true gesture and has its label.
+  TruthRow t = truth_ring_[((e.start_frame + e.end_frame) / 2) % kTruthRing];
+  const std::uint64_t first = e.end_frame >= e.start_frame + kTruthRing ? e.end_frame - kTruthRing + 1
+                                                                                 : e.start_frame;
+  for (std::uint64_t f = first; f <= e.end_frame; ++f) {
+    const TruthRow& r = truth_ring_[f % kTruthRing];
+    if (r.frame == f && r.gesture >= 0 &&
+        io::find_name(m.action_names, hal::kGestureNames[static_cast<std::size_t>(r.gesture)]) == top_action) {
+      t = r;
+      break;
+    }
+  }
+  if (t.frame != ~0ull && hal_.truth) {
+    const long true_action = io::find_name(m.action_names, hal::kGestureNames[static_cast<std::size_t>(t.gesture)]);
+    const long true_object =
+        t.object >= 0 ? io::find_name(m.object_names, hal_.truth->object_name(static_cast<std::size_t>(t.object))) : -1;
+    const bool action_ok = true_action >= 0 && true_action == top_action;
+    const bool object_ok = true_object >= 0 && true_object == top_object;
+    ++obs_.scored;
+    obs_.action_correct += action_ok;
+    obs_.object_correct += object_ok;
+    obs_.correct += action_ok && object_ok;
+    w_->key("truth");
+    w_->begin_object();
+    w_->key("action");
+    w_->string(hal::kGestureNames[static_cast<std::size_t>(t.gesture)]);
+    w_->key("object");
+    if (t.object >= 0) w_->string(hal_.truth->object_name(static_cast<std::size_t>(t.object)));
+    else w_->null();
+    w_->end_object();
+    w_->key("correct");
+    w_->boolean(action_ok && object_ok);
+  }
+  emit();
+  step_dbn(ev);
+  const dbn::StepReport& r = last_report_;
+  if (r.accepted && tracked_.active && r.corrected_object.label >= 0) {
+    // The corrected object replaces the tracked object's label (the paper's feedback).
+    if (r.corrected_object.label != tracked_.label) ++obs_.corrections;
+    const auto& corrected = recognizer_->corrected_objects();
+    for (std::size_t o = 0; o < m.objects() && o < corrected.size(); ++o) tracked_p_[o] = corrected[o];
+    tracked_.label = r.corrected_object.label;
+    tracked_.p = static_cast<float>(r.corrected_object.p);
+  }
+  const long release = io::find_name(m.action_names, "release");
+  if (top_action == release && release >= 0) stop_tracking();
+}
+
+}  // namespace taskrec::loop
