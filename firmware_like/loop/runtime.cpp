@@ -573,31 +573,26 @@ void Runtime::finish(double wall_s) {
     w_->end_object();
   }
   if (gestures_ || object_recognizer_) {
+    const auto count = [this](const char* key, std::size_t v) {
+      w_->key(key);
+      w_->integer(static_cast<long long>(v));
+    };
     w_->key("observations");
     w_->begin_object();
-    w_->key("observations");
-    w_->integer(static_cast<long long>(obs_.observations));
-    w_->key("scored");
-    w_->integer(static_cast<long long>(obs_.scored));
-    w_->key("correct");
-    w_->integer(static_cast<long long>(obs_.correct));
-    w_->key("action_correct");
-    w_->integer(static_cast<long long>(obs_.action_correct));
-    w_->key("object_correct");
-    w_->integer(static_cast<long long>(obs_.object_correct));
-    w_->key("true_subtasks");
-    w_->integer(static_cast<long long>(obs_.true_subtasks));
+    count("observations", obs_.observations);
+    count("scored", obs_.scored);
+    count("correct", obs_.correct);
+    count("action_correct", obs_.action_correct);
+    count("object_correct", obs_.object_correct);
+    count("true_subtasks", obs_.true_subtasks);
     w_->key("accuracy");
     // Right observations over the subtasks really performed: a missed or extra one counts against it.
     const std::size_t denominator = std::max(obs_.true_subtasks, obs_.scored);
     if (denominator > 0) w_->number(std::round(static_cast<double>(obs_.correct) / static_cast<double>(denominator) * 10000) / 10000);
     else w_->null();
-    w_->key("gestures");
-    w_->integer(static_cast<long long>(obs_.gestures));
-    w_->key("segmentations");
-    w_->integer(static_cast<long long>(obs_.segmentations));
-    w_->key("corrections");
-    w_->integer(static_cast<long long>(obs_.corrections));
+    count("gestures", obs_.gestures);
+    count("segmentations", obs_.segmentations);
+    count("corrections", obs_.corrections);
     w_->end_object();
   }
   w_->key("events");
