@@ -40,7 +40,7 @@ add_executable(taskrec-bench bench/bench_main.cpp bench/bench_dbn.cpp bench/benc
   bench/bench_objects.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
 target_compile_definitions(taskrec-bench PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 target_link_libraries(taskrec-bench PRIVATE taskrec_tooling taskrec_loop taskrec_hal_fake taskrec_hal_replay
-  taskrec_actions taskrec_perception_io)
+  taskrec_actions taskrec_perception_io taskrec_objects_model_io)
 
 # taskrec-sim-snapshot: pictures of the simulated kitchen (docs/hal.md).
 add_executable(taskrec-sim-snapshot sim/snapshot_main.cpp)

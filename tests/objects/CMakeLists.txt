@@ -8,9 +8,10 @@ target_compile_definitions(taskrec_objects_tests PRIVATE TASKREC_SHARED_DATA="${
 doctest_discover_tests(taskrec_objects_tests)
 
 add_executable(taskrec_objects_alloc_tests test_objects_alloc.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
-target_link_libraries(taskrec_objects_alloc_tests PRIVATE taskrec_test_main taskrec_perception_io)
+target_link_libraries(taskrec_objects_alloc_tests PRIVATE taskrec_test_main taskrec_perception_io taskrec_objects_model_io)
 target_include_directories(taskrec_objects_alloc_tests PRIVATE ${TASKREC_ROOT})
-target_compile_definitions(taskrec_objects_alloc_tests PRIVATE TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+target_compile_definitions(taskrec_objects_alloc_tests PRIVATE TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}"
+  TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 doctest_discover_tests(taskrec_objects_alloc_tests)
 
 # taskrec-perceive as a process: bad input exits 2 with a message, a good frame prints its JSON.
@@ -36,7 +37,10 @@ target_link_libraries(taskrec_objects_model_tests PRIVATE taskrec_test_main task
 target_include_directories(taskrec_objects_model_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_objects_model_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 doctest_discover_tests(taskrec_objects_model_tests)
-add_test(NAME "taskrec-train-objects: a small training run writes a model that taskrec-perceive reads"
+add_test(NAME "taskrec-train-objects: a small training run prints its figures and writes a model file"
   COMMAND sh -c "\"$1\" --views 8 --test 3 --layouts 1 --out \"$2\" > \"$3\" && grep -q 'held-out accuracy' \"$3\" && grep -q '^support_vectors:' \"$2\""
   sh $<TARGET_FILE:taskrec-train-objects> ${CMAKE_CURRENT_BINARY_DIR}/small_objects_svm.yaml
   ${CMAKE_CURRENT_BINARY_DIR}/small_train.txt)
+add_test(NAME "taskrec-perceive: with the default model every cluster gets a label and p (skips without data)"
+  COMMAND sh -c "test ! -e \"$2\" && { echo skipped: $2 absent; exit 0; }; \"$1\" \"$2\" --min-points 300 > \"$3\" && grep -q '\"label\":\"' \"$3\" && grep -q '\"classify\":[0-9]' \"$3\" && ! grep -q '\"label\":null' \"$3\" && \"$1\" \"$2\" --model none | grep -q '\"label\":null'"
+  sh $<TARGET_FILE:taskrec-perceive> ${TASKREC_MILK_PCD} ${CMAKE_CURRENT_BINARY_DIR}/perceive_milk_model.json)

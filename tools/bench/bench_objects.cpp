@@ -7,11 +7,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "algo/objects/depth_to_points.hpp"
+#include "algo/objects/recognizer.hpp"
 #include "algo/objects/segmenter.hpp"
+#include "algo/objects/tracker.hpp"
+#include "tools/perception/objects_model_io.hpp"
 #include "firmware_like/alloc_counter.hpp"
 #include "tools/bench/bench.hpp"
 #include "tools/perception/point_cloud.hpp"
@@ -97,6 +101,75 @@ void segmentation(const Options& o, const std::string& name, const tools::PointC
   std::fflush(stdout);
 }
 
+// Recognition (colours gathered, every cluster described and classified) and tracking (one particle-filter
+// step over the downsampled cloud, following the largest cluster) on a segmented frame.
+void recognition_and_tracking(const Options& o, const std::string& name, const tools::PointCloud& cloud) {
+  const std::string path = std::string(TASKREC_SOURCE_DIR) + "/config/objects_svm.yaml";
+  objects::ObjectModel model;
+  std::string error;
+  if (!tools::load_objects_model(path, model, error)) {
+    std::cerr << "taskrec-bench: objects: " << error << ": no recognition figures\n";
+    return;
+  }
+  auto seg = std::make_unique<objects::Segmenter>(objects::SegmenterConfig{});
+  auto rec = std::make_unique<objects::ObjectRecognizer>();
+  if (rec->configure(model) != Status::kOk) return;
+  seg->segment(cloud.xyz.data(), cloud.size());
+  if (seg->cluster_count() == 0) return;
+  const std::uint8_t* rgb = cloud.has_rgb ? cloud.rgb.data() : nullptr;
+  float descriptor[objects::kDescriptorLength];
+  objects::ClassProbability best[3];
+  std::size_t allocations = 0, frames = 0;
+  const std::vector<double> t_rec = time_frames(o.seconds, [&] {
+    const std::size_t before = allocation_count();
+    rec->gather(cloud.xyz.data(), rgb, cloud.size(), *seg);
+    for (std::size_t k = 0; k < seg->cluster_count(); ++k) {
+      rec->describe(k, descriptor);
+      rec->classify(descriptor, best, 3);
+    }
+    allocations += allocation_count() - before;
+    ++frames;
+  });
+  const double rec_allocs = static_cast<double>(allocations) / static_cast<double>(frames);
+  rec->gather(cloud.xyz.data(), rgb, cloud.size(), *seg);
+  const std::vector<double> t_classify = time_frames(o.seconds / 4, [&] { rec->classify(descriptor, best, 3); });
+  auto tracker = std::make_unique<objects::Tracker>();
+  float centre[3];
+  rec->centre(0, -1, centre);
+  tracker->init(centre, rec->cluster_points(0), rec->cluster_size(0), centre);
+  objects::TrackEstimate est;
+  allocations = frames = 0;
+  const std::vector<double> t_track = time_frames(o.seconds, [&] {
+    const std::size_t before = allocation_count();
+    tracker->step(seg->downsampled(), seg->counts().downsampled_points, centre, est);
+    allocations += allocation_count() - before;
+    ++frames;
+  });
+  const double track_allocs = static_cast<double>(allocations) / static_cast<double>(frames);
+  if (o.json) {
+    std::printf("{\"suite\":\"objects\",\"case\":\"recognition\",\"frame\":\"%s\",\"clusters\":%zu,"
+                "\"gather_describe_classify_all_median_us\":%.1f,\"classify_one_median_us\":%.2f,"
+                "\"support_vectors\":%zu,\"allocations_per_frame\":%.3g}\n",
+                name.c_str(), seg->cluster_count(), quantile(t_rec, 0.5), quantile(t_classify, 0.5),
+                model.svm.support_count(), rec_allocs);
+    std::printf("{\"suite\":\"objects\",\"case\":\"tracking\",\"frame\":\"%s\",\"particles\":%zu,"
+                "\"template_points\":%zu,\"cloud_points\":%u,\"step_median_us\":%.1f,\"step_p90_us\":%.1f,"
+                "\"allocations_per_frame\":%.3g}\n",
+                name.c_str(), tracker->config().particles, tracker->template_size(), seg->counts().downsampled_points,
+                quantile(t_track, 0.5), quantile(t_track, 0.9), track_allocs);
+  } else {
+    std::printf("\nrecognition, %s: %zu clusters gathered, described and classified in %.1f us median "
+                "(one classification %.2f us, %zu support vectors), %.3g allocations per frame\n",
+                name.c_str(), seg->cluster_count(), quantile(t_rec, 0.5), quantile(t_classify, 0.5),
+                model.svm.support_count(), rec_allocs);
+    std::printf("tracking, %s: %zu particles, %zu template points over %u points: %.1f us median, %.1f us p90, "
+                "%.3g allocations per frame\n",
+                name.c_str(), tracker->config().particles, tracker->template_size(), seg->counts().downsampled_points,
+                quantile(t_track, 0.5), quantile(t_track, 0.9), track_allocs);
+  }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int run_objects(const Options& o) {
@@ -125,6 +198,7 @@ int run_objects(const Options& o) {
     const std::string name = std::filesystem::path(pcd).filename().string();
     segmentation(o, name, cloud, false);
     segmentation(o, name + " (plane kept)", cloud, true);
+    if (pcd == scene + ".pcd") recognition_and_tracking(o, name, cloud);
   }
   // Depth to points: the milk scene's depth image, 640 x 480.
   const std::string png = scene + "_depth_mm.png";

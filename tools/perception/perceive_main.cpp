@@ -1,25 +1,34 @@
 // taskrec-perceive FILE [--intrinsics fx,fy,cx,cy] [--repeat R] [--voxel M] [--plane-dist M] [--tolerance M]
-//                       [--min-points N]
+//                       [--min-points N] [--model FILE|none]
 // Runs the table-top segmentation on one frame (a PCD file, or a 16-bit depth image in millimetres) and
-// prints one JSON object. Recognition (describe, classify) does not exist yet: `label`, `p` and their
-// timings are null.
+// prints one JSON object. With a model (--model, default config/objects_svm.yaml when it exists) every
+// cluster is described and classified: `label` and `p` are the most probable class and its probability,
+// `describe` and `classify` the median times over all clusters of a repeat; without one they are null.
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#ifndef TASKREC_SOURCE_DIR
+#define TASKREC_SOURCE_DIR "."
+#endif
+
+#include "algo/objects/recognizer.hpp"
 #include "algo/objects/segmenter.hpp"
 #include "firmware_like/alloc_counter.hpp"
 #include "firmware_like/events/json_writer.hpp"
+#include "tools/perception/objects_model_io.hpp"
 #include "tools/perception/point_cloud.hpp"
 
 namespace {
 
 const char* kUsage =
     "usage: taskrec-perceive FILE [--intrinsics fx,fy,cx,cy] [--repeat R] [--voxel M] [--plane-dist M]\n"
-    "                        [--tolerance M] [--min-points N]\n"
+    "                        [--tolerance M] [--min-points N] [--model FILE|none]\n"
     "  FILE: a .pcd (ascii, binary, binary_compressed) or a 16-bit depth PNG/TIFF in mm (needs --intrinsics)\n";
 
 int bad(const std::string& what) {
@@ -56,6 +65,8 @@ int main(int argc, char** argv) {
   }
   std::string file;
   std::string intrinsics_text;
+  std::string model_path;
+  bool model_given = false;
   long repeat = 1;
   objects::SegmenterConfig config;
   for (int k = 1; k < argc; ++k) {
@@ -77,6 +88,9 @@ int main(int argc, char** argv) {
       if (!number(argv[++k], v) || v < 1 || v > 1e7 || v != static_cast<long>(v))
         return bad(std::string("--min-points `").append(argv[k]).append("` is not a whole number >= 1"));
       config.min_cluster_points = static_cast<std::uint32_t>(v);
+    } else if (a == "--model" && has_value) {
+      model_path = argv[++k];
+      model_given = true;
     } else if (!a.empty() && a[0] != '-' && file.empty()) {
       file = a;
     } else {
@@ -100,12 +114,32 @@ int main(int argc, char** argv) {
     if (!tools::read_depth_image(file, k, cloud, error)) return bad(error);
   }
 
+  // The recogniser's model: --model FILE (an error when it does not load), else the default file when it
+  // exists; --model none: segmentation only.
+  std::unique_ptr<objects::ObjectRecognizer> recognizer;
+  if (!model_given) {
+    const std::string fallback = std::string(TASKREC_SOURCE_DIR) + "/config/objects_svm.yaml";
+    if (std::filesystem::exists(fallback)) model_path = fallback;
+  }
+  if (!model_path.empty() && model_path != "none") {
+    objects::ObjectModel model;
+    if (!tools::load_objects_model(model_path, model, error)) return bad(error);
+    recognizer = std::make_unique<objects::ObjectRecognizer>();
+    if (recognizer->configure(model) != Status::kOk) return bad(model_path + ": the model does not configure");
+  }
+  constexpr std::size_t kMaxReported = capacity::kMaxClusters;
+  std::vector<objects::ClassProbability> best(kMaxReported);
+  std::vector<float> descriptor(objects::kDescriptorLength);
+  const std::uint8_t* rgb = cloud.has_rgb ? cloud.rgb.data() : nullptr;
+
   objects::Segmenter segmenter(config);
   using clock = std::chrono::steady_clock;
   const auto us = [](clock::time_point a, clock::time_point b) {
     return std::chrono::duration<double, std::micro>(b - a).count();
   };
-  std::vector<double> t_voxel, t_plane, t_cluster, t_total;
+  std::vector<double> t_voxel, t_plane, t_cluster, t_total, t_describe, t_classify;
+  t_describe.reserve(static_cast<std::size_t>(repeat));
+  t_classify.reserve(static_cast<std::size_t>(repeat));
   t_voxel.reserve(static_cast<std::size_t>(repeat));
   t_plane.reserve(static_cast<std::size_t>(repeat));
   t_cluster.reserve(static_cast<std::size_t>(repeat));
@@ -120,11 +154,29 @@ int main(int argc, char** argv) {
     const auto t2 = clock::now();
     const Status sc = segmenter.cluster();
     const auto t3 = clock::now();
+    if (recognizer) {
+      // Describe and classify every cluster; the colours are gathered as part of describing.
+      double describe_us = 0, classify_us = 0;
+      const auto d0 = clock::now();
+      recognizer->gather(cloud.xyz.data(), rgb, cloud.size(), segmenter);
+      describe_us += us(d0, clock::now());
+      for (std::size_t c = 0; c < segmenter.cluster_count() && c < kMaxReported; ++c) {
+        const auto a = clock::now();
+        const Status sd = recognizer->describe(c, descriptor.data());
+        const auto b = clock::now();
+        if (sd == Status::kOk) recognizer->classify(descriptor.data(), &best[c], 1);
+        else best[c] = objects::ClassProbability{};
+        describe_us += us(a, b);
+        classify_us += us(b, clock::now());
+      }
+      t_describe.push_back(describe_us);
+      t_classify.push_back(classify_us);
+    }
     status = sv != Status::kOk ? sv : sp != Status::kOk ? sp : sc;
     t_voxel.push_back(us(t0, t1));
     t_plane.push_back(us(t1, t2));
     t_cluster.push_back(us(t2, t3));
-    t_total.push_back(us(t0, t3));
+    t_total.push_back(us(t0, clock::now()));
   }
   const std::size_t allocations = allocation_count() - allocations_before;
   if (status != Status::kOk) std::cerr << "taskrec-perceive: warning: " << to_string(status) << "\n";
@@ -161,10 +213,16 @@ int main(int argc, char** argv) {
     w.begin_array();
     for (float x : c.centroid) w.number(x);
     w.end_array();
-    w.key("label");  // no classifier yet (issue 4, second part)
-    w.null();
-    w.key("p");
-    w.null();
+    w.key("label");
+    if (recognizer && best[k].label >= 0) {
+      w.string(recognizer->name(best[k].label));
+      w.key("p");
+      w.number(best[k].p);
+    } else {
+      w.null();
+      w.key("p");
+      w.null();
+    }
     w.end_object();
   }
   w.end_array();
@@ -177,9 +235,11 @@ int main(int argc, char** argv) {
   w.key("cluster");
   w.number(median(t_cluster));
   w.key("describe");
-  w.null();
+  if (recognizer) w.number(median(t_describe));
+  else w.null();
   w.key("classify");
-  w.null();
+  if (recognizer) w.number(median(t_classify));
+  else w.null();
   w.key("total");
   w.number(median(t_total));
   w.end_object();
