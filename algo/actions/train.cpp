@@ -226,6 +226,51 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
   return validate(hmm);
 }
 
+FeatureScaling feature_scaling(const std::vector<FeatureSequence>& sequences, std::size_t dims) {
+  FeatureScaling f;
+  std::size_t n = 0;
+  for (const auto& x : sequences) {
+    for (std::size_t t = 0; t < x.frames; ++t) {
+      for (std::size_t d = 0; d < dims; ++d) f.centre[d] += x.values[t * dims + d];
+    }
+    n += x.frames;
+  }
+  const double frames = static_cast<double>(n > 0 ? n : 1);
+  for (std::size_t d = 0; d < dims; ++d) f.centre[d] /= frames;
+  for (const auto& x : sequences) {
+    for (std::size_t t = 0; t < x.frames; ++t) {
+      for (std::size_t d = 0; d < dims; ++d) {
+        const double r = x.values[t * dims + d] - f.centre[d];
+        f.spread[d] += r * r;
+      }
+    }
+  }
+  for (std::size_t d = 0; d < capacity::kMaxFeatureDims; ++d) {
+    f.spread[d] = d < dims ? std::sqrt(f.spread[d] / frames) : 1.0;
+    if (!(f.spread[d] > 1e-9)) f.spread[d] = 1.0;  // a constant feature: left as it is
+  }
+  return f;
+}
+
+void standardise(std::vector<FeatureSequence>& sequences, const FeatureScaling& f, std::size_t dims) {
+  for (auto& x : sequences) {
+    for (std::size_t t = 0; t < x.frames; ++t) {
+      for (std::size_t d = 0; d < dims; ++d) {
+        x.values[t * dims + d] = (x.values[t * dims + d] - f.centre[d]) / f.spread[d];
+      }
+    }
+  }
+}
+
+void unstandardise(GaussianHmm& h, const FeatureScaling& f) {
+  for (std::size_t j = 0; j < h.states; ++j) {
+    for (std::size_t d = 0; d < h.dims; ++d) {
+      h.mu(j, d) = h.mu(j, d) * f.spread[d] + f.centre[d];
+      h.var(j, d) *= f.spread[d] * f.spread[d];
+    }
+  }
+}
+
 Status train_gesture_hmm(const std::vector<FeatureSequence>& sequences, std::size_t dims,
                          const TrainingOptions& options, GaussianHmm& out, TrainingReport* report) {
   if (const Status s = kmeans_initialise(sequences, dims, options, out); s != Status::kOk) return s;

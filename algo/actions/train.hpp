@@ -7,6 +7,7 @@
 // sequences seeds centroid k, and Lloyd's k-means then moves the centroids over all frames. Centroid k
 // becomes state k's mean (so the states keep the order of the gesture in time), its cluster's spread the
 // variance, and the self-transition 1 - states / (mean sequence length).
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -45,6 +46,17 @@ Status kmeans_initialise(const std::vector<FeatureSequence>& sequences, std::siz
 // emissions underflow) is left out of this iteration and counted in `skipped`; kInconsistent when all are.
 Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const TrainingOptions& options,
                        GaussianHmm& hmm, double& log_likelihood, std::size_t* skipped = nullptr);
+
+// Per-feature centre (mean) and spread (standard deviation) over every frame of a training set. Training
+// on standardised features makes the variance floor relative to each feature's spread; the trained model
+// is mapped back to the raw features (mean * spread + centre, variance * spread^2), which changes the
+// likelihood of every model by the same constant, so the runtime needs no normalisation.
+struct FeatureScaling {
+  std::array<double, capacity::kMaxFeatureDims> centre{}, spread{};
+};
+FeatureScaling feature_scaling(const std::vector<FeatureSequence>& sequences, std::size_t dims);
+void standardise(std::vector<FeatureSequence>& sequences, const FeatureScaling& scaling, std::size_t dims);
+void unstandardise(GaussianHmm& hmm, const FeatureScaling& scaling);
 
 // Initialisation and Baum-Welch until it converges.
 Status train_gesture_hmm(const std::vector<FeatureSequence>& sequences, std::size_t dims,

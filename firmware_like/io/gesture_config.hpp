@@ -4,7 +4,7 @@
 // field, never throws. The format (config/gestures.yaml's header documents it too):
 //
 //   gestures:
-//     features: 14            # values per frame (algo/actions/features.hpp kMotionFeatures)
+//     features: 16            # values per frame (algo/actions/features.hpp kMotionFeatures)
 //     window: 45              # frames of the sliding window, [1, 120]
 //     smoothing: 5            # frames of the joints' moving average before the features, [1, 8]
 //     threshold_bias: 0.4     # nats per frame added to the threshold model, [-50, 50]

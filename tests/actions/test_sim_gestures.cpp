@@ -128,3 +128,14 @@ TEST_CASE("config/gestures.yaml: bad input is refused with the file, the line an
   const std::string missing = load_error(model_text("[0.9, 1]", ones).substr(0, 10));
   CHECK(missing != "loaded");
 }
+
+TEST_CASE("config/gestures.yaml of the repository loads into the runtime's gesture stage") {
+  io::GestureConfig c;
+  std::string error;
+  REQUIRE_MESSAGE(io::load_gesture_config(std::string(TASKREC_SOURCE_DIR) + "/config/gestures.yaml", c, error), error);
+  CHECK(c.models.size() == hal::kGestures);
+  for (std::size_t g = 0; g < hal::kGestures; ++g) CHECK(c.names[g] == hal::kGestureNames[g]);
+  CHECK(c.options.spotter.idle_gesture == 0);
+  auto stage = std::make_unique<runtime::GestureStage>();
+  CHECK(stage->init(c) == Status::kOk);
+}

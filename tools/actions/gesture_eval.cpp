@@ -15,14 +15,16 @@ namespace {
 using actions::FeatureSequence;
 using actions::GaussianHmm;
 
-actions::GaussianHmm train_one(const std::vector<FeatureSequence>& data, const actions::TrainingOptions& o,
-                               int gesture) {
+actions::GaussianHmm train_one(std::vector<FeatureSequence> data, const actions::TrainingOptions& o, int gesture,
+                               const actions::FeatureScaling* scaling) {
   GaussianHmm h;
+  if (scaling != nullptr) actions::standardise(data, *scaling, actions::kMotionFeatures);
   const Status s = actions::train_gesture_hmm(data, actions::kMotionFeatures, o, h);
   if (s != Status::kOk) {
     throw std::runtime_error(std::string("training the model of gesture G").append(std::to_string(gesture))
                                  .append(" failed: ").append(to_string(s)));
   }
+  if (scaling != nullptr) actions::unstandardise(h, *scaling);
   return h;
 }
 
@@ -66,7 +68,7 @@ GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, 
   std::vector<FeatureSequence> x;
   std::set<int> gesture_set, performer_set;
   for (const auto& in : instances) {
-    const InstanceFeatures f = instance_features(sequences[in.sequence], in.begin, in.end);
+    const InstanceFeatures f = instance_features(sequences[in.sequence], in.begin, in.end, options.smoothing);
     x.push_back({f.values, f.frames});
     gesture_set.insert(in.gesture);
     performer_set.insert(in.performer);
@@ -102,10 +104,16 @@ GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, 
   if (options.protocol == "cross-performer") {
     if (performer_set.size() < 2) throw std::runtime_error("cross-performer needs at least two performers");
     for (int p : performer_set) {
+      std::vector<FeatureSequence> fold;
+      for (std::size_t i = 0; i < instances.size(); ++i) {
+        if (instances[i].performer != p) fold.push_back(x[i]);
+      }
+      const actions::FeatureScaling scaling = actions::feature_scaling(fold, actions::kMotionFeatures);
+      const actions::FeatureScaling* scale = options.relative_floor ? &scaling : nullptr;
       std::vector<GaussianHmm> models;
       for (int g : r.gestures) {
         models.push_back(train_one(training_set(g, [&](std::size_t i) { return instances[i].performer != p; }),
-                                   options.training, g));
+                                   options.training, g, scale));
       }
       for (std::size_t i = 0; i < instances.size(); ++i) {
         if (instances[i].performer != p) continue;
@@ -115,13 +123,19 @@ GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, 
   } else {
     // The models of the other gestures do not depend on the held-out instance: only its own gesture's model
     // is retrained without it, which is exactly leave-one-out (training is deterministic).
+    // The spread of each feature is taken over all instances, the held-out one included (1/240 of the
+    // frames, no labels): one scaling keeps the other gestures' models exactly those of leave-one-out.
+    const actions::FeatureScaling scaling = actions::feature_scaling(x, actions::kMotionFeatures);
+    const actions::FeatureScaling* scale = options.relative_floor ? &scaling : nullptr;
     std::vector<GaussianHmm> full;
-    for (int g : r.gestures) full.push_back(train_one(training_set(g, [](std::size_t) { return true; }), options.training, g));
+    for (int g : r.gestures) {
+      full.push_back(train_one(training_set(g, [](std::size_t) { return true; }), options.training, g, scale));
+    }
     for (std::size_t i = 0; i < instances.size(); ++i) {
       std::vector<GaussianHmm> models = full;
       const std::size_t t = column[instances[i].gesture];
       models[t] = train_one(training_set(instances[i].gesture, [&](std::size_t k) { return k != i; }),
-                            options.training, instances[i].gesture);
+                            options.training, instances[i].gesture, scale);
       record(i, x[i].frames > 0 ? classify(models, x[i]) : -1, models);
     }
   }

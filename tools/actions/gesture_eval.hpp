@@ -27,6 +27,10 @@ struct GestureEvalOptions {
   std::size_t before = 30;  // segmentation: frames before the action point
   std::size_t after = 30;   // and after it
   bool count_rejections = true;  // also run the sliding-window recogniser with its threshold model
+  // Train on standardised features (actions::FeatureScaling of the fold's training instances): the
+  // variance floor is then relative to each feature's spread.
+  bool relative_floor = false;
+  std::size_t smoothing = 1;  // frames of the joints' moving average before the features, [1, 8]
 };
 
 struct GestureEvalResult {

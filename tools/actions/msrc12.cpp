@@ -184,11 +184,14 @@ std::vector<GestureInstance> segment_instances(const std::vector<Msrc12Sequence>
   return out;
 }
 
-InstanceFeatures instance_features(const Msrc12Sequence& sequence, std::size_t begin, std::size_t end) {
+InstanceFeatures instance_features(const Msrc12Sequence& sequence, std::size_t begin, std::size_t end,
+                                   std::size_t smoothing) {
   InstanceFeatures f;
+  actions::PoseSmoother smoother;
+  smoother.configure(smoothing);
   actions::MotionFeatureStream stream;
   for (std::size_t t = begin; t < end && t < sequence.poses.size(); ++t) {
-    const actions::MotionFeatures m = stream.push(sequence.poses[t]);
+    const actions::MotionFeatures m = stream.push(smoother.push(sequence.poses[t]));
     if (!m.ok()) {
       ++f.skipped;
       continue;

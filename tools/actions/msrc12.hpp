@@ -49,6 +49,8 @@ struct InstanceFeatures {
   std::size_t frames = 0;
   std::size_t skipped = 0;
 };
-InstanceFeatures instance_features(const Msrc12Sequence& sequence, std::size_t begin, std::size_t end);
+// `smoothing`: frames of the joints' moving average before the features (actions::PoseSmoother), 1 none.
+InstanceFeatures instance_features(const Msrc12Sequence& sequence, std::size_t begin, std::size_t end,
+                                   std::size_t smoothing = 1);
 
 }  // namespace taskrec::tools

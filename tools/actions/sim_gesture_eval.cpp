@@ -257,40 +257,21 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
 
   // 1. Train, then keep the models as the file stores them (9 significant digits): every figure below is
   // of the models in config/gestures.yaml.
-  // Training runs on standardised features (each feature's mean and spread over the training frames), so
-  // that the variance floor is relative to each feature's spread; the models are mapped back to the raw
-  // features afterwards (mean * sd + centre, variance * sd^2), which changes every model's likelihood by
-  // the same constant: the runtime sees raw features and needs no normalisation.
-  std::array<double, D> centre{}, sd{};
-  {
-    std::size_t n = 0;
-    for (const auto& i : inst) {
-      if (!is_train(i)) continue;
-      for (std::size_t t = 0; t < i.x.frames; ++t) {
-        for (std::size_t d = 0; d < D; ++d) centre[d] += i.x.values[t * D + d];
-      }
-      n += i.x.frames;
-    }
-    for (std::size_t d = 0; d < D; ++d) centre[d] /= static_cast<double>(std::max<std::size_t>(1, n));
-    for (const auto& i : inst) {
-      if (!is_train(i)) continue;
-      for (std::size_t t = 0; t < i.x.frames; ++t) {
-        for (std::size_t d = 0; d < D; ++d) sd[d] += std::pow(i.x.values[t * D + d] - centre[d], 2);
-      }
-    }
-    for (std::size_t d = 0; d < D; ++d) sd[d] = std::sqrt(sd[d] / static_cast<double>(std::max<std::size_t>(1, n))) + 1e-9;
+  // Training runs on standardised features (actions::FeatureScaling): the variance floor is relative to
+  // each feature's spread over the training frames.
+  std::vector<FeatureSequence> all_train;
+  for (const auto& i : inst) {
+    if (is_train(i)) all_train.push_back(i.x);
   }
+  const actions::FeatureScaling scaling = actions::feature_scaling(all_train, D);
+  all_train.clear();
   io::GestureConfig& cfg = r.config;
   for (std::size_t g = 0; g < G; ++g) {
     std::vector<FeatureSequence> data;
     for (const auto& i : inst) {
       if (is_train(i) && i.gesture == static_cast<int>(g) && i.x.frames >= o.training.states) data.push_back(i.x);
     }
-    for (auto& x : data) {
-      for (std::size_t t = 0; t < x.frames; ++t) {
-        for (std::size_t d = 0; d < D; ++d) x.values[t * D + d] = (x.values[t * D + d] - centre[d]) / sd[d];
-      }
-    }
+    actions::standardise(data, scaling, D);
     r.train_instances += data.size();
     GaussianHmm h;
     actions::TrainingOptions training = o.training;
@@ -300,12 +281,7 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
       throw std::runtime_error(std::string("training the model of `").append(hal::kGestureNames[g]).append("` failed: ")
                                    .append(to_string(s)));
     }
-    for (std::size_t j = 0; j < h.states; ++j) {
-      for (std::size_t d = 0; d < D; ++d) {
-        h.mu(j, d) = h.mu(j, d) * sd[d] + centre[d];
-        h.var(j, d) *= sd[d] * sd[d];
-      }
-    }
+    actions::unstandardise(h, scaling);
     cfg.names.push_back(hal::kGestureNames[g]);
     cfg.models.push_back(h);
   }

@@ -56,14 +56,16 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
   if (!out_path.empty()) {
     std::string comment =
         "Gesture HMMs of the paper's eight gestures (issue 5, docs/actions.md), written by taskrec-train-gestures:\n ";
-    for (int k = 0; k < argc; ++k) comment.append(" ").append(argv[k]);
+    comment.append(" taskrec-train-gestures");
+    for (int k = 1; k < argc; ++k) comment.append(" ").append(argv[k]);
     comment.append("\nTrained on " + std::to_string(r.train_users) + " simulated users (" +
                    std::to_string(r.train_instances) + " repetitions), " + std::to_string(r.users - r.train_users) +
                    " held out: segmented accuracy " + std::to_string(r.segmented.hits) + "/" +
-                   std::to_string(r.segmented.total) + ".\n"
+                   std::to_string(r.segmented.total) + (r.spotting.true_gestures ? ", spotting F1 " +
+                   std::to_string(r.spotting.f1()).substr(0, 5) : std::string()) + ".\n"
                    "Read at init by firmware_like/io/gesture_config.hpp (the format is documented there):\n"
                    "left-to-right models, start in state 0; stay = self-transitions; mean, variance per state\n"
-                   "over the 14 invariant features of algo/actions/features.hpp.");
+                   "over the " + std::to_string(taskrec::actions::kMotionFeatures) + " invariant features of algo/actions/features.hpp.");
     std::ofstream f(out_path);
     f << taskrec::io::gesture_config_to_yaml(r.config, comment);
     if (!f) {
@@ -213,6 +215,8 @@ int main(int argc, char** argv) {
         return 0;
       } else if (a == "--json") {
         json = true;
+      } else if (a == "--relative-floor") {
+        o.relative_floor = true;
       } else if (a == "--sim") {
         sim = true;
       } else if (a == "--spotting") {
@@ -232,7 +236,7 @@ int main(int argc, char** argv) {
       } else if (a == "--rest-states" && has_value) {
         so.rest_states = parse_count(a, argv[++k]);
       } else if (a == "--smoothing" && has_value) {
-        so.runtime.smoothing = parse_count(a, argv[++k]);
+        so.runtime.smoothing = o.smoothing = parse_count(a, argv[++k]);
       } else if (a == "--noise" && has_value) {
         so.noise_sigma_m = std::strtof(argv[++k], nullptr);
       } else if (a == "--dropout" && has_value) {

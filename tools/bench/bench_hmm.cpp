@@ -1,6 +1,7 @@
-// The `hmm` suite: the paper's eight gesture HMMs (8 states each, the 14 motion features) and their threshold
+// The `hmm` suite: the paper's eight gesture HMMs (8 states each, the 16 motion features) and their threshold
 // model advancing the sliding window by one frame (GestureRecognizer::push: the frame's emissions, then the
-// forward pass of every model over the window).
+// forward pass of every model over the window); and the spotting network over the same models advancing one
+// frame (GestureSpotter::push), which the runtime runs beside it (algo/actions/gesture_pipeline.hpp).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "algo/actions/recognizer.hpp"
+#include "algo/actions/spotter.hpp"
 #include "firmware_like/alloc_counter.hpp"
 #include "tools/bench/bench.hpp"
 
@@ -49,29 +51,50 @@ int run_hmm(const Options& o) {
   }
   for (std::size_t k = 0; k < kWindow; ++k) recognizer->push(frames[k]);  // fill the window
   using clock = std::chrono::steady_clock;
-  std::size_t steps = 0, batch = 1, gestures = 0;
-  const std::size_t before = allocation_count();
-  const auto start = clock::now();
-  auto now = start;
-  while (std::chrono::duration<double>(now - start).count() < o.seconds) {
-    for (std::size_t k = 0; k < batch; ++k) {
-      const actions::Recognition& r = recognizer->push(frames[(steps + k) % frames.size()]);
-      gestures += r.state == actions::RecognitionState::kGesture ? 1 : 0;
+  // Calls step(k) in doubling batches for o.seconds; returns microseconds and allocations per call.
+  auto measure = [&](auto&& step, std::size_t& steps, double& allocations) {
+    std::size_t batch = 1;
+    steps = 0;
+    const std::size_t before = allocation_count();
+    const auto start = clock::now();
+    auto now = start;
+    while (std::chrono::duration<double>(now - start).count() < o.seconds) {
+      for (std::size_t k = 0; k < batch; ++k) step(steps + k);
+      steps += batch;
+      batch = std::min<std::size_t>(batch * 2, 1024);
+      now = clock::now();
     }
-    steps += batch;
-    batch = std::min<std::size_t>(batch * 2, 1024);
-    now = clock::now();
+    allocations = static_cast<double>(allocation_count() - before) / static_cast<double>(steps);
+    return std::chrono::duration<double, std::micro>(now - start).count() / static_cast<double>(steps);
+  };
+  std::size_t steps = 0, gestures = 0;
+  double allocations = 0;
+  const double us = measure([&](std::size_t k) {
+    const actions::Recognition& r = recognizer->push(frames[k % frames.size()]);
+    gestures += r.state == actions::RecognitionState::kGesture ? 1 : 0;
+  }, steps, allocations);
+  auto spotter = std::make_unique<actions::GestureSpotter>();
+  actions::SpotterOptions so;
+  so.idle_gesture = 0;
+  if (spotter->configure(models.data(), models.size(), so) != Status::kOk) {
+    std::cerr << "taskrec-bench hmm: the spotter refused the models\n";
+    return 1;
   }
-  const double allocations = static_cast<double>(allocation_count() - before) / static_cast<double>(steps);
-  const double us = std::chrono::duration<double, std::micro>(now - start).count() / static_cast<double>(steps);
+  std::size_t spot_steps = 0, events = 0;
+  double spot_allocations = 0;
+  actions::GestureEvent event;
+  const double spot_us = measure([&](std::size_t k) {
+    events += spotter->push(k, frames[k % frames.size()], event) ? 1 : 0;
+  }, spot_steps, spot_allocations);
+  allocations = std::max(allocations, spot_allocations);
   if (o.json) {
     std::printf("{\"suite\":\"hmm\",\"gestures\":%zu,\"states\":%zu,\"window\":%zu,\"frames\":%zu,"
-                "\"us_per_frame\":%.3f,\"allocations_per_frame\":%.3f}\n",
-                kGestures, kStates, kWindow, steps, us, allocations);
+                "\"us_per_frame\":%.3f,\"allocations_per_frame\":%.3f,\"spotter_us_per_frame\":%.3f}\n",
+                kGestures, kStates, kWindow, steps, us, allocations, spot_us);
   } else {
     std::printf("hmm: %zu gestures x %zu states, window %zu frames: %.3f us per frame, %.3f allocations per "
-                "frame (%zu frames, %zu with a gesture)\n",
-                kGestures, kStates, kWindow, us, allocations, steps, gestures);
+                "frame (%zu frames, %zu with a gesture); spotter %.3f us per frame (%zu frames, %zu events)\n",
+                kGestures, kStates, kWindow, us, allocations, steps, gestures, spot_us, spot_steps, events);
   }
   return 0;
 }
