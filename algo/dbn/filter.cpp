@@ -14,6 +14,7 @@ TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions opti
   task_.assign(T, 0.0);
   subtask_.assign(S, 0.0);
   predicted_.assign(S * T, 0.0);
+  next_.assign(S * T, 0.0);
   predicted_task_.assign(T, 0.0);
   predicted_subtask_.assign(S, 0.0);
   likelihood_.assign(S, 0.0);
@@ -31,6 +32,7 @@ void TaskFilter::reset() {
   marginals(model_, predicted_.data(), predicted_task_.data(), predicted_subtask_.data());
   predicted_mass_ = 1.0;
   std::copy(predicted_.begin(), predicted_.end(), joint_.begin());
+  joint_pending_ = false;
   std::copy(predicted_task_.begin(), predicted_task_.end(), task_.begin());
   std::copy(predicted_subtask_.begin(), predicted_subtask_.end(), subtask_.begin());
   slices_ = 0;
@@ -67,31 +69,48 @@ UpdateResult TaskFilter::update(const Evidence& e) {
       z += likelihood_[s] * predicted_subtask_[s];
     }
   }
-  // joint = prediction x likelihood / p(e_t), the task marginal in the same pass; the subtask marginal
-  // is the predicted one times the same weight.
-  // The same pass sums the background term of the next propagation (sparse storage).
+  // joint = prediction x likelihood / p(e_t), i.e. the prediction times a weight per subtask; the subtask
+  // marginal is the predicted one times the same weight. One pass sums the task marginal and the
+  // background term of the next propagation (sparse storage).
   const double scale = 1.0 / (z * predicted_mass_);
   for (std::size_t s = 0; s < S; ++s) {
     weight_[s] = likelihood_[s] * scale;
     subtask_[s] = likelihood_[s] * predicted_subtask_[s] / z;
   }
-  weigh(model_, predicted_.data(), weight_.data(), joint_.data(), task_.data(), background_.data());
-  bool background_known = true;
-  if (engine_ == Engine::kBoyenKoller) {
+  // The exact engine does not form the joint: the propagation scales each predecessor row as it gathers
+  // it, and belief() forms the joint from the kept prior and weights only when asked. Boyen-Koller
+  // replaces the joint by the product of its marginals, so it is formed.
+  const bool lazy = engine_ == Engine::kExact;
+  weigh(model_, predicted_.data(), weight_.data(), lazy ? nullptr : joint_.data(), task_.data(), background_.data());
+  if (lazy) {
+    propagate_weighted(model_, predicted_.data(), weight_.data(), next_.data(), predicted_task_.data(),
+                       predicted_subtask_.data(), background_.data());
+  } else {
     // Projection onto the clusters {T} and {S}: keep the marginals, forget their correlation.
     for (std::size_t s = 0; s < S; ++s)
       for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = subtask_[s] * task_[i];
-    background_known = false;
+    propagate(model_, joint_.data(), next_.data(), predicted_task_.data(), predicted_subtask_.data());
   }
+  std::swap(predicted_, next_);  // next_ keeps the prior of this slice, for belief()
+  joint_pending_ = lazy;
   log_likelihood_ += std::log(z);
   ++slices_;
-  predict_next(background_known);
+  normalise_prediction();
   return result;
 }
 
-void TaskFilter::predict_next(bool background_known) {
-  propagate(model_, joint_.data(), predicted_.data(), predicted_task_.data(), predicted_subtask_.data(),
-            background_known ? background_.data() : nullptr);
+std::span<const double> TaskFilter::belief() const {
+  if (joint_pending_) {
+    // The same products weigh() would have written: joint(s, i) = prior(s, i) * weight(s).
+    const std::size_t T = model_.tasks(), S = model_.subtasks();
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = next_[s * T + i] * weight_[s];
+    joint_pending_ = false;
+  }
+  return joint_;
+}
+
+void TaskFilter::normalise_prediction() {
   // Rows sum to one, so the mass is one up to rounding; dividing it out keeps long runs on the simplex.
   double mass = 0.0;
   for (double p : predicted_subtask_) mass += p;

@@ -50,7 +50,9 @@ class TaskFilter {
 
   // After slice t: the belief p(T_t, S_t | e_1..t) ([s * |T| + i]; for BK the product of the marginals)
   // and its marginals. Before the first slice they hold the prediction for slice 1.
-  std::span<const double> belief() const { return joint_; }
+  // The exact engine forms the belief on the first call after an update (a pass over |T|·|S| values, no
+  // allocation), since the filter step itself does not need it.
+  std::span<const double> belief() const;
   std::span<const double> task_belief() const { return task_; }
   std::span<const double> subtask_belief() const { return subtask_; }
   // The marginals of the prediction for slice t+1: p(S_{t+1} | e_1..t) is the one-step prediction.
@@ -58,8 +60,7 @@ class TaskFilter {
   std::span<const double> predicted_subtasks() const { return predicted_subtask_; }
 
  private:
-  // `background_known`: background_ holds the background term of joint_ (see propagate()).
-  void predict_next(bool background_known);
+  void normalise_prediction();
 
   const TaskModel& model_;
   Engine engine_;
@@ -67,14 +68,19 @@ class TaskFilter {
   std::size_t slices_ = 0;
   double log_likelihood_ = 0.0;
   std::size_t inconsistent_count_ = 0;
-  std::vector<double> joint_, task_, subtask_;
+  // joint_ is the belief; after an exact update it is pending: prior (next_) times weight_, formed by
+  // belief() when asked.
+  mutable std::vector<double> joint_;
+  mutable bool joint_pending_ = false;
+  std::vector<double> task_, subtask_;
   // predicted_ is kept as propagated (its mass is 1 up to rounding, `predicted_mass_`); the update divides
   // by it, which saves a pass over the joint. Its marginals are normalised.
   std::vector<double> predicted_, predicted_task_, predicted_subtask_;
+  std::vector<double> next_;  // the propagation's output, swapped with predicted_; then the slice's prior
   double predicted_mass_ = 1.0;
   std::vector<double> likelihood_, object_likelihood_, action_likelihood_;
   std::vector<double> weight_;      // per subtask: likelihood / p(e_t) / predicted mass
-  std::vector<double> background_;  // per task: the background term of joint_ (sparse storage)
+  std::vector<double> background_;  // per task: the background term of the belief (sparse storage)
 };
 
 }  // namespace taskrec::dbn

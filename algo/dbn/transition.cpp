@@ -40,32 +40,52 @@ inline double dot(const double* a, const double* b, std::size_t n) {
   return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
 }
 
+// The joint a step propagates: either a table, joint(s, i) = table[s * |T| + i], or (Weighted) the table
+// times a weight per subtask, joint(s, i) = table[s * |T| + i] * weight[s], never formed: the filter's
+// evidence update then costs no pass of its own over the joint (see propagate_weighted()).
+template <bool Weighted>
+struct Joint {
+  const double* table;
+  const double* weight;  // Weighted only
+  double scale(std::size_t s) const {
+    if constexpr (Weighted) return weight[s];
+    return 1.0;
+  }
+};
+
 // row[i0 .. i0+B) = background + sum over the listed predecessors k of joint(from[k], .) * value(k, .).
-template <std::size_t B>
-inline void gather_block(const double* joint, std::size_t T, const std::uint32_t* from, const float* values,
+template <std::size_t B, bool Weighted>
+inline void gather_block(Joint<Weighted> joint, std::size_t T, const std::uint32_t* from, const float* values,
                          std::uint32_t begin, std::uint32_t end, std::size_t i0, const double* background,
                          double* row) {
   double sum[B];
   for (std::size_t i = 0; i < B; ++i) sum[i] = background[i0 + i];
   for (std::uint32_t k = begin; k < end; ++k) {
-    const double* __restrict b = joint + std::size_t{from[k]} * T + i0;
+    const double* __restrict b = joint.table + std::size_t{from[k]} * T + i0;
     const float* __restrict v = values + std::size_t{k} * T + i0;
-    for (std::size_t i = 0; i < B; ++i) sum[i] += b[i] * static_cast<double>(v[i]);
+    if constexpr (Weighted) {
+      const double w = joint.scale(from[k]);
+      for (std::size_t i = 0; i < B; ++i) sum[i] += (b[i] * w) * static_cast<double>(v[i]);
+    } else {
+      for (std::size_t i = 0; i < B; ++i) sum[i] += b[i] * static_cast<double>(v[i]);
+    }
   }
   for (std::size_t i = 0; i < B; ++i) row[i0 + i] = sum[i];
 }
 
 // row(i) = sum_s joint(s, i) P(s2 | s, i); `background(i)` = sum_s joint(s, i) q(s, i) for sparse storage.
-inline void gather_row(const TaskModel& m, const double* joint, const double* background, std::size_t s2,
+template <bool Weighted>
+inline void gather_row(const TaskModel& m, Joint<Weighted> joint, const double* background, std::size_t s2,
                        double* row) {
   const std::size_t T = m.tasks(), S = m.subtasks();
   if (m.storage == Storage::kDense) {
     std::fill(row, row + T, 0.0);
     const double* table = &m.subtask_dense[s2 * S * T];
     for (std::size_t s = 0; s < S; ++s) {
-      const double* b = joint + s * T;
+      const double* b = joint.table + s * T;
       const double* p = table + s * T;
-      for (std::size_t i = 0; i < T; ++i) row[i] += b[i] * p[i];
+      const double w = joint.scale(s);
+      for (std::size_t i = 0; i < T; ++i) row[i] += (b[i] * w) * p[i];
     }
     return;
   }
@@ -75,10 +95,10 @@ inline void gather_row(const TaskModel& m, const double* joint, const double* ba
   const std::uint32_t* from = m.listed_from.data();
   const float* values = m.listed_value.data();
   std::size_t i0 = 0;
-  for (; i0 + kBlock <= T; i0 += kBlock) gather_block<kBlock>(joint, T, from, values, begin, end, i0, background, row);
+  for (; i0 + kBlock <= T; i0 += kBlock) gather_block<kBlock, Weighted>(joint, T, from, values, begin, end, i0, background, row);
   for (; i0 + kSmallBlock <= T; i0 += kSmallBlock)
-    gather_block<kSmallBlock>(joint, T, from, values, begin, end, i0, background, row);
-  for (; i0 < T; ++i0) gather_block<1>(joint, T, from, values, begin, end, i0, background, row);
+    gather_block<kSmallBlock, Weighted>(joint, T, from, values, begin, end, i0, background, row);
+  for (; i0 < T; ++i0) gather_block<1, Weighted>(joint, T, from, values, begin, end, i0, background, row);
 }
 
 // o(j) = sum_i row(i) P(j | i, s2)
@@ -102,41 +122,20 @@ inline void task_row(const TaskModel& m, std::size_t s2, const double* row, doub
   }
 }
 
-}  // namespace
-
-TASKREC_SIMD_CLONES
-void weigh(const TaskModel& m, const double* prior, const double* weight, double* joint, double* tasks,
-           double* background) {
-  const std::size_t T = m.tasks(), S = m.subtasks();
-  std::fill(tasks, tasks + T, 0.0);
-  const bool sparse = m.storage == Storage::kSparse;
-  if (sparse) std::fill(background, background + T, 0.0);
-  for (std::size_t s = 0; s < S; ++s) {
-    const double w = weight[s];
-    const double* __restrict p = prior + s * T;
-    double* __restrict j = joint + s * T;
-    for (std::size_t i = 0; i < T; ++i) {
-      j[i] = p[i] * w;
-      tasks[i] += j[i];
-    }
-    if (sparse) {
-      const double* __restrict q = &m.subtask_background[s * T];
-      for (std::size_t i = 0; i < T; ++i) background[i] += j[i] * q[i];
-    }
-  }
-}
-
-TASKREC_SIMD_CLONES
-void propagate(const TaskModel& m, const double* joint, double* out, double* tasks, double* subtasks,
-               const double* known_background) {
+// Always inlined into the (cloned) public functions, so that it is compiled for each clone's target.
+template <bool Weighted>
+[[gnu::always_inline]] inline void propagate_joint(const TaskModel& m, Joint<Weighted> joint, double* out,
+                                                   double* tasks, double* subtasks,
+                                                   const double* known_background) {
   const std::size_t T = m.tasks(), S = m.subtasks();
   TaskRow own{};
   const double* background = known_background;
   if (m.storage == Storage::kSparse && !background) {
     for (std::size_t s = 0; s < S; ++s) {
-      const double* b = joint + s * T;
+      const double* b = joint.table + s * T;
       const double* q = &m.subtask_background[s * T];
-      for (std::size_t i = 0; i < T; ++i) own[i] += b[i] * q[i];
+      const double w = joint.scale(s);
+      for (std::size_t i = 0; i < T; ++i) own[i] += (b[i] * w) * q[i];
     }
   }
   if (!background) background = own.data();
@@ -151,6 +150,43 @@ void propagate(const TaskModel& m, const double* joint, double* out, double* tas
       subtasks[s2] = sum_of(o, T);
     }
   }
+}
+
+}  // namespace
+
+TASKREC_SIMD_CLONES
+void weigh(const TaskModel& m, const double* prior, const double* weight, double* joint, double* tasks,
+           double* background) {
+  const std::size_t T = m.tasks(), S = m.subtasks();
+  std::fill(tasks, tasks + T, 0.0);
+  const bool sparse = m.storage == Storage::kSparse;
+  if (sparse) std::fill(background, background + T, 0.0);
+  TaskRow row;
+  for (std::size_t s = 0; s < S; ++s) {
+    const double w = weight[s];
+    const double* __restrict p = prior + s * T;
+    double* __restrict j = joint ? joint + s * T : row.data();
+    for (std::size_t i = 0; i < T; ++i) {
+      j[i] = p[i] * w;
+      tasks[i] += j[i];
+    }
+    if (sparse) {
+      const double* __restrict q = &m.subtask_background[s * T];
+      for (std::size_t i = 0; i < T; ++i) background[i] += j[i] * q[i];
+    }
+  }
+}
+
+TASKREC_SIMD_CLONES
+void propagate(const TaskModel& m, const double* joint, double* out, double* tasks, double* subtasks,
+               const double* background) {
+  propagate_joint(m, Joint<false>{joint, nullptr}, out, tasks, subtasks, background);
+}
+
+TASKREC_SIMD_CLONES
+void propagate_weighted(const TaskModel& m, const double* prior, const double* weight, double* out, double* tasks,
+                        double* subtasks, const double* background) {
+  propagate_joint(m, Joint<true>{prior, weight}, out, tasks, subtasks, background);
 }
 
 void propagate_max(const TaskModel& m, const double* joint, double* out, unsigned* arg) {

@@ -18,12 +18,18 @@ namespace taskrec::dbn {
 void propagate(const TaskModel& model, const double* joint, double* out, double* tasks = nullptr,
                double* subtasks = nullptr, const double* background = nullptr);
 
-// The evidence update's pass: joint(s, .) = prior(s, .) * weight[s] for every s, with the task marginal
-// tasks[i] = sum_s joint(s, i) and, for sparse storage, the background term of propagate() for this
-// joint (|T| values, for propagate's `background`), so that a filter step passes over the joint once
-// instead of twice. Does not allocate.
+// The evidence update's pass: joint(s, .) = prior(s, .) * weight[s] for every s (written to `joint`
+// unless it is null), with the task marginal tasks[i] = sum_s joint(s, i) and, for sparse storage, the
+// background term of propagate() for this joint (|T| values, for propagate's `background`), so that a
+// filter step passes over the joint once instead of twice. Does not allocate.
 void weigh(const TaskModel& model, const double* prior, const double* weight, double* joint, double* tasks,
            double* background);
+
+// propagate() of the joint prior(s, .) * weight[s] without forming it (each predecessor row is scaled
+// as it is gathered): the filter's exact step, which then neither writes the joint nor reads it back.
+// `out` must not alias `prior`. Same results as weigh() then propagate() up to rounding.
+void propagate_weighted(const TaskModel& model, const double* prior, const double* weight, double* out,
+                        double* tasks = nullptr, double* subtasks = nullptr, const double* background = nullptr);
 
 // The max-product counterpart, for the most probable path: out(s2, j) = max_{i,s} joint(s,i) P(s2|s,i)
 // P(j|i,s2), and arg[s2 * |T| + j] the joint index s * |T| + i that attains it. Does not allocate.
