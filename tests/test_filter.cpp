@@ -6,6 +6,8 @@
 #include <random>
 
 #include "algo/dbn/filter.hpp"
+#include "algo/dbn/transition.hpp"
+#include "firmware_like/io/model_config.hpp"
 #include "tests/brute_force.hpp"
 #include "tools/common/synthetic_model.hpp"
 
@@ -194,4 +196,87 @@ TEST_CASE("storage: dense and sparse give the same tables, and validate() catche
   std::string detail;
   CHECK(broken.validate(&detail) == Status::kNotNormalised);
   CHECK(detail.find("P(S_t | S_{t-1}=") == 0);
+}
+
+// The step's kernels (blocks of 16, 4 and 1 tasks; the joint formed by weigh() or scaled while gathered by
+// propagate_weighted(); the background term passed in or summed by propagate()) against the model's
+// reference accessors, term by term: out(s2, j) = sum_{s, i} joint(s, i) P(s2 | s, i) P(j | i, s2).
+TEST_CASE("propagate, weigh and propagate_weighted equal the reference sum, dense and sparse, the paper's model included") {
+  std::vector<TaskModel> models;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) models.push_back(tools::make_synthetic_model(small_spec(seed)));
+  for (std::size_t tasks : {21, 64}) {  // 16 + 4 + 1 task blocks, and four blocks of 16
+    tools::SyntheticSpec spec;
+    spec.tasks = tasks;
+    spec.subtasks = 9;
+    spec.successors = 3;
+    spec.seed = tasks;
+    models.push_back(tools::make_synthetic_model(spec));
+  }
+  io::ModelConfig paper;
+  std::string error;
+  REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", paper, error));
+  models.push_back(paper.model);
+  const std::size_t n = models.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    TaskModel dense = models[k];
+    REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
+    models.push_back(std::move(dense));
+  }
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const TaskModel& m : models) {
+    const std::size_t T = m.tasks(), S = m.subtasks();
+    CAPTURE(T);
+    CAPTURE(S);
+    CAPTURE(to_string(m.storage));
+    std::vector<double> prior(S * T), weight(S);
+    double total = 0.0;
+    for (double& p : prior) total += (p = u(rng));
+    for (double& p : prior) p /= total;
+    for (double& w : weight) w = 0.1 + 2.0 * u(rng);
+    std::vector<double> joint(S * T), tasks(T), background(T), reference(S * T, 0.0);
+    weigh(m, prior.data(), weight.data(), joint.data(), tasks.data(), background.data());
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t i = 0; i < T; ++i) {
+        CHECK(joint[s * T + i] == prior[s * T + i] * weight[s]);
+        for (std::size_t s2 = 0; s2 < S; ++s2)
+          for (std::size_t j = 0; j < T; ++j)
+            reference[s2 * T + j] += joint[s * T + i] * m.subtask_transition(i, s, s2) * m.task_transition(i, s2, j);
+      }
+    for (std::size_t i = 0; i < T; ++i) {
+      double sum = 0.0;
+      for (std::size_t s = 0; s < S; ++s) sum += joint[s * T + i];
+      CHECK(tasks[i] == doctest::Approx(sum).epsilon(1e-14));
+    }
+    // Every way of running the step, with the marginals it writes.
+    std::vector<double> out_plain(S * T), out_known(S * T), out_weighted(S * T), no_joint_tasks(T), no_joint_bg(T);
+    std::vector<double> t_plain(T), s_plain(S), t_known(T), s_known(S), t_weighted(T), s_weighted(S);
+    propagate(m, joint.data(), out_plain.data(), t_plain.data(), s_plain.data());
+    propagate(m, joint.data(), out_known.data(), t_known.data(), s_known.data(), background.data());
+    weigh(m, prior.data(), weight.data(), nullptr, no_joint_tasks.data(), no_joint_bg.data());
+    propagate_weighted(m, prior.data(), weight.data(), out_weighted.data(), t_weighted.data(), s_weighted.data(),
+                       no_joint_bg.data());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < S * T; ++k) {
+      for (const auto* out : {&out_plain, &out_known, &out_weighted}) {
+        worst = std::max(worst, std::fabs((*out)[k] - reference[k]));
+      }
+      CHECK(out_weighted[k] == out_known[k]);  // the same products, only not stored in between
+    }
+    CHECK(worst <= 1e-15);
+    for (std::size_t i = 0; i < T; ++i) {
+      CHECK(no_joint_tasks[i] == tasks[i]);
+      if (m.storage == Storage::kSparse) CHECK(no_joint_bg[i] == background[i]);
+      double sum = 0.0;
+      for (std::size_t s2 = 0; s2 < S; ++s2) sum += reference[s2 * T + i];
+      CHECK(t_weighted[i] == doctest::Approx(sum).epsilon(1e-13));
+      CHECK(t_plain[i] == doctest::Approx(sum).epsilon(1e-13));
+    }
+    for (std::size_t s2 = 0; s2 < S; ++s2) {
+      double sum = 0.0;
+      for (std::size_t j = 0; j < T; ++j) sum += reference[s2 * T + j];
+      CHECK(s_weighted[s2] == doctest::Approx(sum).epsilon(1e-13));
+      CHECK(s_known[s2] == doctest::Approx(sum).epsilon(1e-13));
+    }
+  }
 }
