@@ -32,6 +32,7 @@ const GestureFrame& GesturePipeline::push(std::uint64_t frame, const BodyPose& p
   out_.features = f.status;
   out_.recognition = &recognizer_.push(f);
   out_.has_event = spotter_.push(frame, f, out_.event);
+  out_.network = &spotter_.current();
   return out_;
 }
 

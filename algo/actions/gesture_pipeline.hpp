@@ -29,6 +29,8 @@ struct GestureFrame {
   std::uint64_t frame = 0;
   FeatureStatus features = FeatureStatus::kNoPrevious;
   const Recognition* recognition = nullptr;  // points into the pipeline, valid until the next push
+  // The spotting network's posterior of this frame (GestureSpotter::current), same validity.
+  const Recognition* network = nullptr;
   bool has_event = false;
   GestureEvent event{};
 };

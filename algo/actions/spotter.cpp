@@ -67,6 +67,7 @@ void GestureSpotter::reset() {
   active_ = false;
   label_ = -1;
   away_ = 0;
+  current_ = Recognition{};
 }
 
 void GestureSpotter::fill_event(GestureEvent& e) const {
@@ -185,6 +186,37 @@ bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, G
     filler_[k] -= m;
   }
   hub_ = new_hub - m;
+  // The frame's posterior over the gestures and the filler.
+  {
+    Recognition& c = current_;
+    c = Recognition{};
+    const std::uint64_t lead = best_state < kStates ? frame - start_[best_state] + 1 : options_.min_frames;
+    const double frames = static_cast<double>(std::max<std::uint64_t>(lead, options_.min_frames));
+    const double beta = options_.temperature > 0 ? 1.0 / (options_.temperature * frames) : 1.0;
+    double z = std::exp(beta * (filler_max - m));
+    const double filler = z;
+    for (std::size_t h = 0; h < count_; ++h) {
+      double b = -INFINITY;
+      for (std::size_t j = 0; j < states_[h]; ++j) b = std::max(b, gesture_[offset_[h] + j]);
+      const double p = std::exp(beta * b);
+      c.nbest[h] = {static_cast<std::uint8_t>(h), p, b};
+      z += p;
+    }
+    for (std::size_t h = 0; h < count_; ++h) c.nbest[h].p /= z;
+    c.p_no_gesture = filler / z;
+    c.log_likelihood_no_gesture = filler_max - m;
+    c.count = count_;
+    std::sort(c.nbest.begin(), c.nbest.begin() + static_cast<std::ptrdiff_t>(count_),
+              [](const GestureScore& a, const GestureScore& b) { return a.p > b.p; });
+    c.missing_frames = missing ? 1 : 0;
+    if (best_state < kStates) {
+      c.state = RecognitionState::kGesture;
+      c.best = owner_[best_state];
+      c.confidence = c.nbest[0].p;
+    } else {
+      c.state = RecognitionState::kRejected;
+    }
+  }
   // The end-point rule.
   bool candidate = false;
   int g = -1;

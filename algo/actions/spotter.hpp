@@ -59,6 +59,11 @@ class GestureSpotter {
   bool push(std::uint64_t frame, const MotionFeatures& features, GestureEvent& event);
   // Ends a run in progress (end of the stream).
   bool flush(GestureEvent& event);
+  // The network's view of the frame last pushed: per gesture the best score of its states, and the
+  // filler's, divided by temperature x (frames since the leading path entered its gesture, at least
+  // min_frames) and softmaxed; state kGesture when a gesture state leads (best = it), kRejected when the
+  // filler leads, kFilling before the first frame. An alternative to the window's n-best as soft evidence.
+  const Recognition& current() const { return current_; }
 
  private:
   static constexpr std::size_t kStates = capacity::kMaxThresholdStates;
@@ -89,6 +94,7 @@ class GestureSpotter {
   std::size_t away_ = 0;  // frames in a row another path has led
   std::array<double, capacity::kMaxGestures> end_scores_{};  // last-state scores at run_end_
   double end_filler_ = 0;
+  Recognition current_{};
 };
 
 }  // namespace taskrec::actions

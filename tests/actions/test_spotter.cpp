@@ -55,6 +55,10 @@ TEST_CASE("the spotter reports each gesture of a stream once, with its label, st
     const std::size_t frames = 24 + rng() % 16;  // 6-10 frames a state
     truth.push_back({g, t, t + frames - 1});
     for (std::size_t k = 0; k < frames; ++k) push(frame_of(models[static_cast<std::size_t>(g)], k * 4 / frames, rng));
+    // At the gesture's last frame the network's own posterior names it.
+    CHECK(spotter->current().state == RecognitionState::kGesture);
+    CHECK(spotter->current().best == g);
+    CHECK(spotter->current().nbest[0].gesture == g);
   }
   for (int k = 0; k < 20; ++k) push(frame_of(models[3], 3, rng));
   if (spotter->flush(e)) events.push_back(e);

@@ -429,15 +429,26 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
       r.stream_frames += rec.skeleton.size();
       std::vector<actions::GestureEvent> events;
       stage->reset();
-      for (const auto& s : rec.skeleton) {
-        const actions::GestureFrame& f = stage->push(s);
+      for (std::size_t t = 0; t < rec.skeleton.size(); ++t) {
+        const actions::GestureFrame& f = stage->push(rec.skeleton[t]);
         if (f.has_event) events.push_back(f.event);
+        const int truth = static_cast<int>(rec.truth[t]);
+        auto frame_score = [&](const actions::Recognition& x, RateCount& rate, double& p_true) {
+          if (x.count == 0) return;
+          ++rate.total;
+          rate.hits += x.nbest[0].gesture == truth ? 1 : 0;
+          for (std::size_t k = 0; k < x.count; ++k) p_true += x.nbest[k].gesture == truth ? x.nbest[k].p : 0.0;
+        };
+        frame_score(*f.recognition, r.window_frames, r.window_p_true);
+        frame_score(*f.network, r.network_frames, r.network_p_true);
       }
       actions::GestureEvent last;
       if (stage->flush(last)) events.push_back(last);
       score_spotting(rec, events, r.spotting);
     }
   }
+  if (r.window_frames.total) r.window_p_true /= static_cast<double>(r.window_frames.total);
+  if (r.network_frames.total) r.network_p_true /= static_cast<double>(r.network_frames.total);
   return r;
 }
 

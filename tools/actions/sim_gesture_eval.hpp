@@ -87,6 +87,10 @@ struct SimEvalResult {
   // Spotting on the held-out users' continuous streams (the seven gestures other than rest), with the
   // filler bias chosen on the training users' streams (and the F1 it had there).
   SpotCounts spotting;
+  // Per frame of the held-out streams (frames with a recognition): the top gesture of the window's n-best
+  // and of the network's equals the frame's true gesture; the mean p of the true gesture.
+  RateCount window_frames, network_frames;
+  double window_p_true = 0, network_p_true = 0;
   double spot_bias = 0, spot_train_f1 = 0;
   std::size_t stream_frames = 0;
   // What taskrec-train-gestures writes to config/gestures.yaml.

@@ -142,6 +142,14 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
       w.integer(static_cast<long long>(c.wrong_label));
       w.key("on_rest");
       w.integer(static_cast<long long>(c.false_alarms));
+      w.key("frames_window_top1");
+      w.number(r.window_frames.rate());
+      w.key("frames_window_p_true");
+      w.number(r.window_p_true);
+      w.key("frames_network_top1");
+      w.number(r.network_frames.rate());
+      w.key("frames_network_p_true");
+      w.number(r.network_p_true);
       w.key("mean_start_offset");
       w.number(c.mean_start_offset());
       w.key("mean_end_offset");
@@ -181,6 +189,9 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
               << c.recall() << ", F1 " << c.f1() << " (unmatched: " << c.duplicates << " repeated, " << c.wrong_label
               << " wrong label, " << c.false_alarms << " on rest); start " << c.mean_start_offset() << ", end "
               << c.mean_end_offset() << " frames from the truth\n";
+    std::cout << "per frame of the streams: top gesture = truth in " << 100.0 * r.window_frames.rate()
+              << " % of frames for the window's n-best (mean p of the truth " << r.window_p_true << "), "
+              << 100.0 * r.network_frames.rate() << " % for the network's (" << r.network_p_true << ")\n";
   }
   return 0;
 }
