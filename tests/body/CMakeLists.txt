@@ -1,5 +1,6 @@
 # The depth-only skeleton (issue 5): bad input, the simulator's ground truth, the real Skeltrack frames
-# (skipped when ../shared/data is absent), and the per-frame allocation count in its own executable.
+# (skipped when ../shared/data is absent), the adaptor, and in their own executable (it replaces the global
+# operator new) the per-frame allocation count and the adaptor in firmware_like's loop.
 add_executable(taskrec_body_tests test_depth_skeleton.cpp test_sim_skeleton.cpp test_skeltrack.cpp
   test_depth_skeleton_source.cpp)
 target_link_libraries(taskrec_body_tests PRIVATE taskrec_test_main taskrec_body_tooling taskrec_hal_depth_skeleton
@@ -9,10 +10,12 @@ target_compile_definitions(taskrec_body_tests PRIVATE TASKREC_SOURCE_DIR="${TASK
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_body_tests)
 
-add_executable(taskrec_body_alloc_tests test_body_alloc.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
-target_link_libraries(taskrec_body_alloc_tests PRIVATE taskrec_test_main taskrec_body_tooling)
+add_executable(taskrec_body_alloc_tests test_body_alloc.cpp test_body_loop.cpp
+  ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_link_libraries(taskrec_body_alloc_tests PRIVATE taskrec_test_main taskrec_body_tooling taskrec_loop)
 target_include_directories(taskrec_body_alloc_tests PRIVATE ${TASKREC_ROOT})
-target_compile_definitions(taskrec_body_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+target_compile_definitions(taskrec_body_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
+  TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_body_alloc_tests)
 
 add_test(NAME "taskrec-depth-skeleton: a missing file exits 2"

@@ -15,7 +15,7 @@
 using namespace taskrec;
 
 TEST_CASE("depth skeleton: learn_background and track allocate nothing per frame") {
-  const auto config = testing::body_config();
+  const auto config = testing::default_config();
   const auto scenario = testing::body_scenario("prepare_tea_1.yaml");
   std::vector<std::uint16_t> empty;
   tools::render_empty_kitchen(config, scenario, 3, empty);

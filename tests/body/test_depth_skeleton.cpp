@@ -42,7 +42,7 @@ TEST_CASE("depth skeleton: an all-zero frame is no depth, with no joints") {
 }
 
 TEST_CASE("depth skeleton: the empty kitchen against its learned background has no person") {
-  const auto config = testing::body_config();
+  const auto config = testing::default_config();
   const auto scenario = testing::body_scenario("prepare_tea_1.yaml");
   body::DepthSkeleton t;
   REQUIRE(t.configure(tools::skeleton_config(config), 640, 480) == body::BodyStatus::kOk);
@@ -82,7 +82,7 @@ TEST_CASE("depth skeleton: speckle of unrelated depths is no person") {
 }
 
 TEST_CASE("depth skeleton: a person, then a zero frame: the joints are not carried over") {
-  const auto config = testing::body_config();
+  const auto config = testing::default_config();
   const auto scenario = testing::body_scenario("prepare_tea_1.yaml");
   tools::SimCheck r;
   std::string error;

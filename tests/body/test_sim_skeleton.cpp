@@ -13,7 +13,7 @@ namespace {
 
 const tools::SimCheck& tea_1() {
   static const tools::SimCheck result = [] {
-    const auto config = testing::body_config();
+    const auto config = testing::default_config();
     const auto scenario = testing::body_scenario("prepare_tea_1.yaml");
     tools::SimCheck r;
     std::string error;
