@@ -100,7 +100,7 @@ TEST_CASE("the spotter reports nothing on idle motion and on missing frames") {
   CHECK(reported == 0);
 }
 
-TEST_CASE("a temperature softens the events' n-best and a filler bias below zero lets more gestures pass") {
+TEST_CASE("a temperature softens the n-best of the events and a filler bias below zero lets more gestures pass") {
   std::vector<GaussianHmm> models = {gesture(0), gesture(1), gesture(100)};
   auto run = [&](double bias, double temperature) {
     auto spotter = std::make_unique<GestureSpotter>();
