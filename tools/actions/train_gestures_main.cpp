@@ -32,7 +32,12 @@ const char* kUsage =
     "  simulated users (tools/actions/sim_users.hpp): the first K of N train (default 5 of 8), the others\n"
     "  are held out; R repetitions of each of the eight gestures (default 5); --spotting also spots the\n"
     "  gestures in continuous streams of the held-out users with a W-frame window (default 45); --out writes\n"
-    "  the models and their calibration (config/gestures.yaml's format)\n";
+    "  the models and their calibration (config/gestures.yaml's format)\n"
+    "  --smoothing F      frames of the joints' moving average (sim default 5, MSRC-12 1; at most 8)\n"
+    "  --rest-states N    states of the rest model (default 4)      --min-frames F  shortest event (8)\n"
+    "  --noise M          joint noise per coordinate, m (0.012)     --dropout P     per joint and frame (0.004)\n"
+    "  --iterations N     Baum-Welch iterations at most (30)        --relative-floor  MSRC-12: floor per spread\n"
+    "  (--sim trains on standardised features with --variance-floor 0.1 of each spread by default)\n";
 
 void write_confusion(taskrec::events::JsonWriter& w, const std::vector<std::vector<int>>& confusion) {
   w.key("confusion");
@@ -244,6 +249,8 @@ int main(int argc, char** argv) {
         so.runtime.window = parse_count(a, argv[++k]);
       } else if (a == "--min-frames" && has_value) {
         so.runtime.spotter.min_frames = parse_count(a, argv[++k]);
+      } else if (a == "--iterations" && has_value) {
+        so.training.max_iterations = o.training.max_iterations = parse_count(a, argv[++k]);
       } else if (a == "--rest-states" && has_value) {
         so.rest_states = parse_count(a, argv[++k]);
       } else if (a == "--smoothing" && has_value) {
