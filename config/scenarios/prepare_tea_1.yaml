@@ -13,6 +13,8 @@
 #                    edge_dropout (probability that a depth-edge pixel reads nothing), edge_threshold
 #   faults           optional: injected faults, each `frame`, `kind` (drop, freeze_timestamp, zero_depth,
 #                    out_of_range, nan_skeleton, vanish) and `frames` (default 1)
+#   hard_to_see      optional: objects the depth sensor hardly sees (each of their pixels reads nothing with
+#                    probability hard_to_see_dropout, [0, 1], default 1), as the paper's knife
 # The point gesture before each take is the paper's recognition signal for the objects module.
 name: prepare_tea_1
 task: prepare_tea

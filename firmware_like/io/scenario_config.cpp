@@ -84,7 +84,22 @@ bool scenario_from_text(const std::string& text, const std::string& file, hal::s
   if (!parse_yaml(text, file, root, error)) return false;
   YamlFields f(file, error);
   out = hal::sim::Scenario{};
-  if (!f.mapping(root, "scenario", {"name", "task", "seed", "script", "noise", "faults"})) return false;
+  if (!f.mapping(root, "scenario", {"name", "task", "seed", "script", "noise", "faults", "hard_to_see",
+                                    "hard_to_see_dropout"})) {
+    return false;
+  }
+  if (const YamlNode* hard = root.find("hard_to_see")) {
+    if (!hard->is_sequence()) return f.fail(hard->line, "`hard_to_see` must be a list of objects");
+    for (const YamlNode& item : hard->items) {
+      const int object = object_index(item.scalar);
+      if (object < 0) {
+        return f.fail(item.line, std::string("hard_to_see: unknown object `").append(item.scalar).append("` (").append(
+                                     object_list()).append(")"));
+      }
+      out.hard_to_see[static_cast<std::size_t>(object)] = true;
+    }
+  }
+  if (!f.number(&root, "hard_to_see_dropout", 0, 1, out.hard_to_see_dropout)) return false;
   if (!f.text(&root, "name", out.name) || !f.text(&root, "task", out.expected_task) ||
       !f.count(&root, "seed", 0, 0x7fffffffffffffffLL, out.seed)) {
     return false;

@@ -1,5 +1,6 @@
 #include "hal/fake/choreography.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace taskrec::hal::sim {
@@ -51,6 +52,20 @@ void solve_arm(Vec3 shoulder, Vec3& hand, Vec3 pole, float l1, float l2, Vec3& e
 }
 
 }  // namespace
+
+float Choreography::lean_towards(Vec3 shoulder, Vec3 target) const {
+  // The horizontal shift L along dir with |target - (shoulder + L dir)| = reach: the smaller root of
+  // L^2 - 2 L (v.dir) + |v|^2 - reach^2 = 0.
+  constexpr float kMaxLean = 0.40f;  // a person bends this far over a counter
+  const float reach = body_.upper_arm + body_.forearm - 2e-3f;
+  const Vec3 v = target - shoulder;
+  if (norm(v) <= reach) return 0;
+  const Vec3 dir = normalized(Vec3{v.x, v.y, 0});
+  const float b = dot(v, dir);
+  const float disc = b * b - dot(v, v) + reach * reach;
+  const float lean = disc >= 0 ? b - std::sqrt(disc) : b;
+  return std::clamp(lean, 0.0f, kMaxLean);
+}
 
 Vec3 Choreography::grasp_point(int object) const {
   const auto& spec = kObjects[static_cast<std::size_t>(object)];
@@ -188,6 +203,18 @@ void Choreography::at(std::uint64_t frame, Pose& p, GroundTruth& truth) const {
   p.torso = {sway * 0.5f, py, 0.5f * (body_.hip_z + body_.shoulder_z)};
   p.right_shoulder = {-body_.shoulder_half_width + sway, py, body_.shoulder_z};
   p.left_shoulder = {body_.shoulder_half_width + sway, py, body_.shoulder_z};
+  // Out of the right arm's reach, the person leans over the table: the upper body moves horizontally
+  // towards the hand's target until the arm reaches it (at most kMaxLean), the torso joint by half.
+  const float lean = lean_towards(p.right_shoulder, rh);
+  if (lean > 0) {
+    const Vec3 dir = normalized(Vec3{rh.x - p.right_shoulder.x, rh.y - p.right_shoulder.y, 0});
+    const Vec3 shift = dir * lean;
+    p.neck = p.neck + shift;
+    p.head = p.head + shift;
+    p.right_shoulder = p.right_shoulder + shift;
+    p.left_shoulder = p.left_shoulder + shift;
+    p.torso = p.torso + shift * 0.5f;
+  }
   solve_arm(p.right_shoulder, rh, {-0.6f, 0.3f, -1.0f}, body_.upper_arm, body_.forearm, p.right_elbow);
   solve_arm(p.left_shoulder, lh, {0.6f, 0.3f, -1.0f}, body_.upper_arm, body_.forearm, p.left_elbow);
   p.right_hand = rh;

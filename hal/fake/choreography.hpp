@@ -1,6 +1,7 @@
 #pragma once
 // The person's motion: the scenario's gestures as hand paths (minimum-jerk between key points), elbows by
-// two-link inverse kinematics, the taken object carried by the right hand until released. Pure function of
+// two-link inverse kinematics, a lean over the table where the right arm alone would not reach, the taken
+// object carried by the right hand until released. Pure function of
 // the frame number: any frame can be computed alone, so a run is deterministic and seekable.
 #include <array>
 #include <cstdint>
@@ -37,6 +38,8 @@ class Choreography {
   Vec3 right_hand(const Segment& seg, const ScriptStep& step, float s, float& tilt) const;
   Vec3 left_hand(const Segment& seg, const ScriptStep& step, float s) const;
   Vec3 grasp_point(int object) const;
+  // How far the upper body leans (horizontally, m) for the right hand to reach `target`.
+  float lean_towards(Vec3 shoulder, Vec3 target) const;
 
   const Scenario* scenario_ = nullptr;
   KitchenLayout layout_;

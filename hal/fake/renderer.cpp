@@ -113,17 +113,23 @@ void Renderer::init(const KinectModel& model, const KitchenLayout& layout, const
   const std::vector<std::uint8_t> room_rgb = bg_rgb_;
   bg_z_.assign(kPixels * (kKitchenObjects + 1), kFar);
   bg_rgb_.assign(kPixels * 3 * (kKitchenObjects + 1), 0);
+  bg_id_.assign(kPixels * (kKitchenObjects + 1), kNoObject);
+  any_hard_to_see_ = false;
+  for (bool h : scenario.hard_to_see) any_hard_to_see_ = any_hard_to_see_ || h;
   Pose home;
   for (std::size_t o = 0; o < kKitchenObjects; ++o) home.object_centre[o] = object_home(o, layout);
   for (std::size_t version = 0; version <= kKitchenObjects; ++version) {
     z_ = room_z;
+    id_.assign(kPixels, kNoObject);
     std::uint8_t* rgb = bg_rgb_.data() + version * kPixels * 3;
     std::memcpy(rgb, room_rgb.data(), kPixels * 3);
     for (std::size_t o = 0; o < kKitchenObjects; ++o) {
       if (version != o + 1) draw_object(home, o, rgb);
     }
     std::memcpy(bg_z_.data() + version * kPixels, z_.data(), kPixels * sizeof(float));
+    std::memcpy(bg_id_.data() + version * kPixels, id_.data(), kPixels);
   }
+  drawing_ = kNoObject;
 }
 
 void Renderer::draw_object(const Pose& p, std::size_t o, std::uint8_t* rgb) {
@@ -133,7 +139,9 @@ void Renderer::draw_object(const Pose& p, std::size_t o, std::uint8_t* rgb) {
   s.axes = p.object_axes[o];
   s.half = kObjects[o].half;
   std::memcpy(s.rgb, kObjects[o].rgb, 3);
+  drawing_ = static_cast<std::uint8_t>(o);
   draw(s, rgb);
+  drawing_ = kNoObject;
 }
 
 void Renderer::shade(const Shape& s, Vec3 n, std::size_t k, std::uint8_t* rgb) const {
@@ -188,6 +196,7 @@ void Renderer::draw(const Shape& s, std::uint8_t* rgb) {
       Vec3 n;
       if (intersect(s, o, ray_[k], z_[k], t, n)) {
         z_[k] = t;
+        id_[k] = drawing_;
         shade(s, n, k, rgb);
       }
     }
@@ -198,6 +207,7 @@ std::uint32_t Renderer::render(const Pose& p, std::uint64_t frame, RgbdFrame& ou
   const auto version = static_cast<std::size_t>(p.held + 1);
   std::memcpy(z_.data(), bg_z_.data() + version * kPixels, kPixels * sizeof(float));
   std::memcpy(out.rgb, bg_rgb_.data() + version * kPixels * 3, kPixels * 3);
+  if (any_hard_to_see_) std::memcpy(id_.data(), bg_id_.data() + version * kPixels, kPixels);
   if (p.held >= 0) draw_object(p, static_cast<std::size_t>(p.held), out.rgb);
   const auto capsule = [&](Vec3 a, Vec3 b, float r, std::uint8_t cr, std::uint8_t cg, std::uint8_t cb) {
     Shape s;
@@ -233,6 +243,7 @@ std::uint32_t Renderer::render(const Pose& p, std::uint64_t frame, RgbdFrame& ou
   const float a = scenario_->noise_a_m, b = scenario_->noise_b_per_m;
   const float edge = scenario_->edge_threshold;
   const auto drop_threshold = static_cast<std::uint32_t>(scenario_->edge_dropout * 65535.0f);
+  const auto hard_threshold = static_cast<std::uint32_t>(scenario_->hard_to_see_dropout * 65536.0f);
   const float disp_b = static_cast<float>(model_.disparity_b), inv_disp_a = static_cast<float>(1.0 / model_.disparity_a);
   const float min_mm = static_cast<float>(model_.min_depth_mm), max_mm = static_cast<float>(model_.max_depth_mm);
   for (std::size_t v = 0; v < kHeight; ++v) {
@@ -247,7 +258,9 @@ std::uint32_t Renderer::render(const Pose& p, std::uint64_t frame, RgbdFrame& ou
       }
       const float zr = u + 1 < kWidth ? z_[k + 1] : z, zd = v + 1 < kHeight ? z_[k + kWidth] : z;
       const bool on_edge = std::fabs(zr - z) > edge * z || std::fabs(zd - z) > edge * z;
-      if (on_edge && static_cast<std::uint32_t>(r & 0xffff) < drop_threshold) {
+      const bool hard = any_hard_to_see_ && id_[k] != kNoObject && scenario_->hard_to_see[id_[k]] &&
+                        static_cast<std::uint32_t>(r >> 48) < hard_threshold;
+      if (hard || (on_edge && static_cast<std::uint32_t>(r & 0xffff) < drop_threshold)) {
         out.disparity[k] = kInvalidDisparity;
         out.depth_mm[k] = 0;
         continue;

@@ -41,6 +41,11 @@ class Renderer {
   // Backgrounds: version h + 1 has every object at home but object h (version 0: all of them).
   std::vector<float> bg_z_, z_;
   std::vector<std::uint8_t> bg_rgb_;
+  // Which object each pixel shows (kNoObject: the room or the person), for the hard-to-see objects.
+  static constexpr std::uint8_t kNoObject = 255;
+  std::vector<std::uint8_t> bg_id_, id_;
+  std::uint8_t drawing_ = kNoObject;  // the id draw() writes
+  bool any_hard_to_see_ = false;
   std::array<float, capacity::kNoiseTableSize> gauss_{};
   Vec3 light_;
 };

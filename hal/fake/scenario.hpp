@@ -7,6 +7,7 @@
 #include <string>
 
 #include "algo/capacity.hpp"
+#include "hal/fake/kitchen.hpp"
 #include "hal/ground_truth.hpp"
 
 namespace taskrec::hal::sim {
@@ -48,6 +49,10 @@ struct Scenario {
   float noise_b_per_m = 0.00156f;
   float edge_dropout = 0.6f;          // probability that a pixel on a depth edge reads nothing
   float edge_threshold = 0.04f;       // a depth edge: neighbours differ by more than this fraction of z
+  // Objects the depth sensor hardly sees (the paper's knife: thin and shiny, the Kinect's speckle misses
+  // it): each of their pixels reads nothing with probability hard_to_see_dropout.
+  std::array<bool, kKitchenObjects> hard_to_see{};
+  float hard_to_see_dropout = 1.0f;
 
   std::uint64_t total_frames() const {
     std::uint64_t n = 0;
