@@ -57,7 +57,10 @@ perception:
                              # [0.5, 8]. 1.9 keeps the table and cuts the floor (nearest at z = 2 m from
                              # the simulated tripod), whose plane would otherwise outvote the table
   particles: 256             # the tracker's particles, [1, 4096] (capacity kMaxParticles), default 256
-  grasp_radius_m: 0.15       # the object whose centre is this near the right hand is taken, m, [0.01, 1]
+  grasp_radius_m: 0.12       # a take takes the object whose centre comes this near the hand's reach, m,
+                             # [0.01, 1], default 0.12 (objects on the table stand 6 cm or more apart)
+  reach_m: 0.10              # the hand's reach: the segment from the hand along the forearm (the fingers),
+                             # m, [0, 1], default 0.10; 0 uses the hand's position alone
   track_window_m: 0.25       # half size of the cube around the tracked object given to the tracker, m
   track_stride: 2            # pixel stride in that window, [1, 16], default 2
 

@@ -106,16 +106,16 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
     PerceptionSettings& ps = out.perception;
     std::string gestures, objects;
     double voxel = ps.voxel_m, plane = ps.plane_distance_m, tolerance = ps.tolerance_m, depth = ps.max_depth_m,
-           grasp = ps.grasp_radius_m, window = ps.track_window_m;
+           grasp = ps.grasp_radius_m, window = ps.track_window_m, reach = ps.reach_m;
     if (!f.mapping(*p, "perception", {"gestures", "objects", "voxel_m", "plane_distance_m", "tolerance_m",
                                       "min_cluster_points", "max_depth_m", "particles", "grasp_radius_m",
-                                      "track_window_m", "track_stride"}) ||
+                                      "reach_m", "track_window_m", "track_stride"}) ||
         !f.text(p, "gestures", gestures) || !f.text(p, "objects", objects) ||
         !f.number(p, "voxel_m", 0.002, 0.2, voxel) || !f.number(p, "plane_distance_m", 0.001, 0.2, plane) ||
         !f.number(p, "tolerance_m", 0.002, 0.8, tolerance) ||
         !f.count(p, "min_cluster_points", 1, 1000000, ps.min_cluster_points) ||
         !f.number(p, "max_depth_m", 0.5, 8, depth) || !f.count(p, "particles", 1, 4096, ps.particles) ||
-        !f.number(p, "grasp_radius_m", 0.01, 1, grasp) || !f.number(p, "track_window_m", 0.05, 1, window) ||
+        !f.number(p, "grasp_radius_m", 0.01, 1, grasp) || !f.number(p, "reach_m", 0, 1, reach) || !f.number(p, "track_window_m", 0.05, 1, window) ||
         !f.count(p, "track_stride", 1, 16, ps.track_stride)) {
       return false;
     }
@@ -126,6 +126,7 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
     ps.tolerance_m = static_cast<float>(tolerance);
     ps.max_depth_m = static_cast<float>(depth);
     ps.grasp_radius_m = static_cast<float>(grasp);
+    ps.reach_m = static_cast<float>(reach);
     ps.track_window_m = static_cast<float>(window);
   }
   if (const YamlNode* pc = root.find("person_camera")) {

@@ -28,7 +28,8 @@ struct PerceptionSettings {
   std::uint32_t min_cluster_points = 30;  // smaller clusters are dropped, downsampled points
   float max_depth_m = 2.5f;        // the workspace crop: points farther from the camera are ignored, m
   std::uint32_t particles = 256;   // the tracker's particles
-  float grasp_radius_m = 0.15f;    // an object whose centre is this near the right hand is the one taken, m
+  float grasp_radius_m = 0.12f;    // an object whose centre is this near the hand's reach is the one taken, m
+  float reach_m = 0.10f;           // the hand's reach: from the hand along the forearm (the fingers), m
   float track_window_m = 0.25f;    // half size of the cube around the tracked object given to the tracker, m
   std::uint32_t track_stride = 2;  // pixel stride of the tracker's points in its window
 };

@@ -59,6 +59,7 @@ struct StageReport {
 // into the task model's objects (-1 unknown).
 struct SceneObject {
   float centroid[3] = {0, 0, 0};
+  float top[3] = {0, 0, 0};  // the centre of its top surface: where a hand takes it
   float min[3] = {0, 0, 0}, max[3] = {0, 0, 0};
   std::uint32_t points = 0;
   long label = -1;
@@ -254,8 +255,10 @@ class Runtime {
   std::vector<TruthRow> truth_ring_;
   struct HandRow {
     std::uint64_t frame = ~0ull;
-    bool ok = false;
+    bool ok = false, u_ok = false, torso_ok = false;
     float p[3] = {0, 0, 0};
+    float u[3] = {0, 0, 0};  // unit forearm direction
+    float torso[3] = {0, 0, 0};
   };
   std::vector<HandRow> hand_ring_;
   int last_true_action_ = -1, last_true_object_ = -1;

@@ -138,6 +138,17 @@ void Runtime::stage_gestures() {
   h.frame = frame_.number;
   h.ok = hand_ok_;
   std::copy(hand_, hand_ + 3, h.p);
+  // The forearm's direction, elbow to hand.
+  const auto& re = sk[hal::Joint::kRightElbow];
+  const float fa[3] = {rh.x - re.x, rh.y - re.y, rh.z - re.z};
+  const float len = std::sqrt(fa[0] * fa[0] + fa[1] * fa[1] + fa[2] * fa[2]);
+  h.u_ok = hand_ok_ && re.confidence > 0 && len > 0.05f && std::isfinite(len);
+  for (int a = 0; a < 3; ++a) h.u[a] = h.u_ok ? fa[a] / len : 0.0f;
+  const auto& torso = sk[hal::Joint::kTorso];
+  h.torso_ok = hand_ok_ && torso.confidence > 0;
+  h.torso[0] = torso.x;
+  h.torso[1] = torso.y;
+  h.torso[2] = torso.z;
   const actions::GestureFrame& g = gestures_->push(sk);
   if (g.has_event) on_gesture(g.event);
 }
@@ -249,6 +260,17 @@ void Runtime::stage_objects() {
       for (int a = 0; a < 3; ++a) t[3 * i + static_cast<std::size_t>(a)] = pts[3 * src + static_cast<std::size_t>(a)] - o.centroid[a];
     }
     template_count_[n] = keep;
+    // The top: the centre of the points within 2 cm of the highest above the table.
+    float highest = 0;
+    for (std::size_t i = 0; i < count; ++i) highest = std::max(highest, seg.plane().distance(&pts[3 * i]));
+    double sum[3] = {0, 0, 0};
+    std::size_t m_top = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      if (seg.plane().distance(&pts[3 * i]) < highest - 0.02f) continue;
+      for (int a = 0; a < 3; ++a) sum[a] += pts[3 * i + static_cast<std::size_t>(a)];
+      ++m_top;
+    }
+    for (int a = 0; a < 3; ++a) o.top[a] = m_top ? static_cast<float>(sum[a] / static_cast<double>(m_top)) : o.centroid[a];
   }
   emit_objects_event();
 }
@@ -315,6 +337,7 @@ void Runtime::stop_tracking() {
   if (tracked_scene_ >= 0) {
     // Put down where it was last seen, with the label it has now (the DBN's correction included).
     SceneObject& o = scene_[static_cast<std::size_t>(tracked_scene_)];
+    for (int a = 0; a < 3; ++a) o.top[a] += tracked_.position[a] - o.centroid[a];
     std::copy(tracked_.position, tracked_.position + 3, o.centroid);
     o.label = tracked_.label;
     o.p = tracked_.p;
@@ -392,16 +415,43 @@ void Runtime::emit_tracked_event(const objects::TrackEstimate& e) {
 
 // --- task: the observation of a spotted gesture into the DBN ----------------------------------------------
 
+// How far `p` is from a hand at `a` reaching along the unit vector `u` for `length` metres: its distance to
+// that segment, plus half the way along it (of two objects in line, the nearer one is reached).
+float reach_cost(const float* p, const float* a, const float* u, float length) {
+  const float d[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]};
+  const float t = std::clamp(d[0] * u[0] + d[1] * u[1] + d[2] * u[2], 0.0f, length);
+  const float q[3] = {a[0] + t * u[0], a[1] + t * u[1], a[2] + t * u[2]};
+  return distance(p, q) + 0.5f * t;
+}
+
 long Runtime::reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t& at) const {
+  // The grasp (or the put-down) is where the arm is stretched out farthest during the gesture: the frame
+  // with the hand farthest from the torso, and the 0.7 s around it. The object reached is the one whose
+  // top comes nearest to the hand's reach, the segment from the hand onwards along the forearm (the
+  // fingers), the nearer of two in line preferred.
+  if (to >= from + kHandRing) from = to - kHandRing + 1;
+  float farthest = -1;
+  for (std::uint64_t f = from; f <= to; ++f) {
+    const HandRow& h = hand_ring_[f % kHandRing];
+    if (h.frame != f || !h.ok || !h.torso_ok) continue;
+    const float d = distance(h.p, h.torso);
+    if (d > farthest) {
+      farthest = d;
+      at = f;
+    }
+  }
+  if (farthest < 0) return -1;
+  // Around it (the hand stretches out over the object, then down to it): from 0.2 s before to 0.5 s after.
+  const std::uint64_t f0 = at > from + 6 ? at - 6 : from, f1 = std::min(at + 15, to);
   long best_n = -1;
   float best = config_.perception.grasp_radius_m;
-  if (to >= from + kHandRing) from = to - kHandRing + 1;
-  for (std::uint64_t f = from; f <= to; ++f) {
+  for (std::uint64_t f = f0; f <= f1; ++f) {
     const HandRow& h = hand_ring_[f % kHandRing];
     if (h.frame != f || !h.ok) continue;
     for (std::size_t n = 0; n < scene_count_; ++n) {
       if (template_count_[n] == 0) continue;
-      const float d = distance(h.p, scene_[n].centroid);
+      // A hand takes an object from above: its top is what the hand comes to.
+      const float d = reach_cost(scene_[n].top, h.p, h.u, h.u_ok ? config_.perception.reach_m : 0.0f);
       if (d < best) {
         best = d;
         best_n = static_cast<long>(n);
@@ -440,11 +490,12 @@ void Runtime::stage_task() {
   const long take = io::find_name(m.action_names, "take");
   const long action = gesture_action_[static_cast<std::size_t>(e.gesture)];
   const ObjectRow* row = nullptr;
+  // A take is of a free hand: whatever was still followed was put down (its release missed).
+  if (action == take) stop_tracking();
   if (action == take || !tracked_.active) {
     std::uint64_t grasp_frame = 0;
     const long n = reached_object(e.start_frame, frame_.number, grasp_frame);
     if (n >= 0 && action == take) {
-      stop_tracking();
       const HandRow& then = hand_ring_[grasp_frame % kHandRing];
       float shift[3] = {0, 0, 0};
       if (hand_ok_) {
