@@ -195,7 +195,8 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
       const std::size_t den = std::max(ob.true_subtasks, ob.scored);
       s << "; right " << ob.correct << " of " << den << " true subtasks (" << std::setprecision(3)
         << 100.0 * static_cast<double>(ob.correct) / static_cast<double>(den) << " %; actions " << ob.action_correct
-        << ", objects " << ob.object_correct << ")";
+        << ", objects " << ob.object_correct << "); after the DBN's correction " << ob.corrected_correct << " ("
+        << 100.0 * static_cast<double>(ob.corrected_correct) / static_cast<double>(den) << " %)";
     }
     s << "\n";
   }

@@ -584,12 +584,18 @@ void Runtime::finish(double wall_s) {
     count("correct", obs_.correct);
     count("action_correct", obs_.action_correct);
     count("object_correct", obs_.object_correct);
+    count("corrected_correct", obs_.corrected_correct);
     count("true_subtasks", obs_.true_subtasks);
     w_->key("accuracy");
     // Right observations over the subtasks really performed: a missed or extra one counts against it.
     const std::size_t denominator = std::max(obs_.true_subtasks, obs_.scored);
-    if (denominator > 0) w_->number(std::round(static_cast<double>(obs_.correct) / static_cast<double>(denominator) * 10000) / 10000);
-    else w_->null();
+    const auto share = [&](std::size_t n) {
+      if (denominator > 0) w_->number(std::round(static_cast<double>(n) / static_cast<double>(denominator) * 10000) / 10000);
+      else w_->null();
+    };
+    share(obs_.correct);
+    w_->key("corrected_accuracy");
+    share(obs_.corrected_correct);
     count("gestures", obs_.gestures);
     count("segmentations", obs_.segmentations);
     count("corrections", obs_.corrections);

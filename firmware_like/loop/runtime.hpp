@@ -81,6 +81,7 @@ struct ObservationSummary {
   std::size_t scored = 0;         // of them, with a ground truth to compare with
   std::size_t correct = 0;
   std::size_t action_correct = 0, object_correct = 0;
+  std::size_t corrected_correct = 0;  // right after the DBN's correction of the action and the object
   std::size_t true_subtasks = 0;  // subtask gestures the person really performed (ground truth)
   std::size_t gestures = 0;       // spotted gesture events (every gesture, control ones included)
   std::size_t segmentations = 0;  // runs of segmentation and recognition (first cycle, point gestures)

@@ -492,7 +492,10 @@ void Runtime::stage_task() {
   const ObjectRow* row = nullptr;
   // A take is of a free hand: whatever was still followed was put down (its release missed).
   if (action == take) stop_tracking();
-  if (action == take || !tracked_.active) {
+  // Pouring and cutting are done with the object in the hand: without one followed, the object is unknown
+  // (the DBN's prediction corrects it), never the table object the tool works on.
+  const long release = io::find_name(m.action_names, "release");
+  if (action == take || (action == release && !tracked_.active)) {
     std::uint64_t grasp_frame = 0;
     const long n = reached_object(e.start_frame, frame_.number, grasp_frame);
     if (n >= 0 && action == take) {
@@ -543,9 +546,12 @@ void Runtime::stage_task() {
       break;
     }
   }
+  bool scored = false;
+  long true_action = -1, true_object = -1;
   if (t.frame != ~0ull && hal_.truth) {
-    const long true_action = io::find_name(m.action_names, hal::kGestureNames[static_cast<std::size_t>(t.gesture)]);
-    const long true_object =
+    scored = true;
+    true_action = io::find_name(m.action_names, hal::kGestureNames[static_cast<std::size_t>(t.gesture)]);
+    true_object =
         t.object >= 0 ? io::find_name(m.object_names, hal_.truth->object_name(static_cast<std::size_t>(t.object))) : -1;
     const bool action_ok = true_action >= 0 && true_action == top_action;
     const bool object_ok = true_object >= 0 && true_object == top_object;
@@ -567,6 +573,11 @@ void Runtime::stage_task() {
   emit();
   step_dbn(ev);
   const dbn::StepReport& r = last_report_;
+  if (scored && r.accepted) {
+    // The same observation after the DBN's correction (the step event's `corrected`).
+    obs_.corrected_correct += r.corrected_action.label == true_action && r.corrected_object.label == true_object &&
+                              true_action >= 0 && true_object >= 0;
+  }
   if (r.accepted && tracked_.active && r.corrected_object.label >= 0) {
     // The corrected object replaces the tracked object's label (the paper's feedback).
     if (r.corrected_object.label != tracked_.label) ++obs_.corrections;
@@ -575,7 +586,6 @@ void Runtime::stage_task() {
     tracked_.label = r.corrected_object.label;
     tracked_.p = static_cast<float>(r.corrected_object.p);
   }
-  const long release = io::find_name(m.action_names, "release");
   if (top_action == release && release >= 0) stop_tracking();
 }
 
