@@ -50,9 +50,9 @@ target_compile_definitions(taskrec-sim-snapshot PRIVATE TASKREC_SOURCE_DIR="${TA
 
 # Gesture recognition (issue 5): the MSRC-12 reader, the train/test protocols and taskrec-train-gestures.
 add_library(taskrec_actions_tooling STATIC actions/msrc12.cpp actions/gesture_eval.cpp actions/sim_users.cpp
-  actions/sim_gesture_eval.cpp)
+  actions/sim_gesture_eval.cpp actions/scenario_spotting.cpp)
 target_include_directories(taskrec_actions_tooling PUBLIC ${TASKREC_ROOT})
-target_link_libraries(taskrec_actions_tooling PUBLIC taskrec_actions taskrec_gestures taskrec_hal_fake)
+target_link_libraries(taskrec_actions_tooling PUBLIC taskrec_actions taskrec_gestures taskrec_hal_fake taskrec_runtime_io)
 
 add_executable(taskrec-train-gestures actions/train_gestures_main.cpp)
 target_link_libraries(taskrec-train-gestures PRIVATE taskrec_actions_tooling taskrec_events)

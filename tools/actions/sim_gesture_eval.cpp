@@ -197,9 +197,12 @@ double choose_bias(std::vector<double> pos, std::vector<double> neg) {
 
 // Matches the events of one stream against its non-rest repetitions: a detection is right when it has the
 // true label and its [start, end] overlaps the true gesture; each truth is matched once.
-void score_spotting(const SimRecording& rec, const std::vector<actions::GestureEvent>& events, SpotCounts& c) {
+}  // namespace
+
+void score_spotting(const std::vector<SimStep>& steps, const std::vector<actions::GestureEvent>& events,
+                    SpotCounts& c) {
   std::vector<const SimStep*> truth;
-  for (const SimStep& st : rec.steps) {
+  for (const SimStep& st : steps) {
     if (st.instance && st.gesture != hal::Gesture::kRest) truth.push_back(&st);
   }
   std::vector<bool> used(truth.size(), false);
@@ -231,6 +234,12 @@ void score_spotting(const SimRecording& rec, const std::vector<actions::GestureE
       ++c.false_alarms;
     }
   }
+}
+
+namespace {
+
+void score_spotting(const SimRecording& rec, const std::vector<actions::GestureEvent>& events, SpotCounts& c) {
+  tools::score_spotting(rec.steps, events, c);
 }
 
 }  // namespace
@@ -395,8 +404,11 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
     for (std::size_t u = 0; u < o.train_users; ++u) train_streams.push_back(stream_of(u));
     auto spotter = std::make_unique<actions::GestureSpotter>();
     double best_f1 = -1;
-    for (int k = 0; k <= 20; ++k) {
-      const double bias = -16.0 + 1.0 * k;  // nats per frame
+    for (int k = 0; k <= 26; ++k) {
+      // Nats per frame, up to 4; ties go to the lower bias: the simulated streams hold only gestures and rest
+      // (no motion for the filler to take), and on the scenario scripts (noise-free, the default person) a
+      // bias above about -20 lets the filler lead through whole gestures (docs/actions.md).
+      const double bias = -48.0 + 2.0 * k;
       actions::SpotterOptions so = cfg.options.spotter;
       so.threshold_bias = bias;
       so.temperature = cfg.options.temperature;

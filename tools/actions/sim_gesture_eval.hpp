@@ -20,6 +20,7 @@
 
 #include "algo/actions/train.hpp"
 #include "firmware_like/io/gesture_config.hpp"
+#include "tools/actions/sim_users.hpp"
 
 namespace taskrec::tools {
 
@@ -99,5 +100,11 @@ struct SimEvalResult {
 
 // Throws std::runtime_error when a model cannot be trained or the options are inconsistent.
 SimEvalResult evaluate_sim(const SimEvalOptions& options);
+
+// Matches the events of one stream against its steps that are counted repetitions (`instance`) of a
+// gesture other than rest: right when the label is the same and [start, end] overlaps the step; each step
+// matched once; the unmatched events counted as repeated, wrong label or on rest.
+void score_spotting(const std::vector<SimStep>& steps, const std::vector<actions::GestureEvent>& events,
+                    SpotCounts& counts);
 
 }  // namespace taskrec::tools

@@ -17,6 +17,7 @@
 #include "firmware_like/events/json_writer.hpp"
 #include "hal/ground_truth.hpp"
 #include "tools/actions/gesture_eval.hpp"
+#include "tools/actions/scenario_spotting.hpp"
 #include "tools/actions/sim_gesture_eval.hpp"
 
 namespace {
@@ -37,7 +38,82 @@ const char* kUsage =
     "  --rest-states N    states of the rest model (default 4)      --min-frames F  shortest event (8)\n"
     "  --noise M          joint noise per coordinate, m (0.012)     --dropout P     per joint and frame (0.004)\n"
     "  --iterations N     Baum-Welch iterations at most (30)        --relative-floor  MSRC-12: floor per spread\n"
-    "  (--sim trains on standardised features with --variance-floor 0.1 of each spread by default)\n";
+    "  (--sim trains on standardised features with --variance-floor 0.1 of each spread by default)\n"
+    "usage: taskrec-train-gestures --scenario FILE [--scenario FILE...] [--gestures config/gestures.yaml] [--json]\n"
+    "  the models of a gesture file on scenario scripts performed by the simulator's default person:\n"
+    "  spotting (precision, recall, F1) and each script step classified whole\n";
+
+// The spotting counts as JSON members.
+void write_spot_counts(taskrec::events::JsonWriter& w, const taskrec::tools::SpotCounts& c) {
+  const std::pair<const char*, std::size_t> counts[] = {{"true_gestures", c.true_gestures}, {"detections", c.detections},
+                                                        {"matched", c.matched}, {"repeated", c.duplicates},
+                                                        {"wrong_label", c.wrong_label}, {"on_rest", c.false_alarms}};
+  for (const auto& [key, n] : counts) {
+    w.key(key);
+    w.integer(static_cast<long long>(n));
+  }
+  const std::pair<const char*, double> rates[] = {{"precision", c.precision()}, {"recall", c.recall()}, {"f1", c.f1()}};
+  for (const auto& [key, v] : rates) {
+    w.key(key);
+    w.number(v);
+  }
+}
+
+int run_scenarios(const std::vector<std::string>& paths, const std::string& gestures, bool json) {
+  taskrec::io::GestureConfig config;
+  std::string error;
+  if (!taskrec::io::load_gesture_config(gestures, config, error)) {
+    std::cerr << "taskrec-train-gestures: " << error << "\n";
+    return 2;
+  }
+  std::vector<taskrec::tools::ScenarioSpotting> r;
+  try {
+    r = taskrec::tools::evaluate_scenarios(config, paths);
+  } catch (const std::exception& e) {
+    std::cerr << "taskrec-train-gestures: " << e.what() << "\n";
+    return 2;
+  }
+  taskrec::tools::SpotCounts all;
+  taskrec::tools::RateCount steps;
+  for (const auto& s : r) {
+    all.true_gestures += s.spotting.true_gestures;
+    all.detections += s.spotting.detections;
+    all.matched += s.spotting.matched;
+    all.duplicates += s.spotting.duplicates;
+    all.wrong_label += s.spotting.wrong_label;
+    all.false_alarms += s.spotting.false_alarms;
+    steps.hits += s.segmented.hits;
+    steps.total += s.segmented.total;
+  }
+  if (json) {
+    std::vector<char> buffer(1 << 14);
+    taskrec::events::JsonWriter w(buffer.data(), buffer.size());
+    w.begin_object();
+    w.key("protocol");
+    w.string("scenarios");
+    w.key("gestures_file");
+    w.string(gestures);
+    w.key("scenarios");
+    w.integer(static_cast<long long>(r.size()));
+    write_spot_counts(w, all);
+    w.key("steps");
+    w.integer(static_cast<long long>(steps.total));
+    w.key("steps_classified");
+    w.number(steps.rate());
+    w.end_object();
+    std::cout << w.view() << "\n";
+    return 0;
+  }
+  for (const auto& s : r) {
+    std::cout << s.path << ": " << s.spotting.matched << " of " << s.spotting.true_gestures << " gestures found, "
+              << s.spotting.detections << " events; " << s.segmented.hits << " of " << s.segmented.total
+              << " steps classified\n";
+  }
+  std::cout << "all: precision " << all.precision() << ", recall " << all.recall() << ", F1 " << all.f1() << " ("
+            << all.duplicates << " repeated, " << all.wrong_label << " wrong label, " << all.false_alarms
+            << " on rest); steps classified " << steps.hits << " of " << steps.total << "\n";
+  return 0;
+}
 
 void write_confusion(taskrec::events::JsonWriter& w, const std::vector<std::vector<int>>& confusion) {
   w.key("confusion");
@@ -129,24 +205,7 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
       w.number(r.spot_bias);
       w.key("train_f1");
       w.number(r.spot_train_f1);
-      w.key("true_gestures");
-      w.integer(static_cast<long long>(c.true_gestures));
-      w.key("detections");
-      w.integer(static_cast<long long>(c.detections));
-      w.key("matched");
-      w.integer(static_cast<long long>(c.matched));
-      w.key("precision");
-      w.number(c.precision());
-      w.key("recall");
-      w.number(c.recall());
-      w.key("f1");
-      w.number(c.f1());
-      w.key("repeated");
-      w.integer(static_cast<long long>(c.duplicates));
-      w.key("wrong_label");
-      w.integer(static_cast<long long>(c.wrong_label));
-      w.key("on_rest");
-      w.integer(static_cast<long long>(c.false_alarms));
+      write_spot_counts(w, c);
       w.key("frames_window_top1");
       w.number(r.window_frames.rate());
       w.key("frames_window_p_true");
@@ -217,6 +276,8 @@ int main(int argc, char** argv) {
   bool json = false;
   bool sim = false;
   std::string out_path;
+  std::vector<std::string> scenarios;
+  std::string gestures_file = "config/gestures.yaml";
   taskrec::tools::GestureEvalOptions o;
   taskrec::tools::SimEvalOptions so;
   so.spotting = false;
@@ -231,6 +292,10 @@ int main(int argc, char** argv) {
         return 0;
       } else if (a == "--json") {
         json = true;
+      } else if (a == "--scenario" && has_value) {
+        scenarios.push_back(argv[++k]);
+      } else if (a == "--gestures" && has_value) {
+        gestures_file = argv[++k];
       } else if (a == "--relative-floor") {
         o.relative_floor = true;
       } else if (a == "--sim") {
@@ -284,7 +349,9 @@ int main(int argc, char** argv) {
     if (o.training.states < 1 || o.training.states > taskrec::capacity::kMaxHmmStates) {
       throw std::invalid_argument("--states must be in 1..16");
     }
-    if (sim) {
+    if (!scenarios.empty()) {
+      if (sim || !dir.empty()) throw std::invalid_argument("--scenario excludes --sim and --msrc12");
+    } else if (sim) {
       if (!dir.empty()) throw std::invalid_argument("--sim and --msrc12 exclude each other");
       if (states_given) so.training.states = o.training.states;
       if (floor_given) so.training.variance_floor = o.training.variance_floor;
@@ -293,7 +360,7 @@ int main(int argc, char** argv) {
       }
       if (so.users > 64 || so.repetitions > 50) throw std::invalid_argument("--users is at most 64, --repetitions 50");
     } else if (dir.empty()) {
-      throw std::invalid_argument("--msrc12 DIR or --sim is required");
+      throw std::invalid_argument("--msrc12 DIR, --sim or --scenario FILE is required");
     }
     if (o.protocol != "cross-performer" && o.protocol != "leave-one-out") {
       throw std::invalid_argument(std::string("unknown protocol `").append(o.protocol).append("`"));
@@ -305,6 +372,7 @@ int main(int argc, char** argv) {
     std::cerr << "taskrec-train-gestures: " << e.what() << "\n" << kUsage;
     return 2;
   }
+  if (!scenarios.empty()) return run_scenarios(scenarios, gestures_file, json);
   if (sim) return run_sim(so, json, out_path, argc, argv);
   taskrec::tools::GestureEvalResult r;
   try {
