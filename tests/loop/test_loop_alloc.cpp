@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "firmware_like/alloc_counter.hpp"
+#include "firmware_like/io/scenario_config.hpp"
 #include "tests/loop/loop_support.hpp"
 
 using namespace taskrec;
@@ -22,4 +23,26 @@ TEST_CASE("zero allocations after start(): simulation with recording, then repla
   const auto replay = testing::run_replay(dir.str(), &allocation_count);
   CHECK(replay.frames == live.frames);
   CHECK(replay.allocations_after_start == 0);
+}
+
+TEST_CASE("zero allocations after start(): a whole scenario with real perception, recorded, then replayed") {
+  testing::TempDir dir("alloc-real");
+  hal::sim::Scenario scenario;
+  std::string error;
+  REQUIRE_MESSAGE(io::load_scenario(std::string(TASKREC_SOURCE_DIR) + "/config/scenarios/prepare_tea_1.yaml",
+                                    scenario, error), error);
+  const auto config = testing::default_config();
+  const auto live = testing::run_sim(scenario, dir.str(), &allocation_count, config);
+  CHECK(live.frames == scenario.total_frames());
+  CHECK(live.allocations_after_start == 0);
+  // Every perception stage really ran: segmentations, gestures, tracking, DBN steps.
+  CHECK(testing::count(live.events, "\"type\":\"objects\"") >= 2);
+  CHECK(testing::count(live.events, "\"type\":\"action\"") >= 4);
+  CHECK(testing::count(live.events, "\"type\":\"tracked\"") >= 30);
+  CHECK(testing::count(live.events, "\"type\":\"step\"") >= 4);
+  const auto replay = testing::run_replay(dir.str(), &allocation_count, config);
+  CHECK(replay.frames == live.frames);
+  CHECK(replay.allocations_after_start == 0);
+  // A recorded scenario replayed gives the same events (byte for byte, but for the measured timings).
+  CHECK(testing::without_stats(replay.events) == testing::without_stats(live.events));
 }
