@@ -11,6 +11,7 @@
 #include "firmware_like/actions/gesture_stage.hpp"
 #include "firmware_like/io/gesture_config.hpp"
 #include "tests/temp_path.hpp"
+#include "tools/actions/scenario_spotting.hpp"
 #include "tools/actions/sim_gesture_eval.hpp"
 #include "tools/actions/sim_users.hpp"
 
@@ -141,4 +142,32 @@ TEST_CASE("config/gestures.yaml of the repository loads into the runtime's gestu
   CHECK(c.options.spotter.idle_gesture == 0);
   auto stage = std::make_unique<runtime::GestureStage>();
   CHECK(stage->init(c) == Status::kOk);
+}
+
+TEST_CASE("the repository's gesture models spot the gestures of the scenario scripts") {
+  io::GestureConfig c;
+  std::string error;
+  const std::string root = TASKREC_SOURCE_DIR;
+  REQUIRE_MESSAGE(io::load_gesture_config(root + "/config/gestures.yaml", c, error), error);
+  std::vector<std::string> paths;
+  for (const char* name : {"prepare_tea_1", "prepare_tea_2", "prepare_food", "prepare_coffee_milk"}) {
+    paths.push_back(root + "/config/scenarios/" + name + ".yaml");
+  }
+  const auto r = tools::evaluate_scenarios(c, paths);
+  REQUIRE(r.size() == paths.size());
+  tools::SpotCounts all;
+  std::size_t steps = 0, right = 0;
+  for (const auto& s : r) {
+    CHECK(s.spotting.true_gestures == 15);  // start, stop, 4 x (point, take, release) or with pour / cut
+    all.true_gestures += s.spotting.true_gestures;
+    all.detections += s.spotting.detections;
+    all.matched += s.spotting.matched;
+    all.false_alarms += s.spotting.false_alarms;
+    steps += s.segmented.total;
+    right += s.segmented.hits;
+  }
+  // Floors below the measured F1 0.85 and 68 of 70 steps (docs/actions.md).
+  CHECK(all.f1() >= 0.75);
+  CHECK(static_cast<double>(right) / static_cast<double>(steps) >= 0.9);
+  CHECK(all.false_alarms == 0);
 }
