@@ -123,6 +123,9 @@ inline constexpr std::size_t kMaxBodyGraphNodes = (kFrameWidth / 2) * (kFrameHei
 // Geodesic extrema per frame: head, two hands and the lower body's ends (Plagemann et al. 2010 use 5); 8
 // leaves room for a person cut by the image border.
 inline constexpr std::size_t kMaxGeodesicExtrema = 8;
+// Frames of each arm's reach history (the geodesic torso-to-hand distances the tracker remembers to tell a
+// hand from an object held in it): 10 s at 30 Hz, longer than a take, pour and release together (5 s).
+inline constexpr std::size_t kReachHistoryFrames = 300;
 
 // --- Object recognition and tracking (algo/objects/) -------------------------------------------------------
 // Object classes of the recogniser's SVM: the paper's 10 objects, with room for 6 more in own kitchens.

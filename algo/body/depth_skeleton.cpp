@@ -1,5 +1,6 @@
 #include "algo/body/depth_skeleton.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -33,6 +34,7 @@ BodyStatus DepthSkeleton::configure(const DepthSkeletonConfig& c, std::size_t wi
                   c.min_depth_m > 0 && c.max_depth_m > c.min_depth_m && c.max_edge_m > 0 && c.max_edge_m <= 0.5f &&
                   c.attach_edge_m >= c.max_edge_m && c.attach_edge_m <= 0.5f && c.max_attach_area_m2 >= 0 &&
                   c.shoulder_geodesic_m > 0 && c.upper_arm_m > 0 && c.object_slack_m >= 0 &&
+                  c.reach_percentile >= 0 && c.reach_percentile <= 1 && c.reach_slack_m >= 0 &&
                   c.background_margin_m >= 0 && c.min_person_area_m2 > 0 && c.max_person_extent_m > 0 &&
                   c.torso_plateau > 0 && c.torso_plateau <= 1 && c.hand_window_m > 0 && c.forearm_m > 0 && c.extrema >= 3 &&
                   c.extrema <= capacity::kMaxGeodesicExtrema && c.smoothing > 0 && c.smoothing <= 1 &&
@@ -67,6 +69,24 @@ void DepthSkeleton::reset() {
   previous_ = Skeleton{};
   have_previous_ = false;
   unseen_ = {kHandMemoryFrames, kHandMemoryFrames};
+  reach_count_ = {0, 0};
+  reach_next_ = {0, 0};
+}
+
+// The arm's learned reach (see reach_percentile); 0 while fewer than 30 frames are remembered.
+float DepthSkeleton::learned_reach(std::size_t side) {
+  const std::size_t n = reach_count_[side];
+  if (n < 30) return 0;
+  std::copy(reach_[side].begin(), reach_[side].begin() + static_cast<std::ptrdiff_t>(n), reach_scratch_.begin());
+  const auto k = static_cast<std::ptrdiff_t>(config_.reach_percentile * static_cast<float>(n - 1));
+  std::nth_element(reach_scratch_.begin(), reach_scratch_.begin() + k, reach_scratch_.begin() + static_cast<std::ptrdiff_t>(n));
+  return reach_scratch_[static_cast<std::size_t>(k)];
+}
+
+void DepthSkeleton::remember_reach(std::size_t side, float geodesic_m) {
+  reach_[side][reach_next_[side]] = geodesic_m;
+  reach_next_[side] = (reach_next_[side] + 1) % capacity::kReachHistoryFrames;
+  if (reach_count_[side] < capacity::kReachHistoryFrames) ++reach_count_[side];
 }
 
 void DepthSkeleton::clear_background() {
@@ -635,11 +655,33 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
   }
   float hand[2][3] = {}, elbow[2][3] = {}, elbow_conf[2] = {0, 0}, root_x[2] = {0, 0};
   bool found[2] = {false, false};
+  int sides[2] = {-1, -1};
   for (int h = 0; h < 2; ++h) {
     if (hands[h] < 0) continue;
     const std::uint32_t tip = extremum_node_[static_cast<std::size_t>(hands[h])];
     std::uint32_t chain_hand = tip, chain_elbow = tip;
-    if (arm_chain(tip, chain_hand, chain_elbow)) {
+    // The side by the root, for the arm's learned reach.
+    const float rx = extrema_[static_cast<std::size_t>(hands[h])].root_dx;
+    const std::size_t side = (config_.mirrored ? -rx : rx) < 0 ? 0 : 1;
+    const float reach = config_.reach_slack_m > 0 ? learned_reach(side) : 0.0f;
+    sides[h] = static_cast<int>(side);
+    std::uint32_t cut = tip;
+    if (reach > 0 && geo_torso_[tip] > reach + config_.reach_slack_m) {
+      // An object held touches the hand: the path from its end to the hand crosses no seam (a hand held
+      // towards the camera, cut off by its occluding edge, is reached across one and is no object).
+      bool seam = false;
+      while (pred_[cut] >= 0 && geo_torso_[cut] > reach) {
+        const auto next = static_cast<std::uint32_t>(pred_[cut]);
+        seam = seam || label_[next] != label_[cut];
+        cut = next;
+      }
+      if (seam) cut = tip;
+    }
+    if (cut != tip) {
+      // Farther out than this arm reaches: an object in the hand; the hand is where the path is at the reach.
+      hand_centre(cut, hand[h], true);
+      elbow_conf[h] = elbow_on_path(cut, hand[h], elbow[h]);
+    } else if (arm_chain(tip, chain_hand, chain_elbow)) {
       // An object in the hand: the chain's joints.
       hand_centre(chain_hand, hand[h], true);
       const float* e = &xyz_[3 * chain_elbow];
@@ -653,6 +695,11 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
     behind(elbow[h], config_.elbow_depth_m);
     root_x[h] = extrema_[static_cast<std::size_t>(hands[h])].root_dx + torso[0];
     found[h] = true;
+  }
+  // The reaches remembered: one hand per side (two hands on one side: one of them is no hand).
+  for (int h = 0; h < 2; ++h) {
+    if (sides[h] < 0 || sides[h] == sides[1 - h]) continue;
+    remember_reach(static_cast<std::size_t>(sides[h]), extrema_[static_cast<std::size_t>(hands[h])].geodesic_m);
   }
   behind(torso, config_.torso_depth_m);
   assign_and_smooth(hand, root_x, found, elbow, elbow_conf, torso, out);

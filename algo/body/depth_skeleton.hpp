@@ -13,6 +13,8 @@
 //  5. Geodesic extrema (AGEX): Dijkstra from the torso; the farthest node is an extremum, added as a source;
 //     again, up to `extrema` times. The head is the extremum above the torso; the two geodesically farthest
 //     of the others are the hands; the elbows lie on the hands' geodesic paths at `forearm_m` from the hand.
+//     An extremum beyond its arm's learned reach (a percentile of its recent geodesic distances) is an object
+//     held: the hand is where the path is at the reach.
 //  6. Left and right by the previous frame's hands (the assignment nearer to them), by the image side when
 //     there is none; exponential smoothing over time.
 //
@@ -60,6 +62,12 @@ struct DepthSkeletonConfig {
   float shoulder_geodesic_m = 0.22f;
   float upper_arm_m = 0.30f;          // shoulder to elbow, metres (an adult: 0.28 to 0.33)
   float object_slack_m = 0.05f;       // metres; 0: no chain
+  // The arm's reach, learned: per arm the reach_percentile of its extremum's geodesic distance from the torso
+  // over the last capacity::kReachHistoryFrames frames (at least 30 frames). An extremum farther out than
+  // that by reach_slack_m is an object in the hand; the hand is where its path is at the learned reach.
+  // reach_slack_m 0: off.
+  float reach_percentile = 0.3f;      // [0, 1]
+  float reach_slack_m = 0.06f;        // metres
   float head_max_geodesic_m = 0.75f;  // the head is at most this far from the torso, metres
   // An extremum's root: where its path to the torso comes within this of the torso, metres (near the
   // shoulder for a hand). A hand's root is beside or above the torso; a root below it near the midline is
@@ -157,6 +165,8 @@ class DepthSkeleton {
   void find_extrema(std::uint32_t torso_node);
   void hand_centre(std::uint32_t node, float out[3], bool inside) const;
   bool arm_chain(std::uint32_t tip, std::uint32_t& hand, std::uint32_t& elbow);
+  float learned_reach(std::size_t side);
+  void remember_reach(std::size_t side, float geodesic_m);
   bool joined(std::uint32_t n, std::uint32_t m, float d2) const;
   float elbow_on_path(std::uint32_t hand_node, const float hand[3], float out[3]) const;
   void behind(float p[3], float depth_m) const;
@@ -198,6 +208,10 @@ class DepthSkeleton {
   // Frames since each hand (right, left) was last measured; its last position stays in previous_ for the
   // left/right assignment while this is below kHandMemoryFrames.
   std::array<std::uint32_t, 2> unseen_{};
+  // Each arm's recent reaches (ring buffers) and a scratch copy for the percentile.
+  std::array<std::array<float, capacity::kReachHistoryFrames>, 2> reach_{};
+  std::array<std::size_t, 2> reach_count_{}, reach_next_{};
+  std::array<float, capacity::kReachHistoryFrames> reach_scratch_{};
   static constexpr std::uint32_t kHandMemoryFrames = 15;  // half a second at 30 Hz
 };
 
