@@ -199,9 +199,10 @@ TEST_CASE("storage: dense and sparse give the same tables, and validate() catche
 }
 
 // The step's kernels (blocks of 16, 4 and 1 tasks; the joint formed by weigh() or scaled while gathered by
-// propagate_weighted(); the background term passed in or summed by propagate()) against the model's
-// reference accessors, term by term: out(s2, j) = sum_{s, i} joint(s, i) P(s2 | s, i) P(j | i, s2).
-TEST_CASE("propagate, weigh and propagate_weighted equal the reference sum, dense and sparse, the paper's model included") {
+// propagate_weighted(); the background term passed in or summed by propagate(); Boyen-Koller's product
+// of marginals formed or not) against the model's reference accessors, term by term:
+// out(s2, j) = sum_{s, i} joint(s, i) P(s2 | s, i) P(j | i, s2).
+TEST_CASE("propagate, weigh, propagate_weighted and propagate_product equal the reference sum, dense and sparse, the paper's model included") {
   std::vector<TaskModel> models;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) models.push_back(tools::make_synthetic_model(small_spec(seed)));
   for (std::size_t tasks : {21, 64}) {  // 16 + 4 + 1 task blocks, and four blocks of 16
@@ -256,6 +257,21 @@ TEST_CASE("propagate, weigh and propagate_weighted equal the reference sum, dens
     weigh(m, prior.data(), weight.data(), nullptr, no_joint_tasks.data(), no_joint_bg.data());
     propagate_weighted(m, prior.data(), weight.data(), out_weighted.data(), t_weighted.data(), s_weighted.data(),
                        no_joint_bg.data());
+    // Boyen-Koller's product of marginals, formed and not.
+    std::vector<double> product(S * T), out_product(S * T), out_formed(S * T), t_product(T), s_product(S);
+    std::vector<double> sub(S), task(T);
+    for (double& p : sub) p = u(rng);
+    for (double& p : task) p = u(rng);
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t i = 0; i < T; ++i) product[s * T + i] = sub[s] * task[i];
+    propagate(m, product.data(), out_formed.data());
+    propagate_product(m, sub.data(), task.data(), out_product.data(), t_product.data(), s_product.data());
+    for (std::size_t k = 0; k < S * T; ++k) CHECK(out_product[k] == out_formed[k]);
+    for (std::size_t s2 = 0; s2 < S; ++s2) {
+      double sum = 0.0;
+      for (std::size_t j = 0; j < T; ++j) sum += out_formed[s2 * T + j];
+      CHECK(s_product[s2] == doctest::Approx(sum).epsilon(1e-13));
+    }
     double worst = 0.0;
     for (std::size_t k = 0; k < S * T; ++k) {
       for (const auto* out : {&out_plain, &out_known, &out_weighted}) {

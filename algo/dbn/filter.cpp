@@ -42,7 +42,7 @@ void TaskFilter::reset() {
 
 UpdateResult TaskFilter::update(const Evidence& e) {
   UpdateResult result;
-  const std::size_t T = model_.tasks(), S = model_.subtasks();
+  const std::size_t S = model_.subtasks();
   if (e.objects != model_.objects() || e.actions != model_.actions() || e.check() != Status::kOk) {
     result.status = Status::kInvalidArgument;
     return result;
@@ -77,22 +77,21 @@ UpdateResult TaskFilter::update(const Evidence& e) {
     weight_[s] = likelihood_[s] * scale;
     subtask_[s] = likelihood_[s] * predicted_subtask_[s] / z;
   }
-  // The exact engine does not form the joint: the propagation scales each predecessor row as it gathers
-  // it, and belief() forms the joint from the kept prior and weights only when asked. Boyen-Koller
-  // replaces the joint by the product of its marginals, so it is formed.
-  const bool lazy = engine_ == Engine::kExact;
-  weigh(model_, predicted_.data(), weight_.data(), lazy ? nullptr : joint_.data(), task_.data(), background_.data());
-  if (lazy) {
+  // Neither engine forms its joint: the exact one propagates the prediction with each predecessor row
+  // scaled by its weight as it is gathered, Boyen-Koller (the projection onto the clusters {T} and {S}:
+  // the marginals kept, their correlation forgotten) the product of the marginals. belief() forms the
+  // joint when asked.
+  const bool exact = engine_ == Engine::kExact;
+  weigh(model_, predicted_.data(), weight_.data(), nullptr, task_.data(), exact ? background_.data() : nullptr);
+  if (exact) {
     propagate_weighted(model_, predicted_.data(), weight_.data(), next_.data(), predicted_task_.data(),
                        predicted_subtask_.data(), background_.data());
   } else {
-    // Projection onto the clusters {T} and {S}: keep the marginals, forget their correlation.
-    for (std::size_t s = 0; s < S; ++s)
-      for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = subtask_[s] * task_[i];
-    propagate(model_, joint_.data(), next_.data(), predicted_task_.data(), predicted_subtask_.data());
+    propagate_product(model_, subtask_.data(), task_.data(), next_.data(), predicted_task_.data(),
+                      predicted_subtask_.data());
   }
   std::swap(predicted_, next_);  // next_ keeps the prior of this slice, for belief()
-  joint_pending_ = lazy;
+  joint_pending_ = true;
   log_likelihood_ += std::log(z);
   ++slices_;
   normalise_prediction();
@@ -101,10 +100,12 @@ UpdateResult TaskFilter::update(const Evidence& e) {
 
 std::span<const double> TaskFilter::belief() const {
   if (joint_pending_) {
-    // The same products weigh() would have written: joint(s, i) = prior(s, i) * weight(s).
+    // The products the propagation used: prior(s, i) * weight(s), or subtask(s) * task(i).
     const std::size_t T = model_.tasks(), S = model_.subtasks();
     for (std::size_t s = 0; s < S; ++s)
-      for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = next_[s * T + i] * weight_[s];
+      for (std::size_t i = 0; i < T; ++i) {
+        joint_[s * T + i] = engine_ == Engine::kExact ? next_[s * T + i] * weight_[s] : subtask_[s] * task_[i];
+      }
     joint_pending_ = false;
   }
   return joint_;

@@ -50,8 +50,8 @@ class TaskFilter {
 
   // After slice t: the belief p(T_t, S_t | e_1..t) ([s * |T| + i]; for BK the product of the marginals)
   // and its marginals. Before the first slice they hold the prediction for slice 1.
-  // The exact engine forms the belief on the first call after an update (a pass over |T|·|S| values, no
-  // allocation), since the filter step itself does not need it.
+  // Formed on the first call after an update (a pass over |T|·|S| values, no allocation), since the
+  // filter step itself does not need it.
   std::span<const double> belief() const;
   std::span<const double> task_belief() const { return task_; }
   std::span<const double> subtask_belief() const { return subtask_; }
@@ -68,8 +68,8 @@ class TaskFilter {
   std::size_t slices_ = 0;
   double log_likelihood_ = 0.0;
   std::size_t inconsistent_count_ = 0;
-  // joint_ is the belief; after an exact update it is pending: prior (next_) times weight_, formed by
-  // belief() when asked.
+  // joint_ is the belief; after an update it is pending, formed by belief() when asked: prior (next_)
+  // times weight_ (exact), subtask_ times task_ (Boyen-Koller).
   mutable std::vector<double> joint_;
   mutable bool joint_pending_ = false;
   std::vector<double> task_, subtask_;

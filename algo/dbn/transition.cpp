@@ -40,13 +40,16 @@ inline double dot(const double* a, const double* b, std::size_t n) {
   return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
 }
 
-// The joint a step propagates: either a table, joint(s, i) = table[s * |T| + i], or (Weighted) the table
-// times a weight per subtask, joint(s, i) = table[s * |T| + i] * weight[s], never formed: the filter's
-// evidence update then costs no pass of its own over the joint (see propagate_weighted()).
+// The joint a step propagates: either a table, joint(s, i) = table[s * |T| + i], or (Weighted) a table
+// times a weight per subtask, joint(s, i) = table[s * stride + i] * weight[s], never formed: with stride
+// |T| the filter's evidence update (prediction times weight, see propagate_weighted()), with stride 0 the
+// product of marginals of Boyen-Koller (see propagate_product()).
 template <bool Weighted>
 struct Joint {
   const double* table;
   const double* weight;  // Weighted only
+  std::size_t stride;    // between the rows of `table`: |T|, or 0 for one row shared by every subtask
+  const double* row(std::size_t s) const { return table + s * stride; }
   double scale(std::size_t s) const {
     if constexpr (Weighted) return weight[s];
     return 1.0;
@@ -61,7 +64,7 @@ inline void gather_block(Joint<Weighted> joint, std::size_t T, const std::uint32
   double sum[B];
   for (std::size_t i = 0; i < B; ++i) sum[i] = background[i0 + i];
   for (std::uint32_t k = begin; k < end; ++k) {
-    const double* __restrict b = joint.table + std::size_t{from[k]} * T + i0;
+    const double* __restrict b = joint.row(from[k]) + i0;
     const float* __restrict v = values + std::size_t{k} * T + i0;
     if constexpr (Weighted) {
       const double w = joint.scale(from[k]);
@@ -82,7 +85,7 @@ inline void gather_row(const TaskModel& m, Joint<Weighted> joint, const double* 
     std::fill(row, row + T, 0.0);
     const double* table = &m.subtask_dense[s2 * S * T];
     for (std::size_t s = 0; s < S; ++s) {
-      const double* b = joint.table + s * T;
+      const double* b = joint.row(s);
       const double* p = table + s * T;
       const double w = joint.scale(s);
       for (std::size_t i = 0; i < T; ++i) row[i] += (b[i] * w) * p[i];
@@ -132,7 +135,7 @@ template <bool Weighted>
   const double* background = known_background;
   if (m.storage == Storage::kSparse && !background) {
     for (std::size_t s = 0; s < S; ++s) {
-      const double* b = joint.table + s * T;
+      const double* b = joint.row(s);
       const double* q = &m.subtask_background[s * T];
       const double w = joint.scale(s);
       for (std::size_t i = 0; i < T; ++i) own[i] += (b[i] * w) * q[i];
@@ -159,7 +162,7 @@ void weigh(const TaskModel& m, const double* prior, const double* weight, double
            double* background) {
   const std::size_t T = m.tasks(), S = m.subtasks();
   std::fill(tasks, tasks + T, 0.0);
-  const bool sparse = m.storage == Storage::kSparse;
+  const bool sparse = m.storage == Storage::kSparse && background;
   if (sparse) std::fill(background, background + T, 0.0);
   TaskRow row;
   for (std::size_t s = 0; s < S; ++s) {
@@ -180,13 +183,19 @@ void weigh(const TaskModel& m, const double* prior, const double* weight, double
 TASKREC_SIMD_CLONES
 void propagate(const TaskModel& m, const double* joint, double* out, double* tasks, double* subtasks,
                const double* background) {
-  propagate_joint(m, Joint<false>{joint, nullptr}, out, tasks, subtasks, background);
+  propagate_joint(m, Joint<false>{joint, nullptr, m.tasks()}, out, tasks, subtasks, background);
 }
 
 TASKREC_SIMD_CLONES
 void propagate_weighted(const TaskModel& m, const double* prior, const double* weight, double* out, double* tasks,
                         double* subtasks, const double* background) {
-  propagate_joint(m, Joint<true>{prior, weight}, out, tasks, subtasks, background);
+  propagate_joint(m, Joint<true>{prior, weight, m.tasks()}, out, tasks, subtasks, background);
+}
+
+TASKREC_SIMD_CLONES
+void propagate_product(const TaskModel& m, const double* subtask, const double* task, double* out, double* tasks,
+                       double* subtasks) {
+  propagate_joint(m, Joint<true>{task, subtask, 0}, out, tasks, subtasks, nullptr);
 }
 
 void propagate_max(const TaskModel& m, const double* joint, double* out, unsigned* arg) {

@@ -19,9 +19,9 @@ void propagate(const TaskModel& model, const double* joint, double* out, double*
                double* subtasks = nullptr, const double* background = nullptr);
 
 // The evidence update's pass: joint(s, .) = prior(s, .) * weight[s] for every s (written to `joint`
-// unless it is null), with the task marginal tasks[i] = sum_s joint(s, i) and, for sparse storage, the
-// background term of propagate() for this joint (|T| values, for propagate's `background`), so that a
-// filter step passes over the joint once instead of twice. Does not allocate.
+// unless it is null), with the task marginal tasks[i] = sum_s joint(s, i) and, for sparse storage and a
+// non-null `background`, the background term of propagate() for this joint (|T| values, for propagate's
+// `background`), so that a filter step passes over the joint once instead of twice. Does not allocate.
 void weigh(const TaskModel& model, const double* prior, const double* weight, double* joint, double* tasks,
            double* background);
 
@@ -30,6 +30,12 @@ void weigh(const TaskModel& model, const double* prior, const double* weight, do
 // `out` must not alias `prior`. Same results as weigh() then propagate() up to rounding.
 void propagate_weighted(const TaskModel& model, const double* prior, const double* weight, double* out,
                         double* tasks = nullptr, double* subtasks = nullptr, const double* background = nullptr);
+
+// propagate() of the product joint(s, i) = subtask[s] * task[i] (Boyen-Koller's belief) without forming
+// it: the gather then reads one row of |T| values instead of a predecessor row per listed transition.
+// Same results as forming the product and propagate() up to rounding. Does not allocate.
+void propagate_product(const TaskModel& model, const double* subtask, const double* task, double* out,
+                       double* tasks = nullptr, double* subtasks = nullptr);
 
 // The max-product counterpart, for the most probable path: out(s2, j) = max_{i,s} joint(s,i) P(s2|s,i)
 // P(j|i,s2), and arg[s2 * |T| + j] the joint index s * |T| + i that attains it. Does not allocate.
