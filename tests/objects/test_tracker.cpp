@@ -12,7 +12,6 @@
 #include "algo/objects/recognizer.hpp"
 #include "algo/objects/segmenter.hpp"
 #include "algo/objects/tracker.hpp"
-#include "firmware_like/io/runtime_config.hpp"
 #include "firmware_like/io/scenario_config.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/fake/sim_kitchen.hpp"
@@ -64,11 +63,16 @@ TEST_CASE("tracker: a template moved by a known step is found there, with and wi
 
 TEST_CASE("tracker: the object in hand stays within 3 cm of its true centre through Prepare Tea I") {
   const std::string root = TASKREC_SOURCE_DIR;
-  io::RuntimeConfig config;
+  // The Kinect model and the kitchen of the defaults (those of config/runtime.yaml and of the training
+  // views), 30 Hz.
+  struct {
+    hal::KinectModel kinect;
+    hal::sim::KitchenLayout sim;
+    std::int64_t frame_period_us = 33333;
+  } config;
   hal::sim::Scenario scenario;
   objects::ObjectModel model;
   std::string error;
-  REQUIRE_MESSAGE(io::load_runtime_config(root + "/config/runtime.yaml", config, error), error);
   REQUIRE_MESSAGE(io::load_scenario(root + "/config/scenarios/prepare_tea_1.yaml", scenario, error), error);
   REQUIRE_MESSAGE(tools::load_objects_model(root + "/config/objects_svm.yaml", model, error), error);
   hal::VirtualClock clock;
@@ -133,17 +137,12 @@ TEST_CASE("tracker: the object in hand stays within 3 cm of its true centre thro
       }
       REQUIRE(!seen.empty());
       const std::string taken = sim.object_name(static_cast<std::size_t>(truth.in_hand));
-      // The cup's home overlaps the board's edge (hal/fake/kitchen.cpp: x -0.26..-0.18 against the board's
-      // -0.2..0.2): at home the two are one cluster, labelled as the board, and the cup has no cluster of
-      // its own to start from. Every other take must find its object.
-      if (taken != "cup") {
-        CHECK_MESSAGE(std::string(model.names[seen[nearest].label]) == taken, "the object taken is recognised: " << taken);
-        REQUIRE(tracker->init(seen[nearest].centre, seen[nearest].points.data(), seen[nearest].points.size() / 3,
-                              hand) == Status::kOk);
-        tracking = true;
-        ++takes;
-        worst_of_take = 0;
-      }
+      CHECK_MESSAGE(std::string(model.names[seen[nearest].label]) == taken, "the object taken is recognised: " << taken);
+      REQUIRE(tracker->init(seen[nearest].centre, seen[nearest].points.data(), seen[nearest].points.size() / 3, hand) ==
+              Status::kOk);
+      tracking = true;
+      ++takes;
+      worst_of_take = 0;
     }
     if (truth.in_hand < 0 && held >= 0 && tracking) {
       MESSAGE(std::string(sim.object_name(static_cast<std::size_t>(held))) << ": largest tracking error " << worst_of_take * 100 << " cm");
@@ -165,6 +164,6 @@ TEST_CASE("tracker: the object in hand stays within 3 cm of its true centre thro
     CAPTURE(truth.gesture);
     CHECK(e < 0.03f);
   }
-  CHECK(takes == 3);  // boiler (with the pour), sugar box, tea box; not the cup (above)
+  CHECK(takes == 4);  // cup, boiler (with the pour), sugar box, tea box
   MESSAGE("tracked " << tracked_frames << " frames in hand, largest error " << worst * 100 << " cm");
 }
