@@ -132,8 +132,8 @@ inline constexpr std::size_t kReachHistoryFrames = 300;
 inline constexpr std::size_t kMaxObjectClasses = 16;
 // Pairwise SVM decision functions: one per pair of classes (one-vs-one).
 inline constexpr std::size_t kMaxClassPairs = kMaxObjectClasses * (kMaxObjectClasses - 1) / 2;
-// Support vectors of the SVM: the trainer keeps about 20-40 % of 10 x 150 training views; 4096 also holds a
-// model trained on 16 classes x 500 views. A model with more is refused at configure().
+// Support vectors of the SVM: the trainer's model keeps 184 of its 1,198 training views (15 %); 4096 holds a
+// model of 16 classes x 500 views even at 50 %. A model with more is refused at configure().
 inline constexpr std::size_t kMaxSupportVectors = 4096;
 // Voxels of one described cluster: the paper's largest object, the 40 x 25 cm board, shows about 1,000 at
 // 1 cm; 8192 hold a forearm with the object in it. A larger cluster is not described (kCapacityExceeded).
