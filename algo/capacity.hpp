@@ -139,8 +139,8 @@ inline constexpr std::size_t kMaxSupportVectors = 4096;
 // 1 cm; 8192 hold a forearm with the object in it. A larger cluster is not described (kCapacityExceeded).
 inline constexpr std::size_t kMaxDescribedVoxels = 8192;
 inline constexpr std::size_t kDescriptorHashSlots = 2 * kMaxDescribedVoxels;
-// Particles of the object tracker: the issue asks for at least 200; 1024 is the most that still fits the
-// 1 ms budget at about 0.5 us per particle with a 128-point template.
+// Particles of the object tracker: the issue asks for at least 200 and the default is 256 (a step took 323 us
+// at load average 3.6, about 1.3 us per particle with a 128-point template); 1024 would take about 1.3 ms.
 inline constexpr std::size_t kMaxParticles = 1024;
 // Template points of the tracked object (its downsampled points at the last recognition, evenly thinned):
 // 128 cover the boiler's visible side at 1.5 cm spacing.
