@@ -101,10 +101,13 @@ sim:
   camera_position_m: [0.0, 0.0, 1.45]   # metres; y below 0.65 (in front of the table). Default [0, 0, 1.45]
   camera_pitch_deg: 17.19               # degrees down from horizontal, [-80, 80]. Default 17.19 (0.30 rad)
 
-# The real Kinect through libfreenect (--hal kinect). Two Kinects (issue 6) will each get a section.
+# The real Kinect through libfreenect (--hal kinect): the table camera (and the only one without person_camera).
 freenect:
   device_index: 0            # libfreenect's index of the device, [0, 15], default 0
   reconnect_every: 30        # cycles between reconnection attempts of a lost device, [1, 100000], default 30
+  background_frames: 30      # the skeleton from depth (a Kinect v1 has none; docs/depth_skeleton.md): the
+                             # first N frames are learned as the empty scene, so start with nobody in view;
+                             # [0, 1000], default 30; 0 = no skeleton (no gestures, no tracking)
 
 # The second Kinect, watching the person from the side: libfreenect's device index, and its pose in the
 # kitchen frame of `sim:` (x right of the table camera, y away from it, z up; metres and degrees). With

@@ -51,7 +51,7 @@ add_library(taskrec_app STATIC
 )
 target_include_directories(taskrec_app PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_hal_fake taskrec_hal_replay taskrec_hal_freenect
-  taskrec_app_plots ${OpenCV_LIBS})
+  taskrec_hal_depth_skeleton taskrec_app_plots ${OpenCV_LIBS})
 target_compile_definitions(taskrec_app PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 target_compile_options(taskrec_app PRIVATE -fno-exceptions)
 add_library(taskrec_app_plots STATIC app/run_plots.cpp)

@@ -16,6 +16,7 @@
 #include "firmware_like/io/scenario_config.hpp"
 #include "firmware_like/loop/runtime.hpp"
 #include "hal/common/clocks.hpp"
+#include "hal/common/depth_skeleton_source.hpp"
 #include "hal/common/event_sinks.hpp"
 #include "hal/fake/sim_kitchen.hpp"
 #include "hal/freenect/freenect_camera.hpp"
@@ -238,7 +239,8 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   hal::sim::Scenario scenario;
   std::unique_ptr<hal::SimKitchen> sim, person_sim;
   std::unique_ptr<hal::ReplayRecording> replay;
-  std::unique_ptr<hal::FreenectCamera> kinect;
+  std::unique_ptr<hal::FreenectCamera> kinect, person_kinect;
+  std::unique_ptr<hal::DepthSkeletonSource> body;
   loop::HalSet set;
   std::string source;
   if (o.hal == "sim") {
@@ -287,12 +289,35 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     fs.reconnect_every = config.reconnect_every;
     fs.timeout_us = config.watchdog_us;
     kinect = std::make_unique<hal::FreenectCamera>(config.kinect, fs, *clock);
-    if (kinect->open() != hal::HalStatus::kOk) {
-      // Not fatal: the loop runs, counts the lost device and tries to reconnect.
-      err << "taskrec: " << kinect->last_error() << " (the loop goes on and retries)\n";
+    // A Kinect v1 gives no skeleton: it is found in the depth (of the person camera when there are two).
+    if (config.person_camera.present) {
+      hal::FreenectSettings ps = fs;
+      ps.device_index = config.person_camera.device_index;
+      person_kinect = std::make_unique<hal::FreenectCamera>(config.kinect, ps, *clock);
     }
-    set.camera = kinect.get();
+    if (config.background_frames > 0) {
+      body = std::make_unique<hal::DepthSkeletonSource>(person_kinect ? *person_kinect : *kinect,
+                                                        hal::depth_skeleton_config(config.kinect),
+                                                        config.background_frames);
+    }
+    // The skeleton source wraps the camera it finds the person in.
+    hal::RgbdCamera* table = kinect.get();
+    hal::RgbdCamera* person_cam = person_kinect.get();
+    if (body && person_cam) person_cam = body.get();
+    if (body && !person_cam) table = body.get();
+    for (hal::RgbdCamera* cam : {table, person_cam}) {
+      if (cam && cam->open() != hal::HalStatus::kOk) {
+        // Not fatal: the loop runs, counts the lost device and tries to reconnect.
+        err << "taskrec: " << cam->last_error() << " (the loop goes on and retries)\n";
+      }
+    }
+    set.camera = table;
+    set.person_camera = person_cam;
+    if (body) set.skeleton = body.get();
     source = "Kinect " + std::to_string(fs.device_index);
+    if (person_kinect) source += " and person Kinect " + std::to_string(config.person_camera.device_index);
+    if (body) source += ", skeleton from depth (the first " + std::to_string(config.background_frames) +
+                        " frames learn the empty scene)";
   }
   hal::RecordingWriter recorder;
   if (!o.record.empty()) {

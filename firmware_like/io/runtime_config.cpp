@@ -144,9 +144,10 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
     c.pitch_rad = static_cast<float>(pitch_deg * kPi / 180.0);
   }
   if (const YamlNode* fr = root.find("freenect")) {
-    if (!f.mapping(*fr, "freenect", {"device_index", "reconnect_every"}) ||
+    if (!f.mapping(*fr, "freenect", {"device_index", "reconnect_every", "background_frames"}) ||
         !f.count(fr, "device_index", 0, 15, out.device_index) ||
-        !f.count(fr, "reconnect_every", 1, 100000, out.reconnect_every)) {
+        !f.count(fr, "reconnect_every", 1, 100000, out.reconnect_every) ||
+        !f.count(fr, "background_frames", 0, 1000, out.background_frames)) {
       return false;
     }
   }

@@ -54,6 +54,8 @@ struct RuntimeConfig {
   hal::sim::KitchenLayout sim;           // the simulated Kinect's pose in the kitchen
   int device_index = 0;                  // libfreenect's device index of the Kinect
   std::uint32_t reconnect_every = 30;    // cycles between reconnection attempts of a lost device
+  std::uint32_t background_frames = 30;  // --hal kinect: frames of the empty scene the depth skeleton learns
+                                         // first; 0 = no skeleton from depth
   std::string model;                     // the task model, relative paths from the config's folder
   std::string scenario;                  // the default scenario of --hal sim
   PerceptionSettings perception;
