@@ -160,6 +160,11 @@ void LiveView::draw(const loop::Runtime& rt, cv::Mat& out) const {
     std::snprintf(buf, sizeof buf, "next: %s (p %.2f)", m.subtask_name(best).c_str(), next[best]);
     cv::putText(strip, buf, {x, 64}, cv::FONT_HERSHEY_SIMPLEX, 0.6, kYellow, 1, cv::LINE_AA);
   }
+  if (rt.last_gesture()[0] != '\0') {
+    std::snprintf(buf, sizeof buf, "last gesture: %s (ended at frame %llu)", rt.last_gesture(),
+                  static_cast<unsigned long long>(rt.last_gesture_frame()));
+    cv::putText(strip, buf, {x, 94}, cv::FONT_HERSHEY_SIMPLEX, 0.5, kWhite, 1, cv::LINE_AA);
+  }
 }
 
 bool LiveView::update(const loop::Runtime& rt, std::string& error) {

@@ -143,6 +143,9 @@ class Runtime {
   const SceneObject& scene_object(std::size_t k) const { return scene_[k]; }
   const TrackedObject& tracked() const { return tracked_; }
   const ObservationSummary& observations() const { return obs_; }
+  // The last spotted gesture's name ("" none yet) and the frame it ended at.
+  const char* last_gesture() const { return last_gesture_ >= 0 && gestures_ ? gestures_->name(last_gesture_) : ""; }
+  std::uint64_t last_gesture_frame() const { return last_gesture_frame_; }
   // "real" when the gesture and object stages feed the DBN, "oracle" for oracle_perception, "none".
   const char* perception() const;
 
@@ -247,6 +250,8 @@ class Runtime {
   bool hand_ok_ = false;
   float hand_[3] = {0, 0, 0};
   bool has_pending_ = false;
+  int last_gesture_ = -1;
+  std::uint64_t last_gesture_frame_ = 0;
   actions::GestureEvent pending_{};
   // The simulator's truth of recent frames, to score observations at the middle of their gesture.
   struct TruthRow {

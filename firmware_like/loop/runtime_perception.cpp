@@ -155,6 +155,8 @@ void Runtime::stage_gestures() {
 
 void Runtime::on_gesture(const actions::GestureEvent& e) {
   ++obs_.gestures;
+  last_gesture_ = e.gesture;
+  last_gesture_frame_ = e.end_frame;
   begin_frame_event("action");
   w_->key("gesture");
   w_->string(gestures_->name(e.gesture));
