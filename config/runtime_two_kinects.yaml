@@ -58,9 +58,11 @@ perception:
   tolerance_m: 0.02          # cluster tolerance, m, [0.002, 0.8] (at most 4 voxels), default 0.02
   min_cluster_points: 30     # smaller clusters are dropped, downsampled points, [1, 1e6], default 30: the
                              # knife seen edge-on has ~40 at 1 cm voxels
-  max_depth_m: 1.9           # the workspace: points farther along the optical axis are not segmented, m,
-                             # [0.5, 8]. 1.9 keeps the table and cuts the floor (nearest at z = 2 m from
-                             # the simulated tripod), whose plane would otherwise outvote the table
+  workspace_min_m: [-0.9, -1.0, 0.5]  # the workspace in the table camera's frame (x right, y down, z
+  workspace_max_m: [0.9, 1.0, 1.9]     # forward), m: points outside are not segmented. z up to 1.9 keeps
+                             # the table and cuts the floor (nearest at z = 2 m from the simulated tripod),
+                             # whose plane would otherwise outvote the table; taskrec-train-objects renders
+                             # its views with the same crop
   particles: 256             # the tracker's particles, [1, 4096] (capacity kMaxParticles), default 256
   grasp_radius_m: 0.12       # a take takes the object whose centre comes this near the hand's reach, m,
                              # [0.01, 1], default 0.12 (objects on the table stand 6 cm or more apart)

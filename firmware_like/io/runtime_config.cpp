@@ -105,16 +105,19 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
   if (const YamlNode* p = root.find("perception")) {
     PerceptionSettings& ps = out.perception;
     std::string gestures, objects;
-    double voxel = ps.voxel_m, plane = ps.plane_distance_m, tolerance = ps.tolerance_m, depth = ps.max_depth_m,
+    double lo[3] = {ps.workspace_min[0], ps.workspace_min[1], ps.workspace_min[2]};
+    double hi[3] = {ps.workspace_max[0], ps.workspace_max[1], ps.workspace_max[2]};
+    double voxel = ps.voxel_m, plane = ps.plane_distance_m, tolerance = ps.tolerance_m,
            grasp = ps.grasp_radius_m, window = ps.track_window_m, reach = ps.reach_m;
     if (!f.mapping(*p, "perception", {"gestures", "objects", "voxel_m", "plane_distance_m", "tolerance_m",
-                                      "min_cluster_points", "max_depth_m", "particles", "grasp_radius_m",
+                                      "min_cluster_points", "workspace_min_m", "workspace_max_m", "particles", "grasp_radius_m",
                                       "reach_m", "track_window_m", "track_stride"}) ||
         !f.text(p, "gestures", gestures) || !f.text(p, "objects", objects) ||
         !f.number(p, "voxel_m", 0.002, 0.2, voxel) || !f.number(p, "plane_distance_m", 0.001, 0.2, plane) ||
         !f.number(p, "tolerance_m", 0.002, 0.8, tolerance) ||
         !f.count(p, "min_cluster_points", 1, 1000000, ps.min_cluster_points) ||
-        !f.number(p, "max_depth_m", 0.5, 8, depth) || !f.count(p, "particles", 1, 4096, ps.particles) ||
+        !f.numbers(p, "workspace_min_m", 3, lo) || !f.numbers(p, "workspace_max_m", 3, hi) ||
+        !f.count(p, "particles", 1, 4096, ps.particles) ||
         !f.number(p, "grasp_radius_m", 0.01, 1, grasp) || !f.number(p, "reach_m", 0, 1, reach) || !f.number(p, "track_window_m", 0.05, 1, window) ||
         !f.count(p, "track_stride", 1, 16, ps.track_stride)) {
       return false;
@@ -124,7 +127,14 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
     ps.voxel_m = static_cast<float>(voxel);
     ps.plane_distance_m = static_cast<float>(plane);
     ps.tolerance_m = static_cast<float>(tolerance);
-    ps.max_depth_m = static_cast<float>(depth);
+    for (int a = 0; a < 3; ++a) {
+      if (!(lo[a] < hi[a]) || hi[a] - lo[a] > 16.0 || hi[a] > 8.0 || lo[a] < -8.0) {
+        return f.fail(p->line, "perception: `workspace_min_m` must be below `workspace_max_m` on every axis, "
+                               "within [-8, 8] m and at most 16 m apart");
+      }
+      ps.workspace_min[a] = static_cast<float>(lo[a]);
+      ps.workspace_max[a] = static_cast<float>(hi[a]);
+    }
     ps.grasp_radius_m = static_cast<float>(grasp);
     ps.reach_m = static_cast<float>(reach);
     ps.track_window_m = static_cast<float>(window);

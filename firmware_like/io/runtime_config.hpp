@@ -26,7 +26,10 @@ struct PerceptionSettings {
   float plane_distance_m = 0.01f;  // table plane inlier distance, m
   float tolerance_m = 0.02f;       // cluster tolerance, m
   std::uint32_t min_cluster_points = 30;  // smaller clusters are dropped, downsampled points
-  float max_depth_m = 2.5f;        // the workspace crop: points farther from the camera are ignored, m
+  // The workspace crop in the table camera's frame (x right, y down, z forward), m: points outside are
+  // not segmented.
+  float workspace_min[3] = {-0.9f, -1.0f, 0.5f};
+  float workspace_max[3] = {0.9f, 1.0f, 1.9f};
   std::uint32_t particles = 256;   // the tracker's particles
   float grasp_radius_m = 0.12f;    // an object whose centre is this near the hand's reach is the one taken, m
   float reach_m = 0.10f;           // the hand's reach: from the hand along the forearm (the fingers), m

@@ -81,7 +81,10 @@ bool Runtime::init_perception(const io::ModelConfig* model, std::string& error) 
     sc.plane_distance_m = ps.plane_distance_m;
     sc.tolerance_m = ps.tolerance_m;
     sc.min_cluster_points = ps.min_cluster_points;
-    sc.crop_max[2] = ps.max_depth_m;
+    for (int a = 0; a < 3; ++a) {
+      sc.crop_min[a] = ps.workspace_min[a];
+      sc.crop_max[a] = ps.workspace_max[a];
+    }
     sc.max_height_m = 0.6f;  // taller than the tallest kitchen object (the 27 cm boiler), lower than a person
     if (objects::Segmenter::validate(sc) != Status::kOk) {
       error = config_.path + ": perception: the segmentation settings are out of range (voxel, tolerance)";

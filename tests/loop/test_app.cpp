@@ -53,6 +53,17 @@ TEST_CASE("taskrec: a bad config or scenario names its file and line") {
   std::ofstream(dir / "inside.yaml") << inside;
   CHECK(run({"--config", dir / "inside.yaml"}, out, err) == 2);
   CHECK(err.find("must stand at least 0.3 m in front of the table") != std::string::npos);
+  std::string crop = cfg;
+  crop.replace(crop.find("workspace_max_m: [0.9, 1.0, 1.9]"), 32, "workspace_max_m: [0.9, -2.0, 1.9]");
+  std::ofstream(dir / "crop.yaml") << crop;
+  CHECK(run({"--config", dir / "crop.yaml"}, out, err) == 2);
+  CHECK(err.find("`workspace_min_m` must be below `workspace_max_m`") != std::string::npos);
+  std::string models = cfg;
+  models.replace(models.find("gestures: gestures.yaml"), 23, "gestures: missing.yaml ");
+  models.replace(models.find("model: kitchen.yaml"), 19, "model: " + std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml");
+  std::ofstream(dir / "models.yaml") << models;
+  CHECK(run({"--config", dir / "models.yaml"}, out, err) == 2);
+  CHECK(err.find(dir / "missing.yaml") != std::string::npos);
   std::ofstream(dir / "s.yaml") << "name: s\nscript: [rest, take cup, take pear]\n";
   CHECK(run({"--scenario", dir / "s.yaml", "--fast"}, out, err) == 2);
   CHECK(err.find(dir / "s.yaml" + ":2: take while holding cup") != std::string::npos);
