@@ -62,8 +62,10 @@ TEST_CASE("taskrec: a bad config or scenario names its file and line") {
   models.replace(models.find("gestures: gestures.yaml"), 23, "gestures: missing.yaml ");
   models.replace(models.find("model: kitchen.yaml"), 19, "model: " + std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml");
   std::ofstream(dir / "models.yaml") << models;
-  CHECK(run({"--config", dir / "models.yaml"}, out, err) == 2);
-  CHECK(err.find(dir / "missing.yaml") != std::string::npos);
+  CHECK(run({"--config", dir / "models.yaml", "--scenario",
+             std::string(TASKREC_SOURCE_DIR) + "/config/scenarios/prepare_tea_1.yaml"},
+            out, err) == 2);
+  CHECK_MESSAGE(err.find(dir / "missing.yaml") != std::string::npos, err);
   std::ofstream(dir / "s.yaml") << "name: s\nscript: [rest, take cup, take pear]\n";
   CHECK(run({"--scenario", dir / "s.yaml", "--fast"}, out, err) == 2);
   CHECK(err.find(dir / "s.yaml" + ":2: take while holding cup") != std::string::npos);
