@@ -25,9 +25,12 @@ loop:
     - name: gestures         # the eight gesture HMMs and the spotter on the skeleton: `action` events; the
       divider: 1             # point gesture raises the recognition signal
       budget_us: 500
-    - name: objects          # on the first cycle and on each point gesture: segmentation (plane, clusters)
-      divider: 1             # and the SVM over every cluster: the `objects` event
+    - name: objects          # on the first cycle and on each point gesture: segmentation of the table
+      divider: 1             # camera's frame (points, voxels, plane, clusters) and the clusters' colours
       budget_us: 8000
+    - name: recognize        # then, over the next cycles, the descriptor and the SVM of
+      divider: 1             # perception.recognize_per_cycle clusters a cycle; the new scene replaces the
+      budget_us: 6000        # old one when all are done: the `objects` event
     - name: track            # the particle filter on the object in the right hand: `tracked` events
       divider: 1
       budget_us: 1500
@@ -58,6 +61,8 @@ perception:
                              # the table and cuts the floor (nearest at z = 2 m from the simulated tripod),
                              # whose plane would otherwise outvote the table; taskrec-train-objects renders
                              # its views with the same crop
+  recognize_per_cycle: 3     # clusters described and classified per cycle, [1, 64], default 3 (about 1.5 ms
+                             # each here), so a cycle with a segmentation stays within the 10 ms target
   particles: 256             # the tracker's particles, [1, 4096] (capacity kMaxParticles), default 256
   grasp_radius_m: 0.12       # a take takes the object whose centre comes this near the hand's reach, m,
                              # [0.01, 1], default 0.12 (objects on the table stand 6 cm or more apart)

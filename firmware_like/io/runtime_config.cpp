@@ -110,13 +110,14 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
     double voxel = ps.voxel_m, plane = ps.plane_distance_m, tolerance = ps.tolerance_m,
            grasp = ps.grasp_radius_m, window = ps.track_window_m, reach = ps.reach_m;
     if (!f.mapping(*p, "perception", {"gestures", "objects", "voxel_m", "plane_distance_m", "tolerance_m",
-                                      "min_cluster_points", "workspace_min_m", "workspace_max_m", "particles", "grasp_radius_m",
+                                      "min_cluster_points", "workspace_min_m", "workspace_max_m", "recognize_per_cycle", "particles", "grasp_radius_m",
                                       "reach_m", "track_window_m", "track_stride"}) ||
         !f.text(p, "gestures", gestures) || !f.text(p, "objects", objects) ||
         !f.number(p, "voxel_m", 0.002, 0.2, voxel) || !f.number(p, "plane_distance_m", 0.001, 0.2, plane) ||
         !f.number(p, "tolerance_m", 0.002, 0.8, tolerance) ||
         !f.count(p, "min_cluster_points", 1, 1000000, ps.min_cluster_points) ||
         !f.numbers(p, "workspace_min_m", 3, lo) || !f.numbers(p, "workspace_max_m", 3, hi) ||
+        !f.count(p, "recognize_per_cycle", 1, 64, ps.recognize_per_cycle) ||
         !f.count(p, "particles", 1, 4096, ps.particles) ||
         !f.number(p, "grasp_radius_m", 0.01, 1, grasp) || !f.number(p, "reach_m", 0, 1, reach) || !f.number(p, "track_window_m", 0.05, 1, window) ||
         !f.count(p, "track_stride", 1, 16, ps.track_stride)) {

@@ -30,6 +30,7 @@ struct PerceptionSettings {
   // not segmented.
   float workspace_min[3] = {-0.9f, -1.0f, 0.5f};
   float workspace_max[3] = {0.9f, 1.0f, 1.9f};
+  std::uint32_t recognize_per_cycle = 3;  // clusters described and classified per cycle
   std::uint32_t particles = 256;   // the tracker's particles
   float grasp_radius_m = 0.12f;    // an object whose centre is this near the hand's reach is the one taken, m
   float reach_m = 0.10f;           // the hand's reach: from the hand along the forearm (the fingers), m

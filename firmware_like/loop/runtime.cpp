@@ -32,12 +32,12 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
   }
   model_ = model ? &model->model : nullptr;
   // Perception only where its stages are in the table: a table without them needs no model files.
-  const bool wants_perception = config.stage("gestures") || config.stage("objects") || config.stage("track") ||
-                                config.stage("task");
+  const bool wants_perception = config.stage("gestures") || config.stage("objects") || config.stage("recognize") ||
+                                config.stage("track") || config.stage("task");
   if (wants_perception && !init_perception(model, error)) return false;
   const bool real = gestures_ && hal_.skeleton && model;
   // The stage table: the configuration's rows, in its order, bound to the stages the loop has.
-  static constexpr std::size_t kKnown = 11;
+  static constexpr std::size_t kKnown = 12;
   const std::array<std::pair<const char*, StageFn>, kKnown> known = {{
       {"grab", &Runtime::stage_grab},
       {"grab_person", &Runtime::stage_grab_person},
@@ -45,6 +45,7 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
       {"skeleton", &Runtime::stage_skeleton},
       {"gestures", &Runtime::stage_gestures},
       {"objects", &Runtime::stage_objects},
+      {"recognize", &Runtime::stage_recognize},
       {"track", &Runtime::stage_track},
       {"task", &Runtime::stage_task},
       {"oracle_perception", &Runtime::stage_oracle},
@@ -83,7 +84,7 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
     // Real perception, when the loop has it, feeds the DBN; the oracle only stands in without it.
     if (fn == &Runtime::stage_oracle) enabled = hal_.truth != nullptr && model != nullptr && !real;
     if (fn == &Runtime::stage_gestures) enabled = gestures_ && hal_.skeleton;
-    if (fn == &Runtime::stage_objects) enabled = object_recognizer_ && hal_.camera;
+    if (fn == &Runtime::stage_objects || fn == &Runtime::stage_recognize) enabled = object_recognizer_ && hal_.camera;
     if (fn == &Runtime::stage_track) enabled = tracker_ && hal_.camera && hal_.skeleton;
     if (fn == &Runtime::stage_task) enabled = real;
     if (fn == &Runtime::stage_record) enabled = hal_.recorder != nullptr;

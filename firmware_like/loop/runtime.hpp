@@ -139,8 +139,8 @@ class Runtime {
   bool person_frame_ok() const { return person_ok_; }
   const dbn::TaskRecognizer* recognizer() const { return recognizer_.get(); }
   const io::RuntimeConfig& config() const { return config_; }
-  std::size_t scene_count() const { return scene_count_; }
-  const SceneObject& scene_object(std::size_t k) const { return scene_[k]; }
+  std::size_t scene_count() const { return scene_.count; }
+  const SceneObject& scene_object(std::size_t k) const { return scene_.objects[k]; }
   const TrackedObject& tracked() const { return tracked_; }
   const ObservationSummary& observations() const { return obs_; }
   // The last spotted gesture's name ("" none yet) and the frame it ended at.
@@ -162,6 +162,7 @@ class Runtime {
   void stage_oracle();
   void stage_gestures();
   void stage_objects();
+  void stage_recognize();
   void stage_track();
   void stage_task();
   void stage_record();
@@ -223,8 +224,6 @@ class Runtime {
   int last_action_ = -1, last_object_ = -1;
   DbnSummary dbn_;
   dbn::StepReport last_report_{};
-  std::array<SceneObject, capacity::kMaxClusters> scene_{};
-  std::size_t scene_count_ = 0;
   TrackedObject tracked_;
 
   // Real perception (issues 4-6): gestures -> actions, segmentation + SVM -> objects, the tracker.
@@ -238,10 +237,22 @@ class Runtime {
   std::vector<long> svm_to_model_;         // SVM class -> model object
   std::vector<float> points_;              // the frame's organised cloud, 3 per pixel
   std::vector<float> track_points_;        // the tracker's window of the frame
-  std::array<ObjectRow, capacity::kMaxClusters> scene_p_{};
-  // Each scene object's shape, relative to its centre, for starting the tracker on it later.
-  std::vector<float> templates_;           // kMaxClusters x kMaxTemplatePoints x 3
-  std::array<std::size_t, capacity::kMaxClusters> template_count_{};
+  // The objects on the table: their boxes, class probabilities, and shapes (relative to the centre, for
+  // starting the tracker on them later). `scene_` is the last complete one, `staged_` the one being
+  // recognised; fixed arrays, so publishing one is a copy.
+  struct Scene {
+    std::array<SceneObject, capacity::kMaxClusters> objects{};
+    std::array<ObjectRow, capacity::kMaxClusters> p{};
+    std::array<std::array<float, 3 * capacity::kMaxTemplatePoints>, capacity::kMaxClusters> templates{};
+    std::array<std::size_t, capacity::kMaxClusters> template_count{};
+    std::size_t count = 0;
+  };
+  std::unique_ptr<Scene> scene_ptr_ = std::make_unique<Scene>(), staged_ptr_ = std::make_unique<Scene>();
+  Scene& scene_ = *scene_ptr_;
+  Scene& staged_ = *staged_ptr_;
+  std::array<bool, capacity::kMaxClusters> is_body_{};
+  bool recognizing_ = false;
+  std::size_t next_cluster_ = 0;
   ObjectRow tracked_p_{};
   long tracked_scene_ = -1;                // the scene object being carried, -1 none (or unknown)
   long released_scene_ = -1;               // just put down: not taken again before the hand leaves it

@@ -101,7 +101,6 @@ bool Runtime::init_perception(const io::ModelConfig* model, std::string& error) 
     tracker_ = std::make_unique<objects::Tracker>(tc);
     points_.assign(3 * hal::kPixels, std::numeric_limits<float>::quiet_NaN());
     track_points_.assign(3 * hal::kPixels, 0.0f);
-    templates_.assign(capacity::kMaxClusters * capacity::kMaxTemplatePoints * 3, 0.0f);
   }
   truth_ring_.assign(kTruthRing, TruthRow{});
   hand_ring_.assign(kHandRing, HandRow{});
@@ -194,7 +193,8 @@ void Runtime::on_gesture(const actions::GestureEvent& e) {
 // --- objects: segmentation and recognition, on the first cycle and on each point gesture ----------------
 
 void Runtime::stage_objects() {
-  if (!frame_ok_ || !segment_requested_) return;
+  // A new segmentation waits for the recognition of the last one to finish.
+  if (!frame_ok_ || !segment_requested_ || recognizing_) return;
   segment_requested_ = false;
   ++obs_.segmentations;
   const hal::Intrinsics& k = config_.kinect.rgb;
@@ -212,39 +212,52 @@ void Runtime::stage_objects() {
   }
   object_recognizer_->gather(points_.data(), frame_.has_rgb ? frame_.rgb : nullptr, hal::kPixels, seg);
   // The clusters that are the person (an arm reaching over the table joins the body, a hand resting on the
-  // table is a cluster of its own) hold a joint: they are not objects.
-  const auto holds_body = [&](const objects::Cluster& c) {
-    if (!skeleton_ok_ || !skeleton_.tracked) return false;
-    for (hal::Joint j : {hal::Joint::kTorso, hal::Joint::kRightElbow, hal::Joint::kLeftElbow, hal::Joint::kRightHand,
-                         hal::Joint::kLeftHand}) {
-      const auto& q = skeleton_[j];
-      if (q.confidence <= 0) continue;
-      const float p[3] = {q.x, q.y, q.z};
-      bool inside = true;
-      for (int a = 0; a < 3; ++a) inside = inside && p[a] > c.min[a] - 0.05f && p[a] < c.max[a] + 0.05f;
-      if (inside) return true;
-    }
-    return false;
-  };
-  if (tracked_.active) tracked_scene_ = -1;  // the scene is renumbered; the carried object keeps its own row
-  released_scene_ = -1;
-  scene_count_ = 0;
-  const dbn::TaskModel* m = model_;
-  const std::size_t n_objects = m ? m->objects() : 0;
-  std::array<float, objects::kDescriptorLength> descriptor{};
-  std::array<objects::ClassProbability, capacity::kMaxObjectClasses> best{};
+  // table is a cluster of its own) hold a joint: they are not objects. Decided now, with this frame's joints.
   for (std::size_t c = 0; c < seg.cluster_count(); ++c) {
     const objects::Cluster& cl = seg.cluster_at(c);
-    if (holds_body(cl)) continue;
+    bool body = false;
+    if (skeleton_ok_ && skeleton_.tracked) {
+      for (hal::Joint j : {hal::Joint::kTorso, hal::Joint::kRightElbow, hal::Joint::kLeftElbow,
+                           hal::Joint::kRightHand, hal::Joint::kLeftHand}) {
+        const auto& q = skeleton_[j];
+        if (q.confidence <= 0) continue;
+        const float p[3] = {q.x, q.y, q.z};
+        bool inside = true;
+        for (int a = 0; a < 3; ++a) inside = inside && p[a] > cl.min[a] - 0.05f && p[a] < cl.max[a] + 0.05f;
+        body = body || inside;
+      }
+    }
+    is_body_[c] = body;
+  }
+  recognizing_ = true;
+  next_cluster_ = 0;
+  staged_.count = 0;
+}
+
+// Describes and classifies up to `perception.recognize_per_cycle` clusters of the last segmentation per
+// cycle, so that no cycle carries a whole scene's recognition; the new scene replaces the old one when all
+// are done (the `objects` event).
+void Runtime::stage_recognize() {
+  if (!recognizing_) return;
+  objects::Segmenter& seg = *segmenter_;
+  const std::size_t n_objects = model_ ? model_->objects() : 0;
+  std::array<float, objects::kDescriptorLength> descriptor{};
+  std::array<objects::ClassProbability, capacity::kMaxObjectClasses> best{};
+  for (std::size_t done = 0; next_cluster_ < seg.cluster_count() && done < config_.perception.recognize_per_cycle;
+       ++next_cluster_) {
+    const std::size_t c = next_cluster_;
+    if (is_body_[c]) continue;
+    ++done;
+    const objects::Cluster& cl = seg.cluster_at(c);
     if (object_recognizer_->describe(c, descriptor.data()) != Status::kOk) continue;
     if (object_recognizer_->classify(descriptor.data(), best.data(), 1) != Status::kOk) continue;
-    const std::size_t n = scene_count_++;
-    SceneObject& o = scene_[n];
+    const std::size_t n = staged_.count++;
+    SceneObject& o = staged_.objects[n];
     object_recognizer_->centre(c, best[0].label, o.centroid);
     std::copy(cl.min, cl.min + 3, o.min);
     std::copy(cl.max, cl.max + 3, o.max);
     o.points = cl.points;
-    ObjectRow& row = scene_p_[n];
+    ObjectRow& row = staged_.p[n];
     row.fill(0.0);
     const float* prob = object_recognizer_->probabilities();
     for (std::size_t j = 0; j < svm_to_model_.size(); ++j) {
@@ -259,12 +272,12 @@ void Runtime::stage_objects() {
     const float* pts = object_recognizer_->cluster_points(c);
     const std::size_t count = object_recognizer_->cluster_size(c);
     const std::size_t keep = std::min(count, capacity::kMaxTemplatePoints);
-    float* t = &templates_[n * capacity::kMaxTemplatePoints * 3];
+    float* t = staged_.templates[n].data();
     for (std::size_t i = 0; i < keep; ++i) {
       const std::size_t src = i * count / keep;
-      for (int a = 0; a < 3; ++a) t[3 * i + static_cast<std::size_t>(a)] = pts[3 * src + static_cast<std::size_t>(a)] - o.centroid[a];
+      for (std::size_t a = 0; a < 3; ++a) t[3 * i + a] = pts[3 * src + a] - o.centroid[a];
     }
-    template_count_[n] = keep;
+    staged_.template_count[n] = keep;
     // The top: the centre of the points within 2 cm of the highest above the table.
     float highest = 0;
     for (std::size_t i = 0; i < count; ++i) highest = std::max(highest, seg.plane().distance(&pts[3 * i]));
@@ -272,11 +285,17 @@ void Runtime::stage_objects() {
     std::size_t m_top = 0;
     for (std::size_t i = 0; i < count; ++i) {
       if (seg.plane().distance(&pts[3 * i]) < highest - 0.02f) continue;
-      for (int a = 0; a < 3; ++a) sum[a] += pts[3 * i + static_cast<std::size_t>(a)];
+      for (std::size_t a = 0; a < 3; ++a) sum[a] += pts[3 * i + a];
       ++m_top;
     }
     for (int a = 0; a < 3; ++a) o.top[a] = m_top ? static_cast<float>(sum[a] / static_cast<double>(m_top)) : o.centroid[a];
   }
+  if (next_cluster_ < seg.cluster_count()) return;
+  // Publish: the scene is renumbered; the carried object keeps its own row.
+  recognizing_ = false;
+  scene_ = staged_;
+  if (tracked_.active) tracked_scene_ = -1;
+  released_scene_ = -1;
   emit_objects_event();
 }
 
@@ -295,8 +314,8 @@ void Runtime::emit_objects_event() {
   w_->integer(static_cast<long long>(segmenter_->cluster_count()));
   w_->key("objects");
   w_->begin_array();
-  for (std::size_t n = 0; n < scene_count_; ++n) {
-    const SceneObject& o = scene_[n];
+  for (std::size_t n = 0; n < scene_.count; ++n) {
+    const SceneObject& o = scene_.objects[n];
     w_->begin_object();
     w_->key("label");
     if (o.label >= 0 && model_) w_->string(model_->object_names[static_cast<std::size_t>(o.label)]);
@@ -318,10 +337,10 @@ void Runtime::emit_objects_event() {
 // --- track: the object in the right hand ------------------------------------------------------------------
 
 void Runtime::start_tracking(std::size_t n, const float* shift) {
-  const float* t = &templates_[n * capacity::kMaxTemplatePoints * 3];
-  const std::size_t count = template_count_[n];
+  const float* t = scene_.templates[n].data();
+  const std::size_t count = scene_.template_count[n];
   float centre[3];
-  for (std::size_t a = 0; a < 3; ++a) centre[a] = scene_[n].centroid[a] + shift[a];
+  for (std::size_t a = 0; a < 3; ++a) centre[a] = scene_.objects[n].centroid[a] + shift[a];
   float* abs = track_points_.data();
   for (std::size_t i = 0; i < count; ++i) {
     for (std::size_t a = 0; a < 3; ++a) abs[3 * i + a] = t[3 * i + a] + centre[a];
@@ -329,9 +348,9 @@ void Runtime::start_tracking(std::size_t n, const float* shift) {
   if (tracker_->init(centre, abs, count, hand_ok_ ? hand_ : nullptr) != Status::kOk) return;
   tracked_.active = true;
   std::copy(centre, centre + 3, tracked_.position);
-  tracked_.label = scene_[n].label;
-  tracked_.p = scene_[n].p;
-  tracked_p_ = scene_p_[n];
+  tracked_.label = scene_.objects[n].label;
+  tracked_.p = scene_.objects[n].p;
+  tracked_p_ = scene_.p[n];
   tracked_scene_ = static_cast<long>(n);
   lost_frames_ = 0;
 }
@@ -341,12 +360,12 @@ void Runtime::stop_tracking() {
   tracked_.active = false;
   if (tracked_scene_ >= 0) {
     // Put down where it was last seen, with the label it has now (the DBN's correction included).
-    SceneObject& o = scene_[static_cast<std::size_t>(tracked_scene_)];
+    SceneObject& o = scene_.objects[static_cast<std::size_t>(tracked_scene_)];
     for (int a = 0; a < 3; ++a) o.top[a] += tracked_.position[a] - o.centroid[a];
     std::copy(tracked_.position, tracked_.position + 3, o.centroid);
     o.label = tracked_.label;
     o.p = tracked_.p;
-    scene_p_[static_cast<std::size_t>(tracked_scene_)] = tracked_p_;
+    scene_.p[static_cast<std::size_t>(tracked_scene_)] = tracked_p_;
     released_scene_ = tracked_scene_;
   }
   tracked_scene_ = -1;
@@ -453,10 +472,10 @@ long Runtime::reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t
   for (std::uint64_t f = f0; f <= f1; ++f) {
     const HandRow& h = hand_ring_[f % kHandRing];
     if (h.frame != f || !h.ok) continue;
-    for (std::size_t n = 0; n < scene_count_; ++n) {
-      if (template_count_[n] == 0) continue;
+    for (std::size_t n = 0; n < scene_.count; ++n) {
+      if (scene_.template_count[n] == 0) continue;
       // A hand takes an object from above: its top is what the hand comes to.
-      const float d = reach_cost(scene_[n].top, h.p, h.u, h.u_ok ? config_.perception.reach_m : 0.0f);
+      const float d = reach_cost(scene_.objects[n].top, h.p, h.u, h.u_ok ? config_.perception.reach_m : 0.0f);
       if (d < best) {
         best = d;
         best_n = static_cast<long>(n);
@@ -511,7 +530,7 @@ void Runtime::stage_task() {
       }
       start_tracking(static_cast<std::size_t>(n), shift);
     }
-    if (n >= 0) row = &scene_p_[static_cast<std::size_t>(n)];
+    if (n >= 0) row = &scene_.p[static_cast<std::size_t>(n)];
   }
   if (tracked_.active) row = &tracked_p_;
   if (row) {

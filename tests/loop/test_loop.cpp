@@ -190,5 +190,5 @@ TEST_CASE("the stage table comes from the config: dividers, unknown stages refus
   CHECK_FALSE(rt.init(config, &testing::kitchen_model(), set, ro, error));
   CHECK(error.find("runtime.yaml:") != std::string::npos);
   CHECK(error.find(": unknown stage `segment_objects` (the loop has: grab, grab_person, check, skeleton, gestures, "
-                   "objects, track, task, oracle_perception, record, frame_event)") != std::string::npos);
+                   "objects, recognize, track, task, oracle_perception, record, frame_event)") != std::string::npos);
 }
