@@ -59,6 +59,7 @@ BodyStatus DepthSkeleton::configure(const DepthSkeletonConfig& c, std::size_t wi
   heap_.assign(nodes_, 0);
   heap_pos_.assign(nodes_, -1);
   path_.assign(nodes_, 0);
+  root_class_.assign(nodes_, kRootUnknown);
   background_frames_ = 0;
   configured_ = true;
   reset();
@@ -447,6 +448,34 @@ void DepthSkeleton::hand_centre(std::uint32_t node, float out[3], bool inside) c
   out[0] = static_cast<float>(sx * inv), out[1] = static_cast<float>(sy * inv), out[2] = static_cast<float>(sz * inv);
 }
 
+// Every person node's root class: where its path to the torso comes within root_geodesic_m of it, that node
+// relative to the torso: beside it (image left or right), above (the head) or below (the lower body). Each
+// node is walked once: a path is followed up to a node already classified or to its root.
+void DepthSkeleton::classify_roots(const float torso[3]) {
+  for (std::size_t k = 0; k < person_count_; ++k) root_class_[queue_[k]] = kRootUnknown;
+  for (std::size_t k = 0; k < person_count_; ++k) {
+    std::size_t len = 0;
+    std::int32_t n = static_cast<std::int32_t>(queue_[k]);
+    std::uint8_t c = kRootUnknown;
+    while (n >= 0) {
+      const auto u = static_cast<std::uint32_t>(n);
+      if (root_class_[u] != kRootUnknown) {
+        c = root_class_[u];
+        break;
+      }
+      path_[len++] = u;
+      if (geo_torso_[u] <= config_.root_geodesic_m || pred_[u] < 0) {
+        const float dx = xyz_[3 * u] - torso[0], dy = xyz_[3 * u + 1] - torso[1];
+        c = std::fabs(dx) >= std::fabs(dy) ? (dx < 0 ? kRootImageLeft : kRootImageRight)
+                                           : (dy < 0 ? kRootAbove : kRootBelow);
+        break;
+      }
+      n = pred_[u];
+    }
+    for (std::size_t q = 0; q < len; ++q) root_class_[path_[q]] = c;
+  }
+}
+
 std::uint32_t DepthSkeleton::root_of(std::uint32_t node) const {
   std::int32_t n = static_cast<std::int32_t>(node);
   while (pred_[static_cast<std::size_t>(n)] >= 0 && geo_torso_[static_cast<std::size_t>(n)] > config_.root_geodesic_m) {
@@ -653,15 +682,39 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
       hands[1] = kk;
     }
   }
+  // Two candidates on one side (a hand reaching across the body merges with the other arm's extremum, and
+  // the second candidate is a shoulder) or one only: the missing side's hand is the node farthest from the
+  // torso among those whose path passes that side's shoulder.
+  std::uint32_t tips[2] = {0, 0};
+  for (int h = 0; h < 2; ++h) {
+    if (hands[h] >= 0) tips[h] = extremum_node_[static_cast<std::size_t>(hands[h])];
+  }
+  const auto image_left = [&](int h) { return extrema_[static_cast<std::size_t>(hands[h])].root_dx < 0; };
+  if (hands[0] >= 0 && (hands[1] < 0 || image_left(0) == image_left(1))) {
+    classify_roots(torso);
+    const std::uint8_t missing = image_left(0) ? kRootImageRight : kRootImageLeft;
+    float best = config_.min_hand_geodesic_m;
+    std::int32_t node = -1;
+    for (std::size_t k = 0; k < person_count_; ++k) {
+      const std::uint32_t n = queue_[k];
+      if (root_class_[n] == missing && geo_torso_[n] > best) best = geo_torso_[n], node = static_cast<std::int32_t>(n);
+    }
+    if (node >= 0) {
+      tips[1] = static_cast<std::uint32_t>(node);
+      hands[1] = 1;  // found (not an extremum index from here on: tips[] holds the nodes)
+    }
+  }
   float hand[2][3] = {}, elbow[2][3] = {}, elbow_conf[2] = {0, 0}, root_x[2] = {0, 0};
   bool found[2] = {false, false};
   int sides[2] = {-1, -1};
   for (int h = 0; h < 2; ++h) {
     if (hands[h] < 0) continue;
-    const std::uint32_t tip = extremum_node_[static_cast<std::size_t>(hands[h])];
+    const std::uint32_t tip = tips[h];
+    const float* tip_root = &xyz_[3 * root_of(tip)];
+    const float tip_root_dx = tip_root[0] - torso[0];
     std::uint32_t chain_hand = tip, chain_elbow = tip;
     // The side by the root, for the arm's learned reach.
-    const float rx = extrema_[static_cast<std::size_t>(hands[h])].root_dx;
+    const float rx = tip_root_dx;
     const std::size_t side = (config_.mirrored ? -rx : rx) < 0 ? 0 : 1;
     const float reach = config_.reach_slack_m > 0 ? learned_reach(side) : 0.0f;
     sides[h] = static_cast<int>(side);
@@ -693,13 +746,13 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
     }
     behind(hand[h], config_.hand_depth_m);
     behind(elbow[h], config_.elbow_depth_m);
-    root_x[h] = extrema_[static_cast<std::size_t>(hands[h])].root_dx + torso[0];
+    root_x[h] = tip_root_dx + torso[0];
     found[h] = true;
   }
   // The reaches remembered: one hand per side (two hands on one side: one of them is no hand).
   for (int h = 0; h < 2; ++h) {
     if (sides[h] < 0 || sides[h] == sides[1 - h]) continue;
-    remember_reach(static_cast<std::size_t>(sides[h]), extrema_[static_cast<std::size_t>(hands[h])].geodesic_m);
+    remember_reach(static_cast<std::size_t>(sides[h]), geo_torso_[tips[h]]);
   }
   behind(torso, config_.torso_depth_m);
   assign_and_smooth(hand, root_x, found, elbow, elbow_conf, torso, out);

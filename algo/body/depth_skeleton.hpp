@@ -171,6 +171,7 @@ class DepthSkeleton {
   float elbow_on_path(std::uint32_t hand_node, const float hand[3], float out[3]) const;
   void behind(float p[3], float depth_m) const;
   std::uint32_t root_of(std::uint32_t node) const;
+  void classify_roots(const float torso[3]);
   void assign_and_smooth(const float hand[2][3], const float root_x[2], const bool found[2], const float elbow[2][3],
                          const float elbow_conf[2], const float torso[3], Skeleton& out);
   void heap_push_or_decrease(std::uint32_t node, const float* dist);
@@ -196,6 +197,10 @@ class DepthSkeleton {
   std::vector<std::uint32_t> heap_;   // indexed binary min-heap of nodes
   std::vector<std::int32_t> heap_pos_;  // a node's slot in heap_, -1 not in it
   std::vector<std::uint32_t> path_;     // one hand's path, from the extremum to the torso
+  // Per node: its root's place relative to the torso (classify_roots()).
+  static constexpr std::uint8_t kRootUnknown = 0, kRootImageLeft = 1, kRootImageRight = 2, kRootAbove = 3,
+                                kRootBelow = 4;
+  std::vector<std::uint8_t> root_class_;
   std::size_t heap_size_ = 0;
   std::uint32_t person_label_ = 0;
   std::size_t person_count_ = 0;
