@@ -2,7 +2,7 @@
 # Trained on 1198 simulated views (120 per object, 3 camera placements, random place and yaw on the table,
 # Kinect noise and disparity quantisation), C = 10.000000, 5-fold cross-validated accuracy 0.997496.
 # Held-out accuracy 0.995000 on 400 other views, expected calibration error 0.005189.
-# Read by tools/perception/objects_model_io.cpp (load_objects_model), evaluated by algo/objects/svm.cpp.
+# Read by firmware_like/io/objects_model_io.cpp (load_objects_model), evaluated by algo/objects/svm.cpp.
 classes: [cutting_board, apple, pear, knife, cup, boiler, sugar_box, tea_box, coffee_box, milk_container]
 # The descriptor (algo/objects/descriptor.hpp): voxel edge m, neighbourhood radius in voxels, fewest
 # neighbours of a surface voxel, RSD radius thresholds m (edge below, plane above), sphere r_max / r_min.

@@ -25,6 +25,12 @@ target_include_directories(taskrec_events PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_events PUBLIC taskrec_algo)
 target_compile_options(taskrec_events PRIVATE -fno-exceptions)
 
+# config/objects_svm.yaml's reader and writer (start-up code): read by the loop's init(), written by
+# taskrec-train-objects.
+add_library(taskrec_objects_model_io STATIC io/objects_model_io.cpp)
+target_link_libraries(taskrec_objects_model_io PUBLIC taskrec_io taskrec_objects)
+target_compile_options(taskrec_objects_model_io PRIVATE -fno-exceptions)
+
 # Readers of the runtime configuration and the simulator's scenarios (start-up code).
 add_library(taskrec_runtime_io STATIC
   io/runtime_config.cpp

@@ -62,9 +62,6 @@ add_library(taskrec_perception_io STATIC perception/lzf.cpp perception/pcd_reade
 target_include_directories(taskrec_perception_io PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_perception_io PUBLIC taskrec_objects ${OpenCV_LIBS})
 # The recogniser's model file (start-up code, yaml_lite), the simulated training views and the SVM training.
-add_library(taskrec_objects_model_io STATIC perception/objects_model_io.cpp)
-target_include_directories(taskrec_objects_model_io PUBLIC ${TASKREC_ROOT})
-target_link_libraries(taskrec_objects_model_io PUBLIC taskrec_io taskrec_objects)
 add_library(taskrec_objects_training STATIC perception/sim_views.cpp perception/svm_train.cpp)
 target_include_directories(taskrec_objects_training PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_objects_training PUBLIC taskrec_objects_model_io taskrec_hal_fake ${OpenCV_LIBS})

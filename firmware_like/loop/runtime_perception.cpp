@@ -12,7 +12,7 @@
 #include "algo/objects/depth_to_points.hpp"
 #include "firmware_like/events/step_event.hpp"
 #include "firmware_like/io/gesture_config.hpp"
-#include "tools/perception/objects_model_io.hpp"
+#include "firmware_like/io/objects_model_io.hpp"
 #include "firmware_like/loop/runtime.hpp"
 
 namespace taskrec::loop {
@@ -66,7 +66,7 @@ bool Runtime::init_perception(const io::ModelConfig* model, std::string& error) 
   }
   if (!ps.objects.empty()) {
     auto om = std::make_unique<objects::ObjectModel>();
-    if (!tools::load_objects_model(ps.objects, *om, error)) return false;
+    if (!io::load_objects_model(ps.objects, *om, error)) return false;
     object_recognizer_ = std::make_unique<objects::ObjectRecognizer>();
     if (object_recognizer_->configure(*om) != Status::kOk) {
       error = ps.objects + ": the object model does not fit the recogniser (capacity or dimensions)";

@@ -13,7 +13,7 @@
 #include "algo/objects/tracker.hpp"
 #include "firmware_like/alloc_counter.hpp"
 #include "tests/objects/synthetic_scene.hpp"
-#include "tools/perception/objects_model_io.hpp"
+#include "firmware_like/io/objects_model_io.hpp"
 #include "tools/perception/point_cloud.hpp"
 
 using namespace taskrec;
@@ -61,7 +61,7 @@ TEST_CASE("recognition and tracking allocate nothing per frame after configure")
   using taskrec::test::PlaneFrame;
   objects::ObjectModel model;
   std::string error;
-  REQUIRE_MESSAGE(tools::load_objects_model(std::string(TASKREC_SOURCE_DIR) + "/config/objects_svm.yaml", model, error),
+  REQUIRE_MESSAGE(io::load_objects_model(std::string(TASKREC_SOURCE_DIR) + "/config/objects_svm.yaml", model, error),
                   error);
   auto rec = std::make_unique<objects::ObjectRecognizer>();
   REQUIRE(rec->configure(model) == Status::kOk);

@@ -11,7 +11,7 @@
 #include "algo/objects/recognizer.hpp"
 #include "algo/objects/svm.hpp"
 #include "tests/temp_path.hpp"
-#include "tools/perception/objects_model_io.hpp"
+#include "firmware_like/io/objects_model_io.hpp"
 #include "tools/perception/svm_train.hpp"
 
 using namespace taskrec;
@@ -156,9 +156,9 @@ TEST_CASE("svm: trained with probabilities, they sum to one, the n best are sort
   objects::ObjectRecognizer rec;
   REQUIRE(rec.configure(model) == Status::kOk);
   const std::string path = testing::temp_path("objects_svm_roundtrip.yaml").string();
-  REQUIRE_MESSAGE(tools::write_objects_model(path, model, "a test model", error), error);
+  REQUIRE_MESSAGE(io::write_objects_model(path, model, "a test model", error), error);
   objects::ObjectModel loaded;
-  REQUIRE_MESSAGE(tools::load_objects_model(path, loaded, error), error);
+  REQUIRE_MESSAGE(io::load_objects_model(path, loaded, error), error);
   std::remove(path.c_str());
   objects::ObjectRecognizer again;
   REQUIRE(again.configure(loaded) == Status::kOk);
@@ -191,7 +191,7 @@ TEST_CASE("svm: a model file with an index out of range or a missing field is re
   }
   objects::ObjectModel m;
   std::string error;
-  CHECK_FALSE(tools::load_objects_model(path, m, error));
+  CHECK_FALSE(io::load_objects_model(path, m, error));
   CHECK(error.find("radius_voxels") != std::string::npos);
   std::remove(path.c_str());
 }

@@ -15,7 +15,7 @@
 #include "firmware_like/io/scenario_config.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/fake/sim_kitchen.hpp"
-#include "tools/perception/objects_model_io.hpp"
+#include "firmware_like/io/objects_model_io.hpp"
 #include "tools/perception/sim_views.hpp"
 
 using namespace taskrec;
@@ -74,7 +74,7 @@ TEST_CASE("tracker: the object in hand stays within 3 cm of its true centre thro
   objects::ObjectModel model;
   std::string error;
   REQUIRE_MESSAGE(io::load_scenario(root + "/config/scenarios/prepare_tea_1.yaml", scenario, error), error);
-  REQUIRE_MESSAGE(tools::load_objects_model(root + "/config/objects_svm.yaml", model, error), error);
+  REQUIRE_MESSAGE(io::load_objects_model(root + "/config/objects_svm.yaml", model, error), error);
   hal::VirtualClock clock;
   hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, config.sim);
   REQUIRE(sim.open() == hal::HalStatus::kOk);

@@ -15,7 +15,7 @@
 #include "algo/objects/recognizer.hpp"
 #include "algo/objects/segmenter.hpp"
 #include "algo/objects/tracker.hpp"
-#include "tools/perception/objects_model_io.hpp"
+#include "firmware_like/io/objects_model_io.hpp"
 #include "firmware_like/alloc_counter.hpp"
 #include "tools/bench/bench.hpp"
 #include "tools/perception/point_cloud.hpp"
@@ -107,7 +107,7 @@ void recognition_and_tracking(const Options& o, const std::string& name, const t
   const std::string path = std::string(TASKREC_SOURCE_DIR) + "/config/objects_svm.yaml";
   objects::ObjectModel model;
   std::string error;
-  if (!tools::load_objects_model(path, model, error)) {
+  if (!io::load_objects_model(path, model, error)) {
     std::cerr << "taskrec-bench: objects: " << error << ": no recognition figures\n";
     return;
   }

@@ -21,7 +21,7 @@
 #include "algo/objects/segmenter.hpp"
 #include "firmware_like/alloc_counter.hpp"
 #include "firmware_like/events/json_writer.hpp"
-#include "tools/perception/objects_model_io.hpp"
+#include "firmware_like/io/objects_model_io.hpp"
 #include "tools/perception/point_cloud.hpp"
 
 namespace {
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
   }
   if (!model_path.empty() && model_path != "none") {
     objects::ObjectModel model;
-    if (!tools::load_objects_model(model_path, model, error)) return bad(error);
+    if (!io::load_objects_model(model_path, model, error)) return bad(error);
     recognizer = std::make_unique<objects::ObjectRecognizer>();
     if (recognizer->configure(model) != Status::kOk) return bad(model_path + ": the model does not configure");
   }

@@ -14,7 +14,7 @@
 
 #include "algo/objects/recognizer.hpp"
 #include "hal/fake/kitchen.hpp"
-#include "tools/perception/objects_model_io.hpp"
+#include "firmware_like/io/objects_model_io.hpp"
 #include "tools/perception/sim_views.hpp"
 #include "tools/perception/svm_train.hpp"
 
@@ -162,8 +162,8 @@ int main(int argc, char** argv) {
       ", 5-fold cross-validated accuracy " + std::to_string(report.cv_accuracy) + ".\n"
       "Held-out accuracy " + std::to_string(static_cast<double>(right) / static_cast<double>(total)) + " on " +
       std::to_string(total) + " other views, expected calibration error " + std::to_string(ece) + ".\n"
-      "Read by tools/perception/objects_model_io.cpp (load_objects_model), evaluated by algo/objects/svm.cpp.";
-  if (!tools::write_objects_model(out, model, comment, error)) {
+      "Read by firmware_like/io/objects_model_io.cpp (load_objects_model), evaluated by algo/objects/svm.cpp.";
+  if (!io::write_objects_model(out, model, comment, error)) {
     std::cerr << "taskrec-train-objects: " << error << "\n";
     return 1;
   }

@@ -7,11 +7,11 @@
 
 #include "algo/objects/recognizer.hpp"
 
-namespace taskrec::tools {
+namespace taskrec::io {
 
 bool load_objects_model(const std::string& path, objects::ObjectModel& model, std::string& error);
 // Writes the model with `comment` (lines without '#', which are added) at the top.
 bool write_objects_model(const std::string& path, const objects::ObjectModel& model, const std::string& comment,
                          std::string& error);
 
-}  // namespace taskrec::tools
+}  // namespace taskrec::io

@@ -1,4 +1,4 @@
-#include "tools/perception/objects_model_io.hpp"
+#include "firmware_like/io/objects_model_io.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -11,7 +11,7 @@
 
 #include "firmware_like/io/yaml_lite.hpp"
 
-namespace taskrec::tools {
+namespace taskrec::io {
 
 namespace {
 
@@ -194,4 +194,4 @@ bool write_objects_model(const std::string& path, const objects::ObjectModel& m,
   return true;
 }
 
-}  // namespace taskrec::tools
+}  // namespace taskrec::io
