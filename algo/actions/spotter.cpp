@@ -11,7 +11,8 @@ Status GestureSpotter::configure(const GaussianHmm* models, std::size_t count, c
   if (count > capacity::kMaxGestures) return Status::kCapacityExceeded;
   if (options.min_frames < 1 || options.min_frames > 1000 || options.release_frames > 30 || options.idle_gesture < -1 ||
       options.idle_gesture >= static_cast<int>(count) || !std::isfinite(options.threshold_bias) ||
-      std::fabs(options.threshold_bias) > 50 || !std::isfinite(options.temperature) || options.temperature < 0) {
+      std::fabs(options.threshold_bias) > 50 || !std::isfinite(options.temperature) || options.temperature < 0 ||
+      !(options.suppress_overlap >= 0 && options.suppress_overlap <= 1) || options.hold_frames > 120) {
     return Status::kInvalidArgument;
   }
   const Status valid = validate_model_set(models, count);
@@ -67,7 +68,31 @@ void GestureSpotter::reset() {
   active_ = false;
   label_ = -1;
   away_ = 0;
+  held_ = false;
   current_ = Recognition{};
+}
+
+bool GestureSpotter::overlapping(std::uint64_t a0, std::uint64_t a1, std::uint64_t b0, std::uint64_t b1) const {
+  if (options_.suppress_overlap >= 1) return false;
+  const std::uint64_t lo = std::max(a0, b0), hi = std::min(a1, b1);
+  if (hi < lo) return false;
+  const double shared = static_cast<double>(hi - lo + 1);
+  const double shorter = static_cast<double>(std::min(a1 - a0, b1 - b0) + 1);
+  return shared > options_.suppress_overlap * shorter;
+}
+
+bool GestureSpotter::offer(const GestureEvent& closed, std::uint64_t frame, GestureEvent& event) {
+  if (held_ && overlapping(held_event_.start_frame, held_event_.end_frame, closed.start_frame, closed.end_frame)) {
+    if (closed.confidence > held_event_.confidence) held_event_ = closed;
+    held_since_ = frame;
+    return false;
+  }
+  const bool released = held_;
+  if (released) event = held_event_;
+  held_ = true;
+  held_event_ = closed;
+  held_since_ = frame;
+  return released;
 }
 
 void GestureSpotter::fill_event(GestureEvent& e) const {
@@ -99,7 +124,7 @@ void GestureSpotter::fill_event(GestureEvent& e) const {
 bool GestureSpotter::close(GestureEvent& event) {
   const bool report = active_ && label_ != options_.idle_gesture &&
                       run_end_ - run_start_ + 1 >= options_.min_frames;
-  if (report) fill_event(event);
+  if (report) fill_event(event);  // into closed_: offer() decides
   active_ = false;
   away_ = 0;
   return report;
@@ -224,10 +249,10 @@ bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, G
     g = owner_[best_state];
     candidate = best_state == offset_[static_cast<std::size_t>(g)] + states_[static_cast<std::size_t>(g)] - 1;
   }
-  bool reported = false;
+  bool closed = false;
   const bool same_path = active_ && g == label_ && start_[best_state] == run_start_;
   if (candidate && !same_path) {
-    if (active_) reported = close(event);
+    if (active_) closed = close(closed_);
     active_ = true;
     label_ = g;
     run_start_ = start_[best_state];
@@ -242,12 +267,29 @@ bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, G
     away_ = 0;
   } else if (active_ && ++away_ > options_.release_frames) {
     // Another path (another gesture, another start, the filler) has led for release_frames + 1 frames.
-    reported = close(event);
+    closed = close(closed_);
+  }
+  bool reported = closed && offer(closed_, frame, event);
+  if (!reported && held_ && frame >= held_since_ + options_.hold_frames &&
+      !(active_ && overlapping(held_event_.start_frame, held_event_.end_frame, run_start_,
+                               std::max(run_end_, held_event_.end_frame)))) {
+    // Nothing in progress overlaps the held execution and hold_frames have passed: it is final.
+    event = held_event_;
+    held_ = false;
+    reported = true;
   }
   if (reported) event.reported_frame = frame;
   return reported;
 }
 
-bool GestureSpotter::flush(GestureEvent& event) { return close(event); }
+bool GestureSpotter::flush(GestureEvent& event) {
+  if (active_ && close(closed_)) {
+    if (offer(closed_, held_since_, event)) return true;
+  }
+  if (!held_) return false;
+  event = held_event_;
+  held_ = false;
+  return true;
+}
 
 }  // namespace taskrec::actions

@@ -36,6 +36,12 @@ struct SpotterOptions {
   std::size_t release_frames = 4; // [0, 30] frames another path may lead before the run is closed
   double threshold_bias = 0;      // nats per frame added to the filler's emissions, [-50, 50]
   double temperature = 0;         // nats per frame of the event's n-best (0: exact posterior)
+  // Non-maximum suppression: two executions whose [start, end] overlap by more than this fraction of the
+  // shorter one are one gesture seen twice (a low-confidence take inside the release after a pour); the
+  // more confident is kept. [0, 1], 1 turns it off. An execution is held back until no run in progress
+  // overlaps it and `hold_frames` more frames have passed, so events come later by up to that much.
+  double suppress_overlap = 0.5;
+  std::size_t hold_frames = 8;    // [0, 120]
 };
 
 struct GestureEvent {
@@ -57,7 +63,8 @@ class GestureSpotter {
   // Feeds frame `frame` (increasing); features with status != kOk are marginalised (no evidence).
   // Returns true when an execution ended; `event` then holds it.
   bool push(std::uint64_t frame, const MotionFeatures& features, GestureEvent& event);
-  // Ends a run in progress (end of the stream).
+  // Ends a run in progress (end of the stream). Call until it returns false: an execution held back for
+  // the suppression and the run in progress may both be due.
   bool flush(GestureEvent& event);
   // The network's view of the frame last pushed: per gesture the best score of its states, and the
   // filler's, divided by temperature x (frames since the leading path entered its gesture, at least
@@ -69,6 +76,10 @@ class GestureSpotter {
   static constexpr std::size_t kStates = capacity::kMaxThresholdStates;
   bool close(GestureEvent& event);
   void fill_event(GestureEvent& event) const;
+  // Takes a closed execution into the suppression: true with `event` set when an earlier held-back one is
+  // released by it.
+  bool offer(const GestureEvent& closed, std::uint64_t frame, GestureEvent& event);
+  bool overlapping(std::uint64_t a0, std::uint64_t a1, std::uint64_t b0, std::uint64_t b1) const;
 
   std::size_t count_ = 0;
   std::size_t total_ = 0;  // gesture states; the filler has as many, mirroring them
@@ -94,6 +105,11 @@ class GestureSpotter {
   std::size_t away_ = 0;  // frames in a row another path has led
   std::array<double, capacity::kMaxGestures> end_scores_{};  // last-state scores at run_end_
   double end_filler_ = 0;
+  // The execution held back for the suppression.
+  bool held_ = false;
+  GestureEvent held_event_{};
+  std::uint64_t held_since_ = 0;  // the frame it was closed (or last replaced)
+  GestureEvent closed_{};
   Recognition current_{};
 };
 

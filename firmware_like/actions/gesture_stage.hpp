@@ -37,6 +37,8 @@ class GestureStage {
   const actions::GestureFrame& push(const hal::Skeleton& skeleton) {
     return pipeline_.push(skeleton.frame, to_body_pose(skeleton));
   }
+  // Ends the run in progress at the end of a stream; call until false (an execution held back for the
+  // overlap suppression and the run in progress may both be due).
   bool flush(actions::GestureEvent& event) { return pipeline_.flush(event); }
   // The model's name ("take"), "" for an index out of range.
   const char* name(int gesture) const;

@@ -94,10 +94,13 @@ bool gesture_config_from_yaml(const YamlNode& root, const std::string& file, Ges
   if (!f.number(g, "temperature", 0, 1000, o.temperature)) return false;
   if (!f.text(g, "idle", out.idle)) return false;
   if (const YamlNode* sp = g->find("spotter")) {
-    if (!f.mapping(*sp, "gestures.spotter", {"min_frames", "release_frames", "threshold_bias"})) return false;
+    if (!f.mapping(*sp, "gestures.spotter", {"min_frames", "release_frames", "threshold_bias", "suppress_overlap",
+                                                    "hold_frames"})) return false;
     if (!f.count(sp, "release_frames", 0, 30, o.spotter.release_frames)) return false;
     if (!f.count(sp, "min_frames", 1, 1000, o.spotter.min_frames)) return false;
     if (!f.number(sp, "threshold_bias", -50, 50, o.spotter.threshold_bias)) return false;
+    if (sp->find("suppress_overlap") && !f.number(sp, "suppress_overlap", 0, 1, o.spotter.suppress_overlap)) return false;
+    if (sp->find("hold_frames") && !f.count(sp, "hold_frames", 0, 120, o.spotter.hold_frames)) return false;
   }
   const YamlNode* models = g->find("models");
   if (models == nullptr) return f.fail(g->line, "`gestures.models` is required");
@@ -172,6 +175,8 @@ std::string gesture_config_to_yaml(const GestureConfig& c, const std::string& co
   s += "    min_frames: " + std::to_string(o.spotter.min_frames) + "          # shorter executions are not reported\n";
   s += "    release_frames: " + std::to_string(o.spotter.release_frames) + "      # frames another path may lead before an execution ends\n";
   s += "    threshold_bias: " + num(o.spotter.threshold_bias) + "   # nats per frame added to the filler model\n";
+  s += "    suppress_overlap: " + num(o.spotter.suppress_overlap) + "  # executions overlapping by more of the shorter are one\n";
+  s += "    hold_frames: " + std::to_string(o.spotter.hold_frames) + "         # frames an execution waits for an overlapping one\n";
   s += "  models:\n";
   for (std::size_t k = 0; k < c.models.size(); ++k) {
     const actions::GaussianHmm& h = c.models[k];

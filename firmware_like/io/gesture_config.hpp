@@ -14,6 +14,9 @@
 //       min_frames: 8         # shortest execution reported, [1, 1000]
 //       release_frames: 4     # frames another path may lead before an execution ends, [0, 30]
 //       threshold_bias: 0     # nats per frame added to the spotting network's filler, [-50, 50]
+//       suppress_overlap: 0.5 # optional: two executions overlapping by more than this share of the
+//                             # shorter are one, the more confident kept, [0, 1], 1 off (default 0.5)
+//       hold_frames: 8        # optional: frames an execution waits for an overlapping one, [0, 120] (8)
 //     models:
 //       - name: take
 //         states: 8

@@ -51,9 +51,9 @@ TEST_CASE("simulated users perform every gesture repeatedly, with seeded noise a
 }
 
 TEST_CASE("held-out simulated users: segmented accuracy, threshold rates, calibration and spotting F1") {
-  tools::SimEvalOptions o;  // 8 users, 5 train, 5 repetitions, the tool's defaults
+  tools::SimEvalOptions o;  // 8 users, 5 train, 10 repetitions, the tool's defaults
   const tools::SimEvalResult r = tools::evaluate_sim(o);
-  CHECK(r.segmented.total == 3 * 5 * hal::kGestures);
+  CHECK(r.segmented.total == 3 * o.repetitions * hal::kGestures);
   // Floors that guard the measured figures of docs/actions.md against regressions (the issue's targets,
   // 95 % and F1 0.9, are not met by every seed: docs/actions.md), with room for changes of the simulated
   // kitchen (moving the cup, the pour's target, cost 7 repetitions of 120).
@@ -165,6 +165,16 @@ TEST_CASE("the repository's gesture models spot the gestures of the scenario scr
     all.false_alarms += s.spotting.false_alarms;
     steps += s.segmented.total;
     right += s.segmented.hits;
+    // One gesture, one event: no two events cover the same frames (the overlap suppression).
+    for (std::size_t a = 0; a < s.events.size(); ++a) {
+      for (std::size_t b = a + 1; b < s.events.size(); ++b) {
+        const auto lo = std::max(s.events[a].start_frame, s.events[b].start_frame);
+        const auto hi = std::min(s.events[a].end_frame, s.events[b].end_frame);
+        const auto shorter = std::min(s.events[a].end_frame - s.events[a].start_frame,
+                                      s.events[b].end_frame - s.events[b].start_frame) + 1;
+        CHECK_MESSAGE(!(hi >= lo && 2 * (hi - lo + 1) > shorter), s.path << ": events " << a << " and " << b << " overlap");
+      }
+    }
   }
   // Floors below the measured F1 0.85 and 68 of 70 steps (docs/actions.md).
   CHECK(all.f1() >= 0.75);

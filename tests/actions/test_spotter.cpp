@@ -61,7 +61,7 @@ TEST_CASE("the spotter reports each gesture of a stream once, with its label, st
     CHECK(spotter->current().nbest[0].gesture == g);
   }
   for (int k = 0; k < 20; ++k) push(frame_of(models[3], 3, rng));
-  if (spotter->flush(e)) events.push_back(e);
+  while (spotter->flush(e)) events.push_back(e);
 
   std::string seen;
   for (const auto& ev : events) {
@@ -83,6 +83,46 @@ TEST_CASE("the spotter reports each gesture of a stream once, with its label, st
   }
 }
 
+TEST_CASE("the overlap suppression keeps gestures that follow each other and holds events back") {
+  // Gestures back to back with no idle between: their executions touch but do not overlap, so the
+  // suppression must keep every one; an event comes hold_frames after its execution ended at the earliest,
+  // or when the next, non-overlapping execution has closed.
+  std::vector<GaussianHmm> models = {gesture(0), gesture(1), gesture(2), gesture(100)};
+  for (std::size_t hold : {std::size_t{0}, std::size_t{8}, std::size_t{30}}) {
+    CAPTURE(hold);
+    SpotterOptions o;
+    o.idle_gesture = 3;
+    o.hold_frames = hold;
+    auto spotter = std::make_unique<GestureSpotter>();
+    REQUIRE(spotter->configure(models.data(), models.size(), o) == Status::kOk);
+    std::mt19937 rng(5);
+    std::vector<Truth> truth;
+    std::vector<GestureEvent> events;
+    GestureEvent e;
+    std::uint64_t t = 0;
+    auto push = [&](const MotionFeatures& f) { t += spotter->push(t, f, e) ? (events.push_back(e), 1) : 1; };
+    for (int k = 0; k < 10; ++k) push(frame_of(models[3], 0, rng));
+    for (int g : {0, 1, 2, 0, 2, 1}) {
+      const std::size_t frames = 24 + rng() % 16;
+      truth.push_back({g, t, t + frames - 1});
+      for (std::size_t k = 0; k < frames; ++k) push(frame_of(models[static_cast<std::size_t>(g)], k * 4 / frames, rng));
+    }
+    for (int k = 0; k < 5; ++k) push(frame_of(models[3], 3, rng));
+    while (spotter->flush(e)) events.push_back(e);  // the held event and the run in progress
+    REQUIRE(events.size() == truth.size());
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      CAPTURE(k);
+      CHECK(events[k].gesture == truth[k].gesture);
+      // Back to back, the boundary is blurred by up to a state (6-10 frames here).
+      CHECK(std::llabs(static_cast<long long>(events[k].start_frame) - static_cast<long long>(truth[k].start)) <= 8);
+      // Held back for hold_frames, unless the next execution, which does not overlap it, closes first.
+      if (k + 1 < truth.size()) {
+        CHECK(events[k].reported_frame >= std::min(events[k].end_frame + hold, events[k + 1].end_frame));
+      }
+    }
+  }
+}
+
 TEST_CASE("the spotter reports nothing on idle motion and on missing frames") {
   std::vector<GaussianHmm> models = {gesture(0), gesture(1), gesture(100)};
   auto spotter = std::make_unique<GestureSpotter>();
@@ -96,7 +136,7 @@ TEST_CASE("the spotter reports nothing on idle motion and on missing frames") {
   for (std::uint64_t t = 0; t < 400; ++t) {
     reported += spotter->push(t, t % 100 < 60 ? frame_of(models[2], 1, rng) : none, e) ? 1 : 0;
   }
-  reported += spotter->flush(e) ? 1 : 0;
+  while (spotter->flush(e)) ++reported;
   CHECK(reported == 0);
 }
 

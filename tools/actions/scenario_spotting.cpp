@@ -51,8 +51,9 @@ std::vector<ScenarioSpotting> evaluate_scenarios(const io::GestureConfig& config
       f.push_back(features.push(smoother.push(runtime::to_body_pose(s))));
     }
     actions::GestureEvent last;
-    if (stage->flush(last)) events.push_back(last);
+    while (stage->flush(last)) events.push_back(last);
     score_spotting(steps, events, r.spotting);
+    r.events = events;
     for (const SimStep& st : steps) {
       std::vector<double> x;
       std::size_t n = 0;

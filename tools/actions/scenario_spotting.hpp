@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "algo/actions/spotter.hpp"
 #include "firmware_like/io/gesture_config.hpp"
 #include "tools/actions/sim_gesture_eval.hpp"
 
@@ -15,6 +16,7 @@ struct ScenarioSpotting {
   std::string path;
   SpotCounts spotting;
   RateCount segmented;  // non-rest steps and rest steps, classified whole
+  std::vector<actions::GestureEvent> events;  // as the stage reported them
 };
 
 // Throws std::runtime_error naming the file for a scenario that cannot be read, or models the stage refuses.

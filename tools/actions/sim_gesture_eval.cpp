@@ -261,6 +261,16 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
   std::vector<Instance> inst;
   for (std::size_t u = 0; u < users.size(); ++u) {
     add_instances(simulate_user(users[u], o.repetitions, o.idle_min, o.idle_max), u, o.runtime.smoothing, inst);
+    if (o.train_clean && u < o.train_users) {
+      // The same training user again, noise-free and without dropouts (another performance): the
+      // simulator's own skeleton (SimKitchen, the scenarios the loop plays) has no noise, the Kinect's
+      // has about 2 cm; the models see both.
+      SimUser clean = users[u];
+      clean.seed ^= 0x5851f42d4c957f2dULL;
+      clean.noise_sigma_m = 0;
+      clean.dropout_per_frame = 0;
+      add_instances(simulate_user(clean, o.repetitions, o.idle_min, o.idle_max), u, o.runtime.smoothing, inst);
+    }
   }
   auto is_train = [&](const Instance& i) { return i.user < o.train_users; };
 
@@ -424,7 +434,7 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
         for (std::size_t t = 0; t < f.size(); ++t) {
           if (spotter->push(t, f[t], e)) events.push_back(e);
         }
-        if (spotter->flush(e)) events.push_back(e);
+        while (spotter->flush(e)) events.push_back(e);
         score_spotting(rec, events, c);
       }
       if (c.f1() > best_f1 + 1e-12) {
@@ -455,7 +465,7 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
         frame_score(*f.network, r.network_frames, r.network_p_true);
       }
       actions::GestureEvent last;
-      if (stage->flush(last)) events.push_back(last);
+      while (stage->flush(last)) events.push_back(last);
       score_spotting(rec, events, r.spotting);
     }
   }

@@ -27,7 +27,7 @@ namespace taskrec::tools {
 struct SimEvalOptions {
   std::size_t users = 8;
   std::size_t train_users = 5;
-  std::size_t repetitions = 5;
+  std::size_t repetitions = 10;  // the paper recorded 5; 10 give the models every object several times
   std::uint64_t seed = 2026;
   std::size_t idle_min = 15, idle_max = 45;  // frames of idle rest between two gestures of a stream
   actions::TrainingOptions training = [] {
@@ -48,6 +48,9 @@ struct SimEvalOptions {
   std::size_t rest_states = 4;
   float noise_sigma_m = 0.012f;       // SimUser::noise_sigma_m of every user
   float dropout_per_frame = 0.004f;   // SimUser::dropout_per_frame of every user
+  // Each training user also performs the repetitions noise-free (no dropouts): the models are trained for
+  // both the Kinect's noisy joints and the simulator's clean ones. The held-out users stay noisy.
+  bool train_clean = true;
 };
 
 struct RateCount {

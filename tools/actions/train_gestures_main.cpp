@@ -31,13 +31,14 @@ const char* kUsage =
     "usage: taskrec-train-gestures --sim [--users N] [--train-users K] [--repetitions R] [--seed S]\n"
     "                              [--window W] [--states N] [--spotting] [--out FILE] [--json]\n"
     "  simulated users (tools/actions/sim_users.hpp): the first K of N train (default 5 of 8), the others\n"
-    "  are held out; R repetitions of each of the eight gestures (default 5); --spotting also spots the\n"
+    "  are held out; R repetitions of each of the eight gestures (default 10); --spotting also spots the\n"
     "  gestures in continuous streams of the held-out users with a W-frame window (default 45); --out writes\n"
     "  the models and their calibration (config/gestures.yaml's format)\n"
     "  --smoothing F      frames of the joints' moving average (sim default 5, MSRC-12 1; at most 8)\n"
     "  --rest-states N    states of the rest model (default 4)      --min-frames F  shortest event (8)\n"
     "  --noise M          joint noise per coordinate, m (0.012)     --dropout P     per joint and frame (0.004)\n"
     "  --iterations N     Baum-Welch iterations at most (30)        --relative-floor  MSRC-12: floor per spread\n"
+    "  --train-clean 0|1  each training user also performs noise-free (1)\n"
     "  (--sim trains on standardised features with --variance-floor 0.1 of each spread by default)\n"
     "usage: taskrec-train-gestures --scenario FILE [--scenario FILE...] [--gestures config/gestures.yaml] [--json]\n"
     "  the models of a gesture file on scenario scripts performed by the simulator's default person:\n"
@@ -322,6 +323,8 @@ int main(int argc, char** argv) {
         so.runtime.smoothing = o.smoothing = parse_count(a, argv[++k]);
       } else if (a == "--noise" && has_value) {
         so.noise_sigma_m = std::strtof(argv[++k], nullptr);
+      } else if (a == "--train-clean" && has_value) {
+        so.train_clean = parse_count(a, argv[++k]) != 0;
       } else if (a == "--dropout" && has_value) {
         so.dropout_per_frame = std::strtof(argv[++k], nullptr);
       } else if (a == "--out" && has_value) {
