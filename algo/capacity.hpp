@@ -97,10 +97,12 @@ inline constexpr std::size_t kMaxSmoothingFrames = 8;
 inline constexpr std::size_t kMaxVoxels = std::size_t{1} << 18;
 // Slots of the voxel hash: twice the voxels, so open addressing stays at most half full.
 inline constexpr std::size_t kVoxelHashSlots = 2 * kMaxVoxels;
+// Points whose voxel keys voxelize() computes ahead of accumulating them: 1024 keys are 8 KB, which stay
+// in the L1 cache with the chunk's 12 KB of points. Any size gives the same result.
+inline constexpr std::size_t kVoxelChunk = 1024;
 // Voxels above the table plane that are clustered: the paper's ten objects at 1 m cover about 10,000 at
 // 1 cm; 2^16 leaves room for a chair or a person in the view. Further voxels are counted as dropped.
 inline constexpr std::size_t kMaxObjectVoxels = std::size_t{1} << 16;
-inline constexpr std::size_t kObjectHashSlots = 2 * kMaxObjectVoxels;
 // Clusters kept per frame, the largest first: the paper's table holds 10 objects; 64 leaves room for clutter.
 inline constexpr std::size_t kMaxClusters = 64;
 // Points a RANSAC plane hypothesis is scored on (an even subsample of the downsampled cloud): 4096 give the
@@ -110,11 +112,11 @@ inline constexpr std::size_t kRansacScoringPoints = 4096;
 // probability 1 - (1 - 0.2^3)^1024 > 0.9997.
 inline constexpr std::size_t kMaxRansacIterations = 1024;
 // Cluster tolerance in voxels (tolerance / voxel size): at most 4, so that the forward neighbourhood of a
-// voxel has at most (9^3 - 1) / 2 = 364 cells.
+// voxel has at most (9^3 - 1) / 2 = 364 cells, in at most 5 x 9 = 45 columns (dx from 0 to 4, dy from -4
+// to 4, each with an interval of dz) that the clustering sweeps.
 inline constexpr std::size_t kMaxToleranceVoxels = 4;
 inline constexpr std::size_t kNeighbourhoodSide = 2 * kMaxToleranceVoxels + 1;
-inline constexpr std::size_t kMaxNeighbourOffsets =
-    (kNeighbourhoodSide * kNeighbourhoodSide * kNeighbourhoodSide - 1) / 2;
+inline constexpr std::size_t kMaxNeighbourColumns = (kMaxToleranceVoxels + 1) * kNeighbourhoodSide;
 
 // --- Depth-only skeleton (algo/body/) -----------------------------------------------------------------------
 // Nodes of the subsampled depth graph: a 640x480 frame at the smallest step of 2 pixels (320 x 240); the

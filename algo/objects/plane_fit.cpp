@@ -28,18 +28,22 @@ struct SplitMix64 {
 // One least-squares refit on the points within the plane distance of (n, d); `inliers` is their count.
 void Segmenter::refine_plane(double n[3], double& d, std::uint32_t& inliers) const {
   const double band = config_.plane_distance_m;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  // The sums of the inliers' coordinates and of their products, each in point order (what Eigen's
+  // mean += q and second += q q^T would add, without the three products that are repeated).
+  double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
   inliers = 0;
   for (std::uint32_t i = 0; i < counts_.downsampled_points; ++i) {
     const float* p = &centroid_[3 * i];
-    const Eigen::Vector3d q(p[0], p[1], p[2]);
-    if (std::abs(n[0] * q[0] + n[1] * q[1] + n[2] * q[2] + d) > band) continue;
-    mean += q;
-    second.noalias() += q * q.transpose();
+    const double x = p[0], y = p[1], z = p[2];
+    if (std::abs(n[0] * x + n[1] * y + n[2] * z + d) > band) continue;
+    sx += x, sy += y, sz += z;
+    sxx += x * x, sxy += x * y, sxz += x * z, syy += y * y, syz += y * z, szz += z * z;
     ++inliers;
   }
   if (inliers < 3) return;
+  Eigen::Vector3d mean(sx, sy, sz);
+  Eigen::Matrix3d second;
+  second << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
   mean /= inliers;
   const Eigen::Matrix3d cov = second / inliers - mean * mean.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
@@ -78,6 +82,17 @@ Status Segmenter::fit_plane() {
   const std::uint32_t stride =
       n > capacity::kRansacScoringPoints ? static_cast<std::uint32_t>(n / capacity::kRansacScoringPoints) : 1;
   const float band = config_.plane_distance_m;
+  // The scoring subsample as three arrays of coordinates, so that scoring a hypothesis is one vectorised
+  // pass (four points per instruction) instead of a strided walk through the cloud; the same float
+  // operations per point, so the same scores.
+  const std::uint32_t scored = std::min<std::uint32_t>((n + stride - 1) / stride, capacity::kRansacScoringPoints);
+  float* sx = score_xyz_.data();
+  float* sy = sx + capacity::kRansacScoringPoints;
+  float* sz = sy + capacity::kRansacScoringPoints;
+  for (std::uint32_t k = 0; k < scored; ++k) {
+    const float* p = &centroid_[3 * static_cast<std::size_t>(k) * stride];
+    sx[k] = p[0], sy[k] = p[1], sz[k] = p[2];
+  }
   SplitMix64 rng{config_.seed};
   float best[4] = {0, 0, 0, 0};
   std::uint32_t best_score = 0;
@@ -86,7 +101,6 @@ Status Segmenter::fit_plane() {
   // least kMinRansacIterations are, so that one lucky early sample does not decide alone.
   constexpr std::uint32_t kMinRansacIterations = 32;
   double needed = static_cast<double>(config_.ransac_iterations);
-  const std::uint32_t scored = std::min<std::uint32_t>((n + stride - 1) / stride, capacity::kRansacScoringPoints);
   for (std::uint32_t it = 0; it < config_.ransac_iterations; ++it) {
     if (it >= kMinRansacIterations && static_cast<double>(it) >= needed) break;
     const std::uint32_t i0 = rng.below(n), i1 = rng.below(n), i2 = rng.below(n);
@@ -101,11 +115,9 @@ Status Segmenter::fit_plane() {
     if (!(norm > 1e-9f)) continue;  // collinear sample
     for (float& x : h) x /= norm;
     const float d = -(h[0] * p0[0] + h[1] * p0[1] + h[2] * p0[2]);
+    const float h0 = h[0], h1 = h[1], h2 = h[2];
     std::uint32_t score = 0;
-    for (std::uint32_t i = 0, k = 0; i < n && k < capacity::kRansacScoringPoints; i += stride, ++k) {
-      const float* p = &centroid_[3 * i];
-      score += std::abs(h[0] * p[0] + h[1] * p[1] + h[2] * p[2] + d) <= band;
-    }
+    for (std::uint32_t k = 0; k < scored; ++k) score += std::abs(h0 * sx[k] + h1 * sy[k] + h2 * sz[k] + d) <= band;
     if (score > best_score) {
       best_score = score;
       best[0] = h[0], best[1] = h[1], best[2] = h[2], best[3] = d;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace taskrec::objects {
 
@@ -46,35 +49,47 @@ Segmenter::Segmenter(const SegmenterConfig& config)
       members_(capacity::kMaxVoxels),
       key_(capacity::kMaxVoxels),
       centroid_(3 * capacity::kMaxVoxels),
-      object_voxels_(capacity::kObjectHashSlots, VoxelHash::Layout::kScattered),
+      score_xyz_(3 * capacity::kRansacScoringPoints),
       object_point_(capacity::kMaxObjectVoxels),
+      sorted_(capacity::kMaxObjectVoxels),
       parent_(capacity::kMaxObjectVoxels),
       component_(capacity::kMaxObjectVoxels),
       component_size_(capacity::kMaxObjectVoxels),
       component_sum_(3 * capacity::kMaxObjectVoxels),
       component_cluster_(capacity::kMaxObjectVoxels),
-      point_cluster_(capacity::kMaxVoxels, -1) {
+      point_cluster_(capacity::kMaxVoxels, -1),
+      chunk_key_(capacity::kVoxelChunk) {
   if (config_status_ != Status::kOk) return;
   inv_voxel_ = 1.0f / config_.voxel_m;
+  // floor(p / voxel) - floor(crop_min / voxel) as a truncation of a non-negative value (the crop test
+  // comes first), which is cheaper than std::floor per point.
+  for (int a = 0; a < 3; ++a) base_[a] = static_cast<float>(voxel_index(config_.crop_min[a], inv_voxel_));
   // Forward neighbours (the half of the cube after the centre in lexicographic order, so each pair of
-  // voxels is examined once) whose nearest points can be within the tolerance.
+  // voxels is examined once) whose nearest points can be within the tolerance, as columns: for each
+  // (dx, dy), the interval of dz. The gap between the voxels grows with |dz|, so the neighbours of one
+  // column are an interval; in the column dx = dy = 0 only dz > 0 is forward.
   const int r = static_cast<int>(std::ceil(config_.tolerance_m / config_.voxel_m - 1e-4f));
   const double tol_voxels = static_cast<double>(config_.tolerance_m) / config_.voxel_m;
-  for (int dx = -r; dx <= r; ++dx)
-    for (int dy = -r; dy <= r; ++dy)
-      for (int dz = -r; dz <= r; ++dz) {
-        const bool forward = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
-        if (!forward) continue;
-        double gap2 = 0;
-        for (int d : {dx, dy, dz}) {
-          const double g = std::max(0, std::abs(d) - 1);
-          gap2 += g * g;
-        }
-        if (gap2 > tol_voxels * tol_voxels) continue;
-        offset_key_[offset_count_++] = (static_cast<std::uint64_t>(static_cast<std::int64_t>(dx)) << (2 * kVoxelAxisBits)) +
-                                       (static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)) << kVoxelAxisBits) +
-                                       static_cast<std::uint64_t>(static_cast<std::int64_t>(dz));
-      }
+  const auto gap2 = [](int dx, int dy, int dz) {
+    double g2 = 0;
+    for (int d : {dx, dy, dz}) {
+      const double g = std::max(0, std::abs(d) - 1);
+      g2 += g * g;
+    }
+    return g2;
+  };
+  const auto key_offset = [](int dx, int dy, int dz) {
+    return static_cast<std::int64_t>(dx) * (std::int64_t{1} << (2 * kVoxelAxisBits)) +
+           static_cast<std::int64_t>(dy) * (std::int64_t{1} << kVoxelAxisBits) + dz;
+  };
+  for (int dx = 0; dx <= r; ++dx)
+    for (int dy = dx == 0 ? 0 : -r; dy <= r; ++dy) {
+      int dz_max = -1;
+      while (dz_max < r && gap2(dx, dy, dz_max + 1) <= tol_voxels * tol_voxels) ++dz_max;
+      const int dz_min = dx == 0 && dy == 0 ? 1 : -dz_max;
+      if (dz_max < dz_min) continue;
+      columns_[column_count_++] = NeighbourColumn{key_offset(dx, dy, dz_min), key_offset(dx, dy, dz_max)};
+    }
 }
 
 Status Segmenter::segment(const float* xyz, std::size_t count) {
@@ -86,6 +101,74 @@ Status Segmenter::segment(const float* xyz, std::size_t count) {
   return p != Status::kOk ? p : c;
 }
 
+// The voxel keys of `count` points at `p`, kNoKey for a NaN point or one outside the crop; the counts of
+// finite and of cropped points are added to `finite` and `cropped`. The arithmetic is the same as
+// voxel_of()'s: t = p * inv_voxel - base rounded to float, and the index max(t, 0) truncated.
+void Segmenter::chunk_keys(const float* p, std::size_t count, std::uint64_t* keys, std::uint32_t& finite,
+                           std::uint32_t& cropped) const {
+  const float* lo = config_.crop_min;
+  const float* hi = config_.crop_max;
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  // Four points at a time: their 12 floats transposed to x, y and z vectors.
+  const __m128 lo0 = _mm_set1_ps(lo[0]), lo1 = _mm_set1_ps(lo[1]), lo2 = _mm_set1_ps(lo[2]);
+  const __m128 hi0 = _mm_set1_ps(hi[0]), hi1 = _mm_set1_ps(hi[1]), hi2 = _mm_set1_ps(hi[2]);
+  const __m128 b0 = _mm_set1_ps(base_[0]), b1 = _mm_set1_ps(base_[1]), b2 = _mm_set1_ps(base_[2]);
+  const __m128 inv = _mm_set1_ps(inv_voxel_), zero = _mm_setzero_ps();
+  __m128i finite4 = _mm_setzero_si128(), cropped4 = _mm_setzero_si128();  // per lane
+  for (; i + 4 <= count; i += 4) {
+    const float* q = p + 3 * i;
+    const __m128 a = _mm_loadu_ps(q), b = _mm_loadu_ps(q + 4), c = _mm_loadu_ps(q + 8);  // x0y0z0x1 y1z1x2y2 z2x3y3z3
+    const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
+    const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
+    const __m128 x = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
+    const __m128 y = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
+    const __m128 z = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
+    const __m128 fin = _mm_and_ps(_mm_cmpord_ps(x, x), _mm_and_ps(_mm_cmpord_ps(y, y), _mm_cmpord_ps(z, z)));
+    // Comparisons with NaN are false: a NaN point is never inside.
+    const __m128 in_x = _mm_and_ps(_mm_cmpge_ps(x, lo0), _mm_cmple_ps(x, hi0));
+    const __m128 in_y = _mm_and_ps(_mm_cmpge_ps(y, lo1), _mm_cmple_ps(y, hi1));
+    const __m128 in_z = _mm_and_ps(_mm_cmpge_ps(z, lo2), _mm_cmple_ps(z, hi2));
+    const __m128i in = _mm_castps_si128(_mm_and_ps(in_x, _mm_and_ps(in_y, in_z)));
+    finite4 = _mm_sub_epi32(finite4, _mm_castps_si128(fin));  // a true lane is -1
+    cropped4 = _mm_sub_epi32(cropped4, in);
+    const __m128i ix = _mm_cvttps_epi32(_mm_max_ps(_mm_sub_ps(_mm_mul_ps(x, inv), b0), zero));
+    const __m128i iy = _mm_cvttps_epi32(_mm_max_ps(_mm_sub_ps(_mm_mul_ps(y, inv), b1), zero));
+    const __m128i iz = _mm_cvttps_epi32(_mm_max_ps(_mm_sub_ps(_mm_mul_ps(z, inv), b2), zero));
+    // The keys ix << 42 | iy << 21 | iz in two pairs of 64-bit lanes; kNoKey (all ones) where not inside.
+    const __m128i izero = _mm_setzero_si128();
+    const auto pack = [&](__m128i xs, __m128i ys, __m128i zs, __m128i inside) {
+      const __m128i k = _mm_or_si128(_mm_or_si128(_mm_slli_epi64(xs, 2 * kVoxelAxisBits), _mm_slli_epi64(ys, kVoxelAxisBits)), zs);
+      return _mm_or_si128(k, _mm_andnot_si128(inside, _mm_set1_epi32(-1)));
+    };
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + i),
+                     pack(_mm_unpacklo_epi32(ix, izero), _mm_unpacklo_epi32(iy, izero), _mm_unpacklo_epi32(iz, izero),
+                          _mm_unpacklo_epi32(in, in)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + i + 2),
+                     pack(_mm_unpackhi_epi32(ix, izero), _mm_unpackhi_epi32(iy, izero), _mm_unpackhi_epi32(iz, izero),
+                          _mm_unpackhi_epi32(in, in)));
+  }
+  alignas(16) std::uint32_t f4[4], c4[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(f4), finite4);
+  _mm_store_si128(reinterpret_cast<__m128i*>(c4), cropped4);
+  finite += f4[0] + f4[1] + f4[2] + f4[3];
+  cropped += c4[0] + c4[1] + c4[2] + c4[3];
+#endif
+  for (; i < count; ++i) {
+    const float* q = p + 3 * i;
+    keys[i] = kNoKey;
+    if (!(q[0] == q[0] && q[1] == q[1] && q[2] == q[2])) continue;  // NaN: a hole of an organised cloud
+    ++finite;
+    if (!(in_range(q[0], lo[0], hi[0]) && in_range(q[1], lo[1], hi[1]) && in_range(q[2], lo[2], hi[2]))) continue;
+    ++cropped;
+    const auto index = [&](int a) {
+      const float t = q[a] * inv_voxel_ - base_[a];
+      return t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
+    };
+    keys[i] = voxel_key(index(0), index(1), index(2));
+  }
+}
+
 Status Segmenter::voxelize(const float* xyz, std::size_t count) {
   counts_ = SegmentationCounts{};
   if (plane_.found) previous_plane_ = plane_;
@@ -93,48 +176,58 @@ Status Segmenter::voxelize(const float* xyz, std::size_t count) {
   cluster_count_ = 0;
   voxels_.clear();
   if (config_status_ != Status::kOk) return config_status_;
-  const float* lo = config_.crop_min;
-  const float* hi = config_.crop_max;
-  // floor(p / voxel) - floor(crop_min / voxel) as a truncation of a non-negative value (the crop test
-  // comes first), which is cheaper than std::floor per point.
-  float base[3];
-  for (int a = 0; a < 3; ++a) base[a] = static_cast<float>(voxel_index(lo[a], inv_voxel_));
+  // The points go in chunks of kVoxelChunk: first the keys of a chunk's points, four at a time, then the
+  // points into their voxels. A run of consecutive points in one voxel (neighbouring pixels of an
+  // organised cloud mostly share one) looks it up once, its sums and count staying in registers until
+  // the run ends. Each voxel's sums still receive its points in point order, so the centroids are the
+  // same to the bit as with one lookup and one addition in memory per point.
+  std::uint64_t* key = chunk_key_.data();
   std::uint32_t n = 0;
-  std::uint64_t last_key = ~std::uint64_t{0};
-  std::uint32_t last = VoxelHash::kMissing;
-  for (std::size_t i = 0; i < count; ++i) {
-    const float* p = xyz + 3 * i;
-    if (!(p[0] == p[0] && p[1] == p[1] && p[2] == p[2])) continue;  // NaN: a hole of an organised cloud
-    ++counts_.input_points;
-    if (!(in_range(p[0], lo[0], hi[0]) && in_range(p[1], lo[1], hi[1]) && in_range(p[2], lo[2], hi[2]))) continue;
-    ++counts_.cropped_points;
-    const auto index = [&](int a) {
-      const float t = p[a] * inv_voxel_ - base[a];
-      return t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
-    };
-    const std::uint64_t key = voxel_key(index(0), index(1), index(2));
-    std::uint32_t v = last;
-    if (key != last_key) {  // neighbouring pixels of an organised cloud often share a voxel
-      bool inserted = false;
-      v = n < capacity::kMaxVoxels ? voxels_.find_or_insert(key, n, inserted) : voxels_.find(key);
-      if (v == VoxelHash::kMissing) {
-        ++counts_.dropped_points;
-        continue;
+  std::uint64_t run_key = kNoKey;
+  std::uint32_t run = VoxelHash::kMissing;
+  float s0 = 0, s1 = 0, s2 = 0;
+  std::uint32_t members = 0;
+  const auto end_run = [&] {
+    if (run == VoxelHash::kMissing) return;
+    sum_[3 * run] = s0, sum_[3 * run + 1] = s1, sum_[3 * run + 2] = s2;
+    members_[run] = members;
+  };
+  for (std::size_t c = 0; c < count; c += capacity::kVoxelChunk) {
+    const std::size_t len = std::min(capacity::kVoxelChunk, count - c);
+    const float* p = xyz + 3 * c;
+    chunk_keys(p, len, key, counts_.input_points, counts_.cropped_points);
+    for (std::size_t u = 0; u < len; ++u) {
+      const std::uint64_t k = key[u];
+      if (k == kNoKey) continue;
+      if (k != run_key) {
+        end_run();
+        bool inserted = false;
+        const std::uint32_t v = n < capacity::kMaxVoxels ? voxels_.find_or_insert(k, n, inserted) : voxels_.find(k);
+        if (v == VoxelHash::kMissing) {  // the grid is full: the point is dropped
+          ++counts_.dropped_points;
+          run_key = kNoKey;
+          run = VoxelHash::kMissing;
+          continue;
+        }
+        if (inserted) {
+          s0 = s1 = s2 = 0.0f;
+          members = 0;
+          key_[v] = k;
+          ++n;
+        } else {
+          s0 = sum_[3 * v], s1 = sum_[3 * v + 1], s2 = sum_[3 * v + 2];
+          members = members_[v];
+        }
+        run_key = k;
+        run = v;
       }
-      if (inserted) {
-        sum_[3 * v] = sum_[3 * v + 1] = sum_[3 * v + 2] = 0.0f;
-        members_[v] = 0;
-        key_[v] = key;
-        ++n;
-      }
-      last_key = key;
-      last = v;
+      s0 += p[3 * u];
+      s1 += p[3 * u + 1];
+      s2 += p[3 * u + 2];
+      ++members;
     }
-    sum_[3 * v] += p[0];
-    sum_[3 * v + 1] += p[1];
-    sum_[3 * v + 2] += p[2];
-    ++members_[v];
   }
+  end_run();
   for (std::uint32_t v = 0; v < n; ++v) {
     const float inv = 1.0f / static_cast<float>(members_[v]);
     for (int a = 0; a < 3; ++a) centroid_[3 * v + a] = sum_[3 * v + a] * inv;
@@ -167,7 +260,6 @@ std::uint32_t Segmenter::find_root(std::uint32_t i) {
 Status Segmenter::cluster() {
   cluster_count_ = 0;
   counts_.object_voxels = counts_.dropped_object_voxels = counts_.small_clusters = counts_.dropped_clusters = 0;
-  object_voxels_.clear();
   const std::uint32_t n = counts_.downsampled_points;
   for (std::uint32_t i = 0; i < n; ++i) point_cluster_[i] = -1;
   if (config_status_ != Status::kOk) return config_status_;
@@ -178,34 +270,55 @@ Status Segmenter::cluster() {
   for (std::uint32_t i = 0; i < n; ++i) {
     const float h = plane_.distance(&centroid_[3 * i]);
     if (!(h > config_.plane_distance_m && h <= config_.max_height_m)) continue;
-    bool inserted = false;
-    if (m >= capacity::kMaxObjectVoxels || object_voxels_.find_or_insert(key_[i], m, inserted) == VoxelHash::kMissing) {
+    if (m >= capacity::kMaxObjectVoxels) {
       ++counts_.dropped_object_voxels;
       continue;
     }
     object_point_[m] = i;
+    const float* c = &centroid_[3 * i];
+    sorted_[m] = SortedVoxel{static_cast<std::int64_t>(key_[i]), m, {c[0], c[1], c[2]}};
     parent_[m] = m;
     component_[m] = -1;
     ++m;
   }
   counts_.object_voxels = m;
 
-  // Union of every pair of neighbouring voxels whose points are within the tolerance.
+  // Union of every pair of neighbouring voxels whose points are within the tolerance. The object voxels
+  // sorted by key (x, then y, then z): the neighbours of a voxel in one column (dx, dy) are the voxels
+  // whose keys lie between its key plus the column's first and last offsets, consecutive in that order,
+  // and these bounds only grow from one voxel to the next. So each column keeps a cursor that moves
+  // forward through the sorted voxels, and no voxel is looked up in a hash (most neighbours of a voxel
+  // are empty space, and each lookup of one cost a hash probe and a mispredicted branch). The packed key
+  // is linear in the coordinates; a neighbour off the grid has a key that no voxel has (validate() keeps
+  // kMaxToleranceVoxels of margin below 2^21 on every axis). The root of a component is its smallest
+  // voxel index whatever the order of the unions, so the components are those of the hash version.
+  std::sort(sorted_.begin(), sorted_.begin() + m,
+            [](const SortedVoxel& x, const SortedVoxel& y) { return x.key < y.key; });
+  std::uint32_t cursor[capacity::kMaxNeighbourColumns] = {};
   const float tol2 = config_.tolerance_m * config_.tolerance_m;
-  for (std::uint32_t j = 0; j < m; ++j) {
-    const std::uint32_t pj = object_point_[j];
-    const std::uint64_t key = key_[pj];
-    const float* a = &centroid_[3 * pj];
-    for (std::size_t o = 0; o < offset_count_; ++o) {
-      // The packed key is linear in the coordinates; a neighbour off the grid gives a key that no voxel
-      // has (validate() keeps kMaxToleranceVoxels of margin below 2^21 on every axis).
-      const std::uint32_t k = object_voxels_.find(key + offset_key_[o]);
-      if (k == VoxelHash::kMissing) continue;
-      const float* b = &centroid_[3 * object_point_[k]];
-      const float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-      if (dx * dx + dy * dy + dz * dz > tol2) continue;
-      const std::uint32_t rj = find_root(j), rk = find_root(k);
-      if (rj != rk) parent_[rj < rk ? rk : rj] = rj < rk ? rj : rk;  // the smaller index is the root
+  for (std::uint32_t t = 0; t < m; ++t) {
+    const std::int64_t key = sorted_[t].key;
+    const std::uint32_t j = sorted_[t].index;
+    const float* a = sorted_[t].centroid;
+    std::uint32_t rj = find_root(j);  // kept up to date through this voxel's own unions
+    for (std::size_t c = 0; c < column_count_; ++c) {
+      const std::int64_t first = key + columns_[c].first, last = key + columns_[c].last;
+      std::uint32_t q = cursor[c];
+      while (q < m && sorted_[q].key < first) ++q;
+      cursor[c] = q;
+      for (; q < m && sorted_[q].key <= last; ++q) {
+        const float* b = sorted_[q].centroid;
+        const float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+        if (dx * dx + dy * dy + dz * dz > tol2) continue;
+        const std::uint32_t rk = find_root(sorted_[q].index);
+        if (rj == rk) continue;
+        if (rj < rk) {  // the smaller index is the root
+          parent_[rk] = rj;
+        } else {
+          parent_[rj] = rk;
+          rj = rk;
+        }
+      }
     }
   }
 

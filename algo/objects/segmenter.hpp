@@ -4,8 +4,9 @@
 //   2. fit_plane: the table by RANSAC with a seeded generator, refined by least squares;
 //   3. cluster: the voxels above the plane, joined when their points are within the tolerance, by
 //      connected components over the voxel grid (PCL's EuclideanClusterExtraction on the downsampled
-//      cloud, without a k-d tree: each voxel looks up its forward neighbours, so the cost is linear in the
-//      occupied voxels); clusters smaller than the minimum are dropped.
+//      cloud, without a k-d tree: the object voxels sorted by key, each finds its forward neighbours by
+//      cursors that sweep the sorted list once per neighbour column); clusters smaller than the minimum
+//      are dropped.
 // Every buffer is allocated by the constructor; the calls per frame allocate nothing and throw nothing.
 // A frame without a plane or without objects is an empty result with Status::kOk, not a fault.
 #include <cstddef>
@@ -96,12 +97,16 @@ class Segmenter {
   std::int32_t voxel_of(const float* p) const;
 
  private:
+  static constexpr std::uint64_t kNoKey = ~std::uint64_t{0};  // no voxel key has bit 63 set
+  void chunk_keys(const float* p, std::size_t count, std::uint64_t* keys, std::uint32_t& finite,
+                  std::uint32_t& cropped) const;
   std::uint32_t find_root(std::uint32_t i);
   void refine_plane(double n[3], double& d, std::uint32_t& inliers) const;
 
   SegmenterConfig config_;
   Status config_status_;
   float inv_voxel_ = 100.0f;
+  float base_[3] = {0, 0, 0};  // floor(crop_min / voxel) per axis: voxel indices count from there
   SegmentationCounts counts_;
 
   // Voxel grid: hash from coordinates to the downsampled point, running sums, then centroids.
@@ -113,18 +118,30 @@ class Segmenter {
 
   Plane plane_;
   Plane previous_plane_;  // the last plane found, for track_plane()
+  std::vector<float> score_xyz_;  // fit_plane(): the scoring subsample, x then y then z, kRansacScoringPoints each
 
   // Clustering: voxels above the plane, union-find over them.
-  VoxelHash object_voxels_;
+  struct SortedVoxel {
+    std::int64_t key;      // the voxel's key
+    std::uint32_t index;   // its object voxel
+    float centroid[3];     // its downsampled point
+  };
+  // The forward neighbours of a voxel in one column (dx, dy): keys from its own plus `first` to its own
+  // plus `last`.
+  struct NeighbourColumn {
+    std::int64_t first = 0, last = 0;
+  };
   std::vector<std::uint32_t> object_point_;  // object voxel -> downsampled point
+  std::vector<SortedVoxel> sorted_;          // the object voxels in key order
   std::vector<std::uint32_t> parent_;
   std::vector<std::int32_t> component_;       // root -> component number, -1 for none yet
   std::vector<std::uint32_t> component_size_;
   std::vector<double> component_sum_;         // 3 per component
   std::vector<std::int32_t> component_cluster_;  // component -> kept cluster, -1 for dropped
   std::vector<std::int32_t> point_cluster_;   // kMaxVoxels
-  std::uint64_t offset_key_[capacity::kMaxNeighbourOffsets] = {};  // forward neighbours as key differences
-  std::size_t offset_count_ = 0;
+  std::vector<std::uint64_t> chunk_key_;  // voxelize(): the keys of a chunk's points, kVoxelChunk
+  NeighbourColumn columns_[capacity::kMaxNeighbourColumns];
+  std::size_t column_count_ = 0;
   Cluster clusters_[capacity::kMaxClusters];
   std::int32_t cluster_component_[capacity::kMaxClusters] = {};
   std::size_t cluster_count_ = 0;
