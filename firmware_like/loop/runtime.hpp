@@ -231,6 +231,7 @@ class Runtime {
   std::unique_ptr<runtime::GestureStage> gestures_;
   std::vector<long> gesture_action_;       // gesture model -> model action, -1 for control gestures
   int point_gesture_ = -1;                 // the recognition signal
+  long take_action_ = -1, release_action_ = -1;  // the model's take and release
   std::unique_ptr<objects::Segmenter> segmenter_;
   std::unique_ptr<objects::ObjectRecognizer> object_recognizer_;
   std::unique_ptr<objects::Tracker> tracker_;

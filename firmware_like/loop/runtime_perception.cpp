@@ -102,6 +102,10 @@ bool Runtime::init_perception(const io::ModelConfig* model, std::string& error) 
     points_.assign(3 * hal::kPixels, std::numeric_limits<float>::quiet_NaN());
     track_points_.assign(3 * hal::kPixels, 0.0f);
   }
+  if (model) {
+    take_action_ = io::find_name(model->model.action_names, "take");
+    release_action_ = io::find_name(model->model.action_names, "release");
+  }
   truth_ring_.assign(kTruthRing, TruthRow{});
   hand_ring_.assign(kHandRing, HandRow{});
   return true;
@@ -511,14 +515,14 @@ void Runtime::stage_task() {
   // The object: for a take, the table object the hand came nearest to during the gesture, which the
   // tracker then follows from there (moved with the hand since); otherwise the object in the hand, else
   // the nearest one the hand reached.
-  const long take = io::find_name(m.action_names, "take");
+  const long take = take_action_;
   const long action = gesture_action_[static_cast<std::size_t>(e.gesture)];
   const ObjectRow* row = nullptr;
   // A take is of a free hand: whatever was still followed was put down (its release missed).
   if (action == take) stop_tracking();
   // Pouring and cutting are done with the object in the hand: without one followed, the object is unknown
   // (the DBN's prediction corrects it), never the table object the tool works on.
-  const long release = io::find_name(m.action_names, "release");
+  const long release = release_action_;
   if (action == take || (action == release && !tracked_.active)) {
     std::uint64_t grasp_frame = 0;
     const long n = reached_object(e.start_frame, frame_.number, grasp_frame);
@@ -565,7 +569,7 @@ void Runtime::stage_task() {
   for (std::uint64_t f = first; f <= e.end_frame; ++f) {
     const TruthRow& r = truth_ring_[f % kTruthRing];
     if (r.frame == f && r.gesture >= 0 &&
-        io::find_name(m.action_names, hal::kGestureNames[static_cast<std::size_t>(r.gesture)]) == top_action) {
+        action_map_[static_cast<std::size_t>(r.gesture)] == top_action) {
       t = r;
       break;
     }
@@ -574,9 +578,11 @@ void Runtime::stage_task() {
   long true_action = -1, true_object = -1;
   if (t.frame != ~0ull && hal_.truth) {
     scored = true;
-    true_action = io::find_name(m.action_names, hal::kGestureNames[static_cast<std::size_t>(t.gesture)]);
+    true_action = action_map_[static_cast<std::size_t>(t.gesture)];
     true_object =
-        t.object >= 0 ? io::find_name(m.object_names, hal_.truth->object_name(static_cast<std::size_t>(t.object))) : -1;
+        t.object >= 0 && static_cast<std::size_t>(t.object) < object_map_.size()
+            ? object_map_[static_cast<std::size_t>(t.object)]
+            : -1;
     const bool action_ok = true_action >= 0 && true_action == top_action;
     const bool object_ok = true_object >= 0 && true_object == top_object;
     ++obs_.scored;
