@@ -38,7 +38,7 @@ BodyStatus DepthSkeleton::configure(const DepthSkeletonConfig& c, std::size_t wi
                   c.background_margin_m >= 0 && c.min_person_area_m2 > 0 && c.max_person_extent_m > 0 &&
                   c.torso_plateau > 0 && c.torso_plateau <= 1 && c.hand_window_m > 0 && c.forearm_m > 0 && c.extrema >= 3 &&
                   c.extrema <= capacity::kMaxGeodesicExtrema && c.smoothing > 0 && c.smoothing <= 1 &&
-                  c.max_jump_m > 0 && width >= c.step && height >= c.step;
+                  c.max_jump_m > 0 && c.track_gate_m >= 0 && width >= c.step && height >= c.step;
   if (!ok) return BodyStatus::kInvalidArgument;
   const std::size_t gw = width / c.step, gh = height / c.step;
   if (gw * gh > capacity::kMaxBodyGraphNodes) return BodyStatus::kInvalidArgument;
@@ -70,6 +70,7 @@ void DepthSkeleton::reset() {
   previous_ = Skeleton{};
   have_previous_ = false;
   unseen_ = {kHandMemoryFrames, kHandMemoryFrames};
+  velocity_ = {};
   reach_count_ = {0, 0};
   reach_next_ = {0, 0};
 }
@@ -554,8 +555,41 @@ float distance_to(const float m[3], const JointEstimate& j) {
 
 }  // namespace
 
-void DepthSkeleton::assign_and_smooth(const float hand[2][3], const float root_x[2], const bool found[2], const float elbow[2][3],
-                                      const float elbow_conf[2], const float torso[3], Skeleton& out) {
+// The geodesic extremum whose hand is nearest `predicted` (see track_gate_m), other than the other hand's
+// (`other_tip`, or within kOtherHandM of `other_hand`, which may be null) and the head: true with its hand,
+// elbow and node when it is within track_gate_m of the prediction.
+bool DepthSkeleton::track_hand(std::size_t /*side*/, const float predicted[3], const float other_hand[3],
+                               std::uint32_t other_tip, float hand[3], float elbow[3], float& elbow_conf,
+                               std::uint32_t& tip) const {
+  constexpr float kOtherHandM = 0.08f;
+  float best = config_.track_gate_m;
+  bool found = false;
+  for (std::size_t k = 0; k < extremum_count_; ++k) {
+    const Extremum& x = extrema_[k];
+    const std::uint32_t node = extremum_node_[k];
+    if (x.role == Extremum::kHead || x.geodesic_m < config_.min_hand_geodesic_m || node == other_tip) continue;
+    float c[3], e[3];
+    hand_centre(node, c, false);
+    const float conf = elbow_on_path(node, c, e);
+    behind(c, config_.hand_depth_m);
+    if (other_hand != nullptr && dist2(c, other_hand) < kOtherHandM * kOtherHandM) continue;
+    const float d = std::sqrt(dist2(c, predicted));
+    if (d >= best) continue;
+    best = d;
+    found = true;
+    behind(e, config_.elbow_depth_m);
+    for (int a = 0; a < 3; ++a) hand[a] = c[a], elbow[a] = e[a];
+    elbow_conf = conf;
+    tip = node;
+  }
+  return found;
+}
+
+void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float root_x[2], const bool found[2],
+                                      const float elbow_in[2][3], const float elbow_conf_in[2],
+                                      const std::uint32_t tip_in[2], const bool trackable_in[2], const float torso[3],
+                                      Skeleton& out) {
+  const auto& hand = hand_in;
   // slot[k]: which measurement (0, 1) goes to side k (0 right, 1 left); -1 none.
   int slot[2] = {-1, -1};
   const bool known[2] = {have_previous_ && unseen_[0] < kHandMemoryFrames,
@@ -592,25 +626,65 @@ void DepthSkeleton::assign_and_smooth(const float hand[2][3], const float root_x
     }
     slot[side] = 0;
   }
+  // Each side's measurement, then the tracking: a hand measured more than twice track_gate_m from its
+  // prediction (or not at all) takes the extremum nearest the prediction when one is within track_gate_m.
+  // Hands placed on an object's path (the reach, the arm chain) are left as they are.
+  float mh[2][3] = {}, me[2][3] = {}, mc[2] = {0, 0};
+  std::uint32_t mt[2] = {0, 0};
+  bool have[2] = {false, false}, trackable[2] = {false, false};
+  for (int side = 0; side < 2; ++side) {
+    if (slot[side] < 0) continue;
+    trackable[side] = trackable_in[slot[side]];
+    const auto m = static_cast<std::size_t>(slot[side]);
+    for (int a = 0; a < 3; ++a) mh[side][a] = hand[m][a], me[side][a] = elbow_in[m][a];
+    mc[side] = elbow_conf_in[m];
+    mt[side] = tip_in[m];
+    have[side] = true;
+  }
+  if (config_.track_gate_m > 0) {
+    for (int side = 0; side < 2; ++side) {
+      const auto s = static_cast<std::size_t>(side);
+      if (!known[s] || unseen_[s] != 0 || (have[side] && !trackable[side])) continue;
+      const JointEstimate& pj = previous_.joints[side == 0 ? kRightHand : kLeftHand];
+      const float predicted[3] = {pj.x + velocity_[s][0], pj.y + velocity_[s][1], pj.z + velocity_[s][2]};
+      const float dev = have[side] ? std::sqrt(dist2(mh[side], predicted)) : kInf;
+      if (dev <= 2.0f * config_.track_gate_m) continue;
+      const int o = 1 - side;
+      float h[3], e[3], c = 0;
+      std::uint32_t t = 0;
+      if (track_hand(s, predicted, have[o] ? mh[o] : nullptr, have[o] ? mt[o] : 0xffffffffu, h, e, c, t)) {
+        for (int a = 0; a < 3; ++a) mh[side][a] = h[a], me[side][a] = e[a];
+        mc[side] = c;
+        mt[side] = t;
+        have[side] = true;
+      }
+    }
+  }
   const float a = config_.smoothing, jump = config_.max_jump_m;
   for (int side = 0; side < 2; ++side) {
     const std::size_t hj = side == 0 ? kRightHand : kLeftHand, ej = side == 0 ? kRightElbow : kLeftElbow;
     const auto s = static_cast<std::size_t>(side);
-    if (slot[side] < 0) {
+    if (!have[side]) {
       // Not seen: the last position stays (for the assignment and for callers that hold joints), untrusted.
       out.joints[hj] = previous_.joints[hj];
       out.joints[ej] = previous_.joints[ej];
       out.joints[hj].confidence = 0;
       out.joints[ej].confidence = 0;
+      velocity_[s] = {0, 0, 0};
       if (unseen_[s] < kHandMemoryFrames) ++unseen_[s];
       continue;
     }
-    const auto m = static_cast<std::size_t>(slot[side]);
     const bool recent = known[s] && unseen_[s] == 0;
-    smooth(out.joints[hj], previous_.joints[hj], recent, hand[m], a, jump);
-    smooth(out.joints[ej], previous_.joints[ej], recent && previous_.joints[ej].confidence > 0, elbow[m], a, jump);
+    smooth(out.joints[hj], previous_.joints[hj], recent, mh[side], a, jump);
+    smooth(out.joints[ej], previous_.joints[ej], recent && previous_.joints[ej].confidence > 0, me[side], a, jump);
+    const JointEstimate& pj = previous_.joints[hj];
+    if (recent) {
+      velocity_[s] = {out.joints[hj].x - pj.x, out.joints[hj].y - pj.y, out.joints[hj].z - pj.z};
+    } else {
+      velocity_[s] = {0, 0, 0};
+    }
     out.joints[hj].confidence = 1.0f;
-    out.joints[ej].confidence = elbow_conf[m];
+    out.joints[ej].confidence = mc[side];
     unseen_[s] = 0;
   }
   smooth(out.joints[kTorso], previous_.joints[kTorso], have_previous_ && previous_.tracked, torso, a, jump);
@@ -686,6 +760,9 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
   // the second candidate is a shoulder) or one only: the missing side's hand is the node farthest from the
   // torso among those whose path passes that side's shoulder.
   std::uint32_t tips[2] = {0, 0};
+  // A hand the tracking may replace (see track_gate_m): a plain extremum or the fallback below, not a hand
+  // placed on an object's path by the reach or the arm chain.
+  bool trackable[2] = {false, false};
   for (int h = 0; h < 2; ++h) {
     if (hands[h] >= 0) tips[h] = extremum_node_[static_cast<std::size_t>(hands[h])];
   }
@@ -700,12 +777,14 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
       if (root_class_[n] == missing && geo_torso_[n] > best) best = geo_torso_[n], node = static_cast<std::int32_t>(n);
     }
     if (node >= 0) {
+      trackable[1] = true;
       tips[1] = static_cast<std::uint32_t>(node);
       hands[1] = 1;  // found (not an extremum index from here on: tips[] holds the nodes)
     }
   }
   float hand[2][3] = {}, elbow[2][3] = {}, elbow_conf[2] = {0, 0}, root_x[2] = {0, 0};
   bool found[2] = {false, false};
+  std::uint32_t used_tip[2] = {0xffffffffu, 0xffffffffu};
   int sides[2] = {-1, -1};
   for (int h = 0; h < 2; ++h) {
     if (hands[h] < 0) continue;
@@ -741,6 +820,7 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
       elbow[h][0] = e[0], elbow[h][1] = e[1], elbow[h][2] = e[2];
       elbow_conf[h] = 1.0f;
     } else {
+      trackable[h] = true;
       hand_centre(tip, hand[h], false);
       elbow_conf[h] = elbow_on_path(tip, hand[h], elbow[h]);
     }
@@ -748,6 +828,7 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
     behind(elbow[h], config_.elbow_depth_m);
     root_x[h] = tip_root_dx + torso[0];
     found[h] = true;
+    used_tip[h] = tip;
   }
   // The reaches remembered: one hand per side (two hands on one side: one of them is no hand).
   for (int h = 0; h < 2; ++h) {
@@ -755,7 +836,7 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
     remember_reach(static_cast<std::size_t>(sides[h]), geo_torso_[tips[h]]);
   }
   behind(torso, config_.torso_depth_m);
-  assign_and_smooth(hand, root_x, found, elbow, elbow_conf, torso, out);
+  assign_and_smooth(hand, root_x, found, elbow, elbow_conf, used_tip, trackable, torso, out);
   return BodyStatus::kOk;
 }
 

@@ -76,6 +76,12 @@ struct DepthSkeletonConfig {
   std::size_t extrema = 5;            // geodesic extrema searched per frame, [3, capacity::kMaxGeodesicExtrema]
   float smoothing = 0.7f;             // weight of the new measurement, (0, 1]; 1: no smoothing
   float max_jump_m = 0.35f;           // a joint that moves farther than this in one frame is not smoothed
+  // Each hand tracked over time: its position predicted from the last estimate and velocity. A measurement
+  // more than twice track_gate_m from the prediction (the hand reaching across the body, where its
+  // extremum's root is no longer on its side and an elbow or a shoulder is taken for it) gives way to the
+  // geodesic extremum nearest the prediction when that one is within track_gate_m. A hand placed on an
+  // object's path (the learned reach, the arm chain) is left alone. Metres, 0: off.
+  float track_gate_m = 0.12f;
   bool mirrored = false;              // true: the image is mirrored (the person's right hand on the right)
 };
 
@@ -173,7 +179,10 @@ class DepthSkeleton {
   std::uint32_t root_of(std::uint32_t node) const;
   void classify_roots(const float torso[3]);
   void assign_and_smooth(const float hand[2][3], const float root_x[2], const bool found[2], const float elbow[2][3],
-                         const float elbow_conf[2], const float torso[3], Skeleton& out);
+                         const float elbow_conf[2], const std::uint32_t tip[2], const bool trackable[2], const float torso[3],
+                         Skeleton& out);
+  bool track_hand(std::size_t side, const float predicted[3], const float other_hand[3], std::uint32_t other_tip,
+                  float hand[3], float elbow[3], float& elbow_conf, std::uint32_t& tip) const;
   void heap_push_or_decrease(std::uint32_t node, const float* dist);
   std::uint32_t heap_pop(const float* dist);
 
@@ -213,6 +222,8 @@ class DepthSkeleton {
   // Frames since each hand (right, left) was last measured; its last position stays in previous_ for the
   // left/right assignment while this is below kHandMemoryFrames.
   std::array<std::uint32_t, 2> unseen_{};
+  // Each hand's last velocity (right, left), metres per frame, for the prediction (see track_gate_m).
+  std::array<std::array<float, 3>, 2> velocity_{};
   // Each arm's recent reaches (ring buffers) and a scratch copy for the percentile.
   std::array<std::array<float, capacity::kReachHistoryFrames>, 2> reach_{};
   std::array<std::size_t, 2> reach_count_{}, reach_next_{};

@@ -189,6 +189,13 @@ int run_scenario(const std::string& config_path, const std::string& scenario_pat
                     x.x, x.y, x.z);
       }
     }
+    if (std::getenv("TASKREC_SKELETON_JOINTS")) {
+      // Per frame: each hand's estimate and the simulator's, metres in the camera frame.
+      const auto& e = s.joints;
+      std::printf("frame %llu right (%.2f %.2f %.2f) true (%.2f %.2f %.2f) left (%.2f %.2f %.2f) true (%.2f %.2f %.2f)\n",
+                  static_cast<unsigned long long>(n), e[0].x, e[0].y, e[0].z, truth.joints[0].x, truth.joints[0].y,
+                  truth.joints[0].z, e[1].x, e[1].y, e[1].z, truth.joints[1].x, truth.joints[1].y, truth.joints[1].z);
+    }
     if (out.empty() || std::find(frames.begin(), frames.end(), static_cast<long>(n)) == frames.end()) return;
     const cv::Mat d(480, 640, CV_16UC1, const_cast<std::uint16_t*>(depth));
     cv::Mat img = draw(d, t, s, scenario.name + " frame " + std::to_string(n));
