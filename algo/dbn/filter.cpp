@@ -77,13 +77,23 @@ UpdateResult TaskFilter::update(const Evidence& e) {
     weight_[s] = likelihood_[s] * scale;
     subtask_[s] = likelihood_[s] * predicted_subtask_[s] / z;
   }
-  // Neither engine forms its joint: the exact one propagates the prediction with each predecessor row
-  // scaled by its weight as it is gathered, Boyen-Koller (the projection onto the clusters {T} and {S}:
-  // the marginals kept, their correlation forgotten) the product of the marginals. belief() forms the
-  // joint when asked.
+  // With sparse storage neither engine forms its joint: the exact one propagates the prediction with each
+  // predecessor row scaled by its weight as it is gathered, Boyen-Koller (the projection onto the
+  // clusters {T} and {S}: the marginals kept, their correlation forgotten) the product of the marginals;
+  // belief() forms the joint when asked. Dense storage forms it, since there the scaling would cost a
+  // multiplication per table entry instead of one per joint entry.
   const bool exact = engine_ == Engine::kExact;
-  weigh(model_, predicted_.data(), weight_.data(), nullptr, task_.data(), exact ? background_.data() : nullptr);
-  if (exact) {
+  const bool form = model_.storage == Storage::kDense;
+  weigh(model_, predicted_.data(), weight_.data(), form && exact ? joint_.data() : nullptr, task_.data(),
+        exact ? background_.data() : nullptr);
+  if (form) {
+    const std::size_t T = model_.tasks();
+    if (!exact) {
+      for (std::size_t s = 0; s < S; ++s)
+        for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = subtask_[s] * task_[i];
+    }
+    propagate(model_, joint_.data(), next_.data(), predicted_task_.data(), predicted_subtask_.data());
+  } else if (exact) {
     propagate_weighted(model_, predicted_.data(), weight_.data(), next_.data(), predicted_task_.data(),
                        predicted_subtask_.data(), background_.data());
   } else {
@@ -91,7 +101,7 @@ UpdateResult TaskFilter::update(const Evidence& e) {
                       predicted_subtask_.data());
   }
   std::swap(predicted_, next_);  // next_ keeps the prior of this slice, for belief()
-  joint_pending_ = true;
+  joint_pending_ = !form;
   log_likelihood_ += std::log(z);
   ++slices_;
   normalise_prediction();
