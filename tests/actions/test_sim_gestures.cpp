@@ -57,12 +57,12 @@ TEST_CASE("held-out simulated users: segmented accuracy, threshold rates, calibr
   // Floors that guard the measured figures of docs/actions.md against regressions (the issue's targets,
   // 95 % and F1 0.9, are not met by every seed: docs/actions.md), with room for changes of the simulated
   // kitchen (moving the cup, the pour's target, cost 7 repetitions of 120).
-  CHECK(r.segmented.rate() >= 0.88);  // 93.3 % measured
+  CHECK(r.segmented.rate() >= 0.88);  // 91.7 % measured
   CHECK(r.gestures_pass.rate() >= 0.9);
   CHECK(r.non_gestures_rejected.rate() >= 0.9);
   CHECK(r.gestures_pass.rate() > r.gestures_pass_raw.rate());  // the bias lets real gestures through
   CHECK(r.ece < r.ece_exact);                                   // the temperature calibrates
-  CHECK(r.spotting.f1() >= 0.85);  // 0.92 measured for seed 2026, 0.86-0.92 over seven seeds
+  CHECK(r.spotting.f1() >= 0.85);  // 0.89 measured for seed 2026, 0.83-0.90 over seven seeds
   // The network's per-frame posterior agrees with the truth more often than the window's.
   CHECK(r.network_frames.rate() > r.window_frames.rate());
   CHECK(std::fabs(r.spotting.mean_start_offset()) < 10);
@@ -176,7 +176,7 @@ TEST_CASE("the repository's gesture models spot the gestures of the scenario scr
       }
     }
   }
-  // Floors below the measured F1 0.91 and 69 of 70 steps (docs/actions.md; 0.86-0.93 over seven seeds' models).
+  // Floors below the measured F1 0.93 and 69 of 70 steps (docs/actions.md; 0.86-0.93 over seven seeds' models).
   CHECK(all.f1() >= 0.85);
   CHECK(static_cast<double>(right) / static_cast<double>(steps) >= 0.9);
   CHECK(all.false_alarms == 0);

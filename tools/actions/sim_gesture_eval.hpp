@@ -32,7 +32,7 @@ struct SimEvalOptions {
   std::size_t idle_min = 15, idle_max = 45;  // frames of idle rest between two gestures of a stream
   actions::TrainingOptions training = [] {
     actions::TrainingOptions o;
-    o.states = 12;  // 8, 10, 12, 14 compared on seeds 2026, 1-3: 12 spots best (docs/actions.md)
+    o.states = 8;  // 12 spotted better on seeds 2026, 1-3 but worse on 10-12 (docs/actions.md)
     o.variance_floor = 0.1;  // of each feature's variance (training runs on standardised features)
     return o;
   }();

@@ -1,8 +1,7 @@
-// The `hmm` suite: the paper's eight gesture HMMs (12 states each, as config/gestures.yaml; the 16 motion
-// features) and their threshold model advancing the sliding window by one frame (GestureRecognizer::push:
-// the frame's emissions, then the forward pass of every model over the window); and the spotting network
-// over the same models advancing one frame (GestureSpotter::push), which the runtime runs beside it
-// (algo/actions/gesture_pipeline.hpp).
+// The `hmm` suite: the paper's eight gesture HMMs (8 states each, the 16 motion features) and their threshold
+// model advancing the sliding window by one frame (GestureRecognizer::push: the frame's emissions, then the
+// forward pass of every model over the window); and the spotting network over the same models advancing one
+// frame (GestureSpotter::push), which the runtime runs beside it (algo/actions/gesture_pipeline.hpp).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,7 +19,7 @@ namespace taskrec::bench {
 
 int run_hmm(const Options& o) {
   constexpr std::size_t kGestures = 8;  // rest, take, release, cut, pour, point, stop, start
-  constexpr std::size_t kStates = 12;   // as config/gestures.yaml (taskrec-train-gestures --sim, docs/actions.md)
+  constexpr std::size_t kStates = 8;    // as trained on MSRC-12 (docs/actions.md)
   constexpr std::size_t kWindow = 60;   // 2 s at 30 Hz, the MSRC-12 instance length
   std::mt19937_64 rng(7);
   std::normal_distribution<double> n(0, 1);
