@@ -1,8 +1,10 @@
 // The `dbn` suite: one filter step (evidence update plus the prediction for the next slice).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <random>
+#include <vector>
 
 #include "algo/capacity.hpp"
 #include "algo/dbn/filter.hpp"
@@ -19,7 +21,12 @@ struct Result {
   double ns_per_step = 0;
   double allocations_per_step = 0;
   std::size_t steps = 0;
+  // The median of steps timed one by one: on a machine shared with other work the mean counts the time
+  // the process was preempted, the median mostly does not.
+  double median_ns_per_step = 0;
 };
+
+constexpr std::size_t kTimedOneByOne = 1001;
 
 // Hard evidence drawn from the model's own subtasks, so that the belief moves as in use.
 Result measure(const dbn::TaskModel& m, dbn::Engine engine, double seconds) {
@@ -52,6 +59,15 @@ Result measure(const dbn::TaskModel& m, dbn::Engine engine, double seconds) {
   const std::size_t allocations = allocation_count() - before;
   r.ns_per_step = std::chrono::duration<double, std::nano>(now - start).count() / static_cast<double>(r.steps);
   r.allocations_per_step = static_cast<double>(allocations) / static_cast<double>(r.steps);
+  std::vector<double> one(std::min(kTimedOneByOne, r.steps));
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    const auto a = clock::now();
+    filter.update(evidence[k % evidence.size()]);
+    if (filter.slices() >= 32) filter.reset();
+    one[k] = std::chrono::duration<double, std::nano>(clock::now() - a).count();
+  }
+  std::nth_element(one.begin(), one.begin() + static_cast<long>(one.size() / 2), one.end());
+  r.median_ns_per_step = one[one.size() / 2];
   return r;
 }
 
@@ -61,16 +77,17 @@ void report(const Options& o, const std::string& model, std::size_t T, std::size
     std::printf("{\"suite\":\"dbn\",\"model\":\"%s\",\"tasks\":%zu,\"subtasks\":%zu,\"engine\":\"%s\",\"storage\":\"%s\",",
                 model.c_str(), T, S, dbn::to_string(engine), dbn::to_string(storage));
     if (r) {
-      std::printf("\"ns_per_step\":%.1f,\"allocations_per_step\":%.3g,\"steps\":%zu}\n", r->ns_per_step,
-                  r->allocations_per_step, r->steps);
+      std::printf("\"ns_per_step\":%.1f,\"allocations_per_step\":%.3g,\"steps\":%zu,\"median_ns_per_step\":%.1f}\n",
+                  r->ns_per_step, r->allocations_per_step, r->steps, r->median_ns_per_step);
     } else {
       std::printf("\"ns_per_step\":null,\"allocations_per_step\":null,\"skipped\":\"%s\"}\n", note.c_str());
     }
     return;
   }
   if (r) {
-    std::printf("%-22s %4zu %5zu  %-6s %-6s %14.1f %12.3g %10zu\n", model.c_str(), T, S, dbn::to_string(engine),
-                dbn::to_string(storage), r->ns_per_step, r->allocations_per_step, r->steps);
+    std::printf("%-22s %4zu %5zu  %-6s %-6s %14.1f %12.3g %10zu %14.1f\n", model.c_str(), T, S,
+                dbn::to_string(engine), dbn::to_string(storage), r->ns_per_step, r->allocations_per_step, r->steps,
+                r->median_ns_per_step);
   } else {
     std::printf("%-22s %4zu %5zu  %-6s %-6s %14s %12s   %s\n", model.c_str(), T, S, dbn::to_string(engine),
                 dbn::to_string(storage), "-", "-", note.c_str());
@@ -82,8 +99,8 @@ void report(const Options& o, const std::string& model, std::size_t T, std::size
 
 int run_dbn(const Options& o) {
   if (!o.json) {
-    std::printf("%-22s %4s %5s  %-6s %-6s %14s %12s %10s\n", "model", "|T|", "|S|", "engine", "storage",
-                "ns/step", "allocs/step", "steps");
+    std::printf("%-22s %4s %5s  %-6s %-6s %14s %12s %10s %14s\n", "model", "|T|", "|S|", "engine", "storage",
+                "ns/step", "allocs/step", "steps", "median ns");
   }
   io::ModelConfig paper;
   std::string error;
