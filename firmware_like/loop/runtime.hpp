@@ -170,6 +170,7 @@ class Runtime {
   void on_gesture(const actions::GestureEvent& e);
   void start_tracking(std::size_t scene_index, const float* shift);
   long reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t& at) const;
+  bool farthest_stretch(std::uint64_t from, std::uint64_t to, std::uint64_t& at) const;
   void stop_tracking();
   std::size_t gather_track_points();
   void emit_objects_event();
@@ -277,6 +278,8 @@ class Runtime {
     float p[3] = {0, 0, 0};
     float u[3] = {0, 0, 0};  // unit forearm direction
     float torso[3] = {0, 0, 0};
+    bool object_ok = false;  // the tracked object's position at this frame
+    float object[3] = {0, 0, 0};
   };
   std::vector<HandRow> hand_ring_;
   int last_true_action_ = -1, last_true_object_ = -1;

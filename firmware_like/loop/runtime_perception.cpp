@@ -20,11 +20,22 @@ namespace taskrec::loop {
 namespace {
 
 constexpr std::size_t kTruthRing = 512;
+// An object's lowest point is within this of the table plane, m: the plane distance (1 cm) and a voxel
+// (1 cm) of margin, plus the sensor's noise at 1.5 m.
+constexpr float kMaxStandingGap = 0.04f;
 constexpr std::size_t kHandRing = Runtime::kHandRing;  // frames of truth kept: longer than any gesture's report delay
 
 float distance(const float* a, const float* b) {
   const float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
   return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+// The distance from `p` to the segment from `a` along the unit vector `u` for `length` metres.
+float segment_distance(const float* p, const float* a, const float* u, float length) {
+  const float d[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]};
+  const float t = std::clamp(d[0] * u[0] + d[1] * u[1] + d[2] * u[2], 0.0f, length);
+  const float q[3] = {a[0] + t * u[0], a[1] + t * u[1], a[2] + t * u[2]};
+  return distance(p, q);
 }
 
 long argmax(const double* v, std::size_t n, double& best) {
@@ -151,6 +162,7 @@ void Runtime::stage_gestures() {
   h.u_ok = hand_ok_ && re.confidence > 0 && len > 0.05f && std::isfinite(len);
   for (int a = 0; a < 3; ++a) h.u[a] = h.u_ok ? fa[a] / len : 0.0f;
   const auto& torso = sk[hal::Joint::kTorso];
+  h.object_ok = false;
   h.torso_ok = hand_ok_ && torso.confidence > 0;
   h.torso[0] = torso.x;
   h.torso[1] = torso.y;
@@ -253,6 +265,15 @@ void Runtime::stage_recognize() {
     if (is_body_[c]) continue;
     ++done;
     const objects::Cluster& cl = seg.cluster_at(c);
+    // Objects stand on the table: a cluster whose lowest point floats above it is a piece of an arm.
+    {
+      const float* pts = object_recognizer_->cluster_points(c);
+      float lowest = 1e9f;
+      for (std::size_t i = 0; i < object_recognizer_->cluster_size(c); ++i) {
+        lowest = std::min(lowest, seg.plane().distance(&pts[3 * i]));
+      }
+      if (lowest > kMaxStandingGap) continue;
+    }
     if (object_recognizer_->describe(c, descriptor.data()) != Status::kOk) continue;
     if (object_recognizer_->classify(descriptor.data(), best.data(), 1) != Status::kOk) continue;
     const std::size_t n = staged_.count++;
@@ -295,6 +316,29 @@ void Runtime::stage_recognize() {
     for (int a = 0; a < 3; ++a) o.top[a] = m_top ? static_cast<float>(sum[a] / static_cast<double>(m_top)) : o.centroid[a];
   }
   if (next_cluster_ < seg.cluster_count()) return;
+  // Object permanence: an object of the last scene that the new one lacks, and that lies inside a cluster
+  // of the person (a hand reaching for it joined it to the arm), is still there: it is kept.
+  for (std::size_t n = 0; n < scene_.count && staged_.count < capacity::kMaxClusters; ++n) {
+    if (static_cast<long>(n) == tracked_scene_) continue;
+    const SceneObject& old = scene_.objects[n];
+    bool seen = false;
+    for (std::size_t k = 0; k < staged_.count && !seen; ++k) seen = distance(old.centroid, staged_.objects[k].centroid) < 0.06f;
+    if (seen) continue;
+    bool hidden = false;
+    for (std::size_t c = 0; c < seg.cluster_count() && !hidden; ++c) {
+      if (!is_body_[c]) continue;
+      const objects::Cluster& cl = seg.cluster_at(c);
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) inside = inside && old.centroid[a] > cl.min[a] - 0.05f && old.centroid[a] < cl.max[a] + 0.05f;
+      hidden = inside;
+    }
+    if (!hidden) continue;
+    const std::size_t k = staged_.count++;
+    staged_.objects[k] = old;
+    staged_.p[k] = scene_.p[n];
+    staged_.templates[k] = scene_.templates[n];
+    staged_.template_count[k] = scene_.template_count[n];
+  }
   // Publish: the scene is renumbered; the carried object keeps its own row.
   recognizing_ = false;
   scene_ = staged_;
@@ -414,6 +458,11 @@ void Runtime::stage_track() {
     return;
   }
   std::copy(e.position, e.position + 3, tracked_.position);
+  HandRow& row = hand_ring_[frame_.number % kHandRing];
+  if (row.frame == frame_.number) {
+    row.object_ok = !e.lost;
+    std::copy(e.position, e.position + 3, row.object);
+  }
   lost_frames_ = e.lost ? lost_frames_ + 1 : 0;
   emit_tracked_event(e);
   if (lost_frames_ > 15) stop_tracking();  // half a second without the object: it is not in the hand
@@ -448,15 +497,12 @@ void Runtime::emit_tracked_event(const objects::TrackEstimate& e) {
 float reach_cost(const float* p, const float* a, const float* u, float length) {
   const float d[3] = {p[0] - a[0], p[1] - a[1], p[2] - a[2]};
   const float t = std::clamp(d[0] * u[0] + d[1] * u[1] + d[2] * u[2], 0.0f, length);
-  const float q[3] = {a[0] + t * u[0], a[1] + t * u[1], a[2] + t * u[2]};
-  return distance(p, q) + 0.5f * t;
+  return segment_distance(p, a, u, length) + 0.5f * t;
 }
 
-long Runtime::reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t& at) const {
+bool Runtime::farthest_stretch(std::uint64_t from, std::uint64_t to, std::uint64_t& at) const {
   // The grasp (or the put-down) is where the arm is stretched out farthest during the gesture: the frame
-  // with the hand farthest from the torso, and the 0.7 s around it. The object reached is the one whose
-  // top comes nearest to the hand's reach, the segment from the hand onwards along the forearm (the
-  // fingers), the nearer of two in line preferred.
+  // with the hand farthest from the torso.
   if (to >= from + kHandRing) from = to - kHandRing + 1;
   float farthest = -1;
   for (std::uint64_t f = from; f <= to; ++f) {
@@ -468,7 +514,13 @@ long Runtime::reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t
       at = f;
     }
   }
-  if (farthest < 0) return -1;
+  return farthest >= 0;
+}
+
+long Runtime::reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t& at) const {
+  // Around the arm's farthest stretch (0.7 s), the object whose top comes nearest to the hand's reach, the
+  // segment from the hand onwards along the forearm (the fingers), the nearer of two in line preferred.
+  if (!farthest_stretch(from, to, at)) return -1;
   // Around it (the hand stretches out over the object, then down to it): from 0.2 s before to 0.5 s after.
   const std::uint64_t f0 = at > from + 6 ? at - 6 : from, f1 = std::min(at + 15, to);
   long best_n = -1;
@@ -525,7 +577,7 @@ void Runtime::stage_task() {
   const long release = release_action_;
   if (action == take || (action == release && !tracked_.active)) {
     std::uint64_t grasp_frame = 0;
-    const long n = reached_object(e.start_frame, frame_.number, grasp_frame);
+    const long n = reached_object(e.start_frame, e.end_frame, grasp_frame);
     if (n >= 0 && action == take) {
       const HandRow& then = hand_ring_[grasp_frame % kHandRing];
       float shift[3] = {0, 0, 0};
@@ -616,7 +668,15 @@ void Runtime::stage_task() {
     tracked_.label = r.corrected_object.label;
     tracked_.p = static_cast<float>(r.corrected_object.p);
   }
-  if (top_action == release && release >= 0) stop_tracking();
+  if (top_action == release && release >= 0 && tracked_.active) {
+    // Put down where it was at the arm's farthest stretch of the release, not where the tracker, pulled by
+    // the hand going back to rest, has it now.
+    std::uint64_t at = 0;
+    if (farthest_stretch(e.start_frame, e.end_frame, at) && hand_ring_[at % kHandRing].object_ok) {
+      std::copy(hand_ring_[at % kHandRing].object, hand_ring_[at % kHandRing].object + 3, tracked_.position);
+    }
+    stop_tracking();
+  }
 }
 
 }  // namespace taskrec::loop
