@@ -38,7 +38,7 @@ BodyStatus DepthSkeleton::configure(const DepthSkeletonConfig& c, std::size_t wi
                   c.background_margin_m >= 0 && c.min_person_area_m2 > 0 && c.max_person_extent_m > 0 &&
                   c.torso_plateau > 0 && c.torso_plateau <= 1 && c.hand_window_m > 0 && c.forearm_m > 0 && c.extrema >= 3 &&
                   c.extrema <= capacity::kMaxGeodesicExtrema && c.smoothing > 0 && c.smoothing <= 1 &&
-                  c.max_jump_m > 0 && c.track_gate_m >= 0 && width >= c.step && height >= c.step;
+                  c.max_jump_m > 0 && c.track_gate_m >= 0 && c.across_front_m > 0 && width >= c.step && height >= c.step;
   if (!ok) return BodyStatus::kInvalidArgument;
   const std::size_t gw = width / c.step, gh = height / c.step;
   if (gw * gh > capacity::kMaxBodyGraphNodes) return BodyStatus::kInvalidArgument;
@@ -741,12 +741,22 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
   // Hand candidates: the other extrema far enough from the torso whose root is not the lower body's (where
   // a body cut by the table or by the image's bottom edge ends); the two farthest are the hands.
   int hands[2] = {-1, -1};
+  // An extremum rooted below the torso near the midline but in front of the trunk's surface by more than
+  // across_front_m is a forearm lying across the body (its hand reaching to the other side), not the lower
+  // body; the largest such is the candidate for a side that has none (`front`).
+  const float kFrontM = config_.across_front_m;
+  int front = -1;
   for (std::size_t k = 0; k < extremum_count_; ++k) {
     Extremum& x = extrema_[k];
     const float* r = &xyz_[3 * root_of(extremum_node_[k])];
     x.root_dx = r[0] - torso[0], x.root_dy = r[1] - torso[1];
     if (static_cast<int>(k) == head || x.geodesic_m < config_.min_hand_geodesic_m) continue;
-    if (x.root_dy > 0.05f && std::fabs(x.root_dx) < 0.10f) continue;  // the lower body
+    if (x.root_dy > 0.05f && std::fabs(x.root_dx) < 0.10f) {  // the lower body, or a forearm across the body
+      if (x.z < torso[2] - kFrontM && (front < 0 || x.geodesic_m > extrema_[static_cast<std::size_t>(front)].geodesic_m)) {
+        front = static_cast<int>(k);
+      }
+      continue;
+    }
     x.role = Extremum::kHandCandidate;
     ++counts_.hand_candidates;
     const int kk = static_cast<int>(k);
@@ -767,7 +777,15 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
     if (hands[h] >= 0) tips[h] = extremum_node_[static_cast<std::size_t>(hands[h])];
   }
   const auto image_left = [&](int h) { return extrema_[static_cast<std::size_t>(hands[h])].root_dx < 0; };
-  if (hands[0] >= 0 && (hands[1] < 0 || image_left(0) == image_left(1))) {
+  float forced_dx[2] = {0, 0};  // != 0: the hand's side is set (a forearm across the body), not its root's
+  if (hands[0] >= 0 && (hands[1] < 0 || image_left(0) == image_left(1)) && front >= 0) {
+    // The other side's hand reaches across the body: its forearm lies in front of the trunk.
+    extrema_[static_cast<std::size_t>(front)].role = Extremum::kHandCandidate;
+    ++counts_.hand_candidates;
+    hands[1] = front;
+    tips[1] = extremum_node_[static_cast<std::size_t>(front)];
+    forced_dx[1] = image_left(0) ? 0.15f : -0.15f;
+  } else if (hands[0] >= 0 && (hands[1] < 0 || image_left(0) == image_left(1))) {
     classify_roots(torso);
     const std::uint8_t missing = image_left(0) ? kRootImageRight : kRootImageLeft;
     float best = config_.min_hand_geodesic_m;
@@ -780,6 +798,8 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
       trackable[1] = true;
       tips[1] = static_cast<std::uint32_t>(node);
       hands[1] = 1;  // found (not an extremum index from here on: tips[] holds the nodes)
+    } else if (hands[1] >= 0) {
+      hands[1] = -1;  // two on one side and nothing on the other: the second is a shoulder, no hand
     }
   }
   float hand[2][3] = {}, elbow[2][3] = {}, elbow_conf[2] = {0, 0}, root_x[2] = {0, 0};
@@ -790,7 +810,7 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
     if (hands[h] < 0) continue;
     const std::uint32_t tip = tips[h];
     const float* tip_root = &xyz_[3 * root_of(tip)];
-    const float tip_root_dx = tip_root[0] - torso[0];
+    const float tip_root_dx = forced_dx[h] != 0 ? forced_dx[h] : tip_root[0] - torso[0];
     std::uint32_t chain_hand = tip, chain_elbow = tip;
     // The side by the root, for the arm's learned reach.
     const float rx = tip_root_dx;
@@ -820,7 +840,7 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
       elbow[h][0] = e[0], elbow[h][1] = e[1], elbow[h][2] = e[2];
       elbow_conf[h] = 1.0f;
     } else {
-      trackable[h] = true;
+      trackable[h] = forced_dx[h] == 0;
       hand_centre(tip, hand[h], false);
       elbow_conf[h] = elbow_on_path(tip, hand[h], elbow[h]);
     }

@@ -73,6 +73,11 @@ struct DepthSkeletonConfig {
   // shoulder for a hand). A hand's root is beside or above the torso; a root below it near the midline is
   // the lower body (cut by the table or the image), never a hand. The roots' sides tell left from right.
   float root_geodesic_m = 0.25f;
+  // A hand reaching across the body: its forearm lies in front of the trunk and touches it, so its extremum's
+  // root is below the torso like the lower body's. Such an extremum nearer the camera than the trunk's
+  // surface (the torso's plateau, before torso_depth_m) by more than across_front_m is the hand of a side
+  // that has no candidate of its own, metres, > 0 (chosen on the four simulated scenarios: 0.04 to 0.12 tried).
+  float across_front_m = 0.04f;
   std::size_t extrema = 5;            // geodesic extrema searched per frame, [3, capacity::kMaxGeodesicExtrema]
   float smoothing = 0.7f;             // weight of the new measurement, (0, 1]; 1: no smoothing
   float max_jump_m = 0.35f;           // a joint that moves farther than this in one frame is not smoothed
