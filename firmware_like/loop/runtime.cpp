@@ -235,6 +235,13 @@ bool Runtime::cycle() {
   return !ended_ && !(options_.max_cycles && cycle_ >= options_.max_cycles);
 }
 
+bool Runtime::stage_enabled(StageFn fn) const {
+  for (std::size_t k = 0; k < stage_count_; ++k) {
+    if (stages_[k].fn == fn) return stages_[k].report.enabled;
+  }
+  return false;
+}
+
 void Runtime::run() {
   while (cycle()) {
   }
@@ -487,6 +494,15 @@ void Runtime::stage_frame_event() {
 // --- The last event --------------------------------------------------------------------------------------
 
 void Runtime::finish(double wall_s) {
+  // The stream ended: the gestures still held back by the spotter are reported, and a subtask among them
+  // steps the DBN, as if the stream had gone on.
+  if (gestures_ && stage_enabled(&Runtime::stage_gestures)) {
+    actions::GestureEvent e;
+    while (gestures_->flush(e)) {
+      on_gesture(e);
+      if (stage_enabled(&Runtime::stage_task)) stage_task();
+    }
+  }
   begin_event("stats");
   w_->key("hal");
   w_->string(options_.hal_name);

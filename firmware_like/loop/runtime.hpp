@@ -155,6 +155,7 @@ class Runtime {
     StageReport report;
     StageFn fn = nullptr;
   };
+  bool stage_enabled(StageFn fn) const;
   void stage_grab();
   void stage_grab_person();
   void stage_check();
