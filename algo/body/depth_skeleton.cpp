@@ -71,6 +71,7 @@ void DepthSkeleton::reset() {
   have_previous_ = false;
   unseen_ = {kHandMemoryFrames, kHandMemoryFrames};
   velocity_ = {};
+  hidden_ = {0, 0};
   reach_count_ = {0, 0};
   reach_next_ = {0, 0};
 }
@@ -587,7 +588,8 @@ bool DepthSkeleton::track_hand(std::size_t /*side*/, const float predicted[3], c
 
 void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float root_x[2], const bool found[2],
                                       const float elbow_in[2][3], const float elbow_conf_in[2],
-                                      const std::uint32_t tip_in[2], const bool trackable_in[2], const float torso[3],
+                                      const std::uint32_t tip_in[2], const bool trackable_in[2],
+                                      const bool across_in[2], const float torso[3],
                                       Skeleton& out) {
   const auto& hand = hand_in;
   // slot[k]: which measurement (0, 1) goes to side k (0 right, 1 left); -1 none.
@@ -631,10 +633,11 @@ void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float roo
   // Hands placed on an object's path (the reach, the arm chain) are left as they are.
   float mh[2][3] = {}, me[2][3] = {}, mc[2] = {0, 0};
   std::uint32_t mt[2] = {0, 0};
-  bool have[2] = {false, false}, trackable[2] = {false, false};
+  bool have[2] = {false, false}, trackable[2] = {false, false}, across[2] = {false, false};
   for (int side = 0; side < 2; ++side) {
     if (slot[side] < 0) continue;
     trackable[side] = trackable_in[slot[side]];
+    across[side] = across_in[slot[side]];
     const auto m = static_cast<std::size_t>(slot[side]);
     for (int a = 0; a < 3; ++a) mh[side][a] = hand[m][a], me[side][a] = elbow_in[m][a];
     mc[side] = elbow_conf_in[m];
@@ -660,6 +663,28 @@ void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float roo
       }
     }
   }
+  // The other hand reaching across the body (its forearm in front of the trunk, see across_front_m) hides
+  // this one, which rests behind the forearm: a measurement farther than track_gate_m from its last estimate
+  // is the elbow or the shoulder beside it; the last estimate stays, with confidence 0.5, for at most
+  // kHiddenFrames frames.
+  bool hidden[2] = {false, false};
+  for (int side = 0; side < 2; ++side) {
+    const auto s = static_cast<std::size_t>(side);
+    if (!across[1 - side] || across[side] || !known[s] || unseen_[s] != 0 || hidden_[s] >= kHiddenFrames) {
+      if (!across[1 - side]) hidden_[s] = 0;
+      continue;
+    }
+    const JointEstimate& pj = previous_.joints[side == 0 ? kRightHand : kLeftHand];
+    const JointEstimate& pe = previous_.joints[side == 0 ? kRightElbow : kLeftElbow];
+    const float last[3] = {pj.x, pj.y, pj.z};
+    if (have[side] && std::sqrt(dist2(mh[side], last)) <= config_.track_gate_m) continue;
+    mh[side][0] = pj.x, mh[side][1] = pj.y, mh[side][2] = pj.z;
+    me[side][0] = pe.x, me[side][1] = pe.y, me[side][2] = pe.z;
+    mc[side] = pe.confidence;
+    have[side] = true;
+    hidden[side] = true;
+    ++hidden_[s];
+  }
   const float a = config_.smoothing, jump = config_.max_jump_m;
   for (int side = 0; side < 2; ++side) {
     const std::size_t hj = side == 0 ? kRightHand : kLeftHand, ej = side == 0 ? kRightElbow : kLeftElbow;
@@ -683,8 +708,9 @@ void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float roo
     } else {
       velocity_[s] = {0, 0, 0};
     }
-    out.joints[hj].confidence = 1.0f;
+    out.joints[hj].confidence = hidden[side] ? 0.5f : 1.0f;
     out.joints[ej].confidence = mc[side];
+    if (hidden[side]) velocity_[s] = {0, 0, 0};
     unseen_[s] = 0;
   }
   smooth(out.joints[kTorso], previous_.joints[kTorso], have_previous_ && previous_.tracked, torso, a, jump);
@@ -778,6 +804,7 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
   }
   const auto image_left = [&](int h) { return extrema_[static_cast<std::size_t>(hands[h])].root_dx < 0; };
   float forced_dx[2] = {0, 0};  // != 0: the hand's side is set (a forearm across the body), not its root's
+  bool across[2] = {false, false};
   if (hands[0] >= 0 && (hands[1] < 0 || image_left(0) == image_left(1)) && front >= 0) {
     // The other side's hand reaches across the body: its forearm lies in front of the trunk.
     extrema_[static_cast<std::size_t>(front)].role = Extremum::kHandCandidate;
@@ -785,6 +812,7 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
     hands[1] = front;
     tips[1] = extremum_node_[static_cast<std::size_t>(front)];
     forced_dx[1] = image_left(0) ? 0.15f : -0.15f;
+    across[1] = true;
   } else if (hands[0] >= 0 && (hands[1] < 0 || image_left(0) == image_left(1))) {
     classify_roots(torso);
     const std::uint8_t missing = image_left(0) ? kRootImageRight : kRootImageLeft;
@@ -856,7 +884,7 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
     remember_reach(static_cast<std::size_t>(sides[h]), geo_torso_[tips[h]]);
   }
   behind(torso, config_.torso_depth_m);
-  assign_and_smooth(hand, root_x, found, elbow, elbow_conf, used_tip, trackable, torso, out);
+  assign_and_smooth(hand, root_x, found, elbow, elbow_conf, used_tip, trackable, across, torso, out);
   return BodyStatus::kOk;
 }
 

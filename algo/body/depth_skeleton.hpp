@@ -112,7 +112,8 @@ constexpr const char* to_string(BodyStatus s) {
 inline constexpr std::size_t kRightHand = 0, kLeftHand = 1, kRightElbow = 2, kLeftElbow = 3, kTorso = 4;
 struct JointEstimate {
   float x = 0, y = 0, z = 0;
-  float confidence = 0;  // 1 measured this frame, 0.5 elbow placed without a full forearm of path, 0 not found
+  float confidence = 0;  // 1 measured this frame, 0.5 elbow placed without a full forearm of path or hand kept
+                         // while hidden behind the other arm, 0 not found
 };
 struct Skeleton {
   std::array<JointEstimate, capacity::kSkeletonJoints> joints{};
@@ -184,7 +185,7 @@ class DepthSkeleton {
   std::uint32_t root_of(std::uint32_t node) const;
   void classify_roots(const float torso[3]);
   void assign_and_smooth(const float hand[2][3], const float root_x[2], const bool found[2], const float elbow[2][3],
-                         const float elbow_conf[2], const std::uint32_t tip[2], const bool trackable[2], const float torso[3],
+                         const float elbow_conf[2], const std::uint32_t tip[2], const bool trackable[2], const bool across[2], const float torso[3],
                          Skeleton& out);
   bool track_hand(std::size_t side, const float predicted[3], const float other_hand[3], std::uint32_t other_tip,
                   float hand[3], float elbow[3], float& elbow_conf, std::uint32_t& tip) const;
@@ -229,11 +230,16 @@ class DepthSkeleton {
   std::array<std::uint32_t, 2> unseen_{};
   // Each hand's last velocity (right, left), metres per frame, for the prediction (see track_gate_m).
   std::array<std::array<float, 3>, 2> velocity_{};
+  // Frames each hand has been kept at its last estimate, hidden behind the other arm across the body.
+  std::array<std::uint32_t, 2> hidden_{};
   // Each arm's recent reaches (ring buffers) and a scratch copy for the percentile.
   std::array<std::array<float, capacity::kReachHistoryFrames>, 2> reach_{};
   std::array<std::size_t, 2> reach_count_{}, reach_next_{};
   std::array<float, capacity::kReachHistoryFrames> reach_scratch_{};
   static constexpr std::uint32_t kHandMemoryFrames = 15;  // half a second at 30 Hz
+  // A hand hidden behind the other arm across the body is kept this long (3 s at 30 Hz; the simulated reaches
+  // across last 1 to 1.5 s; 30 and 90 frames gave the same figures on the four scenarios).
+  static constexpr std::uint32_t kHiddenFrames = 90;
 };
 
 }  // namespace taskrec::body
