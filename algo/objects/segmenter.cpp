@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -15,6 +16,28 @@ bool in_range(float v, float lo, float hi) { return v >= lo && v <= hi; }  // fa
 // Voxel index of a coordinate along one axis, PCL's convention: floor(v / voxel) over absolute space, so
 // voxel faces lie on multiples of the voxel size whatever the crop.
 std::int64_t voxel_index(float v, float inv_voxel) { return static_cast<std::int64_t>(std::floor(v * inv_voxel)); }
+
+// The running sums x, y, z of the voxel that the current run of points falls in, in one SSE register (the
+// fourth lane is not used): one addition per point, lane by lane the same float additions as three scalar
+// ones, so the same sums. Without SSE, four floats.
+struct RunSum {
+#if defined(__SSE2__)
+  __m128 s = _mm_setzero_ps();
+  void zero() { s = _mm_setzero_ps(); }
+  void load(const float* m) { s = _mm_loadu_ps(m); }
+  void store(float* m) const { _mm_storeu_ps(m, s); }
+  // `p` is a point of a cloud ending at `end`: its x, y, z and the next float, unless that is past the end.
+  void add(const float* p, const float* end) {
+    s = _mm_add_ps(s, p + 4 <= end ? _mm_loadu_ps(p) : _mm_setr_ps(p[0], p[1], p[2], 0.0f));
+  }
+#else
+  float s[4] = {0, 0, 0, 0};
+  void zero() { s[0] = s[1] = s[2] = s[3] = 0.0f; }
+  void load(const float* m) { s[0] = m[0], s[1] = m[1], s[2] = m[2], s[3] = m[3]; }
+  void store(float* m) const { m[0] = s[0], m[1] = s[1], m[2] = s[2], m[3] = s[3]; }
+  void add(const float* p, const float*) { s[0] += p[0], s[1] += p[1], s[2] += p[2]; }
+#endif
+};
 
 }  // namespace
 
@@ -45,13 +68,13 @@ Segmenter::Segmenter(const SegmenterConfig& config)
     : config_(config),
       config_status_(validate(config)),
       voxels_(capacity::kVoxelHashSlots, VoxelHash::Layout::kBlocks),
-      sum_(3 * capacity::kMaxVoxels),
+      sum_(4 * capacity::kMaxVoxels),
       members_(capacity::kMaxVoxels),
       key_(capacity::kMaxVoxels),
       centroid_(3 * capacity::kMaxVoxels),
       score_xyz_(3 * capacity::kRansacScoringPoints),
       object_point_(capacity::kMaxObjectVoxels),
-      sorted_(capacity::kMaxObjectVoxels),
+      sorted_(capacity::kMaxObjectVoxels + 1),
       parent_(capacity::kMaxObjectVoxels),
       component_(capacity::kMaxObjectVoxels),
       component_size_(capacity::kMaxObjectVoxels),
@@ -124,7 +147,7 @@ void Segmenter::chunk_keys(const float* p, std::size_t count, std::uint64_t* key
     const __m128 x = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
     const __m128 y = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
     const __m128 z = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
-    const __m128 fin = _mm_and_ps(_mm_cmpord_ps(x, x), _mm_and_ps(_mm_cmpord_ps(y, y), _mm_cmpord_ps(z, z)));
+    const __m128 fin = _mm_and_ps(_mm_cmpord_ps(x, y), _mm_cmpord_ps(z, z));  // ordered: neither is NaN
     // Comparisons with NaN are false: a NaN point is never inside.
     const __m128 in_x = _mm_and_ps(_mm_cmpge_ps(x, lo0), _mm_cmple_ps(x, hi0));
     const __m128 in_y = _mm_and_ps(_mm_cmpge_ps(y, lo1), _mm_cmple_ps(y, hi1));
@@ -135,18 +158,13 @@ void Segmenter::chunk_keys(const float* p, std::size_t count, std::uint64_t* key
     const __m128i ix = _mm_cvttps_epi32(_mm_max_ps(_mm_sub_ps(_mm_mul_ps(x, inv), b0), zero));
     const __m128i iy = _mm_cvttps_epi32(_mm_max_ps(_mm_sub_ps(_mm_mul_ps(y, inv), b1), zero));
     const __m128i iz = _mm_cvttps_epi32(_mm_max_ps(_mm_sub_ps(_mm_mul_ps(z, inv), b2), zero));
-    // The keys ix << 42 | iy << 21 | iz in two pairs of 64-bit lanes; kNoKey (all ones) where not inside.
-    const __m128i izero = _mm_setzero_si128();
-    const auto pack = [&](__m128i xs, __m128i ys, __m128i zs, __m128i inside) {
-      const __m128i k = _mm_or_si128(_mm_or_si128(_mm_slli_epi64(xs, 2 * kVoxelAxisBits), _mm_slli_epi64(ys, kVoxelAxisBits)), zs);
-      return _mm_or_si128(k, _mm_andnot_si128(inside, _mm_set1_epi32(-1)));
-    };
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + i),
-                     pack(_mm_unpacklo_epi32(ix, izero), _mm_unpacklo_epi32(iy, izero), _mm_unpacklo_epi32(iz, izero),
-                          _mm_unpacklo_epi32(in, in)));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + i + 2),
-                     pack(_mm_unpackhi_epi32(ix, izero), _mm_unpackhi_epi32(iy, izero), _mm_unpackhi_epi32(iz, izero),
-                          _mm_unpackhi_epi32(in, in)));
+    // The keys ix << 42 | iy << 21 | iz (indices below 2^21) as their high and low 32 bits, all ones
+    // (kNoKey) where not inside, interleaved into two pairs of 64-bit lanes.
+    const __m128i out = _mm_xor_si128(in, _mm_set1_epi32(-1));
+    const __m128i high = _mm_or_si128(_mm_or_si128(_mm_slli_epi32(ix, 2 * kVoxelAxisBits - 32), _mm_srli_epi32(iy, 32 - kVoxelAxisBits)), out);
+    const __m128i low = _mm_or_si128(_mm_or_si128(_mm_slli_epi32(iy, kVoxelAxisBits), iz), out);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + i), _mm_unpacklo_epi32(low, high));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + i + 2), _mm_unpackhi_epi32(low, high));
   }
   alignas(16) std::uint32_t f4[4], c4[4];
   _mm_store_si128(reinterpret_cast<__m128i*>(f4), finite4);
@@ -179,58 +197,58 @@ Status Segmenter::voxelize(const float* xyz, std::size_t count) {
   // The points go in chunks of kVoxelChunk: first the keys of a chunk's points, four at a time, then the
   // points into their voxels. A run of consecutive points in one voxel (neighbouring pixels of an
   // organised cloud mostly share one) looks it up once, its sums and count staying in registers until
-  // the run ends. Each voxel's sums still receive its points in point order, so the centroids are the
-  // same to the bit as with one lookup and one addition in memory per point.
+  // the run ends (RunSum). Each voxel's sums still receive its points in point order, so the centroids
+  // are the same to the bit as with one lookup and one addition in memory per point.
   std::uint64_t* key = chunk_key_.data();
+  const float* const end = xyz + 3 * count;
   std::uint32_t n = 0;
-  std::uint64_t run_key = kNoKey;
-  std::uint32_t run = VoxelHash::kMissing;
-  float s0 = 0, s1 = 0, s2 = 0;
+  constexpr std::uint64_t kNoRun = kNoKey - 1;  // no run yet, or the last point was dropped; not a key either
+  std::uint64_t run_key = kNoRun;
+  std::uint32_t run = 0;
+  RunSum sum;
   std::uint32_t members = 0;
-  const auto end_run = [&] {
-    if (run == VoxelHash::kMissing) return;
-    sum_[3 * run] = s0, sum_[3 * run + 1] = s1, sum_[3 * run + 2] = s2;
-    members_[run] = members;
-  };
   for (std::size_t c = 0; c < count; c += capacity::kVoxelChunk) {
     const std::size_t len = std::min(capacity::kVoxelChunk, count - c);
     const float* p = xyz + 3 * c;
     chunk_keys(p, len, key, counts_.input_points, counts_.cropped_points);
     for (std::size_t u = 0; u < len; ++u) {
       const std::uint64_t k = key[u];
-      if (k == kNoKey) continue;
       if (k != run_key) {
-        end_run();
+        if (k == kNoKey) continue;  // NaN or outside the crop
+        if (run_key != kNoRun) {
+          sum.store(&sum_[4 * run]);
+          members_[run] = members;
+        }
         bool inserted = false;
         const std::uint32_t v = n < capacity::kMaxVoxels ? voxels_.find_or_insert(k, n, inserted) : voxels_.find(k);
         if (v == VoxelHash::kMissing) {  // the grid is full: the point is dropped
           ++counts_.dropped_points;
-          run_key = kNoKey;
-          run = VoxelHash::kMissing;
+          run_key = kNoRun;
           continue;
         }
         if (inserted) {
-          s0 = s1 = s2 = 0.0f;
+          sum.zero();
           members = 0;
           key_[v] = k;
           ++n;
         } else {
-          s0 = sum_[3 * v], s1 = sum_[3 * v + 1], s2 = sum_[3 * v + 2];
+          sum.load(&sum_[4 * v]);
           members = members_[v];
         }
         run_key = k;
         run = v;
       }
-      s0 += p[3 * u];
-      s1 += p[3 * u + 1];
-      s2 += p[3 * u + 2];
+      sum.add(p + 3 * u, end);
       ++members;
     }
   }
-  end_run();
+  if (run_key != kNoRun) {
+    sum.store(&sum_[4 * run]);
+    members_[run] = members;
+  }
   for (std::uint32_t v = 0; v < n; ++v) {
     const float inv = 1.0f / static_cast<float>(members_[v]);
-    for (int a = 0; a < 3; ++a) centroid_[3 * v + a] = sum_[3 * v + a] * inv;
+    for (int a = 0; a < 3; ++a) centroid_[3 * v + a] = sum_[4 * v + a] * inv;
   }
   counts_.downsampled_points = n;
   return counts_.dropped_points ? Status::kCapacityExceeded : Status::kOk;
@@ -242,7 +260,7 @@ std::int32_t Segmenter::voxel_of(const float* p) const {
   if (!(in_range(p[0], lo[0], hi[0]) && in_range(p[1], lo[1], hi[1]) && in_range(p[2], lo[2], hi[2]))) return -1;
   std::uint32_t c[3];
   for (int a = 0; a < 3; ++a) {  // the same arithmetic as voxelize(), so the same point gives the same voxel
-    const float t = p[a] * inv_voxel_ - static_cast<float>(voxel_index(lo[a], inv_voxel_));
+    const float t = p[a] * inv_voxel_ - base_[a];
     c[a] = t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
   }
   const std::uint32_t v = voxels_.find(voxel_key(c[0], c[1], c[2]));
@@ -294,6 +312,7 @@ Status Segmenter::cluster() {
   // voxel index whatever the order of the unions, so the components are those of the hash version.
   std::sort(sorted_.begin(), sorted_.begin() + m,
             [](const SortedVoxel& x, const SortedVoxel& y) { return x.key < y.key; });
+  sorted_[m] = SortedVoxel{std::numeric_limits<std::int64_t>::max(), 0, {0, 0, 0}};  // above every key
   std::uint32_t cursor[capacity::kMaxNeighbourColumns] = {};
   const float tol2 = config_.tolerance_m * config_.tolerance_m;
   for (std::uint32_t t = 0; t < m; ++t) {
@@ -304,9 +323,9 @@ Status Segmenter::cluster() {
     for (std::size_t c = 0; c < column_count_; ++c) {
       const std::int64_t first = key + columns_[c].first, last = key + columns_[c].last;
       std::uint32_t q = cursor[c];
-      while (q < m && sorted_[q].key < first) ++q;
+      while (sorted_[q].key < first) ++q;  // the sentinel after the last voxel stops both loops
       cursor[c] = q;
-      for (; q < m && sorted_[q].key <= last; ++q) {
+      for (; sorted_[q].key <= last; ++q) {
         const float* b = sorted_[q].centroid;
         const float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
         if (dx * dx + dy * dy + dz * dz > tol2) continue;

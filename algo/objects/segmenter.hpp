@@ -111,7 +111,7 @@ class Segmenter {
 
   // Voxel grid: hash from coordinates to the downsampled point, running sums, then centroids.
   VoxelHash voxels_;
-  std::vector<float> sum_;              // 3 * kMaxVoxels
+  std::vector<float> sum_;              // 4 per voxel (x, y, z and an unused lane), kMaxVoxels
   std::vector<std::uint32_t> members_;  // points per voxel
   std::vector<std::uint64_t> key_;      // coordinates per voxel
   std::vector<float> centroid_;         // 3 * kMaxVoxels
@@ -132,7 +132,7 @@ class Segmenter {
     std::int64_t first = 0, last = 0;
   };
   std::vector<std::uint32_t> object_point_;  // object voxel -> downsampled point
-  std::vector<SortedVoxel> sorted_;          // the object voxels in key order
+  std::vector<SortedVoxel> sorted_;          // the object voxels in key order, and a sentinel
   std::vector<std::uint32_t> parent_;
   std::vector<std::int32_t> component_;       // root -> component number, -1 for none yet
   std::vector<std::uint32_t> component_size_;

@@ -1,5 +1,5 @@
 // The `objects` suite: the table-top segmentation (voxel grid, plane, clusters) per frame on real Kinect
-// frames from ../shared/data, each stage's median and the whole's median and 90th percentile, with heap
+// frames from ../shared/data, each stage's median and the whole's median, 10th and 90th percentiles, with heap
 // allocations per frame; and depth to points on a 640x480 depth image.
 #include <algorithm>
 #include <chrono>
@@ -88,15 +88,16 @@ void segmentation(const Options& o, const std::string& name, const tools::PointC
   if (o.json) {
     std::printf("{\"suite\":\"objects\",\"case\":\"segmentation\",\"frame\":\"%s\",\"input_points\":%u,"
                 "\"downsampled_points\":%u,\"clusters\":%zu,\"voxel_us\":%.1f,\"plane_us\":%.1f,\"cluster_us\":%.1f,"
-                "\"total_median_us\":%.1f,\"total_p90_us\":%.1f,\"allocations_per_frame\":%.3g,\"frames\":%zu}\n",
+                "\"total_median_us\":%.1f,\"total_p10_us\":%.1f,\"total_p90_us\":%.1f,\"allocations_per_frame\":%.3g,"
+                "\"frames\":%zu}\n",
                 name.c_str(), seg.counts().input_points, seg.counts().downsampled_points, seg.cluster_count(),
-                quantile(tv, 0.5), quantile(tp, 0.5), quantile(tc, 0.5), quantile(total, 0.5), quantile(total, 0.9),
-                per_frame, total.size());
+                quantile(tv, 0.5), quantile(tp, 0.5), quantile(tc, 0.5), quantile(total, 0.5), quantile(total, 0.1),
+                quantile(total, 0.9), per_frame, total.size());
   } else {
-    std::printf("%-48s %7u %6u %4zu %8.1f %8.1f %8.1f %9.1f %9.1f %8.3g %7zu\n", name.c_str(),
+    std::printf("%-48s %7u %6u %4zu %8.1f %8.1f %8.1f %9.1f %9.1f %9.1f %8.3g %7zu\n", name.c_str(),
                 seg.counts().input_points, seg.counts().downsampled_points, seg.cluster_count(), quantile(tv, 0.5),
-                quantile(tp, 0.5), quantile(tc, 0.5), quantile(total, 0.5), quantile(total, 0.9), per_frame,
-                total.size());
+                quantile(tp, 0.5), quantile(tc, 0.5), quantile(total, 0.5), quantile(total, 0.1), quantile(total, 0.9),
+                per_frame, total.size());
   }
   std::fflush(stdout);
 }
@@ -184,8 +185,9 @@ int run_objects(const Options& o) {
   }
   if (!o.json) {
     std::printf("segmentation per frame (1 cm voxels, 1 cm plane distance, 2 cm tolerance), microseconds\n");
-    std::printf("%-48s %7s %6s %4s %8s %8s %8s %9s %9s %8s %7s\n", "frame", "points", "voxels", "clus", "voxel",
-                "plane", "cluster", "total", "total p90", "allocs", "frames");
+    // total p10: a frame that the other jobs on the machine did not preempt, for runs on a loaded machine.
+    std::printf("%-48s %7s %6s %4s %8s %8s %8s %9s %9s %9s %8s %7s\n", "frame", "points", "voxels", "clus", "voxel",
+                "plane", "cluster", "total", "total p10", "total p90", "allocs", "frames");
   }
   for (const std::string& pcd : {scene + ".pcd", grabber + ".pcd"}) {
     if (!std::filesystem::exists(pcd)) continue;
