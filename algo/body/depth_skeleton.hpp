@@ -15,8 +15,11 @@
 //     of the others are the hands; the elbows lie on the hands' geodesic paths at `forearm_m` from the hand.
 //     An extremum beyond its arm's learned reach (a percentile of its recent geodesic distances) is an object
 //     held: the hand is where the path is at the reach.
-//  6. Left and right by the previous frame's hands (the assignment nearer to them), by the image side when
-//     there is none; exponential smoothing over time.
+//  6. Left and right by the roots' sides, by the previous frame's hands when the roots are close; a hand
+//     reaching across the body (its extremum in front of the trunk, rooted below it) is the hand of the side
+//     without one. Each hand tracked: a measurement far from its prediction gives way to the extremum near
+//     the prediction; a hand hidden behind the other arm across the body keeps its last estimate (confidence
+//     0.5). Exponential smoothing over time.
 //
 // configure() allocates every array for its grid; learn_background() and track() never allocate, never
 // throw, read no file or clock. A frame without a person gives a status and an untracked skeleton, never

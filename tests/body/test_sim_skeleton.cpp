@@ -45,10 +45,9 @@ TEST_CASE("sim skeleton: left and right are never swapped where both hands are f
   CHECK(r.both_hands_10cm_any_side == r.both_hands_10cm);
 }
 
-// The issue's target, both hands within 10 cm in 90 % of frames: not met yet (docs/depth_skeleton.md gives
-// the measured share): an object in the right hand moves its extremum towards the object's far end, and a
-// hand reaching across the body merges with the other arm. Run and reported, not counted as a failure
-// until it is met.
+// The issue's target, both hands within 10 cm in 90 % of frames: met on prepare_tea_1 (90.2 %) and
+// prepare_tea_2, not yet on prepare_coffee_milk (84.0 %) and prepare_food (89.5 %) (docs/depth_skeleton.md).
+// Run and reported, not counted as a failure until it is met on all four.
 TEST_CASE("sim skeleton: both hands within 10 cm in at least 90 % of frames (the issue's target)" * doctest::may_fail()) {
   const auto& r = tea_1();
   MESSAGE("both hands within 10 cm: " << r.both_hands_10cm << " of " << r.frames << " frames; holding nothing: "
