@@ -39,6 +39,61 @@ struct RunSum {
 #endif
 };
 
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define TASKREC_VOXEL_AVX2 1
+// chunk_keys() eight points at a time with AVX2 (chosen at run time: the build targets plain x86-64): the
+// same float operations per point as the SSE2 and scalar paths, so the same keys. Returns how many points
+// it did, a multiple of 8.
+__attribute__((target("avx2"))) std::size_t keys_avx2(const float* p, std::size_t count, std::uint64_t* keys,
+                                                      const float* lo, const float* hi, const float* base, float inv_voxel,
+                                                      std::uint32_t& finite, std::uint32_t& cropped) {
+  const __m256 lo0 = _mm256_set1_ps(lo[0]), lo1 = _mm256_set1_ps(lo[1]), lo2 = _mm256_set1_ps(lo[2]);
+  const __m256 hi0 = _mm256_set1_ps(hi[0]), hi1 = _mm256_set1_ps(hi[1]), hi2 = _mm256_set1_ps(hi[2]);
+  const __m256 b0 = _mm256_set1_ps(base[0]), b1 = _mm256_set1_ps(base[1]), b2 = _mm256_set1_ps(base[2]);
+  const __m256 inv = _mm256_set1_ps(inv_voxel), zero = _mm256_setzero_ps();
+  const __m256i ones = _mm256_set1_epi32(-1);
+  __m256i finite8 = _mm256_setzero_si256(), cropped8 = _mm256_setzero_si256();  // per lane
+  std::size_t i = 0;
+  for (; i + 8 <= count; i += 8) {
+    const float* q = p + 3 * i;
+    // Each half of four points transposed as in the SSE2 path, then the halves joined.
+    __m128 xs[2], ys[2], zs[2];
+    for (int h = 0; h < 2; ++h) {
+      const __m128 a = _mm_loadu_ps(q + 12 * h), b = _mm_loadu_ps(q + 12 * h + 4), c = _mm_loadu_ps(q + 12 * h + 8);
+      const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
+      const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
+      xs[h] = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
+      ys[h] = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
+      zs[h] = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
+    }
+    const __m256 x = _mm256_set_m128(xs[1], xs[0]), y = _mm256_set_m128(ys[1], ys[0]), z = _mm256_set_m128(zs[1], zs[0]);
+    const __m256 fin = _mm256_and_ps(_mm256_cmp_ps(x, y, _CMP_ORD_Q), _mm256_cmp_ps(z, z, _CMP_ORD_Q));
+    const __m256 in_x = _mm256_and_ps(_mm256_cmp_ps(x, lo0, _CMP_GE_OQ), _mm256_cmp_ps(x, hi0, _CMP_LE_OQ));
+    const __m256 in_y = _mm256_and_ps(_mm256_cmp_ps(y, lo1, _CMP_GE_OQ), _mm256_cmp_ps(y, hi1, _CMP_LE_OQ));
+    const __m256 in_z = _mm256_and_ps(_mm256_cmp_ps(z, lo2, _CMP_GE_OQ), _mm256_cmp_ps(z, hi2, _CMP_LE_OQ));
+    const __m256i in = _mm256_castps_si256(_mm256_and_ps(in_x, _mm256_and_ps(in_y, in_z)));
+    finite8 = _mm256_sub_epi32(finite8, _mm256_castps_si256(fin));
+    cropped8 = _mm256_sub_epi32(cropped8, in);
+    const __m256i ix = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(x, inv), b0), zero));
+    const __m256i iy = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(y, inv), b1), zero));
+    const __m256i iz = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(z, inv), b2), zero));
+    const __m256i out = _mm256_xor_si256(in, ones);
+    const __m256i high = _mm256_or_si256(
+        _mm256_or_si256(_mm256_slli_epi32(ix, 2 * kVoxelAxisBits - 32), _mm256_srli_epi32(iy, 32 - kVoxelAxisBits)), out);
+    const __m256i low = _mm256_or_si256(_mm256_or_si256(_mm256_slli_epi32(iy, kVoxelAxisBits), iz), out);
+    const __m256i k0145 = _mm256_unpacklo_epi32(low, high), k2367 = _mm256_unpackhi_epi32(low, high);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + i), _mm256_permute2x128_si256(k0145, k2367, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + i + 4), _mm256_permute2x128_si256(k0145, k2367, 0x31));
+  }
+  alignas(32) std::uint32_t f8[8], c8[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(f8), finite8);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(c8), cropped8);
+  for (int k = 0; k < 8; ++k) finite += f8[k], cropped += c8[k];
+  return i;
+}
+#endif
+
 }  // namespace
 
 Status Segmenter::validate(const SegmenterConfig& c) {
@@ -84,6 +139,9 @@ Segmenter::Segmenter(const SegmenterConfig& config)
       chunk_key_(capacity::kVoxelChunk) {
   if (config_status_ != Status::kOk) return;
   inv_voxel_ = 1.0f / config_.voxel_m;
+#if defined(TASKREC_VOXEL_AVX2)
+  avx2_ = __builtin_cpu_supports("avx2");
+#endif
   // floor(p / voxel) - floor(crop_min / voxel) as a truncation of a non-negative value (the crop test
   // comes first), which is cheaper than std::floor per point.
   for (int a = 0; a < 3; ++a) base_[a] = static_cast<float>(voxel_index(config_.crop_min[a], inv_voxel_));
@@ -132,6 +190,9 @@ void Segmenter::chunk_keys(const float* p, std::size_t count, std::uint64_t* key
   const float* lo = config_.crop_min;
   const float* hi = config_.crop_max;
   std::size_t i = 0;
+#if defined(TASKREC_VOXEL_AVX2)
+  if (avx2_) i = keys_avx2(p, count, keys, lo, hi, base_, inv_voxel_, finite, cropped);
+#endif
 #if defined(__SSE2__)
   // Four points at a time: their 12 floats transposed to x, y and z vectors.
   const __m128 lo0 = _mm_set1_ps(lo[0]), lo1 = _mm_set1_ps(lo[1]), lo2 = _mm_set1_ps(lo[2]);

@@ -107,6 +107,7 @@ class Segmenter {
   Status config_status_;
   float inv_voxel_ = 100.0f;
   float base_[3] = {0, 0, 0};  // floor(crop_min / voxel) per axis: voxel indices count from there
+  bool avx2_ = false;          // the CPU has AVX2: voxelize() computes keys eight points at a time
   SegmentationCounts counts_;
 
   // Voxel grid: hash from coordinates to the downsampled point, running sums, then centroids.
