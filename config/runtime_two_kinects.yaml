@@ -31,8 +31,8 @@ loop:
       divider: 1             # point gesture raises the recognition signal
       budget_us: 500
     - name: objects          # on the first cycle and on each point gesture: segmentation of the table
-      divider: 1             # camera's frame (points, voxels, plane, clusters) and the clusters' colours
-      budget_us: 8000
+      divider: 1             # camera's frame (points, voxels, plane, clusters) and the clusters' colours;
+      budget_us: 10000       # the first cycle also fits the plane (8.6 ms here)
     - name: recognize        # then, over the next cycles, the descriptor and the SVM of
       divider: 1             # perception.recognize_per_cycle clusters a cycle; the new scene replaces the
       budget_us: 6000        # old one when all are done: the `objects` event
