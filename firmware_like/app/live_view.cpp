@@ -81,6 +81,7 @@ void LiveView::draw(const loop::Runtime& rt, cv::Mat& out) const {
 
   // The clusters the objects stage found, with their labels.
   for (std::size_t c = 0; c < rt.scene_count(); ++c) {
+    if (static_cast<long>(c) == rt.carried_scene()) continue;  // it is in the hand: drawn as the tracked object
     const loop::SceneObject& o = rt.scene_object(c);
     cv::Point a, b, centre;
     if (!project(k, o.centroid, centre)) continue;

@@ -142,6 +142,8 @@ class Runtime {
   std::size_t scene_count() const { return scene_.count; }
   const SceneObject& scene_object(std::size_t k) const { return scene_.objects[k]; }
   const TrackedObject& tracked() const { return tracked_; }
+  // The scene object being carried (drawn at the tracker's position, not at its place on the table), or -1.
+  long carried_scene() const { return tracked_.active ? tracked_scene_ : -1; }
   const ObservationSummary& observations() const { return obs_; }
   // The last spotted gesture's name ("" none yet) and the frame it ended at.
   const char* last_gesture() const { return last_gesture_ >= 0 && gestures_ ? gestures_->name(last_gesture_) : ""; }
