@@ -71,6 +71,18 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
       out = args[++k];
       return true;
     };
+    // A decimal count in [lo, hi]; otherwise "taskrec: OPTION VALUE: expected WHAT".
+    const auto count = [&](unsigned long long lo, unsigned long long hi, const char* what, unsigned long long& n) {
+      std::string v;
+      if (!value(v)) return false;
+      char* end = nullptr;
+      n = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || v[0] == '-' || n < lo || n > hi) {
+        err << "taskrec: " << a << " " << v << ": expected " << what << "\n";
+        return false;
+      }
+      return true;
+    };
     if (a == "--help" || a == "-h") {
       help = true;
     } else if (a == "--hal") {
@@ -91,37 +103,18 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
     } else if (a == "--events") {
       if (!value(o.events)) return false;
     } else if (a == "--frames") {
-      std::string v;
-      if (!value(v)) return false;
-      char* end = nullptr;
-      o.frames = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || v[0] == '-') {
-        err << "taskrec: --frames " << v << ": expected a number of cycles\n";
-        return false;
-      }
+      if (!count(0, ~0ull, "a number of cycles", o.frames)) return false;
     } else if (a == "--out") {
       if (!value(o.out)) return false;
     } else if (a == "--snapshot") {
       if (!value(o.snapshot)) return false;
     } else if (a == "--snapshot-every") {
-      std::string v;
-      if (!value(v)) return false;
-      char* end = nullptr;
-      const unsigned long n = std::strtoul(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || v[0] == '-' || n == 0 || n > 100000) {
-        err << "taskrec: --snapshot-every " << v << ": expected a number of frames in [1, 100000]\n";
-        return false;
-      }
+      unsigned long long n = 0;
+      if (!count(1, 100000, "a number of frames in [1, 100000]", n)) return false;
       o.snapshot_every = static_cast<std::uint32_t>(n);
     } else if (a == "--device") {
-      std::string v;
-      if (!value(v)) return false;
-      char* end = nullptr;
-      const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < 0 || n > 15) {
-        err << "taskrec: --device " << v << ": expected libfreenect's device index in [0, 15]\n";
-        return false;
-      }
+      unsigned long long n = 0;
+      if (!count(0, 15, "libfreenect's device index in [0, 15]", n)) return false;
       o.device = static_cast<int>(n);
     } else if (a == "--progress") {
       o.progress = true;

@@ -192,6 +192,17 @@ bool Runtime::emit() {
   return true;
 }
 
+void Runtime::write_object(long label) {
+  if (label >= 0 && model_) w_->string(model_->object_names[static_cast<std::size_t>(label)]);
+  else w_->null();
+}
+
+void Runtime::write_metres(float x, float y, float z) {
+  w_->begin_array();
+  for (float v : {x, y, z}) w_->number(std::round(v * 1000.0) / 1000.0);
+  w_->end_array();
+}
+
 void Runtime::fault(Fault kind, const char* status, const char* message) {
   ++faults_[static_cast<std::size_t>(kind)];
   begin_event("fault");
@@ -468,11 +479,7 @@ void Runtime::stage_frame_event() {
     w_->begin_object();
     for (std::size_t j = 0; j < hal::kJoints; ++j) {
       w_->key(hal::kJointNames[j]);
-      w_->begin_array();
-      w_->number(std::round(skeleton_.joints[j].x * 1000.0) / 1000.0);
-      w_->number(std::round(skeleton_.joints[j].y * 1000.0) / 1000.0);
-      w_->number(std::round(skeleton_.joints[j].z * 1000.0) / 1000.0);
-      w_->end_array();
+      write_metres(skeleton_.joints[j].x, skeleton_.joints[j].y, skeleton_.joints[j].z);
     }
     w_->end_object();
   } else {

@@ -185,6 +185,8 @@ class Runtime {
   void begin_event(const char* type);  // clears the writer, opens the object, writes type and seq
   void begin_frame_event(const char* type);  // begin_event, then the cycle and frame numbers
   bool emit();                         // closes the object and writes the line; seq advances on success
+  void write_object(long label);       // the model's object name, or null
+  void write_metres(float x, float y, float z);  // [x,y,z] rounded to 1 mm
 
   io::RuntimeConfig config_;
   HalSet hal_;

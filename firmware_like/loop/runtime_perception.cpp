@@ -366,16 +366,13 @@ void Runtime::emit_objects_event() {
     const SceneObject& o = scene_.objects[n];
     w_->begin_object();
     w_->key("label");
-    if (o.label >= 0 && model_) w_->string(model_->object_names[static_cast<std::size_t>(o.label)]);
-    else w_->null();
+    write_object(o.label);
     w_->key("p");
     w_->number(rounded(o.p));
     w_->key("points");
     w_->integer(o.points);
     w_->key("centre");
-    w_->begin_array();
-    for (float v : o.centroid) w_->number(std::round(v * 1000.0) / 1000.0);
-    w_->end_array();
+    write_metres(o.centroid[0], o.centroid[1], o.centroid[2]);
     w_->end_object();
   }
   w_->end_array();
@@ -471,14 +468,11 @@ void Runtime::stage_track() {
 void Runtime::emit_tracked_event(const objects::TrackEstimate& e) {
   begin_frame_event("tracked");
   w_->key("label");
-  if (tracked_.label >= 0 && model_) w_->string(model_->object_names[static_cast<std::size_t>(tracked_.label)]);
-  else w_->null();
+  write_object(tracked_.label);
   w_->key("p");
   w_->number(rounded(tracked_.p));
   w_->key("position");
-  w_->begin_array();
-  for (float v : e.position) w_->number(std::round(v * 1000.0) / 1000.0);
-  w_->end_array();
+  write_metres(e.position[0], e.position[1], e.position[2]);
   w_->key("score");
   w_->number(rounded(e.score));
   w_->key("lost");
