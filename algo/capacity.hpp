@@ -79,10 +79,16 @@ inline constexpr std::size_t kMaxHmmStates = 16;
 // Features per frame: the 9 motion features of algo/actions/features.hpp (4 parts x 2, plus the torso),
 // with room for a second arm pair or extra parts.
 inline constexpr std::size_t kMaxFeatureDims = 16;
+// Gaussian components of one HMM state's emission: a take reaches near or far objects, a point is made
+// with a straight or a bent arm; a few components per state hold such styles, which one Gaussian averages
+// into a shape that fits neither. 4 keeps the per-frame cost (components x features per state) small.
+inline constexpr std::size_t kMaxMixtures = 4;
 // Gesture models of one recogniser: the paper has 8 gestures, MSRC-12 has 12.
 inline constexpr std::size_t kMaxGestures = 16;
 // States of the threshold (non-gesture) model: every state of every gesture model.
 inline constexpr std::size_t kMaxThresholdStates = kMaxGestures * kMaxHmmStates;
+// Gaussian components of all those states.
+inline constexpr std::size_t kMaxEmissionComponents = kMaxThresholdStates * kMaxMixtures;
 // Frames of the sliding window: 4 s at 30 Hz, longer than one execution of any of the paper's gestures
 // or of MSRC-12's (a repetition takes about 1 to 3 s).
 inline constexpr std::size_t kMaxWindowFrames = 120;

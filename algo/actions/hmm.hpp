@@ -1,12 +1,14 @@
 #pragma once
-// A left-to-right hidden Markov model with diagonal-Gaussian emissions, one per gesture, and the scaled
+// A left-to-right hidden Markov model with diagonal-Gaussian (or Gaussian-mixture) emissions, one per gesture, and the scaled
 // forward algorithm (Rabiner 1989): the forward variables are renormalised every frame and the
 // log-likelihood is the sum of the logs of the normalisers, so a window of any length neither underflows nor
 // overflows. Emissions are evaluated in log space and shifted by their largest value before exponentiation.
 // Fixed arrays (algo/capacity.hpp); nothing allocates.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include "algo/capacity.hpp"
 #include "algo/status.hpp"
@@ -14,36 +16,90 @@
 namespace taskrec::actions {
 
 struct GaussianHmm {
+  static constexpr std::size_t M = capacity::kMaxMixtures;
+  static constexpr std::size_t D = capacity::kMaxFeatureDims;
   std::size_t states = 0;
   std::size_t dims = 0;
+  // Gaussian components per state, [1, kMaxMixtures]: each state's emission is the mixture
+  // sum_m weight(s, m) N(x; mean(s, m), diag(variance(s, m))). One component is a plain Gaussian.
+  std::size_t mixtures = 1;
   // p(state at the first frame); a left-to-right model starts in state 0.
   std::array<double, capacity::kMaxHmmStates> initial{};
   // transition[i * kMaxHmmStates + j] = p(j at t+1 | i at t). Left-to-right: nonzero only for j = i, i+1.
   std::array<double, capacity::kMaxHmmStates * capacity::kMaxHmmStates> transition{};
-  std::array<double, capacity::kMaxHmmStates * capacity::kMaxFeatureDims> mean{};
-  std::array<double, capacity::kMaxHmmStates * capacity::kMaxFeatureDims> variance{};
+  // weight[s * M + m]; component 0 has weight 1 by default, so a model that sets only means and variances
+  // of component 0 is a one-Gaussian model.
+  std::array<double, capacity::kMaxHmmStates * M> weight = one_component();
+  // mean and variance of component m of state s, feature d: [(s * M + m) * D + d].
+  std::array<double, capacity::kMaxHmmStates * M * D> mean{};
+  std::array<double, capacity::kMaxHmmStates * M * D> variance{};
 
   double& a(std::size_t i, std::size_t j) { return transition[i * capacity::kMaxHmmStates + j]; }
   double a(std::size_t i, std::size_t j) const { return transition[i * capacity::kMaxHmmStates + j]; }
-  double& mu(std::size_t s, std::size_t d) { return mean[s * capacity::kMaxFeatureDims + d]; }
-  double mu(std::size_t s, std::size_t d) const { return mean[s * capacity::kMaxFeatureDims + d]; }
-  double& var(std::size_t s, std::size_t d) { return variance[s * capacity::kMaxFeatureDims + d]; }
-  double var(std::size_t s, std::size_t d) const { return variance[s * capacity::kMaxFeatureDims + d]; }
+  double& w(std::size_t s, std::size_t m) { return weight[s * M + m]; }
+  double w(std::size_t s, std::size_t m) const { return weight[s * M + m]; }
+  double& mu(std::size_t s, std::size_t d, std::size_t m = 0) { return mean[(s * M + m) * D + d]; }
+  double mu(std::size_t s, std::size_t d, std::size_t m = 0) const { return mean[(s * M + m) * D + d]; }
+  double& var(std::size_t s, std::size_t d, std::size_t m = 0) { return variance[(s * M + m) * D + d]; }
+  double var(std::size_t s, std::size_t d, std::size_t m = 0) const { return variance[(s * M + m) * D + d]; }
 
-  // log N(x; mean_s, diag(variance_s)); x has `dims` values.
-  double log_emission(std::size_t s, const double* x) const {
+  // log N(x; mean(s, m), diag(variance(s, m))) of one component, without its weight.
+  double log_component(std::size_t s, std::size_t m, const double* x) const {
     constexpr double kLog2Pi = 1.8378770664093453;
     double l = 0;
     for (std::size_t d = 0; d < dims; ++d) {
-      const double v = var(s, d);
-      const double r = x[d] - mu(s, d);
+      const double v = var(s, d, m);
+      const double r = x[d] - mu(s, d, m);
       l -= 0.5 * (kLog2Pi + std::log(v) + r * r / v);
     }
     return l;
   }
+  // log p(x | state s); x has `dims` values. One component: its log density exactly; several: the
+  // log-sum-exp of log weight + log density, shifted by the largest term.
+  double log_emission(std::size_t s, const double* x) const {
+    if (mixtures <= 1) return log_component(s, 0, x);
+    std::array<double, M> l{};
+    double top = -INFINITY;
+    for (std::size_t m = 0; m < mixtures; ++m) {
+      l[m] = w(s, m) > 0 ? std::log(w(s, m)) + log_component(s, m, x) : -INFINITY;
+      top = std::max(top, l[m]);
+    }
+    if (!std::isfinite(top)) return top;
+    double sum = 0;
+    for (std::size_t m = 0; m < mixtures; ++m) sum += std::exp(l[m] - top);
+    return top + std::log(sum);
+  }
+
+ private:
+  static constexpr std::array<double, capacity::kMaxHmmStates * M> one_component() {
+    std::array<double, capacity::kMaxHmmStates * M> w{};
+    for (std::size_t s = 0; s < capacity::kMaxHmmStates; ++s) w[s * M] = 1;
+    return w;
+  }
 };
 
-// Sizes in range, probabilities non-negative, rows summing to one, variances positive.
+// The emissions of a set of models, with each component's constants computed once (log weight
+// - 0.5 (D log 2 pi + sum log var), and 1 / var): what the recogniser and the spotter evaluate every frame.
+// States are numbered across the models in order (model g's state j is offset(g) + j). Fixed arrays.
+class EmissionTable {
+ public:
+  // The models must be valid and share dims (validate_model_set); kCapacityExceeded past
+  // kMaxThresholdStates states.
+  Status configure(const GaussianHmm* models, std::size_t count);
+  std::size_t states() const { return states_; }
+  // log p(x | state k) for every state k into out[0..states()).
+  void log_emissions(const double* x, double* out) const;
+
+ private:
+  std::size_t states_ = 0;
+  std::size_t dims_ = 0;
+  std::size_t components_ = 0;
+  std::array<std::uint16_t, capacity::kMaxThresholdStates + 1> first_{};  // state k: [first_[k], first_[k+1])
+  std::array<double, capacity::kMaxEmissionComponents> log_const_{};
+  std::array<std::array<double, capacity::kMaxFeatureDims>, capacity::kMaxEmissionComponents> mean_{}, inv_var_{};
+};
+
+// Sizes in range, probabilities non-negative, rows and mixture weights summing to one, variances positive.
 Status validate(const GaussianHmm& hmm);
 // A set of gesture models for one recogniser: each valid, all over the same dims, their states summing to
 // at most kMaxThresholdStates (kCapacityExceeded). `count` must be in [1, kMaxGestures].

@@ -18,14 +18,10 @@ Status GestureRecognizer::configure(const GaussianHmm* models, std::size_t count
     for (std::size_t j = 0; j < models[g].states; ++j) {
       const std::size_t k = total_states_ + j;
       self_[k] = models[g].a(j, j);
-      log_norm_[k] = 0;
-      for (std::size_t d = 0; d < models[g].dims; ++d) {
-        log_norm_[k] -= 0.5 * (1.8378770664093453 + std::log(models[g].var(j, d)));
-        inv_var_[k][d] = 1 / models[g].var(j, d);
-      }
     }
     total_states_ += models[g].states;
   }
+  if (const Status s = emissions_.configure(models, count); s != Status::kOk) return s;
   count_ = count;
   window_ = window;
   reset();
@@ -151,20 +147,11 @@ const Recognition& GestureRecognizer::push(const MotionFeatures& features) {
     for (std::size_t g = 0; g < count_; ++g) shift_[head_][g] = 0;
     threshold_shift_[head_] = 0;
   } else {
+    emissions_.log_emissions(features.value.data(), e.data());
     double all = -INFINITY;
     for (std::size_t g = 0; g < count_; ++g) {
       double m = -INFINITY;
-      for (std::size_t j = 0; j < models_[g].states; ++j) {
-        // log N(x; mu, diag(var)), as GaussianHmm::log_emission, with the constants of configure().
-        const std::size_t k = offset_[g] + j;
-        double q = 0;
-        for (std::size_t d = 0; d < models_[g].dims; ++d) {
-          const double r = features.value[d] - models_[g].mu(j, d);
-          q += r * r * inv_var_[k][d];
-        }
-        e[k] = log_norm_[k] - 0.5 * q;
-        m = std::max(m, e[offset_[g] + j]);
-      }
+      for (std::size_t j = 0; j < models_[g].states; ++j) m = std::max(m, e[offset_[g] + j]);
       for (std::size_t j = 0; j < models_[g].states; ++j) e[offset_[g] + j] = std::exp(e[offset_[g] + j] - m);
       shift_[head_][g] = m;
       all = std::max(all, m);

@@ -88,9 +88,7 @@ class GestureRecognizer {
   std::array<std::size_t, capacity::kMaxGestures> offset_{};  // first threshold state of each model
   std::size_t total_states_ = 0;
   std::array<double, capacity::kMaxThresholdStates> self_{};  // self-transition of each state
-  // Emission constants of each state, computed once: -0.5 (D log 2 pi + sum log var), and 1 / var.
-  std::array<double, capacity::kMaxThresholdStates> log_norm_{};
-  std::array<std::array<double, capacity::kMaxFeatureDims>, capacity::kMaxThresholdStates> inv_var_{};
+  EmissionTable emissions_;  // every state's log emission, with its constants computed once
   using StateRow = std::array<double, capacity::kMaxThresholdStates>;
   // Per frame of the window: exp(log b - model shift) for every state of every model (1 for a missing
   // frame), the model shifts, the same rescaled to the frame's common shift for the threshold model.

@@ -44,15 +44,10 @@ Status GestureSpotter::configure(const GaussianHmm* models, std::size_t count, c
       log_next_[k] = !last && h.a(j, j + 1) > 0 ? std::log(h.a(j, j + 1)) : -INFINITY;
       filler_stay_[k] = log_stay_[k];
       filler_exit_[k] = a < 1 ? std::log(1 - a) : -INFINITY;
-      log_norm_[k] = 0;
-      for (std::size_t d = 0; d < dims_; ++d) {
-        log_norm_[k] -= 0.5 * (1.8378770664093453 + std::log(h.var(j, d)));
-        mean_[k][d] = h.mu(j, d);
-        inv_var_[k][d] = 1 / h.var(j, d);
-      }
     }
     total_ += N;
   }
+  if (const Status s = emissions_.configure(models, count); s != Status::kOk) return s;
   count_ = count;
   options_ = options;
   reset();
@@ -133,19 +128,8 @@ bool GestureSpotter::close(GestureEvent& event) {
 bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, GestureEvent& event) {
   if (count_ == 0) return false;
   const bool missing = !features.ok();
-  std::array<double, kStates> lb{};
-  for (std::size_t k = 0; k < total_; ++k) {
-    if (missing) {
-      lb[k] = 0;  // marginalised
-      continue;
-    }
-    double q = 0;
-    for (std::size_t d = 0; d < dims_; ++d) {
-      const double r = features.value[d] - mean_[k][d];
-      q += r * r * inv_var_[k][d];
-    }
-    lb[k] = log_norm_[k] - 0.5 * q;
-  }
+  std::array<double, kStates> lb{};  // 0 for a missing frame: marginalised
+  if (!missing) emissions_.log_emissions(features.value.data(), lb.data());
   const double hub = started_ ? hub_ : 0.0;
   started_ = true;
   const double entry = -std::log(static_cast<double>(count_ + 1));  // into a gesture or into the filler

@@ -91,8 +91,7 @@ class GestureSpotter {
   std::array<double, kStates> log_stay_{}, log_next_{};   // left-to-right steps (log), -inf none
   std::array<double, kStates> filler_stay_{}, filler_leave_{};  // log a_kk, log (1 - a_kk) / (N - 1)
   std::array<double, kStates> filler_exit_{};                   // log (1 - a_kk), used for the best leaver
-  std::array<double, kStates> log_norm_{};
-  std::array<std::array<double, capacity::kMaxFeatureDims>, kStates> mean_{}, inv_var_{};
+  EmissionTable emissions_;  // every state's log emission, with its constants computed once
   // Viterbi scores (log, renormalised so the best is 0 every frame) and each gesture state's start frame.
   std::array<double, kStates> gesture_{}, filler_{};
   std::array<std::uint64_t, kStates> start_{};

@@ -8,9 +8,12 @@ namespace {
 
 constexpr std::size_t D = capacity::kMaxFeatureDims;
 
-Status check(const std::vector<FeatureSequence>& sequences, std::size_t dims, std::size_t states) {
-  if (sequences.empty() || dims == 0 || states == 0) return Status::kInvalidArgument;
-  if (dims > capacity::kMaxFeatureDims || states > capacity::kMaxHmmStates) return Status::kCapacityExceeded;
+Status check(const std::vector<FeatureSequence>& sequences, std::size_t dims, std::size_t states,
+             std::size_t mixtures = 1) {
+  if (sequences.empty() || dims == 0 || states == 0 || mixtures == 0) return Status::kInvalidArgument;
+  if (dims > capacity::kMaxFeatureDims || states > capacity::kMaxHmmStates || mixtures > capacity::kMaxMixtures) {
+    return Status::kCapacityExceeded;
+  }
   for (const auto& s : sequences) {
     if (s.frames < states || s.values.size() != s.frames * dims) return Status::kInvalidArgument;
     for (double v : s.values) {
@@ -20,12 +23,98 @@ Status check(const std::vector<FeatureSequence>& sequences, std::size_t dims, st
   return Status::kOk;
 }
 
+// The centroid (of `count`, D apart) nearest to `x` in the distance scaled by each feature's global variance.
+std::size_t nearest_centroid(const double* x, const std::vector<double>& centroid, std::size_t count,
+                             std::size_t dims, const std::vector<double>& gvar) {
+  std::size_t best = 0;
+  double best_d = INFINITY;
+  for (std::size_t k = 0; k < count; ++k) {
+    double dist = 0;
+    for (std::size_t d = 0; d < dims; ++d) {
+      const double r = x[d] - centroid[k * D + d];
+      dist += r * r / gvar[d];
+    }
+    if (dist < best_d) {
+      best_d = dist;
+      best = k;
+    }
+  }
+  return best;
+}
+
+// Splits the frames of state k (`x`: a pointer to each frame's `dims` values) into `mixtures` k-means
+// clusters and writes them as its components. The metric is scaled by the global variance `gvar`, as the
+// states' is.
+void split_state(const std::vector<const double*>& x, std::size_t dims, std::size_t mixtures,
+                 const std::vector<double>& gvar, const TrainingOptions& options, std::size_t k, GaussianHmm& out) {
+  const std::size_t n = x.size();
+  const std::size_t M = mixtures;
+  // Seeds: the frames sorted along the feature of largest relative spread, cut into M equal parts.
+  std::size_t axis = 0;
+  double widest = -1;
+  for (std::size_t d = 0; d < dims; ++d) {
+    double m = 0, q = 0;
+    for (const double* p : x) m += p[d];
+    m /= static_cast<double>(n);
+    for (const double* p : x) q += (p[d] - m) * (p[d] - m);
+    if (q / gvar[d] > widest) {
+      widest = q / gvar[d];
+      axis = d;
+    }
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a][axis] < x[b][axis]; });
+  std::vector<double> centroid(M * D, 0.0), cnt(M, 0.0), sum(M * D), sq(M * D);
+  for (std::size_t r = 0; r < n; ++r) {
+    const std::size_t m = r * M / n;
+    cnt[m] += 1;
+    for (std::size_t d = 0; d < dims; ++d) centroid[m * D + d] += x[order[r]][d];
+  }
+  for (std::size_t m = 0; m < M; ++m) {
+    for (std::size_t d = 0; d < dims; ++d) centroid[m * D + d] /= std::max(cnt[m], 1.0);
+  }
+  for (std::size_t it = 0; it <= options.kmeans_iterations; ++it) {
+    std::fill(sum.begin(), sum.end(), 0.0);
+    std::fill(sq.begin(), sq.end(), 0.0);
+    std::fill(cnt.begin(), cnt.end(), 0.0);
+    for (const double* p : x) {
+      const std::size_t best = nearest_centroid(p, centroid, M, dims, gvar);
+      cnt[best] += 1;
+      for (std::size_t d = 0; d < dims; ++d) {
+        sum[best * D + d] += p[d];
+        sq[best * D + d] += p[d] * p[d];
+      }
+    }
+    if (it == options.kmeans_iterations) break;
+    for (std::size_t m = 0; m < M; ++m) {
+      if (cnt[m] == 0) continue;
+      for (std::size_t d = 0; d < dims; ++d) centroid[m * D + d] = sum[m * D + d] / cnt[m];
+    }
+  }
+  out.mixtures = M;
+  std::array<double, D> state_var{};
+  for (std::size_t d = 0; d < dims; ++d) state_var[d] = out.var(k, d, 0);
+  for (std::size_t m = 0; m < M; ++m) {
+    out.w(k, m) = (cnt[m] + 1) / (static_cast<double>(n) + static_cast<double>(M));
+    for (std::size_t d = 0; d < dims; ++d) {
+      double v = state_var[d];  // the state's spread, for a component of one frame or none
+      if (cnt[m] > 1) {
+        const double mean = sum[m * D + d] / cnt[m];
+        v = sq[m * D + d] / cnt[m] - mean * mean;
+      }
+      out.mu(k, d, m) = centroid[m * D + d];
+      out.var(k, d, m) = std::max(v, options.variance_floor);
+    }
+  }
+}
+
 }  // namespace
 
 Status kmeans_initialise(const std::vector<FeatureSequence>& sequences, std::size_t dims,
                          const TrainingOptions& options, GaussianHmm& out) {
   const std::size_t S = options.states;
-  if (const Status s = check(sequences, dims, S); s != Status::kOk) return s;
+  if (const Status s = check(sequences, dims, S, options.mixtures); s != Status::kOk) return s;
   std::vector<double> centroid(S * D, 0.0);
   std::vector<double> n(S, 0.0);
   std::size_t total_frames = 0;
@@ -60,27 +149,18 @@ Status kmeans_initialise(const std::vector<FeatureSequence>& sequences, std::siz
     gvar[d] = std::max(gvar[d] / static_cast<double>(total_frames), options.variance_floor);
   }
   std::vector<double> sum(S * D), sq(S * D);
+  std::vector<std::vector<const double*>> members(options.mixtures > 1 ? S : 0);
   for (std::size_t it = 0; it <= options.kmeans_iterations; ++it) {
+    const bool last = it == options.kmeans_iterations;
     std::fill(sum.begin(), sum.end(), 0.0);
     std::fill(sq.begin(), sq.end(), 0.0);
     std::fill(n.begin(), n.end(), 0.0);
     for (const auto& seq : sequences) {
       for (std::size_t t = 0; t < seq.frames; ++t) {
         const double* x = &seq.values[t * dims];
-        std::size_t best = 0;
-        double best_d = INFINITY;
-        for (std::size_t k = 0; k < S; ++k) {
-          double dist = 0;
-          for (std::size_t d = 0; d < dims; ++d) {
-            const double r = x[d] - centroid[k * D + d];
-            dist += r * r / gvar[d];
-          }
-          if (dist < best_d) {
-            best_d = dist;
-            best = k;
-          }
-        }
+        const std::size_t best = nearest_centroid(x, centroid, S, dims, gvar);
         n[best] += 1;
+        if (last && !members.empty()) members[best].push_back(x);
         for (std::size_t d = 0; d < dims; ++d) {
           sum[best * D + d] += x[d];
           sq[best * D + d] += x[d] * x[d];
@@ -106,6 +186,23 @@ Status kmeans_initialise(const std::vector<FeatureSequence>& sequences, std::siz
       out.var(k, d) = std::max(v, options.variance_floor);
     }
   }
+  if (options.mixtures > 1) {
+    for (std::size_t k = 0; k < S; ++k) {
+      if (members[k].empty()) {
+        // A state no frame chose: every component is the state's centroid, equally weighted.
+        out.mixtures = options.mixtures;
+        for (std::size_t m = 0; m < options.mixtures; ++m) {
+          out.w(k, m) = 1.0 / static_cast<double>(options.mixtures);
+          for (std::size_t d = 0; d < dims; ++d) {
+            out.mu(k, d, m) = out.mu(k, d);
+            out.var(k, d, m) = out.var(k, d);
+          }
+        }
+      } else {
+        split_state(members[k], dims, options.mixtures, gvar, options, k, out);
+      }
+    }
+  }
   return validate(out);
 }
 
@@ -115,9 +212,11 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
   const std::size_t dims = hmm.dims;
   if (const Status s = check(sequences, dims, S); s != Status::kOk) return s;
   if (const Status s = validate(hmm); s != Status::kOk) return s;
-  std::vector<double> num_a(S * S, 0.0), den_a(S, 0.0), g_sum(S, 0.0), x_sum(S * D, 0.0), x_sq(S * D, 0.0);
+  const std::size_t M = hmm.mixtures;
+  std::vector<double> num_a(S * S, 0.0), den_a(S, 0.0), g_sum(S * M, 0.0), x_sum(S * M * D, 0.0),
+      x_sq(S * M * D, 0.0);
   log_likelihood = 0;
-  std::vector<double> alpha, beta, b, c;
+  std::vector<double> alpha, beta, b, c, resp;
   std::size_t left_out = 0;
   for (const auto& seq : sequences) {
     const std::size_t T = seq.frames;
@@ -125,6 +224,7 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
     beta.assign(T * S, 0.0);
     b.assign(T * S, 0.0);
     c.assign(T, 0.0);
+    if (M > 1) resp.assign(T * S * M, 0.0);
     // Emissions scaled per frame by the largest among the states a path can be in (alpha's support); the
     // shifts are added back to the likelihood. A state outside the support gets at most 1: its alpha is 0.
     double shift = 0;
@@ -139,7 +239,24 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
           for (std::size_t i = 0; i < S; ++i) pre += alpha[(t - 1) * S + i] * hmm.a(i, j);
         }
         alpha[t * S + j] = pre;
-        b[t * S + j] = hmm.log_emission(j, &seq.values[t * dims]);
+        if (M == 1) {
+          b[t * S + j] = hmm.log_emission(j, &seq.values[t * dims]);
+        } else {
+          // Each component's share of the state's emission (its responsibility), kept for the M-step.
+          double* r = &resp[(t * S + j) * M];
+          double top = -INFINITY;
+          for (std::size_t m = 0; m < M; ++m) {
+            r[m] = hmm.w(j, m) > 0 ? std::log(hmm.w(j, m)) + hmm.log_component(j, m, &seq.values[t * dims]) : -INFINITY;
+            top = std::max(top, r[m]);
+          }
+          double sum = 0;
+          for (std::size_t m = 0; m < M; ++m) {
+            r[m] = std::isfinite(top) ? std::exp(r[m] - top) : 0.0;
+            sum += r[m];
+          }
+          for (std::size_t m = 0; m < M; ++m) r[m] = sum > 0 ? r[m] / sum : 0.0;
+          b[t * S + j] = std::isfinite(top) ? top + std::log(sum) : top;
+        }
         if (pre > 0) m = std::max(m, b[t * S + j]);
       }
       if (!std::isfinite(m)) {
@@ -186,12 +303,15 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
     for (std::size_t t = 0; t < T; ++t) {
       for (std::size_t j = 0; j < S; ++j) {
         const double g = alpha[t * S + j] * beta[t * S + j] / end_p;
-        g_sum[j] += g;
         if (t + 1 < T) den_a[j] += g;
-        for (std::size_t d = 0; d < dims; ++d) {
-          const double x = seq.values[t * dims + d];
-          x_sum[j * D + d] += g * x;
-          x_sq[j * D + d] += g * x * x;
+        for (std::size_t m = 0; m < M; ++m) {
+          const double gm = M == 1 ? g : g * resp[(t * S + j) * M + m];
+          g_sum[j * M + m] += gm;
+          for (std::size_t d = 0; d < dims; ++d) {
+            const double x = seq.values[t * dims + d];
+            x_sum[(j * M + m) * D + d] += gm * x;
+            x_sq[(j * M + m) * D + d] += gm * x * x;
+          }
         }
       }
       if (t + 1 < T) {
@@ -215,11 +335,18 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
         for (std::size_t j = i; j < std::min(S, i + 2); ++j) hmm.a(i, j) = num_a[i * S + j] / row;
       }
     }
-    if (g_sum[i] > 0) {
+    double g_state = 0;
+    for (std::size_t m = 0; m < M; ++m) g_state += g_sum[i * M + m];
+    if (!(g_state > 0)) continue;
+    // A component no frame chose keeps its parameters, with weight 0.
+    for (std::size_t m = 0; m < M; ++m) {
+      const double gm = g_sum[i * M + m];
+      if (M > 1) hmm.w(i, m) = gm / g_state;
+      if (!(gm > 0)) continue;
       for (std::size_t d = 0; d < dims; ++d) {
-        const double m = x_sum[i * D + d] / g_sum[i];
-        hmm.mu(i, d) = m;
-        hmm.var(i, d) = std::max(x_sq[i * D + d] / g_sum[i] - m * m, options.variance_floor);
+        const double mean = x_sum[(i * M + m) * D + d] / gm;
+        hmm.mu(i, d, m) = mean;
+        hmm.var(i, d, m) = std::max(x_sq[(i * M + m) * D + d] / gm - mean * mean, options.variance_floor);
       }
     }
   }
@@ -264,9 +391,11 @@ void standardise(std::vector<FeatureSequence>& sequences, const FeatureScaling& 
 
 void unstandardise(GaussianHmm& h, const FeatureScaling& f) {
   for (std::size_t j = 0; j < h.states; ++j) {
-    for (std::size_t d = 0; d < h.dims; ++d) {
-      h.mu(j, d) = h.mu(j, d) * f.spread[d] + f.centre[d];
-      h.var(j, d) *= f.spread[d] * f.spread[d];
+    for (std::size_t m = 0; m < h.mixtures; ++m) {
+      for (std::size_t d = 0; d < h.dims; ++d) {
+        h.mu(j, d, m) = h.mu(j, d, m) * f.spread[d] + f.centre[d];
+        h.var(j, d, m) *= f.spread[d] * f.spread[d];
+      }
     }
   }
 }

@@ -6,7 +6,10 @@
 // Initialisation: each sequence is cut into `states` equal parts in time; the mean of part k over all
 // sequences seeds centroid k, and Lloyd's k-means then moves the centroids over all frames. Centroid k
 // becomes state k's mean (so the states keep the order of the gesture in time), its cluster's spread the
-// variance, and the self-transition 1 - states / (mean sequence length).
+// variance, and the self-transition 1 - states / (mean sequence length). With several components per state,
+// each state's frames are split by k-means again (seeded by equal parts along the feature in which they
+// spread most, relative to its global variance): component m takes its sub-cluster's mean and spread, and
+// the weight (frames + 1) / (state frames + mixtures).
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -24,6 +27,7 @@ struct FeatureSequence {
 
 struct TrainingOptions {
   std::size_t states = 6;           // [1, kMaxHmmStates]
+  std::size_t mixtures = 1;         // Gaussian components per state, [1, kMaxMixtures]
   std::size_t kmeans_iterations = 10;
   std::size_t max_iterations = 30;  // Baum-Welch iterations at most
   double tolerance = 1e-4;          // stop when the mean log-likelihood per frame gains less than this

@@ -26,7 +26,7 @@ bool number_list(YamlFields& f, const YamlNode& node, const std::string& field, 
 bool read_model(YamlFields& f, const YamlNode& node, std::size_t index, std::size_t dims, std::string& name,
                 actions::GaussianHmm& h) {
   const std::string where = "models[" + std::to_string(index) + "]";
-  if (!f.mapping(node, where, {"name", "states", "stay", "mean", "variance"})) return false;
+  if (!f.mapping(node, where, {"name", "states", "mixtures", "stay", "weight", "mean", "variance"})) return false;
   const YamlNode* n = node.find("name");
   if (n == nullptr || !f.text(*n, where + ".name", name) || name.empty()) {
     return f.fail(node.line, "`" + where + ".name` is required");
@@ -40,6 +40,29 @@ bool read_model(YamlFields& f, const YamlNode& node, std::size_t index, std::siz
   h.states = static_cast<std::size_t>(states);
   h.dims = dims;
   h.initial[0] = 1;
+  if (node.find("mixtures")) {
+    long long mixtures = 1;
+    if (!f.integer(*node.find("mixtures"), w + ".mixtures", 1, static_cast<long long>(capacity::kMaxMixtures), mixtures)) {
+      return false;
+    }
+    h.mixtures = static_cast<std::size_t>(mixtures);
+  }
+  const std::size_t M = h.mixtures;
+  const YamlNode* weight = node.find("weight");
+  if (M > 1 && weight == nullptr) return f.fail(node.line, "`" + w + ".weight` is required with mixtures > 1");
+  if (M == 1 && weight != nullptr) return f.fail(weight->line, "`" + w + ".weight` needs mixtures > 1");
+  if (weight != nullptr) {
+    if (!weight->is_sequence() || weight->items.size() != h.states) {
+      return f.fail(weight->line, "`" + w + ".weight` must list " + std::to_string(h.states) + " states");
+    }
+    for (std::size_t i = 0; i < h.states; ++i) {
+      const std::string field = w + ".weight[" + std::to_string(i) + "]";
+      if (!number_list(f, weight->items[i], field, M, 0, 1, false, &h.weight[i * actions::GaussianHmm::M])) return false;
+      double sum = 0;
+      for (std::size_t m = 0; m < M; ++m) sum += h.w(i, m);
+      if (std::fabs(sum - 1) > 1e-6) return f.fail(weight->items[i].line, "`" + field + "` must sum to 1");
+    }
+  }
   const YamlNode* stay = node.find("stay");
   if (stay == nullptr) return f.fail(node.line, "`" + w + ".stay` is required");
   double a[capacity::kMaxHmmStates] = {};
@@ -54,12 +77,15 @@ bool read_model(YamlFields& f, const YamlNode& node, std::size_t index, std::siz
     const YamlNode* rows = node.find(key);
     const std::string field = w + "." + key;
     if (rows == nullptr) return f.fail(node.line, "`" + field + "` is required");
-    if (!rows->is_sequence() || rows->items.size() != h.states) {
-      return f.fail(rows->line, "`" + field + "` must list " + std::to_string(h.states) + " states");
+    // One row per state, or with mixtures one per (state, component), state-major.
+    if (!rows->is_sequence() || rows->items.size() != h.states * M) {
+      return f.fail(rows->line, "`" + field + "` must list " +
+                                    (M == 1 ? std::to_string(h.states) + " states"
+                                            : std::to_string(h.states * M) + " rows (states x mixtures)"));
     }
-    for (std::size_t i = 0; i < h.states; ++i) {
-      double* out = var ? &h.variance[i * capacity::kMaxFeatureDims] : &h.mean[i * capacity::kMaxFeatureDims];
-      if (!number_list(f, rows->items[i], field + "[" + std::to_string(i) + "]", dims, var ? 0 : -1e6, 1e6, var, out)) {
+    for (std::size_t r = 0; r < h.states * M; ++r) {
+      double* out = var ? &h.var(r / M, 0, r % M) : &h.mu(r / M, 0, r % M);
+      if (!number_list(f, rows->items[r], field + "[" + std::to_string(r) + "]", dims, var ? 0 : -1e6, 1e6, var, out)) {
         return false;
       }
     }
@@ -182,14 +208,24 @@ std::string gesture_config_to_yaml(const GestureConfig& c, const std::string& co
     const actions::GaussianHmm& h = c.models[k];
     s += "    - name: " + c.names[k] + "\n";
     s += "      states: " + std::to_string(h.states) + "\n";
+    if (h.mixtures > 1) s += "      mixtures: " + std::to_string(h.mixtures) + "\n";
     s += "      stay: [";
     for (std::size_t i = 0; i < h.states; ++i) s += (i ? ", " : "") + num(i + 1 < h.states ? h.a(i, i) : 1.0);
     s += "]\n";
-    for (const char* key : {"mean", "variance"}) {
-      s += std::string("      ") + key + ":\n";
+    if (h.mixtures > 1) {
+      s += "      weight:\n";
       for (std::size_t i = 0; i < h.states; ++i) {
         s += "        - [";
-        for (std::size_t d = 0; d < h.dims; ++d) s += (d ? ", " : "") + num(key[0] == 'm' ? h.mu(i, d) : h.var(i, d));
+        for (std::size_t m = 0; m < h.mixtures; ++m) s += (m ? ", " : "") + num(h.w(i, m));
+        s += "]\n";
+      }
+    }
+    for (const char* key : {"mean", "variance"}) {
+      s += std::string("      ") + key + ":\n";
+      for (std::size_t r = 0; r < h.states * h.mixtures; ++r) {
+        const std::size_t i = r / h.mixtures, m = r % h.mixtures;
+        s += "        - [";
+        for (std::size_t d = 0; d < h.dims; ++d) s += (d ? ", " : "") + num(key[0] == 'm' ? h.mu(i, d, m) : h.var(i, d, m));
         s += "]\n";
       }
     }

@@ -20,9 +20,12 @@
 //     models:
 //       - name: take
 //         states: 8
+//         mixtures: 2                 # optional: Gaussian components per state, [1, 4] (default 1)
 //         stay: [a_00, a_11, ...]     # self-transition of each state, (0, 1]; the last state's is 1
-//         mean:                       # one flow list of `features` numbers per state
-//           - [...]
+//         weight:                     # only with mixtures > 1: per state, the components' weights
+//           - [w_00, w_01]            # (each in [0, 1], summing to 1)
+//         mean:                       # one flow list of `features` numbers per state, or with mixtures
+//           - [...]                   # per (state, component): state 0's components, then state 1's...
 //         variance:                   # the same, every value > 0
 //           - [...]
 #include <string>

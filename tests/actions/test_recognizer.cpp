@@ -91,8 +91,25 @@ TEST_CASE("configure refuses too many or inconsistent models") {
   CHECK(r->configure(models.data(), 2, 10) == Status::kInvalidArgument);
 }
 
-TEST_CASE("the window's log-likelihoods equal the forward algorithm of hmm.hpp on the same frames") {
-  std::vector<GaussianHmm> models = {gesture(0), gesture(3), gesture(6)};
+namespace {
+
+// Gesture g with a second Gaussian in every state (weights 0.6 / 0.4, the means shifted by 0.5 and the
+// variances doubled): the recogniser must give the same as the forward algorithm with mixture emissions.
+GaussianHmm mixture_gesture(std::size_t g) {
+  GaussianHmm h = gesture(g);
+  h.mixtures = 2;
+  for (std::size_t s = 0; s < h.states; ++s) {
+    h.w(s, 0) = 0.6;
+    h.w(s, 1) = 0.4;
+    for (std::size_t d = 0; d < h.dims; ++d) {
+      h.mu(s, d, 1) = h.mu(s, d) + 0.5;
+      h.var(s, d, 1) = 2 * h.var(s, d);
+    }
+  }
+  return h;
+}
+
+void check_window_against_forward(const std::vector<GaussianHmm>& models) {
   auto r = std::make_unique<GestureRecognizer>();
   const std::size_t W = 24;
   REQUIRE(r->configure(models.data(), models.size(), W) == Status::kOk);
@@ -111,6 +128,14 @@ TEST_CASE("the window's log-likelihoods equal the forward algorithm of hmm.hpp o
     const GaussianHmm& h = models[out.nbest[k].gesture];
     CHECK(out.nbest[k].log_likelihood == doctest::Approx(log_likelihood(h, last, kDims, W, EndRule::kAnyState)).epsilon(1e-9));
   }
+}
+
+}  // namespace
+
+TEST_CASE("the window's log-likelihoods equal the forward algorithm of hmm.hpp on the same frames") {
+  check_window_against_forward({gesture(0), gesture(3), gesture(6)});
+  // The same with Gaussian mixtures, one model of the set with a single Gaussian.
+  check_window_against_forward({mixture_gesture(0), gesture(3), mixture_gesture(6)});
 }
 
 TEST_CASE("the threshold model's likelihood equals brute-force enumeration of its ergodic state paths") {

@@ -26,6 +26,7 @@ const char* kUsage =
     "usage: taskrec-train-gestures --msrc12 DIR --protocol cross-performer|leave-one-out [--json]\n"
     "                              [--states N] [--before FRAMES] [--after FRAMES] [--variance-floor V]\n"
     "  --states N       states per gesture HMM (default 8, at most 16)\n"
+    "  --mixtures M     Gaussian components per state (default 1, at most 4; also with --sim)\n"
     "  --before/--after frames kept before/after each tagged action point (default 30/30)\n"
     "  --variance-floor V  smallest emission variance (default 0.05)\n"
     "usage: taskrec-train-gestures --sim [--users N] [--train-users K] [--repetitions R] [--seed S]\n"
@@ -39,7 +40,7 @@ const char* kUsage =
     "  --noise M          joint noise per coordinate, m (0.012)     --dropout P     per joint and frame (0.004)\n"
     "  --iterations N     Baum-Welch iterations at most (30)        --relative-floor  MSRC-12: floor per spread\n"
     "  --train-clean 0|1  each training user also performs noise-free (1)\n"
-    "  (--sim trains on standardised features with --variance-floor 0.1 of each spread by default)\n"
+    "  (--sim trains on standardised features with --variance-floor 0.1 of each spread and 4 mixtures by default)\n"
     "usage: taskrec-train-gestures --scenario FILE [--scenario FILE...] [--gestures config/gestures.yaml] [--json]\n"
     "  the models of a gesture file on scenario scripts performed by the simulator's default person:\n"
     "  spotting (precision, recall, F1) and each script step classified whole\n";
@@ -147,6 +148,7 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
                    std::to_string(r.spotting.f1()).substr(0, 5) : std::string()) + ".\n"
                    "Read at init by firmware_like/io/gesture_config.hpp (the format is documented there):\n"
                    "left-to-right models, start in state 0; stay = self-transitions; mean, variance per state\n"
+                   "(per state and Gaussian component, with `weight` per state, where mixtures > 1)\n"
                    "over the " + std::to_string(taskrec::actions::kMotionFeatures) + " invariant features of algo/actions/features.hpp.");
     std::ofstream f(out_path);
     f << taskrec::io::gesture_config_to_yaml(r.config, comment);
@@ -333,6 +335,11 @@ int main(int argc, char** argv) {
         dir = argv[++k];
       } else if (a == "--protocol" && has_value) {
         o.protocol = argv[++k];
+      } else if (a == "--mixtures" && has_value) {
+        so.training.mixtures = o.training.mixtures = parse_count(a, argv[++k]);
+        if (o.training.mixtures < 1 || o.training.mixtures > taskrec::capacity::kMaxMixtures) {
+          throw std::invalid_argument("--mixtures must be in 1..4");
+        }
       } else if (a == "--states" && has_value) {
         o.training.states = parse_count(a, argv[++k]);
         states_given = true;

@@ -1,4 +1,4 @@
-// The `hmm` suite: the paper's eight gesture HMMs (8 states each, the 16 motion features) and their threshold
+// The `hmm` suite: the paper's eight gesture HMMs (8 states of 4 Gaussians each, the 16 motion features) and their threshold
 // model advancing the sliding window by one frame (GestureRecognizer::push: the frame's emissions, then the
 // forward pass of every model over the window); and the spotting network over the same models advancing one
 // frame (GestureSpotter::push), which the runtime runs beside it (algo/actions/gesture_pipeline.hpp).
@@ -21,15 +21,20 @@ int run_hmm(const Options& o) {
   constexpr std::size_t kGestures = 8;  // rest, take, release, cut, pour, point, stop, start
   constexpr std::size_t kStates = 8;    // as trained on MSRC-12 (docs/actions.md)
   constexpr std::size_t kWindow = 60;   // 2 s at 30 Hz, the MSRC-12 instance length
+  constexpr std::size_t kMixtures = 4;  // Gaussians per state, as config/gestures.yaml has them
   std::mt19937_64 rng(7);
   std::normal_distribution<double> n(0, 1);
   std::vector<actions::GaussianHmm> models;
   for (std::size_t g = 0; g < kGestures; ++g) {
     actions::GaussianHmm h = actions::make_left_to_right(kStates, actions::kMotionFeatures, 7.5);
+    h.mixtures = kMixtures;
     for (std::size_t s = 0; s < kStates; ++s) {
-      for (std::size_t d = 0; d < actions::kMotionFeatures; ++d) {
-        h.mu(s, d) = n(rng);
-        h.var(s, d) = 0.05 + std::fabs(n(rng));
+      for (std::size_t m = 0; m < kMixtures; ++m) {
+        h.w(s, m) = 1.0 / kMixtures;
+        for (std::size_t d = 0; d < actions::kMotionFeatures; ++d) {
+          h.mu(s, d, m) = n(rng);
+          h.var(s, d, m) = 0.05 + std::fabs(n(rng));
+        }
       }
     }
     models.push_back(h);
@@ -88,13 +93,14 @@ int run_hmm(const Options& o) {
   }, spot_steps, spot_allocations);
   allocations = std::max(allocations, spot_allocations);
   if (o.json) {
-    std::printf("{\"suite\":\"hmm\",\"gestures\":%zu,\"states\":%zu,\"window\":%zu,\"frames\":%zu,"
+    std::printf("{\"suite\":\"hmm\",\"gestures\":%zu,\"states\":%zu,\"mixtures\":%zu,\"window\":%zu,\"frames\":%zu,"
                 "\"us_per_frame\":%.3f,\"allocations_per_frame\":%.3f,\"spotter_us_per_frame\":%.3f}\n",
-                kGestures, kStates, kWindow, steps, us, allocations, spot_us);
+                kGestures, kStates, kMixtures, kWindow, steps, us, allocations, spot_us);
   } else {
-    std::printf("hmm: %zu gestures x %zu states, window %zu frames: %.3f us per frame, %.3f allocations per "
-                "frame (%zu frames, %zu with a gesture); spotter %.3f us per frame (%zu frames, %zu events)\n",
-                kGestures, kStates, kWindow, us, allocations, steps, gestures, spot_us, spot_steps, events);
+    std::printf("hmm: %zu gestures x %zu states x %zu Gaussians, window %zu frames: %.3f us per frame, %.3f "
+                "allocations per frame (%zu frames, %zu with a gesture); spotter %.3f us per frame (%zu frames, %zu "
+                "events)\n",
+                kGestures, kStates, kMixtures, kWindow, us, allocations, steps, gestures, spot_us, spot_steps, events);
   }
   return 0;
 }
