@@ -54,15 +54,14 @@ TEST_CASE("held-out simulated users: segmented accuracy, threshold rates, calibr
   tools::SimEvalOptions o;  // 8 users, 5 train, 10 repetitions, the tool's defaults
   const tools::SimEvalResult r = tools::evaluate_sim(o);
   CHECK(r.segmented.total == 3 * o.repetitions * hal::kGestures);
-  // Floors that guard the measured figures of docs/actions.md against regressions (the issue's targets,
-  // 95 % and F1 0.9, are not met by every seed: docs/actions.md), with room for changes of the simulated
-  // kitchen (moving the cup, the pour's target, cost 7 repetitions of 120).
-  CHECK(r.segmented.rate() >= 0.88);  // 91.7 % measured
+  // Issue 5's targets, 95 % and F1 0.9 (measured 98.8 % and 0.953 for this seed; over seven seeds 95.8 %
+  // and pooled F1 0.920, seed 12 alone at 94.2 % and 0.864: docs/actions.md).
+  CHECK(r.segmented.rate() >= 0.95);  // 98.8 % measured (95.8 % over seven seeds), issue 5's target
   CHECK(r.gestures_pass.rate() >= 0.9);
   CHECK(r.non_gestures_rejected.rate() >= 0.9);
   CHECK(r.gestures_pass.rate() > r.gestures_pass_raw.rate());  // the bias lets real gestures through
   CHECK(r.ece < r.ece_exact);                                   // the temperature calibrates
-  CHECK(r.spotting.f1() >= 0.85);  // 0.89 measured for seed 2026, 0.83-0.90 over seven seeds
+  CHECK(r.spotting.f1() >= 0.9);  // 0.953 measured for seed 2026, 0.86-0.95 over seven seeds, issue 5's target
   // The network's per-frame posterior agrees with the truth more often than the window's.
   CHECK(r.network_frames.rate() > r.window_frames.rate());
   CHECK(std::fabs(r.spotting.mean_start_offset()) < 10);
@@ -80,9 +79,14 @@ TEST_CASE("held-out simulated users: segmented accuracy, threshold rates, calibr
   CHECK(back.options.threshold_bias == doctest::Approx(r.config.options.threshold_bias));
   CHECK(back.options.spotter.threshold_bias == doctest::Approx(r.config.options.spotter.threshold_bias));
   for (std::size_t g = 0; g < back.models.size(); ++g) {
+    REQUIRE(back.models[g].mixtures == r.config.models[g].mixtures);
+    const std::size_t last = back.models[g].mixtures - 1;  // the last component of state 2
+    CHECK(back.models[g].w(2, last) == doctest::Approx(r.config.models[g].w(2, last)).epsilon(1e-8));
     for (std::size_t d = 0; d < back.models[g].dims; ++d) {
       CHECK(back.models[g].mu(2, d) == doctest::Approx(r.config.models[g].mu(2, d)).epsilon(1e-8));
       CHECK(back.models[g].var(2, d) == doctest::Approx(r.config.models[g].var(2, d)).epsilon(1e-8));
+      CHECK(back.models[g].mu(2, d, last) == doctest::Approx(r.config.models[g].mu(2, d, last)).epsilon(1e-8));
+      CHECK(back.models[g].var(2, d, last) == doctest::Approx(r.config.models[g].var(2, d, last)).epsilon(1e-8));
     }
   }
   auto stage = std::make_unique<runtime::GestureStage>();
@@ -131,6 +135,17 @@ TEST_CASE("config/gestures.yaml: bad input is refused with the file, the line an
   CHECK(load_error("gestures:\n  features: 14\n").find(":2: `gestures.features` = 14 is outside [16, 16]") == 0);
   const std::string missing = load_error(model_text("[0.9, 1]", ones).substr(0, 10));
   CHECK(missing != "loaded");
+  // Mixtures: the weights are required, one list per state summing to one, and the rows are per component.
+  std::string mix = model_text("[0.9, 1]", ones);
+  mix.replace(mix.find("      stay:"), 0, "      mixtures: 2\n");
+  CHECK(load_error(mix) == ":6: `models.rest.weight` is required with mixtures > 1");
+  mix.replace(mix.find("      mean:"), 0, "      weight:\n        - [0.5, 0.5]\n        - [0.5, 0.6]\n");
+  CHECK(load_error(mix) == ":12: `models.rest.weight[1]` must sum to 1");
+  mix.replace(mix.find("[0.5, 0.6]"), 10, "[0.4, 0.6]");
+  CHECK(load_error(mix) == ":14: `models.rest.mean` must list 4 rows (states x mixtures)");
+  std::string one = model_text("[0.9, 1]", ones);
+  one.replace(one.find("      mean:"), 0, "      weight:\n        - [1]\n        - [1]\n");
+  CHECK(load_error(one) == ":10: `models.rest.weight` needs mixtures > 1");
 }
 
 TEST_CASE("config/gestures.yaml of the repository loads into the runtime's gesture stage") {

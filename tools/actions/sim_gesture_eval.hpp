@@ -33,6 +33,9 @@ struct SimEvalOptions {
   actions::TrainingOptions training = [] {
     actions::TrainingOptions o;
     o.states = 8;  // 12 spotted better on seeds 2026, 1-3 but worse on 10-12 (docs/actions.md)
+    // Four Gaussians per state hold the users' styles and reach geometries (near and far objects, bent and
+    // straight arms): segmented 92.7 -> 95.8 %, spotting F1 0.873 -> 0.920 over seven seeds (docs/actions.md).
+    o.mixtures = 4;
     o.variance_floor = 0.1;  // of each feature's variance (training runs on standardised features)
     return o;
   }();
