@@ -23,11 +23,35 @@ constexpr std::size_t kTruthRing = 512;
 // An object's lowest point is within this of the table plane, m: the plane distance (1 cm) and a voxel
 // (1 cm) of margin, plus the sensor's noise at 1.5 m.
 constexpr float kMaxStandingGap = 0.04f;
+// The trunk below the torso joint (the person's belly at the table's edge): a capsule of this radius
+// (a torso's half depth, 14 cm in the simulator's body, plus 3 cm) along the table's normal down from the
+// joint, at most kTrunkDrop long (the joint is about 25 cm above the hips), m.
+constexpr float kTrunkRadius = 0.17f;
+constexpr float kTrunkDrop = 0.30f;
 constexpr std::size_t kHandRing = Runtime::kHandRing;  // frames of truth kept: longer than any gesture's report delay
 
 float distance(const float* a, const float* b) {
   const float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
   return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+// Whether the segment from `a` to `b` passes through the box [lo - margin, hi + margin] (slabs: the part
+// of the segment's parameter range inside each axis' slab, intersected).
+bool segment_hits_box(const float* a, const float* b, const float* lo, const float* hi, float margin) {
+  float t0 = 0, t1 = 1;
+  for (int k = 0; k < 3; ++k) {
+    const float l = lo[k] - margin, h = hi[k] + margin, d = b[k] - a[k];
+    if (std::fabs(d) < 1e-9f) {
+      if (a[k] < l || a[k] > h) return false;
+      continue;
+    }
+    float u0 = (l - a[k]) / d, u1 = (h - a[k]) / d;
+    if (u0 > u1) std::swap(u0, u1);
+    t0 = std::max(t0, u0);
+    t1 = std::min(t1, u1);
+    if (t0 > t1) return false;
+  }
+  return true;
 }
 
 // The distance from `p` to the segment from `a` along the unit vector `u` for `length` metres.
@@ -228,19 +252,39 @@ void Runtime::stage_objects() {
   }
   object_recognizer_->gather(points_.data(), frame_.has_rgb ? frame_.rgb : nullptr, hal::kPixels, seg);
   // The clusters that are the person (an arm reaching over the table joins the body, a hand resting on the
-  // table is a cluster of its own) hold a joint: they are not objects. Decided now, with this frame's joints.
+  // table is a cluster of its own, a piece of forearm over the table one too) hold a joint or a bone of the
+  // arms (torso-elbow, elbow-hand) within 5 cm: they are not objects. Decided now, with this frame's joints.
   for (std::size_t c = 0; c < seg.cluster_count(); ++c) {
     const objects::Cluster& cl = seg.cluster_at(c);
     bool body = false;
     if (skeleton_ok_ && skeleton_.tracked) {
-      for (hal::Joint j : {hal::Joint::kTorso, hal::Joint::kRightElbow, hal::Joint::kLeftElbow,
-                           hal::Joint::kRightHand, hal::Joint::kLeftHand}) {
-        const auto& q = skeleton_[j];
-        if (q.confidence <= 0) continue;
-        const float p[3] = {q.x, q.y, q.z};
-        bool inside = true;
-        for (int a = 0; a < 3; ++a) inside = inside && p[a] > cl.min[a] - 0.05f && p[a] < cl.max[a] + 0.05f;
-        body = body || inside;
+      using J = hal::Joint;
+      constexpr J kBones[4][2] = {{J::kTorso, J::kRightElbow}, {J::kRightElbow, J::kRightHand},
+                                  {J::kTorso, J::kLeftElbow}, {J::kLeftElbow, J::kLeftHand}};
+      for (const auto& bone : kBones) {
+        const auto &qa = skeleton_[bone[0]], &qb = skeleton_[bone[1]];
+        if (qa.confidence <= 0 && qb.confidence <= 0) continue;
+        // A joint that is not tracked leaves the other end alone: a point, as before bones were checked.
+        const float a[3] = {qa.x, qa.y, qa.z}, b[3] = {qb.x, qb.y, qb.z};
+        const float* from = qa.confidence > 0 ? a : b;
+        const float* to = qb.confidence > 0 ? b : a;
+        body = body || segment_hits_box(from, to, cl.min, cl.max, 0.05f);
+      }
+      // The trunk below the torso joint: the joint is the trunk's centre, the hips are at about the table's
+      // height, so a person leaning over the table's edge puts the belly into the table's clusters. A
+      // cluster with a point within kTrunkRadius of the line from the torso joint down to the plane
+      // (along its normal, at most kTrunkDrop) is the person.
+      const auto& t = skeleton_[J::kTorso];
+      if (!body && t.confidence > 0 && seg.plane().found) {
+        const float top[3] = {t.x, t.y, t.z};
+        const float h = seg.plane().distance(top);
+        const float side = h >= 0 ? 1.0f : -1.0f;  // the normal, turned towards the torso
+        const float u[3] = {-side * seg.plane().a, -side * seg.plane().b, -side * seg.plane().c};
+        const float length = std::min(std::fabs(h), kTrunkDrop);
+        const float* pts = object_recognizer_->cluster_points(c);
+        for (std::size_t i = 0; i < object_recognizer_->cluster_size(c) && !body; ++i) {
+          body = segment_distance(&pts[3 * i], top, u, length) < kTrunkRadius;
+        }
       }
     }
     is_body_[c] = body;
