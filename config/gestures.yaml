@@ -1,6 +1,6 @@
 # Gesture HMMs of the paper's eight gestures (issue 5, docs/actions.md), written by taskrec-train-gestures:
 #   taskrec-train-gestures --sim --spotting --out config/gestures.yaml
-# Trained on 5 simulated users (1593 repetitions), 3 held out: segmented accuracy 237/240, spotting F1 0.953.
+# Trained on 5 simulated users (1593 repetitions), 3 held out: segmented accuracy 237/240, spotting F1 0.968.
 # Read at init by firmware_like/io/gesture_config.hpp (the format is documented there):
 # left-to-right models, start in state 0; stay = self-transitions; mean, variance per state
 # (per state and Gaussian component, with `weight` per state, where mixtures > 1)
@@ -18,6 +18,7 @@ gestures:
     threshold_bias: -48   # nats per frame added to the filler model
     suppress_overlap: 0.5  # executions overlapping by more of the shorter are one
     hold_frames: 8         # frames an execution waits for an overlapping one
+    entry_penalty: 40     # nats charged for entering a gesture (insertion penalty)
   models:
     - name: rest
       states: 4

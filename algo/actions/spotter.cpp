@@ -12,7 +12,8 @@ Status GestureSpotter::configure(const GaussianHmm* models, std::size_t count, c
   if (options.min_frames < 1 || options.min_frames > 1000 || options.release_frames > 30 || options.idle_gesture < -1 ||
       options.idle_gesture >= static_cast<int>(count) || !std::isfinite(options.threshold_bias) ||
       std::fabs(options.threshold_bias) > 50 || !std::isfinite(options.temperature) || options.temperature < 0 ||
-      !(options.suppress_overlap >= 0 && options.suppress_overlap <= 1) || options.hold_frames > 120) {
+      !(options.suppress_overlap >= 0 && options.suppress_overlap <= 1) || options.hold_frames > 120 ||
+      !(options.entry_penalty >= 0 && options.entry_penalty <= 1000)) {
     return Status::kInvalidArgument;
   }
   const Status valid = validate_model_set(models, count);
@@ -134,6 +135,7 @@ bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, G
   started_ = true;
   const double entry = -std::log(static_cast<double>(count_ + 1));  // into a gesture or into the filler
   const double filler_entry = entry - std::log(static_cast<double>(total_));
+  const double gesture_entry = entry - options_.entry_penalty;  // the filler pays it too, the idle gesture not
   const double between = total_ > 1 ? -std::log(static_cast<double>(total_ - 1)) : -INFINITY;
   // The filler: the best and second-best score of leaving a state, so that "from any other state" is O(1).
   double best = -INFINITY, second = -INFINITY;
@@ -152,7 +154,7 @@ bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, G
   double leave_sum = 0;
   for (std::size_t k = 0; k < total_; ++k) {
     const double other = (k == best_k ? second : best) + between;
-    const double from = std::max({filler_[k] + filler_stay_[k], other, hub + filler_entry});
+    const double from = std::max({filler_[k] + filler_stay_[k], other, hub + filler_entry - options_.entry_penalty});
     filler_[k] = from + lb[k] + options_.threshold_bias;
     filler_max = std::max(filler_max, filler_[k]);
     leave_sum += filler_exit_[k] > -INFINITY ? std::exp(filler_exit_[k]) : 0.0;
@@ -162,6 +164,7 @@ bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, G
   double new_hub = filler_max + filler_exit;
   for (std::size_t g = 0; g < count_; ++g) {
     const std::size_t off = offset_[g], N = states_[g];
+    const double into = static_cast<int>(g) == options_.idle_gesture ? entry : gesture_entry;  // rest: free
     for (std::size_t j = N; j-- > 0;) {
       const std::size_t k = off + j;
       double from = gesture_[k] + log_stay_[k];
@@ -172,8 +175,8 @@ bool GestureSpotter::push(std::uint64_t frame, const MotionFeatures& features, G
           from = step;
           start = start_[k - 1];
         }
-      } else if (hub + entry > from) {
-        from = hub + entry;
+      } else if (hub + into > from) {
+        from = hub + into;
         start = frame;
       }
       gesture_[k] = from + lb[k];

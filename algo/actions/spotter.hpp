@@ -42,6 +42,11 @@ struct SpotterOptions {
   // overlaps it and `hold_frames` more frames have passed, so events come later by up to that much.
   double suppress_overlap = 0.5;
   std::size_t hold_frames = 8;    // [0, 120]
+  // Nats charged when a path enters a gesture or the filler from the hub: an insertion penalty (as a speech
+  // recogniser's word insertion penalty), so that the network does not explain the end of one execution by
+  // the start of another gesture (the slow return of a short take read as the start of a pour). Entering the
+  // idle gesture is free: between two gestures the path rests. [0, 1000], 0 none.
+  double entry_penalty = 0;
 };
 
 struct GestureEvent {

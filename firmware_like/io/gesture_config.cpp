@@ -121,12 +121,13 @@ bool gesture_config_from_yaml(const YamlNode& root, const std::string& file, Ges
   if (!f.text(g, "idle", out.idle)) return false;
   if (const YamlNode* sp = g->find("spotter")) {
     if (!f.mapping(*sp, "gestures.spotter", {"min_frames", "release_frames", "threshold_bias", "suppress_overlap",
-                                                    "hold_frames"})) return false;
+                                                    "hold_frames", "entry_penalty"})) return false;
     if (!f.count(sp, "release_frames", 0, 30, o.spotter.release_frames)) return false;
     if (!f.count(sp, "min_frames", 1, 1000, o.spotter.min_frames)) return false;
     if (!f.number(sp, "threshold_bias", -50, 50, o.spotter.threshold_bias)) return false;
     if (sp->find("suppress_overlap") && !f.number(sp, "suppress_overlap", 0, 1, o.spotter.suppress_overlap)) return false;
     if (sp->find("hold_frames") && !f.count(sp, "hold_frames", 0, 120, o.spotter.hold_frames)) return false;
+    if (sp->find("entry_penalty") && !f.number(sp, "entry_penalty", 0, 1000, o.spotter.entry_penalty)) return false;
   }
   const YamlNode* models = g->find("models");
   if (models == nullptr) return f.fail(g->line, "`gestures.models` is required");
@@ -203,6 +204,7 @@ std::string gesture_config_to_yaml(const GestureConfig& c, const std::string& co
   s += "    threshold_bias: " + num(o.spotter.threshold_bias) + "   # nats per frame added to the filler model\n";
   s += "    suppress_overlap: " + num(o.spotter.suppress_overlap) + "  # executions overlapping by more of the shorter are one\n";
   s += "    hold_frames: " + std::to_string(o.spotter.hold_frames) + "         # frames an execution waits for an overlapping one\n";
+  s += "    entry_penalty: " + num(o.spotter.entry_penalty) + "     # nats charged for entering a gesture (insertion penalty)\n";
   s += "  models:\n";
   for (std::size_t k = 0; k < c.models.size(); ++k) {
     const actions::GaussianHmm& h = c.models[k];

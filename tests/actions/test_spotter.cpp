@@ -175,6 +175,55 @@ TEST_CASE("a temperature softens the n-best of the events and a filler bias belo
   CHECK(run(-5, 0).size() >= run(5, 0).size());
 }
 
+TEST_CASE("the entry penalty keeps the slow end of one execution from being reported as a second gesture") {
+  // A: three states at 1, 2, 3 on feature 0; B: one state at 3.3; rest (idle): 0. The stream performs A and
+  // then lingers 12 frames at 3.3, which B explains by 0.9 nats a frame better than A's last state: without a
+  // penalty the network's path goes from A into B, and the two runs overlap (A's last state led until B's
+  // path, entered at the lingering's start, took over), so the more confident B is the one event and A's
+  // execution is lost; with 40 nats for entering B it reports A alone, ending at the lingering's end.
+  auto model = [](std::vector<double> means) {
+    GaussianHmm h = make_left_to_right(means.size(), kMotionFeatures, 8.0);
+    for (std::size_t s = 0; s < means.size(); ++s) {
+      for (std::size_t d = 0; d < kMotionFeatures; ++d) {
+        h.mu(s, d) = d == 0 ? means[s] : 0.0;
+        h.var(s, d) = 0.05;
+      }
+    }
+    return h;
+  };
+  std::vector<GaussianHmm> models = {model({1, 2, 3}), model({3.3}), model({0})};
+  auto run = [&](double penalty) {
+    auto spotter = std::make_unique<GestureSpotter>();
+    SpotterOptions o;
+    o.idle_gesture = 2;
+    o.entry_penalty = penalty;
+    REQUIRE(spotter->configure(models.data(), models.size(), o) == Status::kOk);
+    std::vector<double> x(20, 0.0);
+    for (double v : {1.0, 2.0, 3.0}) x.insert(x.end(), 8, v);
+    x.insert(x.end(), 12, 3.3);
+    x.insert(x.end(), 20, 0.0);
+    std::vector<GestureEvent> events;
+    GestureEvent e;
+    for (std::size_t t = 0; t < x.size(); ++t) {
+      MotionFeatures f;
+      f.status = FeatureStatus::kOk;
+      f.value[0] = x[t];
+      if (spotter->push(t, f, e)) events.push_back(e);
+    }
+    while (spotter->flush(e)) events.push_back(e);
+    return events;
+  };
+  const auto plain = run(0);
+  REQUIRE(plain.size() == 1);
+  CHECK(plain[0].gesture == 1);
+  CHECK(plain[0].start_frame == 44);
+  const auto penalised = run(40);
+  REQUIRE(penalised.size() == 1);
+  CHECK(penalised[0].gesture == 0);
+  CHECK(penalised[0].start_frame <= 22);
+  CHECK(penalised[0].end_frame >= 53);  // the lingering ends at frame 55
+}
+
 TEST_CASE("the spotter refuses bad options and inconsistent models") {
   std::vector<GaussianHmm> models = {gesture(0), gesture(1)};
   auto spotter = std::make_unique<GestureSpotter>();
@@ -185,6 +234,9 @@ TEST_CASE("the spotter refuses bad options and inconsistent models") {
   o.threshold_bias = NAN;
   CHECK(spotter->configure(models.data(), models.size(), o) == Status::kInvalidArgument);
   o.threshold_bias = 0;
+  o.entry_penalty = -1;
+  CHECK(spotter->configure(models.data(), models.size(), o) == Status::kInvalidArgument);
+  o.entry_penalty = 0;
   models[1].dims = 3;
   CHECK(spotter->configure(models.data(), models.size(), o) == Status::kInvalidArgument);
 }

@@ -401,9 +401,9 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
     cfg.options.threshold_bias = std::strtod(buf, nullptr);
   }
 
-  // 4. Spotting on continuous streams: the filler's bias chosen on the training users' streams (the
-  // largest F1 over a grid, by the spotter alone on the runtime's features), then the held-out users'
-  // streams through the runtime's own stage.
+  // 4. Spotting on continuous streams: the filler's bias, then the entry penalty, chosen on the training
+  // users' streams (the largest F1 over a grid, by the spotter alone on the runtime's features), then the
+  // held-out users' streams through the runtime's own stage.
   if (o.spotting) {
     auto stream_of = [&](std::size_t u) {
       SimUser again = users[u];
@@ -412,22 +412,17 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
     };
     std::vector<SimRecording> train_streams;
     for (std::size_t u = 0; u < o.train_users; ++u) train_streams.push_back(stream_of(u));
+    std::vector<std::vector<actions::MotionFeatures>> train_features;
+    for (const auto& rec : train_streams) train_features.push_back(stream_features(rec, cfg.options.smoothing));
     auto spotter = std::make_unique<actions::GestureSpotter>();
-    double best_f1 = -1;
-    for (int k = 0; k <= 26; ++k) {
-      // Nats per frame, up to 4; ties go to the lower bias: the simulated streams hold only gestures and rest
-      // (no motion for the filler to take), and on the scenario scripts (noise-free, the default person) a
-      // bias above about -20 lets the filler lead through whole gestures (docs/actions.md).
-      const double bias = -48.0 + 2.0 * k;
-      actions::SpotterOptions so = cfg.options.spotter;
-      so.threshold_bias = bias;
-      so.temperature = cfg.options.temperature;
+    // F1 of the spotter alone on the training users' streams with these options.
+    auto train_f1 = [&](const actions::SpotterOptions& so) {
       if (spotter->configure(models.data(), models.size(), so) != Status::kOk) {
         throw std::runtime_error("the spotter refused the trained models");
       }
       SpotCounts c;
-      for (const auto& rec : train_streams) {
-        const auto f = stream_features(rec, cfg.options.smoothing);
+      for (std::size_t u = 0; u < train_streams.size(); ++u) {
+        const auto& f = train_features[u];
         std::vector<actions::GestureEvent> events;
         spotter->reset();
         actions::GestureEvent e;
@@ -435,14 +430,37 @@ SimEvalResult evaluate_sim(const SimEvalOptions& o) {
           if (spotter->push(t, f[t], e)) events.push_back(e);
         }
         while (spotter->flush(e)) events.push_back(e);
-        score_spotting(rec, events, c);
+        score_spotting(train_streams[u], events, c);
       }
-      if (c.f1() > best_f1 + 1e-12) {
-        best_f1 = c.f1();
-        r.spot_bias = bias;
-        r.spot_train_f1 = c.f1();
+      return c.f1();
+    };
+    actions::SpotterOptions so = cfg.options.spotter;
+    so.temperature = cfg.options.temperature;
+    double best_f1 = -1;
+    for (int k = 0; k <= 26; ++k) {
+      // Nats per frame, up to 4; ties go to the lower bias: the simulated streams hold only gestures and rest
+      // (no motion for the filler to take), and on the scenario scripts (noise-free, the default person) a
+      // bias above about -20 lets the filler lead through whole gestures (docs/actions.md).
+      so.threshold_bias = -48.0 + 2.0 * k;
+      const double f1 = train_f1(so);
+      if (f1 > best_f1 + 1e-12) {
+        best_f1 = f1;
+        r.spot_bias = so.threshold_bias;
+        r.spot_train_f1 = f1;
       }
     }
+    // Then the entry (insertion) penalty at that bias, over a grid in nats; ties go to the lower penalty.
+    so.threshold_bias = r.spot_bias;
+    for (double penalty : {10.0, 20.0, 40.0, 80.0, 120.0, 160.0, 240.0}) {
+      so.entry_penalty = penalty;
+      const double f1 = train_f1(so);
+      if (f1 > best_f1 + 1e-12) {
+        best_f1 = f1;
+        r.spot_penalty = penalty;
+        r.spot_train_f1 = f1;
+      }
+    }
+    cfg.options.spotter.entry_penalty = r.spot_penalty;
     cfg.options.spotter.threshold_bias = r.spot_bias;
     auto stage = std::make_unique<runtime::GestureStage>();
     if (stage->init(cfg) != Status::kOk) throw std::runtime_error("the gesture stage refused the trained models");

@@ -98,7 +98,7 @@ struct SimEvalResult {
   // and of the network's equals the frame's true gesture; the mean p of the true gesture.
   RateCount window_frames, network_frames;
   double window_p_true = 0, network_p_true = 0;
-  double spot_bias = 0, spot_train_f1 = 0;
+  double spot_bias = 0, spot_penalty = 0, spot_train_f1 = 0;
   std::size_t stream_frames = 0;
   // What taskrec-train-gestures writes to config/gestures.yaml.
   io::GestureConfig config;

@@ -206,6 +206,8 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
       const auto& c = r.spotting;
       w.key("filler_bias");
       w.number(r.spot_bias);
+      w.key("entry_penalty");
+      w.number(r.spot_penalty);
       w.key("train_f1");
       w.number(r.spot_train_f1);
       write_spot_counts(w, c);
@@ -250,7 +252,8 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
             << " (exact posterior: NLL " << r.nll_exact << ", ECE " << r.ece_exact << ")\n";
   if (o.spotting) {
     const auto& c = r.spotting;
-    std::cout << "spotting: filler bias " << r.spot_bias << " nats/frame (F1 " << r.spot_train_f1
+    std::cout << "spotting: filler bias " << r.spot_bias << " nats/frame, entry penalty " << r.spot_penalty
+              << " nats (F1 " << r.spot_train_f1
               << " on the training users' streams); held out, " << c.matched << " of " << c.true_gestures
               << " gestures found, " << c.detections << " detections: precision " << c.precision() << ", recall "
               << c.recall() << ", F1 " << c.f1() << " (unmatched: " << c.duplicates << " repeated, " << c.wrong_label
