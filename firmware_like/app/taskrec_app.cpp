@@ -49,8 +49,9 @@ const char* usage() {
          "  --quiet         no summary\n"
          "Ctrl-C ends the run cleanly: the recording is closed and the summary printed.\n"
          "With no arguments: the default simulated scenario, in real time, with a summary.\n"
-         "Until the objects and actions issues land, the task DBN is fed the simulator's true (action, object)\n"
-         "at each subtask: ORACLE perception, labelled so in every event and in the summary.\n";
+         "The task DBN is fed the recognised gestures and objects (perception `real`). A configuration without\n"
+         "gesture models or without a skeleton feeds it the simulator's true (action, object) at each subtask\n"
+         "instead: ORACLE perception, labelled so in every event and in the summary.\n";
 }
 
 namespace {
@@ -184,7 +185,7 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
   const auto& ob = rt.observations();
   if (std::string(rt.perception()) == "real") {
     s << "  observations: " << ob.observations << " from " << ob.gestures << " spotted gestures, "
-      << ob.segmentations << " segmentations, " << ob.corrections << " object labels corrected by the DBN";
+      << ob.segmentations << " segmentations, " << ob.corrections << " observed objects corrected by the DBN";
     if (ob.true_subtasks > 0 || ob.scored > 0) {
       const std::size_t den = std::max(ob.true_subtasks, ob.scored);
       s << "; right " << ob.correct << " of " << den << " true subtasks (" << std::setprecision(3)

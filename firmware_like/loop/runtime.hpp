@@ -85,7 +85,7 @@ struct ObservationSummary {
   std::size_t true_subtasks = 0;  // subtask gestures the person really performed (ground truth)
   std::size_t gestures = 0;       // spotted gesture events (every gesture, control ones included)
   std::size_t segmentations = 0;  // runs of segmentation and recognition (first cycle, point gestures)
-  std::size_t corrections = 0;    // object labels the DBN's correction changed
+  std::size_t corrections = 0;    // observations whose object the DBN's correction changed
 };
 
 struct DbnSummary {
@@ -261,6 +261,11 @@ class Runtime {
   bool recognizing_ = false;
   std::size_t next_cluster_ = 0;
   ObjectRow tracked_p_{};
+  // What the hand holds since its take, as the DBN corrected it (the paper's feedback): the object of a pour,
+  // a cut or the release when the tracker follows nothing (an object the sensor hardly sees, like the
+  // paper's knife, or one it lost). Cleared by the release and by the next take.
+  ObjectRow held_p_{};
+  bool holding_ = false;
   long tracked_scene_ = -1;                // the scene object being carried, -1 none (or unknown)
   long released_scene_ = -1;               // just put down: not taken again before the hand leaves it
   std::uint32_t lost_frames_ = 0;

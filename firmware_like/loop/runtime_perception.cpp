@@ -608,12 +608,15 @@ void Runtime::stage_task() {
   const long take = take_action_;
   const long action = gesture_action_[static_cast<std::size_t>(e.gesture)];
   const ObjectRow* row = nullptr;
-  // A take is of a free hand: whatever was still followed was put down (its release missed).
-  if (action == take) stop_tracking();
+  // A take is of a free hand: whatever was still followed or held was put down (its release missed).
+  if (action == take) {
+    stop_tracking();
+    holding_ = false;
+  }
   // Pouring and cutting are done with the object in the hand: without one followed, the object is unknown
   // (the DBN's prediction corrects it), never the table object the tool works on.
   const long release = release_action_;
-  if (action == take || (action == release && !tracked_.active)) {
+  if (action == take || (action == release && !tracked_.active && !holding_)) {
     std::uint64_t grasp_frame = 0;
     const long n = reached_object(e.start_frame, e.end_frame, grasp_frame);
     if (n >= 0 && action == take) {
@@ -626,7 +629,11 @@ void Runtime::stage_task() {
     }
     if (n >= 0) row = &scene_.p[static_cast<std::size_t>(n)];
   }
-  if (tracked_.active) row = &tracked_p_;
+  if (tracked_.active) {
+    row = &tracked_p_;
+  } else if (holding_ && action != take) {
+    row = &held_p_;  // held, not followed: the label the DBN gave it
+  }
   if (row) {
     double total = 0;
     for (std::size_t o = 0; o < ev.objects; ++o) total += (*row)[o];
@@ -698,14 +705,22 @@ void Runtime::stage_task() {
     obs_.corrected_correct += r.corrected_action.label == true_action && r.corrected_object.label == true_object &&
                               true_action >= 0 && true_object >= 0;
   }
+  if (r.accepted && r.corrected_object.label >= 0 && r.corrected_object.label != top_object) ++obs_.corrections;
   if (r.accepted && tracked_.active && r.corrected_object.label >= 0) {
     // The corrected object replaces the tracked object's label (the paper's feedback).
-    if (r.corrected_object.label != tracked_.label) ++obs_.corrections;
     const auto& corrected = recognizer_->corrected_objects();
     for (std::size_t o = 0; o < m.objects() && o < corrected.size(); ++o) tracked_p_[o] = corrected[o];
     tracked_.label = r.corrected_object.label;
     tracked_.p = static_cast<float>(r.corrected_object.p);
   }
+  if (r.accepted && r.corrected_object.label >= 0 && (top_action == take || holding_)) {
+    // The hand holds what the DBN made of it, whether or not the tracker follows it.
+    const auto& corrected = recognizer_->corrected_objects();
+    held_p_.fill(0.0);
+    for (std::size_t o = 0; o < m.objects() && o < corrected.size(); ++o) held_p_[o] = corrected[o];
+    holding_ = true;
+  }
+  if (top_action == release) holding_ = false;
   if (top_action == release && release >= 0 && tracked_.active) {
     // Put down where it was at the arm's farthest stretch of the release, not where the tracker, pulled by
     // the hand going back to rest, has it now.

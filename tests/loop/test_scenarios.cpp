@@ -80,8 +80,8 @@ std::string first_recognized(const Run& r, std::size_t& slice) {
 
 double observation_accuracy(const Run& r) { return r.stats.at("observations").at("accuracy").number; }
 
-// `min_accuracy` is a floor under the figure measured now, not the issue's 95 %, which the gesture spotting
-// does not reach yet (docs/loop.md: the missed gestures are the missing observations). `same_slice`: the
+// `min_accuracy` is the issue's 95 % where the loop reaches it (coffee), else a floor under the figure
+// measured now (the tea scenarios: 8 of 9, the sugar box's release is not spotted; docs/loop.md). `same_slice`: the
 // first recognition at the reference's slice, which holds when no observation before it was missed.
 void check_against_reference(const std::string& name, double min_accuracy, bool same_slice) {
   hal::sim::Scenario sc;
@@ -106,11 +106,11 @@ void check_against_reference(const std::string& name, double min_accuracy, bool 
 }  // namespace
 
 TEST_CASE("scenario prepare_tea_2 end to end: Prepare Tea II recognised by slice 3, as the DBN on the true labels") {
-  check_against_reference("prepare_tea_2", 0.75, true);
+  check_against_reference("prepare_tea_2", 0.85, true);
 }
 
 TEST_CASE("scenario prepare_tea_1 end to end: tea and coffee tied until the tea box is taken") {
-  check_against_reference("prepare_tea_1", 0.75, false);
+  check_against_reference("prepare_tea_1", 0.85, false);
   const Run r = run("prepare_tea_1");
   bool tea_box_seen = false;
   std::size_t tied = 0;
@@ -131,7 +131,7 @@ TEST_CASE("scenario prepare_tea_1 end to end: tea and coffee tied until the tea 
 }
 
 TEST_CASE("scenario prepare_coffee_milk end to end: Prepare Coffee with milk, as the DBN on the true labels") {
-  check_against_reference("prepare_coffee_milk", 0.85, true);
+  check_against_reference("prepare_coffee_milk", 0.95, true);
 }
 
 TEST_CASE("scenario prepare_food end to end: the knife the sensor cannot see is restored by the DBN's correction") {
@@ -141,16 +141,25 @@ TEST_CASE("scenario prepare_food end to end: the knife the sensor cannot see is 
   for (const auto& line : testing::lines(r.loop.events)) {
     if (line.find("\"type\":\"objects\"") != std::string::npos) CHECK(line.find("\"knife\"") == std::string::npos);
   }
-  // ... yet the slices of the knife's subtasks come out corrected to it.
+  // ... yet the slices of the knife's subtasks come out corrected to it: the take's object is unknown and
+  // the DBN's correction makes it the knife, which the hand then holds (the feedback), so the cut and the
+  // release are observed with the knife. The knife is never observed before a correction named it.
   std::size_t knife_slices = 0, observed_knife = 0;
+  bool corrected_to_knife = false;
   for (const auto& s : r.steps) {
     const std::string corrected = s.at("corrected").at("object").at("label").string;
+    const bool observed = s.at("observed").at("object").string == "knife";
+    CHECK_MESSAGE((!observed || corrected_to_knife), "t=" << s.at("t").number << ": knife observed before any correction");
+    corrected_to_knife = corrected_to_knife || corrected == "knife";
     knife_slices += corrected == "knife";
-    observed_knife += s.at("observed").at("object").string == "knife";
+    observed_knife += observed;
   }
-  CHECK(observed_knife == 0);
-  CHECK(knife_slices >= 2);  // take knife, cut knife (release knife follows them)
+  CHECK(corrected_to_knife);
+  CHECK(knife_slices >= 3);    // take knife, cut knife, release knife
+  CHECK(observed_knife >= 1);  // the held knife's cut (and release)
   MESSAGE("prepare_food: observations right " << observation_accuracy(r) << ", after correction "
                                               << r.stats.at("observations").at("corrected_accuracy").number);
-  CHECK(r.stats.at("observations").at("corrected_accuracy").number >= 0.85);  // the issue's 95 %: not yet
+  // The issue's 95 % after the DBN's correction (9 of 9 measured; 7 of 9 before it: the take of the unseen
+  // knife is unknown, the board's release is spotted as cut).
+  CHECK(r.stats.at("observations").at("corrected_accuracy").number >= 0.95);
 }
