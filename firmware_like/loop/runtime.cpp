@@ -407,6 +407,8 @@ void Runtime::stage_oracle() {
   begin_frame_event("observation");
   w_->key("perception");
   w_->string("oracle");
+  w_->key("source");
+  w_->string("truth");
   w_->key("action");
   w_->string(hal::kGestureNames[static_cast<std::size_t>(truth_.subtask_action)]);
   w_->key("object");
@@ -623,6 +625,7 @@ void Runtime::finish(double wall_s) {
     count("gestures", obs_.gestures);
     count("segmentations", obs_.segmentations);
     count("corrections", obs_.corrections);
+    count("inferred", obs_.inferred);
     w_->end_object();
   }
   w_->key("events");

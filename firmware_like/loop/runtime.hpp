@@ -86,6 +86,7 @@ struct ObservationSummary {
   std::size_t gestures = 0;       // spotted gesture events (every gesture, control ones included)
   std::size_t segmentations = 0;  // runs of segmentation and recognition (first cycle, point gestures)
   std::size_t corrections = 0;    // observations whose object the DBN's correction changed
+  std::size_t inferred = 0;       // of the observations, releases inferred from a take with the hand full
 };
 
 struct DbnSummary {
@@ -168,6 +169,9 @@ class Runtime {
   void stage_recognize();
   void stage_track();
   void stage_task();
+  // One observation: its event (scored against the truth of frames [start, end] when there is one), the DBN's
+  // step, the corrected labels fed back, a release's bookkeeping. `inferred`: not from a spotted gesture.
+  void observe(const dbn::Evidence& evidence, std::uint64_t start, std::uint64_t end, bool inferred);
   void stage_record();
   bool init_perception(const io::ModelConfig* model, std::string& error);
   void on_gesture(const actions::GestureEvent& e);
@@ -266,6 +270,7 @@ class Runtime {
   // paper's knife, or one it lost). Cleared by the release and by the next take.
   ObjectRow held_p_{};
   bool holding_ = false;
+  std::uint64_t last_observed_end_ = 0;  // the last frame of the last observation's gesture
   long tracked_scene_ = -1;                // the scene object being carried, -1 none (or unknown)
   long released_scene_ = -1;               // just put down: not taken again before the hand leaves it
   std::uint32_t lost_frames_ = 0;

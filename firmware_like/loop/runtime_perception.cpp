@@ -608,14 +608,31 @@ void Runtime::stage_task() {
   const long take = take_action_;
   const long action = gesture_action_[static_cast<std::size_t>(e.gesture)];
   const ObjectRow* row = nullptr;
-  // A take is of a free hand: whatever was still followed or held was put down (its release missed).
+  // A take is of a free hand: whatever was still followed or held was put down, its release missed by the
+  // spotter (a release with nearly no motion). The release is inferred and observed first, with the object
+  // the hand held, over the frames since the last observation.
+  const long release = release_action_;
+  if (action == take && release >= 0 && (tracked_.active || holding_)) {
+    dbn::Evidence put_down;
+    put_down.reset(m.objects(), m.actions());
+    put_down.set_action(release);
+    const ObjectRow& held = tracked_.active ? tracked_p_ : held_p_;
+    double total = 0;
+    for (std::size_t o = 0; o < put_down.objects; ++o) total += held[o];
+    if (total > 0) {
+      for (std::size_t o = 0; o < put_down.objects; ++o) put_down.object[o] = held[o] / total;
+    } else {
+      put_down.set_object(dbn::Evidence::kUnknown);
+    }
+    const std::uint64_t from = std::min(last_observed_end_ + 1, e.start_frame);
+    observe(put_down, from, std::max(from, e.start_frame > 0 ? e.start_frame - 1 : 0), true);
+  }
   if (action == take) {
     stop_tracking();
     holding_ = false;
   }
   // Pouring and cutting are done with the object in the hand: without one followed, the object is unknown
   // (the DBN's prediction corrects it), never the table object the tool works on.
-  const long release = release_action_;
   if (action == take || (action == release && !tracked_.active && !holding_)) {
     std::uint64_t grasp_frame = 0;
     const long n = reached_object(e.start_frame, e.end_frame, grasp_frame);
@@ -645,25 +662,34 @@ void Runtime::stage_task() {
   } else {
     ev.set_object(dbn::Evidence::kUnknown);
   }
+  observe(ev, e.start_frame, e.end_frame, false);
+}
+
+void Runtime::observe(const dbn::Evidence& ev, std::uint64_t start, std::uint64_t end, bool inferred) {
+  const dbn::TaskModel& m = *model_;
+  const long release = release_action_;
   ++obs_.observations;
+  obs_.inferred += inferred;
+  last_observed_end_ = std::max(last_observed_end_, end);
   const long top_action = ev.top_action(), top_object = ev.top_object();
   begin_frame_event("observation");
   w_->key("perception");
   w_->string("real");
+  w_->key("source");
+  w_->string(inferred ? "inferred" : "gesture");
   w_->key("action");
   w_->string(top_action >= 0 ? std::string_view(m.action_names[static_cast<std::size_t>(top_action)]) : "unknown");
   w_->key("object");
   w_->string(top_object >= 0 ? std::string_view(m.object_names[static_cast<std::size_t>(top_object)]) : "unknown");
   w_->key("start_frame");
-  w_->integer(static_cast<long long>(e.start_frame));
+  w_->integer(static_cast<long long>(start));
   w_->key("end_frame");
-  w_->integer(static_cast<long long>(e.end_frame));
+  w_->integer(static_cast<long long>(end));
   // The truth, when the HAL has one: the true gesture of the frames the detection spans (start to end)
   // that has the observed action, else the one at its middle frame. As issue 5 counts a detection: it overlaps the true gesture and has its label.
-  TruthRow t = truth_ring_[((e.start_frame + e.end_frame) / 2) % kTruthRing];
-  const std::uint64_t first = e.end_frame >= e.start_frame + kTruthRing ? e.end_frame - kTruthRing + 1
-                                                                                 : e.start_frame;
-  for (std::uint64_t f = first; f <= e.end_frame; ++f) {
+  TruthRow t = truth_ring_[((start + end) / 2) % kTruthRing];
+  const std::uint64_t first = end >= start + kTruthRing ? end - kTruthRing + 1 : start;
+  for (std::uint64_t f = first; f <= end; ++f) {
     const TruthRow& r = truth_ring_[f % kTruthRing];
     if (r.frame == f && r.gesture >= 0 &&
         action_map_[static_cast<std::size_t>(r.gesture)] == top_action) {
@@ -713,19 +739,22 @@ void Runtime::stage_task() {
     tracked_.label = r.corrected_object.label;
     tracked_.p = static_cast<float>(r.corrected_object.p);
   }
-  if (r.accepted && r.corrected_object.label >= 0 && (top_action == take || holding_)) {
+  if (r.accepted && r.corrected_object.label >= 0 && (top_action == take_action_ || holding_)) {
     // The hand holds what the DBN made of it, whether or not the tracker follows it.
     const auto& corrected = recognizer_->corrected_objects();
     held_p_.fill(0.0);
     for (std::size_t o = 0; o < m.objects() && o < corrected.size(); ++o) held_p_[o] = corrected[o];
     holding_ = true;
   }
-  if (top_action == release) holding_ = false;
-  if (top_action == release && release >= 0 && tracked_.active) {
+  // The corrected action is fed back too: a release the spotter took for a cut (the board's) still frees the
+  // hand.
+  const long done = r.accepted && r.corrected_action.label >= 0 ? r.corrected_action.label : top_action;
+  if (done == release) holding_ = false;
+  if (done == release && release >= 0 && tracked_.active) {
     // Put down where it was at the arm's farthest stretch of the release, not where the tracker, pulled by
     // the hand going back to rest, has it now.
     std::uint64_t at = 0;
-    if (farthest_stretch(e.start_frame, e.end_frame, at) && hand_ring_[at % kHandRing].object_ok) {
+    if (farthest_stretch(start, end, at) && hand_ring_[at % kHandRing].object_ok) {
       std::copy(hand_ring_[at % kHandRing].object, hand_ring_[at % kHandRing].object + 3, tracked_.position);
     }
     stop_tracking();

@@ -80,8 +80,8 @@ std::string first_recognized(const Run& r, std::size_t& slice) {
 
 double observation_accuracy(const Run& r) { return r.stats.at("observations").at("accuracy").number; }
 
-// `min_accuracy` is the issue's 95 % where the loop reaches it (coffee), else a floor under the figure
-// measured now (the tea scenarios: 8 of 9, the sugar box's release is not spotted; docs/loop.md). `same_slice`: the
+// `min_accuracy` is the issue's 95 % where the loop reaches it (Tea I, coffee), else a floor under the
+// figure measured now (Tea II: 8 of 9, its last subtask, the sugar box's release, is not spotted; docs/loop.md). `same_slice`: the
 // first recognition at the reference's slice, which holds when no observation before it was missed.
 void check_against_reference(const std::string& name, double min_accuracy, bool same_slice) {
   hal::sim::Scenario sc;
@@ -110,7 +110,22 @@ TEST_CASE("scenario prepare_tea_2 end to end: Prepare Tea II recognised by slice
 }
 
 TEST_CASE("scenario prepare_tea_1 end to end: tea and coffee tied until the tea box is taken") {
-  check_against_reference("prepare_tea_1", 0.85, false);
+  check_against_reference("prepare_tea_1", 0.95, true);  // the sugar box's release inferred at the tea box's take
+  {
+    const Run inferred = run("prepare_tea_1");
+    std::size_t n = 0;
+    for (const auto& line : testing::lines(inferred.loop.events)) {
+      if (line.find("\"type\":\"observation\"") == std::string::npos) continue;
+      const tools::JsonValue o = tools::parse_json(line);
+      if (o.at("source").string != "inferred") continue;
+      ++n;
+      CHECK(o.at("action").string == "release");
+      CHECK(o.at("object").string == "sugar_box");
+      CHECK(o.at("correct").boolean);
+    }
+    CHECK(n == 1);
+    CHECK(inferred.stats.at("observations").at("inferred").number == 1);
+  }
   const Run r = run("prepare_tea_1");
   bool tea_box_seen = false;
   std::size_t tied = 0;
