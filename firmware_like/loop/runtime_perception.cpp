@@ -35,6 +35,20 @@ float distance(const float* a, const float* b) {
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
+// The object evidence from a row of class probabilities, normalised; none or an all-zero row is `unknown`.
+template <class Row>
+void set_object_evidence(dbn::Evidence& ev, const Row* row) {
+  double total = 0;
+  if (row) {
+    for (std::size_t o = 0; o < ev.objects; ++o) total += (*row)[o];
+  }
+  if (!(total > 0)) {
+    ev.set_object(dbn::Evidence::kUnknown);
+    return;
+  }
+  for (std::size_t o = 0; o < ev.objects; ++o) ev.object[o] = (*row)[o] / total;
+}
+
 // Whether the segment from `a` to `b` passes through the box [lo - margin, hi + margin] (slabs: the part
 // of the segment's parameter range inside each axis' slab, intersected).
 bool segment_hits_box(const float* a, const float* b, const float* lo, const float* hi, float margin) {
@@ -616,14 +630,7 @@ void Runtime::stage_task() {
     dbn::Evidence put_down;
     put_down.reset(m.objects(), m.actions());
     put_down.set_action(release);
-    const ObjectRow& held = tracked_.active ? tracked_p_ : held_p_;
-    double total = 0;
-    for (std::size_t o = 0; o < put_down.objects; ++o) total += held[o];
-    if (total > 0) {
-      for (std::size_t o = 0; o < put_down.objects; ++o) put_down.object[o] = held[o] / total;
-    } else {
-      put_down.set_object(dbn::Evidence::kUnknown);
-    }
+    set_object_evidence(put_down, tracked_.active ? &tracked_p_ : &held_p_);
     const std::uint64_t from = std::min(last_observed_end_ + 1, e.start_frame);
     observe(put_down, from, std::max(from, e.start_frame > 0 ? e.start_frame - 1 : 0), true);
   }
@@ -651,17 +658,7 @@ void Runtime::stage_task() {
   } else if (holding_ && action != take) {
     row = &held_p_;  // held, not followed: the label the DBN gave it
   }
-  if (row) {
-    double total = 0;
-    for (std::size_t o = 0; o < ev.objects; ++o) total += (*row)[o];
-    if (total > 0) {
-      for (std::size_t o = 0; o < ev.objects; ++o) ev.object[o] = (*row)[o] / total;
-    } else {
-      ev.set_object(dbn::Evidence::kUnknown);
-    }
-  } else {
-    ev.set_object(dbn::Evidence::kUnknown);
-  }
+  set_object_evidence(ev, row);
   observe(ev, e.start_frame, e.end_frame, false);
 }
 
