@@ -24,6 +24,12 @@ inline constexpr std::size_t kMaxSuccessorEntries = 8 * kMaxSubtasks * 4;
 // Entries of a dense table: |T|·|S|² for subtask transitions. 16 Mi doubles = 128 MiB; past that a
 // model must use sparse storage (|T| = 64, |S| = 2048 dense would need 2 GiB).
 inline constexpr std::size_t kMaxDenseEntries = std::size_t{16} << 20;
+// States |T|·|S| from which a sparse model's filter step runs in single precision (precision `auto`,
+// dbn::preferred_precision()). Measured (docs/benchmarks.md): at |T| = 16, |S| = 2048 (32,768 states, the
+// double prediction 256 KiB) single is already faster, at |T| = 64, |S| = 2048 it is what brings the step
+// under 500 us; at |T| = 3, |S| = 2048 (6,144 states) it gains nothing. Below the bound the step keeps
+// double precision, the precision the brute-force tests hold to 1e-12, so the paper's model is unchanged.
+inline constexpr std::size_t kSinglePrecisionStates = std::size_t{1} << 15;
 // Prediction horizon of n-step marginals and of the most probable remaining sequence: the longest
 // Breakfast sequence has 25 segments, the paper's 10 slices.
 inline constexpr std::size_t kMaxPredictionSteps = 64;

@@ -21,6 +21,9 @@ model:
   task_switching: per_subtask
   # storage: dense | sparse | auto (auto: sparse unless at least half of all transitions are listed).
   storage: auto
+  # precision: auto | double | single, of the filter step (auto: single for sparse models of at least
+  # 32,768 states |T|·|S|, capacity::kSinglePrecisionStates; so double here, as the paper's model is small).
+  precision: auto
   # Observation channels P(O | S) and P(A | S): the classifier reports the true label with probability
   # 1 - confusion and each other label with confusion / (labels - 1). Range [0, 1).
   object_confusion: 0.01

@@ -25,7 +25,8 @@ loop:
     - name: gestures         # the eight gesture HMMs and the spotter on the skeleton: `action` events; the
       divider: 1             # point gesture raises the recognition signal
       budget_us: 500
-    - name: objects          # on the first cycle and on each point gesture: segmentation of the table
+    - name: objects          # on the first cycle, each point gesture and a resting hand thought to hold
+                             # an object (docs/loop.md): segmentation of the table
       divider: 1             # camera's frame (points, voxels, plane, clusters) and the clusters' colours;
       budget_us: 10000       # the first cycle also fits the plane (8.6 ms here)
     - name: recognize        # then, over the next cycles, the descriptor and the SVM of

@@ -39,6 +39,9 @@ TEST_CASE("recognizer, filter, predictor and step events allocate nothing after 
   bk.engine = Engine::kBoyenKoller;
   TaskRecognizer exact_rec(m, cfg.recognition), bk_rec(m, bk), dense_rec(dense, cfg.recognition);
   TaskFilter big_filter(big, Engine::kExact);
+  TaskModel big_single = big;
+  REQUIRE(set_precision(big_single, Precision::kSingle) == Status::kOk);
+  TaskFilter single_exact(big_single, Engine::kExact), single_bk(big_single, Engine::kBoyenKoller);
   Predictor predictor(m, 10);
   std::vector<double> sub(10 * m.subtasks()), task(10 * m.tasks());
   RemainingSequence rest;
@@ -75,6 +78,11 @@ TEST_CASE("recognizer, filter, predictor and step events allocate nothing after 
     predictor.remaining(exact_rec.filter().belief(), rest);
     predictor.completion(exact_rec.filter().belief());
     for (int k = 0; k < 5; ++k) big_filter.update(big_evidence);
+    for (TaskFilter* f : {&single_exact, &single_bk}) {
+      for (int k = 0; k < 5; ++k) f->update(big_evidence);
+      (void)f->belief();
+      if (round == 1) f->reset();
+    }
   }
   const std::size_t allocations = allocation_count() - before;
   CHECK(allocations == 0);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "algo/capacity.hpp"
 #include "algo/dbn/filter.hpp"
 #include "algo/dbn/transition.hpp"
 #include "firmware_like/io/model_config.hpp"
@@ -45,6 +46,27 @@ tools::SyntheticSpec small_spec(std::uint64_t seed) {
   spec.confusion = 0.2;
   spec.seed = seed;
   return spec;
+}
+
+// The models the kernel tests run on, sparse: four small random ones, three whose |T| exercises every block
+// of the gather (21 = 16 + 4 + 1; 48 = three blocks of 16 doubles, or 32 + 16 floats; 64 = four blocks of 16
+// doubles, two of 32 floats), and the paper's.
+std::vector<TaskModel> kernel_models() {
+  std::vector<TaskModel> models;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) models.push_back(tools::make_synthetic_model(small_spec(seed)));
+  for (std::size_t tasks : {21, 48, 64}) {
+    tools::SyntheticSpec spec;
+    spec.tasks = tasks;
+    spec.subtasks = 9;
+    spec.successors = 3;
+    spec.seed = tasks;
+    models.push_back(tools::make_synthetic_model(spec));
+  }
+  io::ModelConfig paper;
+  std::string error;
+  REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", paper, error));
+  models.push_back(paper.model);
+  return models;
 }
 
 }  // namespace
@@ -203,20 +225,7 @@ TEST_CASE("storage: dense and sparse give the same tables, and validate() catche
 // of marginals formed or not) against the model's reference accessors, term by term:
 // out(s2, j) = sum_{s, i} joint(s, i) P(s2 | s, i) P(j | i, s2).
 TEST_CASE("propagate, weigh, propagate_weighted and propagate_product equal the reference sum, dense and sparse, the paper's model included") {
-  std::vector<TaskModel> models;
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) models.push_back(tools::make_synthetic_model(small_spec(seed)));
-  for (std::size_t tasks : {21, 64}) {  // 16 + 4 + 1 task blocks, and four blocks of 16
-    tools::SyntheticSpec spec;
-    spec.tasks = tasks;
-    spec.subtasks = 9;
-    spec.successors = 3;
-    spec.seed = tasks;
-    models.push_back(tools::make_synthetic_model(spec));
-  }
-  io::ModelConfig paper;
-  std::string error;
-  REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", paper, error));
-  models.push_back(paper.model);
+  std::vector<TaskModel> models = kernel_models();
   const std::size_t n = models.size();
   for (std::size_t k = 0; k < n; ++k) {
     TaskModel dense = models[k];
@@ -295,4 +304,195 @@ TEST_CASE("propagate, weigh, propagate_weighted and propagate_product equal the 
       CHECK(s_known[s2] == doctest::Approx(sum).epsilon(1e-13));
     }
   }
+}
+
+// --- Single precision -------------------------------------------------------------------------------------
+
+namespace {
+
+// The bench's largest model: |T| = 64, |S| = 2048, 8 listed successors, listed task switches.
+TaskModel largest_synthetic() {
+  tools::SyntheticSpec spec;
+  spec.tasks = 64;
+  spec.subtasks = 2048;
+  spec.successors = 8;
+  spec.seed = 1000 + 64 * 7 + 2048;
+  return tools::make_synthetic_model(spec);
+}
+
+// Evidence of the model's own subtasks, every fourth slice soft (the top pair at 0.6, the rest spread).
+std::vector<Evidence> subtask_evidence(const TaskModel& m, std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, m.subtasks() - 1);
+  std::vector<Evidence> out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t s = pick(rng);
+    out[k].reset(m.objects(), m.actions());
+    out[k].set_action(m.subtask_action[s]);
+    out[k].set_object(m.subtask_object[s]);
+    if (k % 4 == 3) {
+      for (double& p : out[k].object) p = 0.4 / static_cast<double>(m.objects());
+      out[k].object[m.subtask_object[s]] += 0.6;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// The single-precision kernels against the model's reference accessors summed in double, term by term, on
+// the same (float) joint: every output entry within 1e-6 of itself (measured: 1.7e-7), the marginals likewise.
+TEST_CASE("single precision: weigh, propagate, propagate_weighted and propagate_product equal the reference sum within 1e-6 relative") {
+  std::vector<TaskModel> models = kernel_models();
+  REQUIRE(models.back().storage == Storage::kSparse);  // the paper's
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worst = 0.0;
+  for (TaskModel& m : models) {
+    REQUIRE(set_precision(m, Precision::kSingle) == Status::kOk);
+    REQUIRE(m.validate() == Status::kOk);
+    const std::size_t T = m.tasks(), S = m.subtasks();
+    CAPTURE(T);
+    CAPTURE(S);
+    std::vector<float> prior(S * T), weight(S), joint(S * T), sub(S), task(T);
+    double total = 0.0;
+    for (float& p : prior) total += (p = static_cast<float>(u(rng)));
+    for (float& p : prior) p = static_cast<float>(p / total);
+    for (float& w : weight) w = static_cast<float>(0.1 + 2.0 * u(rng));
+    for (float& p : sub) p = static_cast<float>(u(rng));
+    for (float& p : task) p = static_cast<float>(u(rng));
+    for (std::size_t k = 0; k < S * T; ++k) joint[k] = prior[k] * weight[k / T];
+    // Reference, in double from the double tables: the weighted joint and the product of marginals.
+    std::vector<double> ref(S * T, 0.0), ref_product(S * T, 0.0), ref_tasks(T, 0.0), ref_background(T, 0.0);
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t i = 0; i < T; ++i) {
+        const double b = static_cast<double>(joint[s * T + i]);
+        const double bp = static_cast<double>(sub[s]) * static_cast<double>(task[i]);
+        ref_tasks[i] += b;
+        ref_background[i] += b * m.subtask_background[s * T + i];
+        for (std::size_t s2 = 0; s2 < S; ++s2)
+          for (std::size_t j = 0; j < T; ++j) {
+            const double p = m.subtask_transition(i, s, s2) * m.task_transition(i, s2, j);
+            ref[s2 * T + j] += b * p;
+            ref_product[s2 * T + j] += bp * p;
+          }
+      }
+    std::vector<double> tasks(T), background(T);
+    weigh(m, prior.data(), weight.data(), tasks.data(), background.data());
+    for (std::size_t i = 0; i < T; ++i) {
+      CHECK(std::fabs(tasks[i] - ref_tasks[i]) <= 1e-6 * ref_tasks[i]);
+      CHECK(std::fabs(background[i] - ref_background[i]) <= 1e-6 * ref_background[i]);
+    }
+    std::vector<float> out_weighted(S * T), out_plain(S * T), out_product(S * T);
+    std::vector<double> tw(T), sw(S), tp(T), sp(S), tq(T), sq(S);
+    propagate_weighted(m, prior.data(), weight.data(), out_weighted.data(), tw.data(), sw.data(), background.data());
+    propagate(m, joint.data(), out_plain.data(), tp.data(), sp.data());
+    propagate_product(m, sub.data(), task.data(), out_product.data(), tq.data(), sq.data());
+    auto check_out = [&](const std::vector<float>& out, const std::vector<double>& r, const std::vector<double>& t,
+                         const std::vector<double>& s) {
+      for (std::size_t k = 0; k < S * T; ++k) {
+        const double e = std::fabs(static_cast<double>(out[k]) - r[k]) / r[k];
+        worst = std::max(worst, e);
+        CHECK(e <= 1e-6);
+      }
+      for (std::size_t j = 0; j < T; ++j) {
+        double sum = 0.0;
+        for (std::size_t s2 = 0; s2 < S; ++s2) sum += r[s2 * T + j];
+        CHECK(std::fabs(t[j] - sum) <= 1e-6 * sum);
+      }
+      for (std::size_t s2 = 0; s2 < S; ++s2) {
+        double sum = 0.0;
+        for (std::size_t j = 0; j < T; ++j) sum += r[s2 * T + j];
+        CHECK(std::fabs(s[s2] - sum) <= 1e-6 * sum);
+      }
+    };
+    check_out(out_weighted, ref, tw, sw);
+    check_out(out_plain, ref, tp, sp);
+    check_out(out_product, ref_product, tq, sq);
+  }
+  MESSAGE("single-precision kernels against the double reference: max relative error of an entry " << worst);
+}
+
+// Per-step normalisation keeps the single-precision filter next to the double one: on the bench's largest
+// model and on the paper's model forced to single precision, 50 slices with both engines, every task and
+// subtask marginal (belief and one-step prediction) and the joint within 1e-6, the log-likelihood within
+// 1e-7 of itself (measured: about 6e-8 and 1e-8; docs/dbn.md).
+TEST_CASE("single precision: the filter agrees with the double filter within 1e-6 over 50 slices, |T| = 64, |S| = 2048 and the paper's model") {
+  io::ModelConfig paper;
+  std::string error;
+  REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", paper, error));
+  std::vector<TaskModel> models{largest_synthetic(), paper.model};
+  for (const TaskModel& m : models) {
+    REQUIRE(m.precision == Precision::kDouble);
+    TaskModel single = m;
+    REQUIRE(set_precision(single, Precision::kSingle) == Status::kOk);
+    const auto evidence = subtask_evidence(m, 50, 11);
+    for (Engine engine : {Engine::kExact, Engine::kBoyenKoller}) {
+      const std::string name = to_string(engine);
+      CAPTURE(m.tasks());
+      CAPTURE(name);
+      TaskFilter d(m, engine), f(single, engine);
+      double worst_task = 0.0, worst_subtask = 0.0, worst_ll = 0.0, worst_joint = 0.0;
+      for (const Evidence& e : evidence) {
+        const auto rd = d.update(e), rf = f.update(e);
+        REQUIRE(rd.status == Status::kOk);
+        REQUIRE(rf.status == Status::kOk);
+        CHECK(rd.inconsistent == rf.inconsistent);
+        for (std::size_t i = 0; i < m.tasks(); ++i) {
+          worst_task = std::max(worst_task, std::fabs(d.task_belief()[i] - f.task_belief()[i]));
+          worst_task = std::max(worst_task, std::fabs(d.predicted_tasks()[i] - f.predicted_tasks()[i]));
+        }
+        for (std::size_t s = 0; s < m.subtasks(); ++s) {
+          worst_subtask = std::max(worst_subtask, std::fabs(d.subtask_belief()[s] - f.subtask_belief()[s]));
+          worst_subtask = std::max(worst_subtask, std::fabs(d.predicted_subtasks()[s] - f.predicted_subtasks()[s]));
+        }
+        worst_ll = std::max(worst_ll, std::fabs(d.log_likelihood() - f.log_likelihood()) / std::fabs(d.log_likelihood()));
+      }
+      const auto bd = d.belief(), bf = f.belief();
+      for (std::size_t k = 0; k < bd.size(); ++k) worst_joint = std::max(worst_joint, std::fabs(bd[k] - bf[k]));
+      MESSAGE("single against double, |T| = " << m.tasks() << ", |S| = " << m.subtasks() << ", " << name
+                                              << ", 50 slices: max |dp(T)| " << worst_task << ", max |dp(S)| "
+                                              << worst_subtask << ", max relative d log-likelihood " << worst_ll
+                                              << ", max |d joint| after slice 50 " << worst_joint);
+      CHECK(worst_task <= 1e-6);
+      CHECK(worst_subtask <= 1e-6);
+      CHECK(worst_ll <= 1e-7);
+      CHECK(worst_joint <= 1e-6);
+    }
+  }
+}
+
+TEST_CASE("precision: set_precision, preferred_precision, validate and convert_storage keep it consistent") {
+  TaskModel m = tools::make_synthetic_model(small_spec(5));
+  CHECK(m.precision == Precision::kDouble);
+  CHECK(preferred_precision(m) == Precision::kDouble);
+  REQUIRE(set_precision(m, Precision::kSingle) == Status::kOk);
+  CHECK(m.validate() == Status::kOk);
+  CHECK(m.single.task_entry_from.size() == m.task_entry_from.size());
+  TaskModel broken = m;
+  broken.single.task_stay.pop_back();
+  std::string detail;
+  CHECK(broken.validate(&detail) == Status::kInvalidArgument);
+  CHECK(detail.find("single-precision") == 0);
+  // Dense storage has no single-precision step: converting drops to double, and single is refused.
+  TaskModel dense = m;
+  REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
+  CHECK(dense.precision == Precision::kDouble);
+  CHECK(dense.single.task_stay.empty());
+  CHECK(set_precision(dense, Precision::kSingle) == Status::kInvalidArgument);
+  dense.precision = Precision::kSingle;
+  CHECK(dense.validate() == Status::kInvalidArgument);
+  // Back to sparse the precision is double until asked again; the tables follow set_listed_transitions().
+  REQUIRE(set_precision(m, Precision::kDouble) == Status::kOk);
+  CHECK(m.single.subtask_background.empty());
+  // The rule of `auto`: |T|·|S| against capacity::kSinglePrecisionStates, sparse only.
+  const TaskModel big = largest_synthetic();
+  CHECK(big.tasks() * big.subtasks() >= capacity::kSinglePrecisionStates);
+  CHECK(preferred_precision(big) == Precision::kSingle);
+  tools::SyntheticSpec mid;
+  mid.tasks = 16;
+  mid.subtasks = 256;
+  CHECK(preferred_precision(tools::make_synthetic_model(mid)) == Precision::kDouble);
+  mid.subtasks = 2048;
+  CHECK(preferred_precision(tools::make_synthetic_model(mid)) == Precision::kSingle);
 }

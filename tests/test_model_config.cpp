@@ -203,11 +203,38 @@ TEST_CASE("model file: observation channels learned from labelled classifier out
 
 TEST_CASE("model file: a misspelt setting is refused, not silently left at its default") {
   CHECK(error_for(kHead + "model:\n  alpah: 0.1\nsequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n") ==
-        "5: unknown key `alpah` in `model` (known: alpha, task_switching, switch_rate, storage, object_confusion, "
-        "action_confusion, object_outputs, action_outputs)");
+        "5: unknown key `alpah` in `model` (known: alpha, task_switching, switch_rate, storage, precision, "
+        "object_confusion, action_confusion, object_outputs, action_outputs)");
   CHECK(error_for(kHead + "recognition:\n  threshold: 0.7\nsequences:\n  - name: a\n    task: tea\n"
                           "    steps: [take cup]\n")
             .rfind("5: unknown key `threshold` in `recognition`", 0) == 0);
   CHECK(error_for(kHead + "recognition:\n  prediction_steps: 2.5\nsequences:\n  - name: a\n    task: tea\n"
                           "    steps: [take cup]\n") == "5: `prediction_steps` must be an integer, found `2.5`");
+}
+
+TEST_CASE("model file: `precision` auto, double or single; single needs sparse storage") {
+  const std::string steps = "sequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n";
+  auto load = [&](const std::string& model, io::ModelConfig& cfg, std::string& error) {
+    io::YamlNode root;
+    REQUIRE(io::parse_yaml(kHead + model + steps, "p.yaml", root, error));
+    return io::model_from_yaml(root, "p.yaml", cfg, error);
+  };
+  std::string error;
+  io::ModelConfig cfg;
+  REQUIRE(load("", cfg, error));
+  CHECK(cfg.precision == io::PrecisionSetting::kAuto);
+  CHECK(cfg.model.precision == dbn::Precision::kDouble);  // auto: a small model keeps double
+  io::ModelConfig single;
+  REQUIRE(load("model:\n  precision: single\n", single, error));
+  CHECK(single.model.precision == dbn::Precision::kSingle);
+  CHECK(single.model.validate() == Status::kOk);
+  io::ModelConfig again;
+  io::YamlNode root;
+  REQUIRE(io::parse_yaml(io::model_to_yaml(single), "round-trip", root, error));
+  REQUIRE(io::model_from_yaml(root, "round-trip", again, error));
+  CHECK(again.precision == io::PrecisionSetting::kSingle);
+  CHECK(again.model.precision == dbn::Precision::kSingle);
+  CHECK(error_for(kHead + "model:\n  precision: half\n" + steps) == "5: `precision` is auto, double or single, found `half`");
+  CHECK(error_for(kHead + "model:\n  storage: dense\n  precision: single\n" + steps) ==
+        "6: `precision: single` needs sparse storage");
 }

@@ -42,6 +42,7 @@ class GesturePipeline {
   const GestureFrame& push(std::uint64_t frame, const BodyPose& pose);
   // End of the stream: reports a run still in progress.
   bool flush(GestureEvent& event) { return spotter_.flush(event); }
+  bool busy() const { return spotter_.busy(); }
   const GestureRecognizer& recognizer() const { return recognizer_; }
 
  private:

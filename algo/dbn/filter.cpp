@@ -10,11 +10,20 @@ namespace taskrec::dbn {
 TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions options)
     : model_(model), engine_(engine), options_(options) {
   const std::size_t T = model.tasks(), S = model.subtasks();
+  single_ = model.precision == Precision::kSingle;
   joint_.assign(S * T, 0.0);
   task_.assign(T, 0.0);
   subtask_.assign(S, 0.0);
-  predicted_.assign(S * T, 0.0);
-  next_.assign(S * T, 0.0);
+  if (single_) {
+    predicted_f_.assign(S * T, 0.0f);
+    next_f_.assign(S * T, 0.0f);
+    weight_f_.assign(S, 0.0f);
+    task_f_.assign(T, 0.0f);
+    subtask_f_.assign(S, 0.0f);
+  } else {
+    predicted_.assign(S * T, 0.0);
+    next_.assign(S * T, 0.0);
+  }
   predicted_task_.assign(T, 0.0);
   predicted_subtask_.assign(S, 0.0);
   likelihood_.assign(S, 0.0);
@@ -28,10 +37,14 @@ TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions opti
 void TaskFilter::reset() {
   const std::size_t T = model_.tasks(), S = model_.subtasks();
   for (std::size_t s = 0; s < S; ++s)
-    for (std::size_t i = 0; i < T; ++i) predicted_[s * T + i] = model_.initial(i, s);
-  marginals(model_, predicted_.data(), predicted_task_.data(), predicted_subtask_.data());
+    for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = model_.initial(i, s);
+  if (single_) {
+    std::copy(joint_.begin(), joint_.end(), predicted_f_.begin());
+  } else {
+    std::copy(joint_.begin(), joint_.end(), predicted_.begin());
+  }
+  marginals(model_, joint_.data(), predicted_task_.data(), predicted_subtask_.data());
   predicted_mass_ = 1.0;
-  std::copy(predicted_.begin(), predicted_.end(), joint_.begin());
   joint_pending_ = false;
   std::copy(predicted_task_.begin(), predicted_task_.end(), task_.begin());
   std::copy(predicted_subtask_.begin(), predicted_subtask_.end(), subtask_.begin());
@@ -83,6 +96,27 @@ UpdateResult TaskFilter::update(const Evidence& e) {
   // belief() forms the joint when asked. Dense storage forms it, since there the scaling would cost a
   // multiplication per table entry instead of one per joint entry.
   const bool exact = engine_ == Engine::kExact;
+  if (single_) {
+    // The same step in single precision (sparse storage only): the weights and the marginals the
+    // propagation reads rounded to float; the sums it writes are double.
+    for (std::size_t s = 0; s < S; ++s) weight_f_[s] = static_cast<float>(weight_[s]);
+    weigh(model_, predicted_f_.data(), weight_f_.data(), task_.data(), exact ? background_.data() : nullptr);
+    if (exact) {
+      propagate_weighted(model_, predicted_f_.data(), weight_f_.data(), next_f_.data(), predicted_task_.data(),
+                         predicted_subtask_.data(), background_.data());
+    } else {
+      for (std::size_t s = 0; s < S; ++s) subtask_f_[s] = static_cast<float>(subtask_[s]);
+      for (std::size_t i = 0; i < model_.tasks(); ++i) task_f_[i] = static_cast<float>(task_[i]);
+      propagate_product(model_, subtask_f_.data(), task_f_.data(), next_f_.data(), predicted_task_.data(),
+                        predicted_subtask_.data());
+    }
+    std::swap(predicted_f_, next_f_);  // next_f_ keeps the prior of this slice, for belief()
+    joint_pending_ = true;
+    log_likelihood_ += std::log(z);
+    ++slices_;
+    normalise_prediction();
+    return result;
+  }
   const bool form = model_.storage == Storage::kDense;
   weigh(model_, predicted_.data(), weight_.data(), form && exact ? joint_.data() : nullptr, task_.data(),
         exact ? background_.data() : nullptr);
@@ -114,7 +148,9 @@ std::span<const double> TaskFilter::belief() const {
     const std::size_t T = model_.tasks(), S = model_.subtasks();
     for (std::size_t s = 0; s < S; ++s)
       for (std::size_t i = 0; i < T; ++i) {
-        joint_[s * T + i] = engine_ == Engine::kExact ? next_[s * T + i] * weight_[s] : subtask_[s] * task_[i];
+        joint_[s * T + i] = engine_ != Engine::kExact ? subtask_[s] * task_[i]
+                            : single_           ? static_cast<double>(next_f_[s * T + i]) * weight_[s]
+                                                : next_[s * T + i] * weight_[s];
       }
     joint_pending_ = false;
   }

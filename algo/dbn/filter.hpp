@@ -9,7 +9,9 @@
 //
 // Each update also computes the prediction for the next slice, p(T_{t+1}, S_{t+1} | e_1..t) (the
 // paper's eq. 1, x_{t+1} = A x_t), which the next update multiplies by its evidence: one propagation per
-// slice. The constructor allocates every buffer; update() allocates nothing and throws nothing.
+// slice. The constructor allocates every buffer; update() allocates nothing and throws nothing. A model
+// in single precision (TaskModel::precision, set_precision()) has its step run in float, its marginals,
+// log-likelihood and normalisation still in double (docs/dbn.md).
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -81,6 +83,12 @@ class TaskFilter {
   std::vector<double> likelihood_, object_likelihood_, action_likelihood_;
   std::vector<double> weight_;      // per subtask: likelihood / p(e_t) / predicted mass
   std::vector<double> background_;  // per task: the background term of the belief (sparse storage)
+  // Single precision (model.precision): the prediction and the propagation's output in float instead of
+  // predicted_ and next_ (which are then empty), with the weights and, for Boyen-Koller, the marginals
+  // the propagation reads, in float too.
+  bool single_ = false;
+  AlignedVector<float> predicted_f_, next_f_;
+  std::vector<float> weight_f_, task_f_, subtask_f_;
 };
 
 }  // namespace taskrec::dbn

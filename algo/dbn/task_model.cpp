@@ -126,6 +126,9 @@ Status TaskModel::validate(std::string* detail) const {
     if (Status st = check_sum(sum, "P(S1 | T1=" + task_names[i] + ")"); st != Status::kOk) return st;
   }
   if (storage == Storage::kDense) {
+    if (precision == Precision::kSingle) {
+      return fail(detail, Status::kInvalidArgument, "single precision needs sparse storage");
+    }
     if (subtask_dense.size() != T * S * S || task_dense.size() != T * T * S) {
       return fail(detail, Status::kInvalidArgument, "dense tables do not match the vocabularies");
     }
@@ -136,6 +139,14 @@ Status TaskModel::validate(std::string* detail) const {
         task_entry_from.size() != task_entry_begin[S] || task_entry_to.size() != task_entry_begin[S] ||
         task_entry_value.size() != task_entry_begin[S]) {
       return fail(detail, Status::kInvalidArgument, "sparse tables do not match the vocabularies");
+    }
+    if (precision == Precision::kSingle) {
+      const std::size_t n = task_entry_from.size();
+      if (single.subtask_background.size() != S * T || single.task_background.size() != S * T ||
+          single.task_stay.size() != S * T || single.task_entry_from.size() != n || single.task_entry_to.size() != n ||
+          single.task_entry_value.size() != n) {
+        return fail(detail, Status::kInvalidArgument, "single-precision tables do not match (set_precision())");
+      }
     }
     if (listed_from.size() > kMaxSuccessorEntries) {
       return fail(detail, Status::kCapacityExceeded,
@@ -245,6 +256,7 @@ Status convert_storage(TaskModel& m, Storage to) {
     m.task_entry_to.clear();
     m.task_entry_value.clear();
     m.storage = Storage::kDense;
+    set_precision(m, Precision::kDouble);  // dense has no single-precision step
     return Status::kOk;
   }
   // Dense to sparse: each row's background is its smallest value; columns above it are listed.
@@ -295,6 +307,29 @@ Status convert_storage(TaskModel& m, Storage to) {
   return Status::kOk;
 }
 
+Status set_precision(TaskModel& m, Precision p) {
+  static_assert(capacity::kMaxTasks <= 256, "SingleTables holds task indices in 8 bits");
+  m.single = SingleTables{};
+  m.precision = Precision::kDouble;
+  if (p == Precision::kDouble) return Status::kOk;
+  if (m.storage != Storage::kSparse) return Status::kInvalidArgument;
+  auto to_float = [](const std::vector<double>& v) { return AlignedVector<float>(v.begin(), v.end()); };
+  m.single.subtask_background = to_float(m.subtask_background);
+  m.single.task_background = to_float(m.task_background);
+  m.single.task_stay = to_float(m.task_stay);
+  m.single.task_entry_value.assign(m.task_entry_value.begin(), m.task_entry_value.end());
+  m.single.task_entry_from.assign(m.task_entry_from.begin(), m.task_entry_from.end());
+  m.single.task_entry_to.assign(m.task_entry_to.begin(), m.task_entry_to.end());
+  m.precision = Precision::kSingle;
+  return Status::kOk;
+}
+
+Precision preferred_precision(const TaskModel& m) {
+  return m.storage == Storage::kSparse && m.tasks() * m.subtasks() >= capacity::kSinglePrecisionStates
+             ? Precision::kSingle
+             : Precision::kDouble;
+}
+
 void set_listed_transitions(TaskModel& m, std::vector<ListedTransition> listed) {
   const std::size_t T = m.tasks(), S = m.subtasks();
   std::sort(listed.begin(), listed.end(),
@@ -316,6 +351,7 @@ void set_listed_transitions(TaskModel& m, std::vector<ListedTransition> listed) 
   for (std::size_t s = 0; s < S; ++s) m.listed_begin[s + 1] += m.listed_begin[s];
   m.subtask_background.assign(S * T, 0.0);
   for (std::size_t k = 0; k < S * T; ++k) m.subtask_background[k] = std::max(0.0, 1.0 - mass[k]) / static_cast<double>(S);
+  if (m.precision == Precision::kSingle) set_precision(m, Precision::kSingle);
 }
 
 Storage preferred_storage(const TaskModel& m) {

@@ -23,12 +23,34 @@
 #include <string>
 #include <vector>
 
+#include "algo/aligned.hpp"
 #include "algo/status.hpp"
 
 namespace taskrec::dbn {
 
 enum class Storage : std::uint8_t { kDense, kSparse };
 constexpr const char* to_string(Storage s) { return s == Storage::kDense ? "dense" : "sparse"; }
+
+// The precision of the filter step's state (the prediction, the weights, the propagated rows) and of the
+// tables it streams. Double: every table and state entry a double (the listed subtask masses are single
+// precision either way). Single (sparse storage only): the prediction and the tables of `SingleTables`
+// in float, which halves the bytes a step moves; the sums that decide the results (the evidence
+// probability, the log-likelihood, the normalisation, the task and subtask marginals, the background
+// term) are still accumulated in double, and each step is normalised, so the error does not grow with
+// the slices (tests/test_filter.cpp holds it to the double path within 1e-5). set_precision() picks it.
+enum class Precision : std::uint8_t { kDouble, kSingle };
+constexpr const char* to_string(Precision p) { return p == Precision::kDouble ? "double" : "single"; }
+
+// The sparse tables a single-precision step streams, in float, with 8-bit task indices (kMaxTasks <= 256):
+// per task switch 6 bytes instead of 12. Derived from the model's double tables by set_precision().
+struct SingleTables {
+  AlignedVector<float> subtask_background;       // [s * |T| + i], as TaskModel::subtask_background
+  AlignedVector<float> task_background;          // [s2 * |T| + i]
+  AlignedVector<float> task_stay;                // [s2 * |T| + i]
+  std::vector<std::uint8_t> task_entry_from;     // i of switch k
+  std::vector<std::uint8_t> task_entry_to;       // j of switch k
+  std::vector<float> task_entry_value;           // extra mass of switch k
+};
 
 // How an observed label (object or action) depends on the true label of the subtask.
 // Default: P(observed = true) = 1 - confusion, the rest spread evenly over the other labels. A matrix
@@ -66,7 +88,7 @@ struct TaskModel {
   // sparse: [k * |T| + i], extra mass of entry k for task i. Single precision: this is the largest table
   // (|T| values per listed transition) and a filter step streams all of it, so halving it halves the
   // step's memory traffic; the backgrounds are then settled in double so that every row still sums to 1.
-  std::vector<float> listed_value;
+  AlignedVector<float> listed_value;  // 64-byte aligned: the step loads 16 of them at a time
   // Task transitions P(T_t = j | T_{t-1} = i, S_t = s2).
   std::vector<double> task_dense;               // dense: [(s2 * |T| + i) * |T| + j]
   std::vector<double> task_background;          // sparse: [s2 * |T| + i], added to every j
@@ -75,6 +97,11 @@ struct TaskModel {
   std::vector<std::uint16_t> task_entry_from;   // sparse: i of switch k
   std::vector<std::uint16_t> task_entry_to;     // sparse: j of switch k (never i: staying is task_stay)
   std::vector<double> task_entry_value;         // sparse: extra mass of switch k
+
+  // The filter step's precision; kSingle needs sparse storage and `single` built from the tables above
+  // (set_precision(); convert_storage() keeps them in step).
+  Precision precision = Precision::kDouble;
+  SingleTables single;
 
   LabelChannel object_channel;
   LabelChannel action_channel;
@@ -117,5 +144,13 @@ Status convert_storage(TaskModel& model, Storage to);
 
 // The storage a model should use: sparse unless its rows are dense enough that dense is cheaper.
 Storage preferred_storage(const TaskModel& model);
+
+// Sets the filter step's precision; kSingle builds `model.single` from the sparse tables (call it after
+// the last change to them). Refuses (kInvalidArgument) kSingle with dense storage.
+Status set_precision(TaskModel& model, Precision precision);
+
+// The precision a model should use: single for sparse models of at least
+// capacity::kSinglePrecisionStates states |T|·|S|, double otherwise.
+Precision preferred_precision(const TaskModel& model);
 
 }  // namespace taskrec::dbn

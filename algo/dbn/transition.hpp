@@ -37,6 +37,17 @@ void propagate_weighted(const TaskModel& model, const double* prior, const doubl
 void propagate_product(const TaskModel& model, const double* subtask, const double* task, double* out,
                        double* tasks = nullptr, double* subtasks = nullptr);
 
+// The single-precision step (model.precision == Precision::kSingle, sparse storage): the same functions
+// with the joint, the prediction and the weights in float and the model's SingleTables; the marginals and
+// the background term are summed in double. weigh() here writes no joint (the filter never needs it).
+void weigh(const TaskModel& model, const float* prior, const float* weight, double* tasks, double* background);
+void propagate(const TaskModel& model, const float* joint, float* out, double* tasks = nullptr,
+               double* subtasks = nullptr, const double* background = nullptr);
+void propagate_weighted(const TaskModel& model, const float* prior, const float* weight, float* out,
+                        double* tasks = nullptr, double* subtasks = nullptr, const double* background = nullptr);
+void propagate_product(const TaskModel& model, const float* subtask, const float* task, float* out,
+                       double* tasks = nullptr, double* subtasks = nullptr);
+
 // The max-product counterpart, for the most probable path: out(s2, j) = max_{i,s} joint(s,i) P(s2|s,i)
 // P(j|i,s2), and arg[s2 * |T| + j] the joint index s * |T| + i that attains it. Does not allocate.
 void propagate_max(const TaskModel& model, const double* joint, double* out, unsigned* arg);

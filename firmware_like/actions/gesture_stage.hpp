@@ -40,6 +40,8 @@ class GestureStage {
   // Ends the run in progress at the end of a stream; call until false (an execution held back for the
   // overlap suppression and the run in progress may both be due).
   bool flush(actions::GestureEvent& event) { return pipeline_.flush(event); }
+  // An event may still come for the frames pushed so far (GestureSpotter::busy).
+  bool busy() const { return pipeline_.busy(); }
   // The model's name ("take"), "" for an index out of range.
   const char* name(int gesture) const;
   std::size_t gestures() const { return count_; }

@@ -85,8 +85,8 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
 
   const YamlNode* model = root.find("model");
   if (model && !c.mapping(*model, "model",
-                          {"alpha", "task_switching", "switch_rate", "storage", "object_confusion", "action_confusion",
-                           "object_outputs", "action_outputs"})) {
+                          {"alpha", "task_switching", "switch_rate", "storage", "precision", "object_confusion",
+                           "action_confusion", "object_outputs", "action_outputs"})) {
     return false;
   }
   if (!c.number(model, "alpha", 1e-300, 1e6, out.learn.alpha)) return false;
@@ -107,6 +107,13 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
     else if (st->scalar == "dense") out.storage = StorageSetting::kDense;
     else if (st->scalar == "sparse") out.storage = StorageSetting::kSparse;
     else return c.fail(st->line, "`storage` is auto, dense or sparse, found `" + st->scalar + "`");
+  }
+  const YamlNode* precision = model ? model->find("precision") : nullptr;
+  if (precision) {
+    if (precision->scalar == "auto") out.precision = PrecisionSetting::kAuto;
+    else if (precision->scalar == "double") out.precision = PrecisionSetting::kDouble;
+    else if (precision->scalar == "single") out.precision = PrecisionSetting::kSingle;
+    else return c.fail(precision->line, "`precision` is auto, double or single, found `" + precision->scalar + "`");
   }
   const YamlNode* rec = root.find("recognition");
   if (rec && !c.mapping(*rec, "recognition",
@@ -237,6 +244,12 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   if (dbn::convert_storage(m, storage) != Status::kOk) {
     return c.fail(model ? model->line : root.line, "dense storage exceeds kMaxDenseEntries; use `storage: sparse`");
   }
+  const dbn::Precision p = out.precision == PrecisionSetting::kDouble   ? dbn::Precision::kDouble
+                           : out.precision == PrecisionSetting::kSingle ? dbn::Precision::kSingle
+                                                                        : dbn::preferred_precision(m);
+  if (dbn::set_precision(m, p) != Status::kOk) {
+    return c.fail(precision ? precision->line : root.line, "`precision: single` needs sparse storage");
+  }
   return true;
 }
 
@@ -261,6 +274,10 @@ std::string model_to_yaml(const ModelConfig& cfg) {
   list("tasks", m.task_names, 0);
   os << "model:\n  alpha: " << cfg.learn.alpha << "\n  storage: "
      << (cfg.storage == StorageSetting::kAuto ? "auto" : cfg.storage == StorageSetting::kDense ? "dense" : "sparse")
+     << "\n  precision: "
+     << (cfg.precision == PrecisionSetting::kAuto     ? "auto"
+         : cfg.precision == PrecisionSetting::kDouble ? "double"
+                                                      : "single")
      << "\n  object_confusion: " << cfg.learn.object_confusion << "\n  action_confusion: "
      << cfg.learn.action_confusion << "\n  task_switching: "
      << (cfg.learn.task_switching == dbn::TaskSwitching::kPooled  ? "pooled"

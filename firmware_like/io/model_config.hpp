@@ -14,6 +14,9 @@
 namespace taskrec::io {
 
 enum class StorageSetting { kAuto, kDense, kSparse };
+// The filter step's precision (dbn::Precision): `auto` is dbn::preferred_precision() (single for sparse
+// models of at least capacity::kSinglePrecisionStates states), `single` needs sparse storage.
+enum class PrecisionSetting { kAuto, kDouble, kSingle };
 
 struct NamedSequence {
   std::string name;
@@ -26,6 +29,7 @@ struct ModelConfig {
   dbn::TaskModel model;
   dbn::LearnOptions learn;
   StorageSetting storage = StorageSetting::kAuto;
+  PrecisionSetting precision = PrecisionSetting::kAuto;
   dbn::RecognizerOptions recognition;
   std::size_t prediction_steps = 10;
   std::vector<NamedSequence> sequences;

@@ -172,6 +172,7 @@ class Runtime {
   // One observation: its event (scored against the truth of frames [start, end] when there is one), the DBN's
   // step, the corrected labels fed back, a release's bookkeeping. `inferred`: not from a spotted gesture.
   void observe(const dbn::Evidence& evidence, std::uint64_t start, std::uint64_t end, bool inferred);
+  void infer_release(std::uint64_t before);
   void stage_record();
   bool init_perception(const io::ModelConfig* model, std::string& error);
   void on_gesture(const actions::GestureEvent& e);
@@ -241,6 +242,11 @@ class Runtime {
   std::unique_ptr<runtime::GestureStage> gestures_;
   std::vector<long> gesture_action_;       // gesture model -> model action, -1 for control gestures
   int point_gesture_ = -1;                 // the recognition signal
+  // The hand rests while it is thought to hold an object: frames it has stayed still, up to
+  // kRestCheckFrames; then the table is segmented once more (check_held_), and if the held object is back
+  // on it, away from the hand, its release (which the spotter missed) is inferred (release_seen_).
+  std::uint32_t rest_frames_ = 0;
+  bool check_held_ = false, held_checked_ = false, release_seen_ = false;
   long take_action_ = -1, release_action_ = -1;  // the model's take and release
   std::unique_ptr<objects::Segmenter> segmenter_;
   std::unique_ptr<objects::ObjectRecognizer> object_recognizer_;

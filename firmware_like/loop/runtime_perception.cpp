@@ -27,6 +27,15 @@ constexpr float kMaxStandingGap = 0.04f;
 // (a torso's half depth, 14 cm in the simulator's body, plus 3 cm) along the table's normal down from the
 // joint, at most kTrunkDrop long (the joint is about 25 cm above the hips), m.
 constexpr float kTrunkRadius = 0.17f;
+// Frames the hand rests (stays within kStillRadius) before the table is checked for the object it is
+// thought to hold: half a second.
+constexpr std::uint32_t kRestCheckFrames = 15;
+constexpr float kStillRadius = 0.04f;  // m: the Kinect's joint noise is about 2 cm
+// The held object is on the table again when the new scene has an object of its class, this sure, this far
+// from the hand (m) and from every object of the scene before (m; a new place, not one already taken).
+constexpr double kPutDownProbability = 0.8;
+constexpr float kPutDownFromHand = 0.15f;
+constexpr float kPutDownNew = 0.06f;
 constexpr float kTrunkDrop = 0.30f;
 constexpr std::size_t kHandRing = Runtime::kHandRing;  // frames of truth kept: longer than any gesture's report delay
 
@@ -207,6 +216,24 @@ void Runtime::stage_gestures() {
   h.torso[2] = torso.z;
   const actions::GestureFrame& g = gestures_->push(sk);
   if (g.has_event) on_gesture(g.event);
+  // A hand that rests may have put down what it held without a gesture event: once it has stayed within
+  // kStillRadius for kRestCheckFrames while an object is thought held, look at the table again (once per
+  // hold). (The spotting network's own view is no rest detector: a take's first state can lead through a
+  // rest.)
+  bool still = hand_ok_;
+  if (still) rest_frames_ = rest_frames_ < kRestCheckFrames ? rest_frames_ + 1 : rest_frames_;
+  for (std::uint32_t k = 1; still && k < rest_frames_; ++k) {
+    const HandRow& before = hand_ring_[(frame_.number - k) % kHandRing];
+    still = before.frame == frame_.number - k && before.ok && distance(before.p, hand_) < kStillRadius;
+  }
+  if (!still) rest_frames_ = hand_ok_ ? 1 : 0;
+  // Not while the spotter may still report a gesture of these frames (the release itself, late).
+  if (rest_frames_ >= kRestCheckFrames && (tracked_.active || holding_) && !held_checked_ && !has_pending_ &&
+      !gestures_->busy()) {
+    held_checked_ = true;
+    check_held_ = true;
+    segment_requested_ = true;
+  }
 }
 
 void Runtime::on_gesture(const actions::GestureEvent& e) {
@@ -396,6 +423,25 @@ void Runtime::stage_recognize() {
     staged_.p[k] = scene_.p[n];
     staged_.templates[k] = scene_.templates[n];
     staged_.template_count[k] = scene_.template_count[n];
+  }
+  // The check of a resting hand: is the object it is thought to hold on the table, at a new place, away from
+  // the hand? Then it was put down.
+  if (check_held_) {
+    check_held_ = false;
+    const ObjectRow& held = tracked_.active ? tracked_p_ : held_p_;
+    double p_held = 0;
+    const long label = argmax(held.data(), n_objects, p_held);
+    for (std::size_t k = 0; k < staged_.count && label >= 0 && (tracked_.active || holding_); ++k) {
+      const SceneObject& o = staged_.objects[k];
+      if (o.label != label || o.p < kPutDownProbability) continue;
+      if (hand_ok_ && distance(o.centroid, hand_) < kPutDownFromHand) continue;
+      bool new_place = true;
+      for (std::size_t n = 0; n < scene_.count && new_place; ++n) {
+        if (static_cast<long>(n) == tracked_scene_) continue;  // the carried object's own row
+        new_place = distance(scene_.objects[n].centroid, o.centroid) >= kPutDownNew;
+      }
+      release_seen_ = release_seen_ || new_place;
+    }
   }
   // Publish: the scene is renumbered; the carried object keeps its own row.
   recognizing_ = false;
@@ -595,6 +641,10 @@ long Runtime::reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t
 }
 
 void Runtime::stage_task() {
+  if (release_seen_) {
+    release_seen_ = false;
+    if (release_action_ >= 0 && (tracked_.active || holding_)) infer_release(frame_.number);
+  }
   if (!has_pending_) return;
   has_pending_ = false;
   const actions::GestureEvent& e = pending_;
@@ -626,17 +676,11 @@ void Runtime::stage_task() {
   // spotter (a release with nearly no motion). The release is inferred and observed first, with the object
   // the hand held, over the frames since the last observation.
   const long release = release_action_;
-  if (action == take && release >= 0 && (tracked_.active || holding_)) {
-    dbn::Evidence put_down;
-    put_down.reset(m.objects(), m.actions());
-    put_down.set_action(release);
-    set_object_evidence(put_down, tracked_.active ? &tracked_p_ : &held_p_);
-    const std::uint64_t from = std::min(last_observed_end_ + 1, e.start_frame);
-    observe(put_down, from, std::max(from, e.start_frame > 0 ? e.start_frame - 1 : 0), true);
-  }
+  if (action == take && release >= 0 && (tracked_.active || holding_)) infer_release(e.start_frame);
   if (action == take) {
     stop_tracking();
     holding_ = false;
+    held_checked_ = false;  // a new hold: its rest may be checked again
   }
   // Pouring and cutting are done with the object in the hand: without one followed, the object is unknown
   // (the DBN's prediction corrects it), never the table object the tool works on.
@@ -660,6 +704,17 @@ void Runtime::stage_task() {
   }
   set_object_evidence(ev, row);
   observe(ev, e.start_frame, e.end_frame, false);
+}
+
+// A release the spotter missed, observed over the frames since the last observation up to `before`: the
+// action `release` for certain, the object the hand held.
+void Runtime::infer_release(std::uint64_t before) {
+  dbn::Evidence put_down;
+  put_down.reset(model_->objects(), model_->actions());
+  put_down.set_action(release_action_);
+  set_object_evidence(put_down, tracked_.active ? &tracked_p_ : &held_p_);
+  const std::uint64_t from = std::min(last_observed_end_ + 1, before);
+  observe(put_down, from, std::max(from, before > 0 ? before - 1 : 0), true);
 }
 
 void Runtime::observe(const dbn::Evidence& ev, std::uint64_t start, std::uint64_t end, bool inferred) {

@@ -4,9 +4,12 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include "firmware_like/io/scenario_config.hpp"
 #include "tests/loop/loop_support.hpp"
+#include "tests/temp_path.hpp"
 #include "tools/common/json_reader.hpp"
 
 using namespace taskrec;
@@ -52,11 +55,10 @@ struct Run {
   tools::JsonValue stats;
 };
 
-Run run(const std::string& name) {
+Run run_file(const std::string& path) {
   hal::sim::Scenario sc;
   std::string error;
-  REQUIRE_MESSAGE(io::load_scenario(std::string(TASKREC_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml", sc, error),
-                  error);
+  REQUIRE_MESSAGE(io::load_scenario(path, sc, error), error);
   Run r;
   r.loop = testing::run_sim(sc, "", nullptr, testing::default_config());
   for (const auto& line : testing::lines(r.loop.events)) {
@@ -65,6 +67,8 @@ Run run(const std::string& name) {
   r.stats = tools::parse_json(testing::lines(r.loop.events).back());
   return r;
 }
+
+Run run(const std::string& name) { return run_file(std::string(TASKREC_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml"); }
 
 long task_index(const std::string& name) { return io::find_name(testing::kitchen_model().model.task_names, name); }
 
@@ -80,8 +84,7 @@ std::string first_recognized(const Run& r, std::size_t& slice) {
 
 double observation_accuracy(const Run& r) { return r.stats.at("observations").at("accuracy").number; }
 
-// `min_accuracy` is the issue's 95 % where the loop reaches it (Tea I, coffee), else a floor under the
-// figure measured now (Tea II: 8 of 9, its last subtask, the sugar box's release, is not spotted; docs/loop.md). `same_slice`: the
+// `min_accuracy`: the issue's 95 % (the tea scenarios and coffee reach it; docs/loop.md). `same_slice`: the
 // first recognition at the reference's slice, which holds when no observation before it was missed.
 void check_against_reference(const std::string& name, double min_accuracy, bool same_slice) {
   hal::sim::Scenario sc;
@@ -103,29 +106,34 @@ void check_against_reference(const std::string& name, double min_accuracy, bool 
   CHECK(r.loop.allocations_after_start <= 0);
 }
 
+// The sugar box's release, which the spotter misses (nearly no motion), is inferred once and rightly: the
+// hand rests, the table is looked at again, the box is there at a new place.
+void check_inferred_release(const std::string& name) {
+  const Run r = run(name);
+  std::size_t n = 0;
+  for (const auto& line : testing::lines(r.loop.events)) {
+    if (line.find("\"type\":\"observation\"") == std::string::npos) continue;
+    const tools::JsonValue o = tools::parse_json(line);
+    if (o.at("source").string != "inferred") continue;
+    ++n;
+    CHECK(o.at("action").string == "release");
+    CHECK(o.at("object").string == "sugar_box");
+    CHECK(o.at("correct").boolean);
+  }
+  CHECK(n == 1);
+  CHECK(r.stats.at("observations").at("inferred").number == 1);
+}
+
 }  // namespace
 
 TEST_CASE("scenario prepare_tea_2 end to end: Prepare Tea II recognised by slice 3, as the DBN on the true labels") {
-  check_against_reference("prepare_tea_2", 0.85, true);
+  check_against_reference("prepare_tea_2", 0.95, true);
+  check_inferred_release("prepare_tea_2");
 }
 
 TEST_CASE("scenario prepare_tea_1 end to end: tea and coffee tied until the tea box is taken") {
-  check_against_reference("prepare_tea_1", 0.95, true);  // the sugar box's release inferred at the tea box's take
-  {
-    const Run inferred = run("prepare_tea_1");
-    std::size_t n = 0;
-    for (const auto& line : testing::lines(inferred.loop.events)) {
-      if (line.find("\"type\":\"observation\"") == std::string::npos) continue;
-      const tools::JsonValue o = tools::parse_json(line);
-      if (o.at("source").string != "inferred") continue;
-      ++n;
-      CHECK(o.at("action").string == "release");
-      CHECK(o.at("object").string == "sugar_box");
-      CHECK(o.at("correct").boolean);
-    }
-    CHECK(n == 1);
-    CHECK(inferred.stats.at("observations").at("inferred").number == 1);
-  }
+  check_against_reference("prepare_tea_1", 0.95, true);
+  check_inferred_release("prepare_tea_1");
   const Run r = run("prepare_tea_1");
   bool tea_box_seen = false;
   std::size_t tied = 0;
@@ -143,6 +151,28 @@ TEST_CASE("scenario prepare_tea_1 end to end: tea and coffee tied until the tea 
   }
   CHECK(tied >= 5);  // take cup .. release boiler (and take, release sugar_box when they are spotted)
   CHECK(tea_box_seen);
+}
+
+TEST_CASE("a take made with the hand still full observes the missed release first") {
+  // The sugar box's release (no event: nearly no motion) straight before the cup's take, no rest between.
+  const std::string path = testing::temp_path("scenario_full_hand.yaml").string();
+  {
+    std::ofstream f(path);
+    f << "name: full_hand\ntask: prepare_tea\nseed: 3\n"
+         "script: [start, rest, point, take sugar_box, release sugar_box, take cup, release cup, rest, stop]\n";
+  }
+  const Run r = run_file(path);
+  std::remove(path.c_str());
+  std::vector<std::string> seen;
+  for (const auto& line : testing::lines(r.loop.events)) {
+    if (line.find("\"type\":\"observation\"") == std::string::npos) continue;
+    const tools::JsonValue o = tools::parse_json(line);
+    seen.push_back(o.at("source").string + " " + o.at("action").string + " " + o.at("object").string);
+    CHECK(o.at("correct").boolean);
+  }
+  const std::vector<std::string> expected = {"gesture take sugar_box", "inferred release sugar_box", "gesture take cup",
+                                             "gesture release cup"};
+  CHECK(seen == expected);
 }
 
 TEST_CASE("scenario prepare_coffee_milk end to end: Prepare Coffee with milk, as the DBN on the true labels") {

@@ -72,10 +72,11 @@ Result measure(const dbn::TaskModel& m, dbn::Engine engine, double seconds) {
 }
 
 void report(const Options& o, const std::string& model, std::size_t T, std::size_t S, dbn::Storage storage,
-            dbn::Engine engine, const Result* r, const std::string& note) {
+            dbn::Precision precision, dbn::Engine engine, const Result* r, const std::string& note) {
   if (o.json) {
-    std::printf("{\"suite\":\"dbn\",\"model\":\"%s\",\"tasks\":%zu,\"subtasks\":%zu,\"engine\":\"%s\",\"storage\":\"%s\",",
-                model.c_str(), T, S, dbn::to_string(engine), dbn::to_string(storage));
+    std::printf("{\"suite\":\"dbn\",\"model\":\"%s\",\"tasks\":%zu,\"subtasks\":%zu,\"engine\":\"%s\",\"storage\":\"%s\","
+                "\"precision\":\"%s\",",
+                model.c_str(), T, S, dbn::to_string(engine), dbn::to_string(storage), dbn::to_string(precision));
     if (r) {
       std::printf("\"ns_per_step\":%.1f,\"allocations_per_step\":%.3g,\"steps\":%zu,\"median_ns_per_step\":%.1f}\n",
                   r->ns_per_step, r->allocations_per_step, r->steps, r->median_ns_per_step);
@@ -85,22 +86,33 @@ void report(const Options& o, const std::string& model, std::size_t T, std::size
     return;
   }
   if (r) {
-    std::printf("%-22s %4zu %5zu  %-6s %-6s %14.1f %12.3g %10zu %14.1f\n", model.c_str(), T, S,
-                dbn::to_string(engine), dbn::to_string(storage), r->ns_per_step, r->allocations_per_step, r->steps,
-                r->median_ns_per_step);
+    std::printf("%-22s %4zu %5zu  %-6s %-6s %-6s %14.1f %12.3g %10zu %14.1f\n", model.c_str(), T, S,
+                dbn::to_string(engine), dbn::to_string(storage), dbn::to_string(precision), r->ns_per_step,
+                r->allocations_per_step, r->steps, r->median_ns_per_step);
   } else {
-    std::printf("%-22s %4zu %5zu  %-6s %-6s %14s %12s   %s\n", model.c_str(), T, S, dbn::to_string(engine),
-                dbn::to_string(storage), "-", "-", note.c_str());
+    std::printf("%-22s %4zu %5zu  %-6s %-6s %-6s %14s %12s   %s\n", model.c_str(), T, S, dbn::to_string(engine),
+                dbn::to_string(storage), dbn::to_string(precision), "-", "-", note.c_str());
   }
   std::fflush(stdout);
+}
+
+// The precisions a case is run with: the one `auto` picks (dbn::preferred_precision()), and for the sparse
+// models with |S| = 2048 the other one as well, so that the choice can be read off the table.
+std::vector<dbn::Precision> precisions_of(const dbn::TaskModel& m) {
+  const dbn::Precision chosen = dbn::preferred_precision(m);
+  std::vector<dbn::Precision> out{chosen};
+  if (m.storage == dbn::Storage::kSparse && m.subtasks() >= 2048) {
+    out.push_back(chosen == dbn::Precision::kDouble ? dbn::Precision::kSingle : dbn::Precision::kDouble);
+  }
+  return out;
 }
 
 }  // namespace
 
 int run_dbn(const Options& o) {
   if (!o.json) {
-    std::printf("%-22s %4s %5s  %-6s %-6s %14s %12s %10s %14s\n", "model", "|T|", "|S|", "engine", "storage",
-                "ns/step", "allocs/step", "steps", "median ns");
+    std::printf("%-22s %4s %5s  %-6s %-6s %-6s %14s %12s %10s %14s\n", "model", "|T|", "|S|", "engine", "storage",
+                "prec.", "ns/step", "allocs/step", "steps", "median ns");
   }
   io::ModelConfig paper;
   std::string error;
@@ -111,9 +123,10 @@ int run_dbn(const Options& o) {
   for (dbn::Storage storage : {dbn::Storage::kDense, dbn::Storage::kSparse}) {
     dbn::TaskModel m = paper.model;
     dbn::convert_storage(m, storage);
+    dbn::set_precision(m, dbn::preferred_precision(m));
     for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
       const Result r = measure(m, engine, o.seconds);
-      report(o, "paper", m.tasks(), m.subtasks(), storage, engine, &r, "");
+      report(o, "paper", m.tasks(), m.subtasks(), storage, m.precision, engine, &r, "");
     }
   }
   for (std::size_t T : {3, 16, 64}) {
@@ -130,13 +143,18 @@ int run_dbn(const Options& o) {
         if (storage == dbn::Storage::kDense && dbn::convert_storage(m, storage) != Status::kOk) {
           note = "dense table of " + std::to_string(T * S * S / (1 << 17)) + " MiB exceeds kMaxDenseEntries";
         }
-        for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
-          if (!note.empty()) {
-            report(o, "synthetic", T, S, storage, engine, nullptr, note);
-            continue;
+        const std::vector<dbn::Precision> precisions =
+            note.empty() ? precisions_of(m) : std::vector<dbn::Precision>{dbn::Precision::kDouble};
+        for (dbn::Precision precision : precisions) {
+          if (note.empty()) dbn::set_precision(m, precision);
+          for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+            if (!note.empty()) {
+              report(o, "synthetic", T, S, storage, precision, engine, nullptr, note);
+              continue;
+            }
+            const Result r = measure(m, engine, o.seconds);
+            report(o, "synthetic", T, S, storage, precision, engine, &r, "");
           }
-          const Result r = measure(m, engine, o.seconds);
-          report(o, "synthetic", T, S, storage, engine, &r, "");
         }
       }
     }

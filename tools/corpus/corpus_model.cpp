@@ -84,6 +84,7 @@ io::ModelConfig train_model(const Corpus& train, const TrainSettings& settings, 
   if (dbn::convert_storage(m, storage) != Status::kOk) {
     throw CorpusError(train.source + ": dense storage exceeds kMaxDenseEntries; use sparse storage");
   }
+  dbn::set_precision(m, dbn::preferred_precision(m));  // the model file's `precision: auto`
   if (report) *report = r;
   return cfg;
 }
