@@ -32,8 +32,8 @@ loop:
       budget_us: 500
     - name: objects          # on the first cycle, each point gesture and a resting hand thought to hold
                              # an object (docs/loop.md): segmentation of the table
-      divider: 1             # camera's frame (points, voxels, plane, clusters) and the clusters' colours;
-      budget_us: 10000       # the first cycle also fits the plane (8.6 ms here)
+      divider: 1             # camera's frame (points, voxels, plane, clusters) and the clusters' colours,
+      budget_us: 5000        # spread over three cycles: at most 3.9 ms a cycle here (docs/loop.md)
     - name: recognize        # then, over the next cycles, the descriptor and the SVM of
       divider: 1             # perception.recognize_per_cycle clusters a cycle; the new scene replaces the
       budget_us: 6000        # old one when all are done: the `objects` event

@@ -253,6 +253,16 @@ class Runtime {
   std::unique_ptr<objects::Tracker> tracker_;
   std::vector<long> svm_to_model_;         // SVM class -> model object
   std::vector<float> points_;              // the frame's organised cloud, 3 per pixel
+  // The segmentation runs over three cycles (points and voxels; plane and clusters; colours and the
+  // person's clusters), so that no cycle carries all of it: the phase, and the first cycle's colour image
+  // and skeleton, which the third uses.
+  int seg_phase_ = 0;
+  std::vector<std::uint8_t> seg_rgb_;
+  bool seg_has_rgb_ = false, seg_skeleton_ok_ = false;
+  hal::Skeleton seg_skeleton_{};
+  std::uint64_t seg_frame_ = 0;
+  Status seg_status_ = Status::kOk;
+  std::uint64_t recognize_from_ = 0;  // the first frame whose cycle recognises the staged clusters
   std::vector<float> track_points_;        // the tracker's window of the frame
   // The objects on the table: their boxes, class probabilities, and shapes (relative to the centre, for
   // starting the tracker on them later). `scene_` is the last complete one, `staged_` the one being

@@ -158,6 +158,7 @@ bool Runtime::init_perception(const io::ModelConfig* model, std::string& error) 
     }
     tracker_ = std::make_unique<objects::Tracker>(tc);
     points_.assign(3 * hal::kPixels, std::numeric_limits<float>::quiet_NaN());
+    seg_rgb_.assign(3 * hal::kPixels, 0);
     track_points_.assign(3 * hal::kPixels, 0.0f);
   }
   if (model) {
@@ -274,36 +275,50 @@ void Runtime::on_gesture(const actions::GestureEvent& e) {
 // --- objects: segmentation and recognition, on the first cycle and on each point gesture ----------------
 
 void Runtime::stage_objects() {
-  // A new segmentation waits for the recognition of the last one to finish.
-  if (!frame_ok_ || !segment_requested_ || recognizing_) return;
-  segment_requested_ = false;
-  ++obs_.segmentations;
-  const hal::Intrinsics& k = config_.kinect.rgb;
-  const objects::Intrinsics in{static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx),
-                               static_cast<float>(k.cy)};
-  objects::depth_to_points(frame_.depth_mm, hal::kWidth, hal::kHeight, in, 0.001f, points_.data());
   objects::Segmenter& seg = *segmenter_;
-  Status s = seg.voxelize(points_.data(), hal::kPixels);
-  if (s == Status::kOk || s == Status::kCapacityExceeded) s = seg.track_plane();
-  if (s == Status::kOk || s == Status::kCapacityExceeded) s = seg.cluster();
-  if (s != Status::kOk) {
-    std::snprintf(message_, sizeof message_, "frame %llu: segmentation: %s (points or voxels dropped, counted)",
-                  static_cast<unsigned long long>(frame_.number), to_string(s));
-    fault(Fault::kPerception, to_string(s), message_);
+  if (seg_phase_ == 0) {
+    // A new segmentation waits for the recognition of the last one to finish.
+    if (!frame_ok_ || !segment_requested_ || recognizing_) return;
+    segment_requested_ = false;
+    ++obs_.segmentations;
+    const hal::Intrinsics& k = config_.kinect.rgb;
+    const objects::Intrinsics in{static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx),
+                                 static_cast<float>(k.cy)};
+    objects::depth_to_points(frame_.depth_mm, hal::kWidth, hal::kHeight, in, 0.001f, points_.data());
+    seg_status_ = seg.voxelize(points_.data(), hal::kPixels);
+    seg_has_rgb_ = frame_.has_rgb && frame_.rgb != nullptr;
+    if (seg_has_rgb_) std::copy(frame_.rgb, frame_.rgb + 3 * hal::kPixels, seg_rgb_.begin());
+    seg_skeleton_ok_ = skeleton_ok_;
+    seg_skeleton_ = skeleton_;
+    seg_frame_ = frame_.number;
+    seg_phase_ = 1;
+    return;
   }
-  object_recognizer_->gather(points_.data(), frame_.has_rgb ? frame_.rgb : nullptr, hal::kPixels, seg);
+  if (seg_phase_ == 1) {
+    if (seg_status_ == Status::kOk || seg_status_ == Status::kCapacityExceeded) seg_status_ = seg.track_plane();
+    if (seg_status_ == Status::kOk || seg_status_ == Status::kCapacityExceeded) seg_status_ = seg.cluster();
+    seg_phase_ = 2;
+    return;
+  }
+  seg_phase_ = 0;
+  if (seg_status_ != Status::kOk) {
+    std::snprintf(message_, sizeof message_, "frame %llu: segmentation: %s (points or voxels dropped, counted)",
+                  static_cast<unsigned long long>(seg_frame_), to_string(seg_status_));
+    fault(Fault::kPerception, to_string(seg_status_), message_);
+  }
+  object_recognizer_->gather(points_.data(), seg_has_rgb_ ? seg_rgb_.data() : nullptr, hal::kPixels, seg);
   // The clusters that are the person (an arm reaching over the table joins the body, a hand resting on the
   // table is a cluster of its own, a piece of forearm over the table one too) hold a joint or a bone of the
-  // arms (torso-elbow, elbow-hand) within 5 cm: they are not objects. Decided now, with this frame's joints.
+  // arms (torso-elbow, elbow-hand) within 5 cm: they are not objects. Decided with the segmented frame's joints.
   for (std::size_t c = 0; c < seg.cluster_count(); ++c) {
     const objects::Cluster& cl = seg.cluster_at(c);
     bool body = false;
-    if (skeleton_ok_ && skeleton_.tracked) {
+    if (seg_skeleton_ok_ && seg_skeleton_.tracked) {
       using J = hal::Joint;
       constexpr J kBones[4][2] = {{J::kTorso, J::kRightElbow}, {J::kRightElbow, J::kRightHand},
                                   {J::kTorso, J::kLeftElbow}, {J::kLeftElbow, J::kLeftHand}};
       for (const auto& bone : kBones) {
-        const auto &qa = skeleton_[bone[0]], &qb = skeleton_[bone[1]];
+        const auto &qa = seg_skeleton_[bone[0]], &qb = seg_skeleton_[bone[1]];
         if (qa.confidence <= 0 && qb.confidence <= 0) continue;
         // A joint that is not tracked leaves the other end alone: a point, as before bones were checked.
         const float a[3] = {qa.x, qa.y, qa.z}, b[3] = {qb.x, qb.y, qb.z};
@@ -315,7 +330,7 @@ void Runtime::stage_objects() {
       // height, so a person leaning over the table's edge puts the belly into the table's clusters. A
       // cluster with a point within kTrunkRadius of the line from the torso joint down to the plane
       // (along its normal, at most kTrunkDrop) is the person.
-      const auto& t = skeleton_[J::kTorso];
+      const auto& t = seg_skeleton_[J::kTorso];
       if (!body && t.confidence > 0 && seg.plane().found) {
         const float top[3] = {t.x, t.y, t.z};
         const float h = seg.plane().distance(top);
@@ -331,6 +346,7 @@ void Runtime::stage_objects() {
     is_body_[c] = body;
   }
   recognizing_ = true;
+  recognize_from_ = frame_.number + 1;  // the next cycle: this one carried the colours and the body test
   next_cluster_ = 0;
   staged_.count = 0;
 }
@@ -339,7 +355,7 @@ void Runtime::stage_objects() {
 // cycle, so that no cycle carries a whole scene's recognition; the new scene replaces the old one when all
 // are done (the `objects` event).
 void Runtime::stage_recognize() {
-  if (!recognizing_) return;
+  if (!recognizing_ || frame_.number < recognize_from_) return;
   objects::Segmenter& seg = *segmenter_;
   const std::size_t n_objects = model_ ? model_->objects() : 0;
   std::array<float, objects::kDescriptorLength> descriptor{};
