@@ -212,7 +212,7 @@ TEST_CASE("model file: a misspelt setting is refused, not silently left at its d
                           "    steps: [take cup]\n") == "5: `prediction_steps` must be an integer, found `2.5`");
 }
 
-TEST_CASE("model file: `precision` auto, double or single; single needs sparse storage") {
+TEST_CASE("model file: `precision` auto, double or single, and single needs sparse storage") {
   const std::string steps = "sequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n";
   auto load = [&](const std::string& model, io::ModelConfig& cfg, std::string& error) {
     io::YamlNode root;

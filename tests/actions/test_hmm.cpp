@@ -124,7 +124,7 @@ TEST_CASE("the scaled forward algorithm equals brute-force enumeration of state 
   }
 }
 
-TEST_CASE("a mixture's emission is the weighted sum of its Gaussians; with mixtures the forward algorithm equals enumeration") {
+TEST_CASE("a mixture's emission is the weighted sum of its Gaussians, and with mixtures the forward algorithm equals enumeration") {
   const GaussianHmm h = tiny_mixture_model();
   REQUIRE(validate(h) == Status::kOk);
   // By hand: state 0 at x = (0.5, 0.5), 0.3 N(0.5; 0, 0.5) N(0.5; 1, 1) + 0.7 N(0.5; 1.5, 0.2) N(0.5; 0, 0.3).
