@@ -94,6 +94,7 @@ class EmissionTable {
   std::size_t states_ = 0;
   std::size_t dims_ = 0;
   std::size_t components_ = 0;
+  static_assert(capacity::kMaxEmissionComponents <= 0xffff, "component indices are 16-bit");
   std::array<std::uint16_t, capacity::kMaxThresholdStates + 1> first_{};  // state k: [first_[k], first_[k+1])
   std::array<double, capacity::kMaxEmissionComponents> log_const_{};
   std::array<std::array<double, capacity::kMaxFeatureDims>, capacity::kMaxEmissionComponents> mean_{}, inv_var_{};

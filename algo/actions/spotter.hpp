@@ -70,10 +70,10 @@ class GestureSpotter {
   bool push(std::uint64_t frame, const MotionFeatures& features, GestureEvent& event);
   // Ends a run in progress (end of the stream). Call until it returns false: an execution held back for
   // the suppression and the run in progress may both be due.
-  // An execution in progress or held back for the overlap suppression: an event may still come for the
-  // frames seen so far.
-  bool busy() const { return active_ || held_; }
   bool flush(GestureEvent& event);
+  // An execution in progress or held back for the overlap suppression: an event may still come for the
+  // frames seen so far (a run of the idle gesture, never reported, does not count).
+  bool busy() const { return (active_ && label_ != options_.idle_gesture) || held_; }
   // The network's view of the frame last pushed: per gesture the best score of its states, and the
   // filler's, divided by temperature x (frames since the leading path entered its gesture, at least
   // min_frames) and softmaxed; state kGesture when a gesture state leads (best = it), kRejected when the

@@ -72,7 +72,10 @@ void split_state(const std::vector<const double*>& x, std::size_t dims, std::siz
     for (std::size_t d = 0; d < dims; ++d) centroid[m * D + d] += x[order[r]][d];
   }
   for (std::size_t m = 0; m < M; ++m) {
-    for (std::size_t d = 0; d < dims; ++d) centroid[m * D + d] /= std::max(cnt[m], 1.0);
+    for (std::size_t d = 0; d < dims; ++d) {
+      // A part with no frame (fewer frames than components) starts at the state's centroid, not at 0.
+      centroid[m * D + d] = cnt[m] > 0 ? centroid[m * D + d] / cnt[m] : out.mu(k, d);
+    }
   }
   for (std::size_t it = 0; it <= options.kmeans_iterations; ++it) {
     std::fill(sum.begin(), sum.end(), 0.0);

@@ -17,7 +17,7 @@
 //       suppress_overlap: 0.5 # optional: two executions overlapping by more than this share of the
 //                             # shorter are one, the more confident kept, [0, 1], 1 off (default 0.5)
 //       hold_frames: 8        # optional: frames an execution waits for an overlapping one, [0, 120] (8)
-//       entry_penalty: 120    # optional: nats charged when a path enters a gesture, [0, 1000] (0)
+//       entry_penalty: 40     # optional: nats charged when a path enters a gesture, [0, 1000] (0)
 //     models:
 //       - name: take
 //         states: 8

@@ -274,6 +274,23 @@ TEST_CASE("Baum-Welch never decreases the likelihood and recovers the generating
   CHECK(ll_trained > ll_truth - 0.05 * std::fabs(ll_truth));
 }
 
+TEST_CASE("a state with fewer frames than Gaussians starts its spare components at its centroid, not at 0") {
+  // Two frames around (10, -10) for four components: the two seed parts without a frame must not sit at the
+  // origin, 14 standard deviations from every frame.
+  const std::vector<FeatureSequence> data = {{{10.0, -10.0}, 1}, {{10.5, -9.5}, 1}};
+  TrainingOptions o;
+  o.states = 1;
+  o.mixtures = 4;
+  GaussianHmm h;
+  REQUIRE(kmeans_initialise(data, 2, o, h) == Status::kOk);
+  for (std::size_t m = 0; m < 4; ++m) {
+    CHECK(h.mu(0, 0, m) >= 10.0);
+    CHECK(h.mu(0, 0, m) <= 10.5);
+    CHECK(h.mu(0, 1, m) >= -10.0);
+    CHECK(h.mu(0, 1, m) <= -9.5);
+  }
+}
+
 TEST_CASE("training refuses sequences it cannot use") {
   TrainingOptions o;
   o.states = 4;
