@@ -171,8 +171,10 @@ class Runtime {
   void stage_task();
   // One observation: its event (scored against the truth of frames [start, end] when there is one), the DBN's
   // step, the corrected labels fed back, a release's bookkeeping. `inferred`: not from a spotted gesture.
-  void observe(const dbn::Evidence& evidence, std::uint64_t start, std::uint64_t end, bool inferred);
-  void infer_release(std::uint64_t before);
+  // `put_down`: where a release put the object, when known (seen there), else the arm's farthest stretch.
+  void observe(const dbn::Evidence& evidence, std::uint64_t start, std::uint64_t end, bool inferred,
+               const float* put_down = nullptr);
+  void infer_release(std::uint64_t before, const float* put_down);
   void stage_record();
   bool init_perception(const io::ModelConfig* model, std::string& error);
   void on_gesture(const actions::GestureEvent& e);
@@ -247,6 +249,8 @@ class Runtime {
   // on it, away from the hand, its release (which the spotter missed) is inferred (release_seen_).
   std::uint32_t rest_frames_ = 0;
   bool check_held_ = false, held_checked_ = false, release_seen_ = false;
+  bool seg_check_held_ = false;  // the running segmentation answers a rest check
+  float put_down_at_[3] = {0, 0, 0};  // where the check found the held object
   long take_action_ = -1, release_action_ = -1;  // the model's take and release
   std::unique_ptr<objects::Segmenter> segmenter_;
   std::unique_ptr<objects::ObjectRecognizer> object_recognizer_;
@@ -262,7 +266,7 @@ class Runtime {
   hal::Skeleton seg_skeleton_{};
   std::uint64_t seg_frame_ = 0;
   Status seg_status_ = Status::kOk;
-  std::uint64_t recognize_from_ = 0;  // the first frame whose cycle recognises the staged clusters
+  bool recognize_wait_ = false;  // the staged clusters are recognised from the cycle after the segmentation
   std::vector<float> track_points_;        // the tracker's window of the frame
   // The objects on the table: their boxes, class probabilities, and shapes (relative to the centre, for
   // starting the tracker on them later). `scene_` is the last complete one, `staged_` the one being

@@ -227,7 +227,11 @@ void Runtime::stage_gestures() {
     const HandRow& before = hand_ring_[(frame_.number - k) % kHandRing];
     still = before.frame == frame_.number - k && before.ok && distance(before.p, hand_) < kStillRadius;
   }
-  if (!still) rest_frames_ = hand_ok_ ? 1 : 0;
+  if (!still) {
+    rest_frames_ = hand_ok_ ? 1 : 0;
+    // The hand moves again after a check that found nothing: its next rest may be checked.
+    if (held_checked_ && !check_held_ && !seg_check_held_) held_checked_ = false;
+  }
   // Not while the spotter may still report a gesture of these frames (the release itself, late).
   if (rest_frames_ >= kRestCheckFrames && (tracked_.active || holding_) && !held_checked_ && !has_pending_ &&
       !gestures_->busy()) {
@@ -291,6 +295,8 @@ void Runtime::stage_objects() {
     seg_skeleton_ok_ = skeleton_ok_;
     seg_skeleton_ = skeleton_;
     seg_frame_ = frame_.number;
+    seg_check_held_ = check_held_;  // the rest check is answered by this segmentation, not an older one
+    check_held_ = false;
     seg_phase_ = 1;
     return;
   }
@@ -334,7 +340,7 @@ void Runtime::stage_objects() {
       if (!body && t.confidence > 0 && seg.plane().found) {
         const float top[3] = {t.x, t.y, t.z};
         const float h = seg.plane().distance(top);
-        const float side = h >= 0 ? 1.0f : -1.0f;  // the normal, turned towards the torso
+        const float side = h >= 0 ? 1.0f : -1.0f;  // u: the normal turned away from the torso, to the plane
         const float u[3] = {-side * seg.plane().a, -side * seg.plane().b, -side * seg.plane().c};
         const float length = std::min(std::fabs(h), kTrunkDrop);
         const float* pts = object_recognizer_->cluster_points(c);
@@ -346,7 +352,7 @@ void Runtime::stage_objects() {
     is_body_[c] = body;
   }
   recognizing_ = true;
-  recognize_from_ = frame_.number + 1;  // the next cycle: this one carried the colours and the body test
+  recognize_wait_ = true;  // from the next cycle: this one carried the colours and the body test
   next_cluster_ = 0;
   staged_.count = 0;
 }
@@ -355,7 +361,11 @@ void Runtime::stage_objects() {
 // cycle, so that no cycle carries a whole scene's recognition; the new scene replaces the old one when all
 // are done (the `objects` event).
 void Runtime::stage_recognize() {
-  if (!recognizing_ || frame_.number < recognize_from_) return;
+  if (!recognizing_) return;
+  if (recognize_wait_) {
+    recognize_wait_ = false;
+    return;
+  }
   objects::Segmenter& seg = *segmenter_;
   const std::size_t n_objects = model_ ? model_->objects() : 0;
   std::array<float, objects::kDescriptorLength> descriptor{};
@@ -442,21 +452,27 @@ void Runtime::stage_recognize() {
   }
   // The check of a resting hand: is the object it is thought to hold on the table, at a new place, away from
   // the hand? Then it was put down.
-  if (check_held_) {
-    check_held_ = false;
+  if (seg_check_held_) {
+    seg_check_held_ = false;
     const ObjectRow& held = tracked_.active ? tracked_p_ : held_p_;
     double p_held = 0;
     const long label = argmax(held.data(), n_objects, p_held);
-    for (std::size_t k = 0; k < staged_.count && label >= 0 && (tracked_.active || holding_); ++k) {
+    // The hand as it was in the segmented frame.
+    const auto& rh = seg_skeleton_[hal::Joint::kRightHand];
+    const bool hand_known = seg_skeleton_ok_ && seg_skeleton_.tracked && rh.confidence > 0;
+    const float hand[3] = {rh.x, rh.y, rh.z};
+    for (std::size_t k = 0; k < staged_.count && label >= 0 && (tracked_.active || holding_) && !release_seen_; ++k) {
       const SceneObject& o = staged_.objects[k];
       if (o.label != label || o.p < kPutDownProbability) continue;
-      if (hand_ok_ && distance(o.centroid, hand_) < kPutDownFromHand) continue;
+      if (hand_known && distance(o.centroid, hand) < kPutDownFromHand) continue;
       bool new_place = true;
       for (std::size_t n = 0; n < scene_.count && new_place; ++n) {
         if (static_cast<long>(n) == tracked_scene_) continue;  // the carried object's own row
         new_place = distance(scene_.objects[n].centroid, o.centroid) >= kPutDownNew;
       }
-      release_seen_ = release_seen_ || new_place;
+      if (!new_place) continue;
+      release_seen_ = true;
+      std::copy(o.centroid, o.centroid + 3, put_down_at_);  // where it was found: where it was put down
     }
   }
   // Publish: the scene is renumbered; the carried object keeps its own row.
@@ -659,7 +675,9 @@ long Runtime::reached_object(std::uint64_t from, std::uint64_t to, std::uint64_t
 void Runtime::stage_task() {
   if (release_seen_) {
     release_seen_ = false;
-    if (release_action_ >= 0 && (tracked_.active || holding_)) infer_release(frame_.number);
+    // Before the gesture waiting to be observed, if one is: the put-down came before it.
+    const std::uint64_t before = has_pending_ ? std::min(frame_.number, pending_.start_frame) : frame_.number;
+    if (release_action_ >= 0 && (tracked_.active || holding_)) infer_release(before, put_down_at_);
   }
   if (!has_pending_) return;
   has_pending_ = false;
@@ -692,11 +710,12 @@ void Runtime::stage_task() {
   // spotter (a release with nearly no motion). The release is inferred and observed first, with the object
   // the hand held, over the frames since the last observation.
   const long release = release_action_;
-  if (action == take && release >= 0 && (tracked_.active || holding_)) infer_release(e.start_frame);
+  if (action == take && release >= 0 && (tracked_.active || holding_)) infer_release(e.start_frame, nullptr);
   if (action == take) {
     stop_tracking();
     holding_ = false;
-    held_checked_ = false;  // a new hold: its rest may be checked again
+    // A new hold: its rest may be checked again, and no check of the old one may answer for it.
+    held_checked_ = check_held_ = seg_check_held_ = release_seen_ = false;
   }
   // Pouring and cutting are done with the object in the hand: without one followed, the object is unknown
   // (the DBN's prediction corrects it), never the table object the tool works on.
@@ -724,16 +743,17 @@ void Runtime::stage_task() {
 
 // A release the spotter missed, observed over the frames since the last observation up to `before`: the
 // action `release` for certain, the object the hand held.
-void Runtime::infer_release(std::uint64_t before) {
-  dbn::Evidence put_down;
-  put_down.reset(model_->objects(), model_->actions());
-  put_down.set_action(release_action_);
-  set_object_evidence(put_down, tracked_.active ? &tracked_p_ : &held_p_);
+void Runtime::infer_release(std::uint64_t before, const float* put_down) {
+  dbn::Evidence evidence;
+  evidence.reset(model_->objects(), model_->actions());
+  evidence.set_action(release_action_);
+  set_object_evidence(evidence, tracked_.active ? &tracked_p_ : &held_p_);
   const std::uint64_t from = std::min(last_observed_end_ + 1, before);
-  observe(put_down, from, std::max(from, before > 0 ? before - 1 : 0), true);
+  observe(evidence, from, std::max(from, before > 0 ? before - 1 : 0), true, put_down);
 }
 
-void Runtime::observe(const dbn::Evidence& ev, std::uint64_t start, std::uint64_t end, bool inferred) {
+void Runtime::observe(const dbn::Evidence& ev, std::uint64_t start, std::uint64_t end, bool inferred,
+                      const float* put_down) {
   const dbn::TaskModel& m = *model_;
   const long release = release_action_;
   ++obs_.observations;
@@ -807,7 +827,7 @@ void Runtime::observe(const dbn::Evidence& ev, std::uint64_t start, std::uint64_
     tracked_.label = r.corrected_object.label;
     tracked_.p = static_cast<float>(r.corrected_object.p);
   }
-  if (r.accepted && r.corrected_object.label >= 0 && (top_action == take_action_ || holding_)) {
+  if (r.accepted && r.corrected_object.label >= 0 && ((take_action_ >= 0 && top_action == take_action_) || holding_)) {
     // The hand holds what the DBN made of it, whether or not the tracker follows it.
     const auto& corrected = recognizer_->corrected_objects();
     held_p_.fill(0.0);
@@ -817,12 +837,17 @@ void Runtime::observe(const dbn::Evidence& ev, std::uint64_t start, std::uint64_
   // The corrected action is fed back too: a release the spotter took for a cut (the board's) still frees the
   // hand.
   const long done = r.accepted && r.corrected_action.label >= 0 ? r.corrected_action.label : top_action;
-  if (done == release) holding_ = false;
+  if (release >= 0 && done == release) {
+    holding_ = false;
+    check_held_ = seg_check_held_ = release_seen_ = false;  // the hand is free: nothing left to check
+  }
   if (done == release && release >= 0 && tracked_.active) {
     // Put down where it was at the arm's farthest stretch of the release, not where the tracker, pulled by
     // the hand going back to rest, has it now.
     std::uint64_t at = 0;
-    if (farthest_stretch(start, end, at) && hand_ring_[at % kHandRing].object_ok) {
+    if (put_down) {
+      std::copy(put_down, put_down + 3, tracked_.position);  // seen there on the table
+    } else if (farthest_stretch(start, end, at) && hand_ring_[at % kHandRing].object_ok) {
       std::copy(hand_ring_[at % kHandRing].object, hand_ring_[at % kHandRing].object + 3, tracked_.position);
     }
     stop_tracking();
