@@ -55,18 +55,28 @@ struct GaussianHmm {
     return l;
   }
   // log p(x | state s); x has `dims` values. One component: its log density exactly; several: the
-  // log-sum-exp of log weight + log density, shifted by the largest term.
-  double log_emission(std::size_t s, const double* x) const {
-    if (mixtures <= 1) return log_component(s, 0, x);
+  // log-sum-exp of log weight + log density, shifted by the largest term. `responsibility`, when given,
+  // gets each component's share of the emission (M values summing to 1; all 0 where no component explains x).
+  double log_emission(std::size_t s, const double* x, double* responsibility = nullptr) const {
+    if (mixtures <= 1) {
+      if (responsibility) responsibility[0] = 1;
+      return log_component(s, 0, x);
+    }
     std::array<double, M> l{};
     double top = -INFINITY;
     for (std::size_t m = 0; m < mixtures; ++m) {
       l[m] = w(s, m) > 0 ? std::log(w(s, m)) + log_component(s, m, x) : -INFINITY;
       top = std::max(top, l[m]);
     }
-    if (!std::isfinite(top)) return top;
+    if (!std::isfinite(top)) {
+      if (responsibility) std::fill(responsibility, responsibility + mixtures, 0.0);
+      return top;
+    }
     double sum = 0;
-    for (std::size_t m = 0; m < mixtures; ++m) sum += std::exp(l[m] - top);
+    for (std::size_t m = 0; m < mixtures; ++m) sum += l[m] = std::exp(l[m] - top);
+    if (responsibility) {
+      for (std::size_t m = 0; m < mixtures; ++m) responsibility[m] = l[m] / sum;
+    }
     return top + std::log(sum);
   }
 

@@ -242,24 +242,8 @@ Status baum_welch_step(const std::vector<FeatureSequence>& sequences, const Trai
           for (std::size_t i = 0; i < S; ++i) pre += alpha[(t - 1) * S + i] * hmm.a(i, j);
         }
         alpha[t * S + j] = pre;
-        if (M == 1) {
-          b[t * S + j] = hmm.log_emission(j, &seq.values[t * dims]);
-        } else {
-          // Each component's share of the state's emission (its responsibility), kept for the M-step.
-          double* r = &resp[(t * S + j) * M];
-          double top = -INFINITY;
-          for (std::size_t m = 0; m < M; ++m) {
-            r[m] = hmm.w(j, m) > 0 ? std::log(hmm.w(j, m)) + hmm.log_component(j, m, &seq.values[t * dims]) : -INFINITY;
-            top = std::max(top, r[m]);
-          }
-          double sum = 0;
-          for (std::size_t m = 0; m < M; ++m) {
-            r[m] = std::isfinite(top) ? std::exp(r[m] - top) : 0.0;
-            sum += r[m];
-          }
-          for (std::size_t m = 0; m < M; ++m) r[m] = sum > 0 ? r[m] / sum : 0.0;
-          b[t * S + j] = std::isfinite(top) ? top + std::log(sum) : top;
-        }
+        // With mixtures each component's share of the emission (its responsibility) is kept for the M-step.
+        b[t * S + j] = hmm.log_emission(j, &seq.values[t * dims], M > 1 ? &resp[(t * S + j) * M] : nullptr);
         if (pre > 0) m = std::max(m, b[t * S + j]);
       }
       if (!std::isfinite(m)) {

@@ -175,6 +175,10 @@ class Runtime {
   void observe(const dbn::Evidence& evidence, std::uint64_t start, std::uint64_t end, bool inferred,
                const float* put_down = nullptr);
   void infer_release(std::uint64_t before, const float* put_down);
+  // The hand is thought to hold an object: followed by the tracker, or held by label (held_p_).
+  bool hand_full() const { return tracked_.active || holding_; }
+  // A rest check requested, running or answered is dropped (the hand took or released something since).
+  void cancel_rest_check();
   void stage_record();
   bool init_perception(const io::ModelConfig* model, std::string& error);
   void on_gesture(const actions::GestureEvent& e);

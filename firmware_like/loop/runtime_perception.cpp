@@ -27,6 +27,7 @@ constexpr float kMaxStandingGap = 0.04f;
 // (a torso's half depth, 14 cm in the simulator's body, plus 3 cm) along the table's normal down from the
 // joint, at most kTrunkDrop long (the joint is about 25 cm above the hips), m.
 constexpr float kTrunkRadius = 0.17f;
+constexpr float kTrunkDrop = 0.30f;
 // Frames the hand rests (stays within kStillRadius) before the table is checked for the object it is
 // thought to hold: half a second.
 constexpr std::uint32_t kRestCheckFrames = 15;
@@ -36,7 +37,6 @@ constexpr float kStillRadius = 0.04f;  // m: the Kinect's joint noise is about 2
 constexpr double kPutDownProbability = 0.8;
 constexpr float kPutDownFromHand = 0.15f;
 constexpr float kPutDownNew = 0.06f;
-constexpr float kTrunkDrop = 0.30f;
 constexpr std::size_t kHandRing = Runtime::kHandRing;  // frames of truth kept: longer than any gesture's report delay
 
 float distance(const float* a, const float* b) {
@@ -233,7 +233,7 @@ void Runtime::stage_gestures() {
     if (held_checked_ && !check_held_ && !seg_check_held_) held_checked_ = false;
   }
   // Not while the spotter may still report a gesture of these frames (the release itself, late).
-  if (rest_frames_ >= kRestCheckFrames && (tracked_.active || holding_) && !held_checked_ && !has_pending_ &&
+  if (rest_frames_ >= kRestCheckFrames && hand_full() && !held_checked_ && !has_pending_ &&
       !gestures_->busy()) {
     held_checked_ = true;
     check_held_ = true;
@@ -461,7 +461,7 @@ void Runtime::stage_recognize() {
     const auto& rh = seg_skeleton_[hal::Joint::kRightHand];
     const bool hand_known = seg_skeleton_ok_ && seg_skeleton_.tracked && rh.confidence > 0;
     const float hand[3] = {rh.x, rh.y, rh.z};
-    for (std::size_t k = 0; k < staged_.count && label >= 0 && (tracked_.active || holding_) && !release_seen_; ++k) {
+    for (std::size_t k = 0; k < staged_.count && label >= 0 && hand_full() && !release_seen_; ++k) {
       const SceneObject& o = staged_.objects[k];
       if (o.label != label || o.p < kPutDownProbability) continue;
       if (hand_known && distance(o.centroid, hand) < kPutDownFromHand) continue;
@@ -677,7 +677,7 @@ void Runtime::stage_task() {
     release_seen_ = false;
     // Before the gesture waiting to be observed, if one is: the put-down came before it.
     const std::uint64_t before = has_pending_ ? std::min(frame_.number, pending_.start_frame) : frame_.number;
-    if (release_action_ >= 0 && (tracked_.active || holding_)) infer_release(before, put_down_at_);
+    if (release_action_ >= 0 && hand_full()) infer_release(before, put_down_at_);
   }
   if (!has_pending_) return;
   has_pending_ = false;
@@ -710,12 +710,12 @@ void Runtime::stage_task() {
   // spotter (a release with nearly no motion). The release is inferred and observed first, with the object
   // the hand held, over the frames since the last observation.
   const long release = release_action_;
-  if (action == take && release >= 0 && (tracked_.active || holding_)) infer_release(e.start_frame, nullptr);
+  if (action == take && release >= 0 && hand_full()) infer_release(e.start_frame, nullptr);
   if (action == take) {
     stop_tracking();
     holding_ = false;
-    // A new hold: its rest may be checked again, and no check of the old one may answer for it.
-    held_checked_ = check_held_ = seg_check_held_ = release_seen_ = false;
+    held_checked_ = false;  // a new hold: its rest may be checked again
+    cancel_rest_check();    // and no check of the old one may answer for it
   }
   // Pouring and cutting are done with the object in the hand: without one followed, the object is unknown
   // (the DBN's prediction corrects it), never the table object the tool works on.
@@ -740,6 +740,8 @@ void Runtime::stage_task() {
   set_object_evidence(ev, row);
   observe(ev, e.start_frame, e.end_frame, false);
 }
+
+void Runtime::cancel_rest_check() { check_held_ = seg_check_held_ = release_seen_ = false; }
 
 // A release the spotter missed, observed over the frames since the last observation up to `before`: the
 // action `release` for certain, the object the hand held.
@@ -820,33 +822,34 @@ void Runtime::observe(const dbn::Evidence& ev, std::uint64_t start, std::uint64_
                               true_action >= 0 && true_object >= 0;
   }
   if (r.accepted && r.corrected_object.label >= 0 && r.corrected_object.label != top_object) ++obs_.corrections;
-  if (r.accepted && tracked_.active && r.corrected_object.label >= 0) {
-    // The corrected object replaces the tracked object's label (the paper's feedback).
-    const auto& corrected = recognizer_->corrected_objects();
-    for (std::size_t o = 0; o < m.objects() && o < corrected.size(); ++o) tracked_p_[o] = corrected[o];
-    tracked_.label = r.corrected_object.label;
-    tracked_.p = static_cast<float>(r.corrected_object.p);
-  }
-  if (r.accepted && r.corrected_object.label >= 0 && ((take_action_ >= 0 && top_action == take_action_) || holding_)) {
-    // The hand holds what the DBN made of it, whether or not the tracker follows it.
-    const auto& corrected = recognizer_->corrected_objects();
-    held_p_.fill(0.0);
-    for (std::size_t o = 0; o < m.objects() && o < corrected.size(); ++o) held_p_[o] = corrected[o];
-    holding_ = true;
+  if (r.accepted && r.corrected_object.label >= 0) {
+    ObjectRow corrected{};
+    const auto& c = recognizer_->corrected_objects();
+    for (std::size_t o = 0; o < m.objects() && o < c.size(); ++o) corrected[o] = c[o];
+    if (tracked_.active) {
+      // The corrected object replaces the tracked object's label (the paper's feedback).
+      tracked_p_ = corrected;
+      tracked_.label = r.corrected_object.label;
+      tracked_.p = static_cast<float>(r.corrected_object.p);
+    }
+    if ((take_action_ >= 0 && top_action == take_action_) || holding_) {
+      // The hand holds what the DBN made of it, whether or not the tracker follows it.
+      held_p_ = corrected;
+      holding_ = true;
+    }
   }
   // The corrected action is fed back too: a release the spotter took for a cut (the board's) still frees the
   // hand.
   const long done = r.accepted && r.corrected_action.label >= 0 ? r.corrected_action.label : top_action;
   if (release >= 0 && done == release) {
     holding_ = false;
-    check_held_ = seg_check_held_ = release_seen_ = false;  // the hand is free: nothing left to check
-  }
-  if (done == release && release >= 0 && tracked_.active) {
-    // Put down where it was at the arm's farthest stretch of the release, not where the tracker, pulled by
-    // the hand going back to rest, has it now.
+    cancel_rest_check();  // the hand is free: nothing left to check
+    if (!tracked_.active) return;
+    // Put down where it was seen on the table, or else where it was at the arm's farthest stretch of the
+    // release, not where the tracker, pulled by the hand going back to rest, has it now.
     std::uint64_t at = 0;
     if (put_down) {
-      std::copy(put_down, put_down + 3, tracked_.position);  // seen there on the table
+      std::copy(put_down, put_down + 3, tracked_.position);
     } else if (farthest_stretch(start, end, at) && hand_ring_[at % kHandRing].object_ok) {
       std::copy(hand_ring_[at % kHandRing].object, hand_ring_[at % kHandRing].object + 3, tracked_.position);
     }
