@@ -123,22 +123,22 @@ TEST_CASE("segmentation keeps a window around each action point and cuts it betw
   CHECK(in[2].end == 200);  // the end of the sequence
 }
 
-TEST_CASE("MSRC-12 shared data: 24 sequences, 240 instances, both protocols well above chance") {
+TEST_CASE("MSRC-12 shared data: 48 sequences, 486 instances, both protocols well above chance") {
   const std::string dir = std::string(TASKREC_SHARED_DATA) + "/msrc12_kinect_gestures";
   if (!fs::is_directory(dir)) {
     MESSAGE("skipped: ", dir, " is absent");
     return;
   }
   const auto sequences = tools::read_msrc12_folder(dir);
-  CHECK(sequences.size() == 24);
+  CHECK(sequences.size() == 48);
   std::size_t instances = 0;
   for (const auto& s : sequences) instances += s.action_frames.size();
-  CHECK(instances == 240);
+  CHECK(instances == 486);
   tools::GestureEvalOptions o;
   o.protocol = "cross-performer";
   o.count_rejections = false;  // keeps the test fast; docs/actions.md reports the figure
   const tools::GestureEvalResult r = tools::evaluate_msrc12(sequences, o);
-  CHECK(r.instances == 240);
+  CHECK(r.instances == 486);
   // Chance is 1/12; docs/actions.md records the measured figure.
   CHECK(r.accuracy() > 0.5);
   o.protocol = "nonsense";
