@@ -5,6 +5,7 @@ add_library(taskrec_hal_common STATIC
   common/kinect_model.cpp
   common/clocks.cpp
   common/event_sinks.cpp
+  common/datagram_sink.cpp
   common/raw_file.cpp
   common/names.cpp
 )

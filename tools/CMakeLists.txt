@@ -93,3 +93,10 @@ target_compile_definitions(taskrec-depth-skeleton PRIVATE TASKREC_SOURCE_DIR="${
 # taskrec-bench skeleton (tools/bench/bench_skeleton.cpp) measures the depth skeleton.
 target_sources(taskrec-bench PRIVATE bench/bench_skeleton.cpp)
 target_link_libraries(taskrec-bench PRIVATE taskrec_body_tooling)
+
+# taskrec-listen: the receiving end of `taskrec --events udp://...|unix:...` (docs/deploy.md).
+add_library(taskrec_listen STATIC listen/listener.cpp)
+target_include_directories(taskrec_listen PUBLIC ${TASKREC_ROOT})
+target_link_libraries(taskrec_listen PUBLIC taskrec_hal_common)
+add_executable(taskrec-listen listen/listen_main.cpp)
+target_link_libraries(taskrec-listen PRIVATE taskrec_listen)

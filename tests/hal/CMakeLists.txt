@@ -25,3 +25,9 @@ else()
   message(WARNING "fakenect's libfreenect.so not found (Debian: libfreenect-dev): the libfreenect backend's "
                   "tests are not built")
 endif()
+
+# The datagram event sink and taskrec-listen's receiving end; counts allocations per line.
+add_executable(taskrec_datagram_tests test_datagram_sink.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_link_libraries(taskrec_datagram_tests PRIVATE taskrec_test_main taskrec_listen)
+target_include_directories(taskrec_datagram_tests PRIVATE ${TASKREC_ROOT})
+doctest_discover_tests(taskrec_datagram_tests)
