@@ -41,3 +41,7 @@ add_subdirectory(tools)
 
 enable_testing()
 add_subdirectory(tests)
+
+# Install rules, the CMake package and the Debian package (docs/deploy.md).
+include(cmake/install.cmake)
+include(cmake/package.cmake)

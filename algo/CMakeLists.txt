@@ -9,7 +9,7 @@ add_library(taskrec_algo STATIC
   dbn/correction.cpp
   dbn/recognizer.cpp
 )
-target_include_directories(taskrec_algo PUBLIC ${TASKREC_ROOT})
+target_include_directories(taskrec_algo PUBLIC $<BUILD_INTERFACE:${TASKREC_ROOT}>)
 target_link_libraries(taskrec_algo PUBLIC Eigen3::Eigen)
 target_compile_options(taskrec_algo PRIVATE -fno-exceptions)
 
@@ -23,7 +23,7 @@ add_library(taskrec_actions STATIC
   actions/spotter.cpp
   actions/gesture_pipeline.cpp
 )
-target_include_directories(taskrec_actions PUBLIC ${TASKREC_ROOT})
+target_include_directories(taskrec_actions PUBLIC $<BUILD_INTERFACE:${TASKREC_ROOT}>)
 target_compile_options(taskrec_actions PRIVATE -fno-exceptions)
 
 # The objects module (issue 4): depth to points, voxel grid, table plane, clusters. Same rules as above.
@@ -36,7 +36,7 @@ add_library(taskrec_objects STATIC
   objects/recognizer.cpp
   objects/tracker.cpp
 )
-target_include_directories(taskrec_objects PUBLIC ${TASKREC_ROOT})
+target_include_directories(taskrec_objects PUBLIC $<BUILD_INTERFACE:${TASKREC_ROOT}>)
 target_link_libraries(taskrec_objects PUBLIC Eigen3::Eigen)
 target_compile_options(taskrec_objects PRIVATE -fno-exceptions)
 

@@ -5,7 +5,7 @@ add_library(taskrec_io STATIC
   io/yaml_fields.cpp
   io/model_config.cpp
 )
-target_include_directories(taskrec_io PUBLIC ${TASKREC_ROOT})
+target_include_directories(taskrec_io PUBLIC $<BUILD_INTERFACE:${TASKREC_ROOT}>)
 target_link_libraries(taskrec_io PUBLIC taskrec_algo)
 target_compile_options(taskrec_io PRIVATE -fno-exceptions)
 

@@ -47,3 +47,11 @@ add_library(taskrec_hal_depth_skeleton STATIC
 )
 target_link_libraries(taskrec_hal_depth_skeleton PUBLIC taskrec_hal_common taskrec_body)
 target_compile_options(taskrec_hal_depth_skeleton PRIVATE -fno-exceptions)
+
+# The service manager's notifications (READY, WATCHDOG, STOPPING) through libsystemd's sd_notify: well kept,
+# in Debian, and a no-op outside systemd.
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+add_library(taskrec_hal_systemd STATIC common/systemd_notifier.cpp)
+target_include_directories(taskrec_hal_systemd PUBLIC ${TASKREC_ROOT})
+target_link_libraries(taskrec_hal_systemd PUBLIC PkgConfig::SYSTEMD)
+target_compile_options(taskrec_hal_systemd PRIVATE -fno-exceptions)

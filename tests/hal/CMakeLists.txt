@@ -31,3 +31,9 @@ add_executable(taskrec_datagram_tests test_datagram_sink.cpp ${TASKREC_ROOT}/fir
 target_link_libraries(taskrec_datagram_tests PRIVATE taskrec_test_main taskrec_listen)
 target_include_directories(taskrec_datagram_tests PRIVATE ${TASKREC_ROOT})
 doctest_discover_tests(taskrec_datagram_tests)
+
+# The service notifications through libsystemd against a local NOTIFY_SOCKET.
+add_executable(taskrec_systemd_tests test_systemd_notifier.cpp)
+target_link_libraries(taskrec_systemd_tests PRIVATE taskrec_test_main taskrec_hal_systemd)
+target_include_directories(taskrec_systemd_tests PRIVATE ${TASKREC_ROOT})
+doctest_discover_tests(taskrec_systemd_tests)
