@@ -47,3 +47,13 @@ add_library(taskrec_body STATIC
 )
 target_include_directories(taskrec_body PUBLIC ${TASKREC_ROOT})
 target_compile_options(taskrec_body PRIVATE -fno-exceptions)
+
+# Algorithm 1 of the paper as algorithms: the table scene across segmentations (algo/scene) and the hand
+# (algo/hand: its history, rest, grasp and the object it holds). Same rules as above.
+add_library(taskrec_scene STATIC
+  scene/scene.cpp
+  hand/hand.cpp
+)
+target_include_directories(taskrec_scene PUBLIC ${TASKREC_ROOT})
+target_link_libraries(taskrec_scene PUBLIC taskrec_objects)
+target_compile_options(taskrec_scene PRIVATE -fno-exceptions)
