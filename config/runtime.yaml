@@ -9,9 +9,10 @@ loop:
   watchdog_us: 100000        # a device that delivered nothing for this long is reported stalled.
                              # [1000, 10000000], default 100000 (three frames)
   frame_event_every: 1       # a `frame` event every N frames; 0 writes none. [0, 100000], default 1
-  # The stage table, run in this order every cycle whose number is a multiple of `divider`. A run longer
-  # than `budget_us` (microseconds, [1, 10000000]) is an overrun: counted, reported, never skipped (a
-  # skipped stage would make replays depend on the machine's speed). Stages of issues 4-6 are added here.
+  # The stage table (the scheduler's, docs/loop.md), run in this order every cycle whose number modulo
+  # `divider` is `offset` ([0, divider), default 0: stages of a lower rate spread over the cycles). A run
+  # longer than `budget_us` (microseconds, [1, 10000000]) is an overrun: counted, reported, never skipped
+  # (a skipped stage would make replays depend on the machine's speed).
   stages:
     - name: grab             # the HAL's camera: waits for and converts a frame (renders it, in simulation)
       divider: 1

@@ -9,7 +9,7 @@ target_include_directories(taskrec_io PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_io PUBLIC taskrec_algo)
 target_compile_options(taskrec_io PRIVATE -fno-exceptions)
 
-# Gesture recognition at run time (issue 5): config/gestures.yaml's reader and writer (start-up code) and
+# Gesture recognition at run time: config/gestures.yaml's reader and writer (start-up code) and
 # the per-frame gesture stage (no allocation after init()).
 add_library(taskrec_gestures STATIC
   io/gesture_config.cpp
@@ -18,8 +18,10 @@ add_library(taskrec_gestures STATIC
 target_link_libraries(taskrec_gestures PUBLIC taskrec_io taskrec_actions taskrec_hal_common)
 target_compile_options(taskrec_gestures PRIVATE -fno-exceptions)
 
+# The events as a schema: one struct and one writer per event type.
 add_library(taskrec_events STATIC
   events/step_event.cpp
+  events/loop_events.cpp
 )
 target_include_directories(taskrec_events PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_events PUBLIC taskrec_algo)
@@ -31,37 +33,51 @@ add_library(taskrec_objects_model_io STATIC io/objects_model_io.cpp)
 target_link_libraries(taskrec_objects_model_io PUBLIC taskrec_io taskrec_objects)
 target_compile_options(taskrec_objects_model_io PRIVATE -fno-exceptions)
 
-# Readers of the runtime configuration and the simulator's scenarios (start-up code).
-add_library(taskrec_runtime_io STATIC
-  io/runtime_config.cpp
-  io/scenario_config.cpp
-)
-target_link_libraries(taskrec_runtime_io PUBLIC taskrec_io taskrec_hal_common taskrec_hal_fake)
+# The runtime configuration's reader (start-up code): the loop's. The camera poses it holds are
+# hal/common's; it links no HAL backend.
+add_library(taskrec_runtime_config STATIC io/runtime_config.cpp)
+target_link_libraries(taskrec_runtime_config PUBLIC taskrec_io taskrec_hal_common)
+target_compile_options(taskrec_runtime_config PRIVATE -fno-exceptions)
+
+# The simulator's scenarios' reader (start-up code), with the runtime configuration's: for the binary's
+# simulator backend and the tools.
+add_library(taskrec_runtime_io STATIC io/scenario_config.cpp)
+target_link_libraries(taskrec_runtime_io PUBLIC taskrec_runtime_config taskrec_hal_fake)
 target_compile_options(taskrec_runtime_io PRIVATE -fno-exceptions)
 
-# The loop: stage table, timing, faults, events. No allocation after start(), no exceptions.
+# The loop: the scheduler, the cycle's data, the event log, and the stage components (stages/). No
+# allocation after start(), no exceptions. It links no HAL backend: the app picks them.
 add_library(taskrec_loop STATIC
+  loop/scheduler.cpp
+  loop/scoring.cpp
   loop/runtime.cpp
-  loop/runtime_perception.cpp
+  loop/runtime_stats.cpp
+  stages/sensor_stages.cpp
+  stages/gestures_stage.cpp
+  stages/objects_stage.cpp
+  stages/track_stage.cpp
+  stages/task_dbn.cpp
+  stages/task_stage.cpp
 )
-target_link_libraries(taskrec_loop PUBLIC taskrec_runtime_io taskrec_events taskrec_hal_replay taskrec_gestures
-  taskrec_objects taskrec_objects_model_io)
+target_link_libraries(taskrec_loop PUBLIC taskrec_runtime_config taskrec_events taskrec_hal_replay taskrec_gestures
+  taskrec_objects taskrec_objects_model_io taskrec_scene)
 target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
 
-# The binary and its testable body: HAL selection, configuration, summary.
-# The live view (OpenCV) and the plots at the end (tools/plot) are host-side parts of the binary, outside
-# the loop: the view draws between cycles, the plots after the last one.
+# The binary and its testable body: HAL selection (the only place that links the backends), configuration,
+# summary. The live view (OpenCV) is a host-side part of the binary, outside the loop: it draws between
+# cycles. The plots of --out are taskrec-plot's, run as a process after the last cycle, so the runtime
+# binary links nothing of tools/.
 add_library(taskrec_app STATIC
   app/taskrec_app.cpp
   app/live_view.cpp
+  app/run_plots.cpp
 )
 target_include_directories(taskrec_app PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_hal_fake taskrec_hal_replay taskrec_hal_freenect
-  taskrec_hal_depth_skeleton taskrec_app_plots ${OpenCV_LIBS})
+target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay
+  taskrec_hal_freenect taskrec_hal_depth_skeleton ${OpenCV_LIBS})
 target_compile_definitions(taskrec_app PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 target_compile_options(taskrec_app PRIVATE -fno-exceptions)
-add_library(taskrec_app_plots STATIC app/run_plots.cpp)
-target_link_libraries(taskrec_app_plots PUBLIC taskrec_tooling)
+add_dependencies(taskrec_app taskrec-plot)
 
 add_executable(taskrec taskrec_main.cpp alloc_counter.cpp)
 target_link_libraries(taskrec PRIVATE taskrec_app)

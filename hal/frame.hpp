@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "algo/capacity.hpp"
+#include "algo/geometry/skeleton.hpp"
 
 namespace taskrec::hal {
 
@@ -52,23 +53,11 @@ struct FrameBuffers {
   }
 };
 
-enum class Joint : std::uint8_t { kRightHand = 0, kLeftHand, kRightElbow, kLeftElbow, kTorso };
-inline constexpr std::size_t kJoints = capacity::kSkeletonJoints;
-inline constexpr const char* kJointNames[kJoints] = {"right_hand", "left_hand", "right_elbow", "left_elbow",
-                                                     "torso"};
-
-struct JointSample {
-  float x = 0, y = 0, z = 0;  // metres, in the colour camera frame (x right, y down, z forward)
-  float confidence = 0;       // [0, 1]; 0 = not tracked
-};
-
-struct Skeleton {
-  std::array<JointSample, kJoints> joints{};
-  std::int64_t time_us = 0;   // on the HAL clock
-  std::uint64_t frame = 0;    // the RgbdFrame::number it belongs to
-  bool tracked = false;       // false: no person in view
-  JointSample& operator[](Joint j) { return joints[static_cast<std::size_t>(j)]; }
-  const JointSample& operator[](Joint j) const { return joints[static_cast<std::size_t>(j)]; }
-};
+// The project's one skeleton type (algo/geometry/skeleton.hpp).
+using taskrec::Joint;
+using taskrec::JointSample;
+using taskrec::kJointNames;
+using taskrec::kJoints;
+using taskrec::Skeleton;
 
 }  // namespace taskrec::hal

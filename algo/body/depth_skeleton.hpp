@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "algo/capacity.hpp"
+#include "algo/geometry/skeleton.hpp"
 
 namespace taskrec::body {
 
@@ -113,15 +114,10 @@ constexpr const char* to_string(BodyStatus s) {
 // The paper's five joints in hal::Joint's order (algo/ does not include hal/): right hand, left hand,
 // right elbow, left elbow, torso. Metres in the camera frame (x right, y down, z forward).
 inline constexpr std::size_t kRightHand = 0, kLeftHand = 1, kRightElbow = 2, kLeftElbow = 3, kTorso = 4;
-struct JointEstimate {
-  float x = 0, y = 0, z = 0;
-  float confidence = 0;  // 1 measured this frame, 0.5 elbow placed without a full forearm of path or hand kept
-                         // while hidden behind the other arm, 0 not found
-};
-struct Skeleton {
-  std::array<JointEstimate, capacity::kSkeletonJoints> joints{};
-  bool tracked = false;  // a person was found
-};
+// A joint's confidence: 1 measured this frame, 0.5 elbow placed without a full forearm of path or hand kept
+// while hidden behind the other arm, 0 not found. The project's one skeleton type.
+using JointEstimate = taskrec::JointSample;
+using Skeleton = taskrec::Skeleton;
 
 // One geodesic extremum of the last frame (for pictures and tests).
 struct Extremum {

@@ -82,10 +82,11 @@ void LiveView::draw(const loop::Runtime& rt, cv::Mat& out) const {
   // The clusters the objects stage found, with their labels.
   for (std::size_t c = 0; c < rt.scene_count(); ++c) {
     if (static_cast<long>(c) == rt.carried_scene()) continue;  // it is in the hand: drawn as the tracked object
-    const loop::SceneObject& o = rt.scene_object(c);
+    const scene::SceneObject& o = rt.scene_object(c);
     cv::Point a, b, centre;
-    if (!project(k, o.centroid, centre)) continue;
-    const float lo[3] = {o.min[0], o.min[1], o.centroid[2]}, hi[3] = {o.max[0], o.max[1], o.centroid[2]};
+    const float mid[3] = {o.centroid.x, o.centroid.y, o.centroid.z};
+    if (!project(k, mid, centre)) continue;
+    const float lo[3] = {o.min.x, o.min.y, o.centroid.z}, hi[3] = {o.max.x, o.max.y, o.centroid.z};
     if (project(k, lo, a) && project(k, hi, b)) cv::rectangle(colour, a, b, kGreen, 1);
     std::snprintf(buf, sizeof buf, "%s %.2f", object_name(rt, o.label).c_str(), static_cast<double>(o.p));
     label(colour, buf, {centre.x - 30, std::min(a.y, b.y) - 4}, 0.45, kGreen);
@@ -93,7 +94,8 @@ void LiveView::draw(const loop::Runtime& rt, cv::Mat& out) const {
   // The tracked object.
   const loop::TrackedObject& t = rt.tracked();
   cv::Point tp;
-  if (t.active && project(k, t.position, tp)) {
+  const float tracked_at[3] = {t.position.x, t.position.y, t.position.z};
+  if (t.active && project(k, tracked_at, tp)) {
     cv::circle(colour, tp, 14, kOrange, 2, cv::LINE_AA);
     std::snprintf(buf, sizeof buf, "held: %s %.2f", object_name(rt, t.label).c_str(), static_cast<double>(t.p));
     label(colour, buf, {tp.x + 16, tp.y + 4}, 0.5, kOrange);

@@ -60,11 +60,13 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
   for (const YamlNode& item : stages->items) {
     StageSetting s;
     s.line = item.line;
-    if (!f.mapping(item, "stages", {"name", "divider", "budget_us"}) || !f.text(&item, "name", s.name) ||
-        !f.count(&item, "divider", 1, 100000, s.divider) || !f.count(&item, "budget_us", 1, 10000000, s.budget_us)) {
+    if (!f.mapping(item, "stages", {"name", "divider", "offset", "budget_us"}) || !f.text(&item, "name", s.name) ||
+        !f.count(&item, "divider", 1, 100000, s.divider) || !f.count(&item, "offset", 0, 99999, s.offset) ||
+        !f.count(&item, "budget_us", 1, 10000000, s.budget_us)) {
       return false;
     }
     if (s.name.empty()) return f.fail(item.line, "a stage needs a `name`");
+    if (s.offset >= s.divider) return f.fail(item.line, "`offset` must be below `divider`");
     if (out.stage(s.name)) return f.fail(item.line, std::string("stage `").append(s.name).append("` listed twice"));
     out.stages.push_back(s);
   }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hal/common/camera_pose.hpp"
 #include "hal/common/kinect_model.hpp"
 #include "hal/fake/kitchen.hpp"
 
@@ -13,12 +14,13 @@ namespace taskrec::io {
 
 struct StageSetting {
   std::string name;
-  std::uint32_t divider = 1;     // the stage runs every `divider` cycles
+  std::uint32_t divider = 1;     // the stage runs every `divider` cycles,
+  std::uint32_t offset = 0;      // in those whose number modulo `divider` is `offset`
   std::uint32_t budget_us = 1000;  // a run longer than this is an overrun
   int line = 0;
 };
 
-// The perception stages (issues 4-6): the model files and the settings of segmentation and tracking.
+// The perception stages: the model files and the settings of segmentation and tracking.
 struct PerceptionSettings {
   std::string gestures;            // the gesture HMMs (config/gestures.yaml), "" = no gesture stage
   std::string objects;             // the object SVM (config/objects_svm.yaml), "" = no object recognition
@@ -44,8 +46,9 @@ struct PerceptionSettings {
 struct PersonCamera {
   bool present = false;
   int device_index = 1;
-  hal::sim::Vec3 position{1.6f, 1.2f, 1.5f};
+  Vec3 position{1.6f, 1.2f, 1.5f};
   float yaw_rad = 0, pitch_rad = 0;
+  hal::CameraPose pose() const { return {position, yaw_rad, pitch_rad}; }
 };
 
 struct RuntimeConfig {
@@ -55,7 +58,7 @@ struct RuntimeConfig {
   std::uint32_t frame_event_every = 1;   // a `frame` event every N frames; 0: none
   std::vector<StageSetting> stages;
   hal::KinectModel kinect;
-  hal::sim::KitchenLayout sim;           // the simulated Kinect's pose in the kitchen
+  hal::sim::KitchenLayout sim;           // the simulated kitchen; its `camera` is the table camera's pose
   int device_index = 0;                  // libfreenect's device index of the Kinect
   std::uint32_t reconnect_every = 30;    // cycles between reconnection attempts of a lost device
   std::uint32_t background_frames = 30;  // --hal kinect: frames of the empty scene the depth skeleton learns
@@ -65,6 +68,8 @@ struct RuntimeConfig {
   PerceptionSettings perception;
   PersonCamera person_camera;
 
+  // The table camera's pose in the kitchen frame (the `sim:` section, which a person camera shares).
+  hal::CameraPose table_camera() const { return {sim.camera, sim.camera_yaw_rad, sim.camera_pitch_rad}; }
   const StageSetting* stage(const std::string& name) const {
     for (const auto& s : stages) if (s.name == name) return &s;
     return nullptr;

@@ -4,21 +4,16 @@
 #include <cmath>
 #include <cstdint>
 
+#include "algo/geometry/vec3.hpp"
+
 namespace taskrec::hal::sim {
 
-struct Vec3 {
-  float x = 0, y = 0, z = 0;
-  Vec3 operator+(Vec3 o) const { return {x + o.x, y + o.y, z + o.z}; }
-  Vec3 operator-(Vec3 o) const { return {x - o.x, y - o.y, z - o.z}; }
-  Vec3 operator*(float s) const { return {x * s, y * s, z * s}; }
-};
-inline float dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-inline float norm(Vec3 a) { return std::sqrt(dot(a, a)); }
-inline Vec3 normalized(Vec3 a) {
-  const float n = norm(a);
-  return n > 0 ? a * (1.0f / n) : Vec3{0, 0, 1};
-}
+// The project's one Vec3 (algo/geometry/vec3.hpp) and its operations.
+using taskrec::Vec3;
+using taskrec::cross;
+using taskrec::dot;
+using taskrec::norm;
+using taskrec::normalized;
 
 // A rotation as its three axes (columns): world = ax * local.x + ay * local.y + az * local.z.
 struct Frame3 {

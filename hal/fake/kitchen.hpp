@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "algo/capacity.hpp"
+#include "hal/common/camera_pose.hpp"
 #include "hal/fake/geometry.hpp"
 
 namespace taskrec::hal::sim {
@@ -36,14 +37,8 @@ struct KitchenLayout {
   float camera_yaw_rad = 0.0f;                     // about z from +y (0: looking along +y, at the person)
 };
 
-// The camera's axes in the world for a yaw about z and a pitch down: x right, y down, z forward (the colour
-// camera's frame). p_camera = (dot(p - camera, x), dot(p - camera, y), dot(p - camera, z)).
-inline void camera_axes(float yaw, float pitch, Vec3& x, Vec3& y, Vec3& z) {
-  const float c = std::cos(pitch), s = std::sin(pitch), cy = std::cos(yaw), sy = std::sin(yaw);
-  x = {cy, -sy, 0};
-  z = {sy * c, cy * c, -s};
-  y = cross(z, x);
-}
+// The camera's axes (hal/common/camera_pose.hpp).
+using hal::camera_axes;
 
 // The person: capsules and spheres, sizes of an adult of 1.75 m.
 struct BodySpec {

@@ -2,14 +2,14 @@
 # its own executable because it replaces the global operator new.
 add_executable(taskrec_loop_tests test_loop.cpp test_app.cpp test_view.cpp test_two_kinects.cpp
   test_scenarios.cpp test_golden.cpp)
-target_link_libraries(taskrec_loop_tests PRIVATE taskrec_test_main taskrec_app)
+target_link_libraries(taskrec_loop_tests PRIVATE taskrec_test_main taskrec_app taskrec_tooling)
 target_include_directories(taskrec_loop_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_loop_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_loop_tests)
 
 add_executable(taskrec_loop_alloc_tests test_loop_alloc.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
-target_link_libraries(taskrec_loop_alloc_tests PRIVATE taskrec_test_main taskrec_app)
+target_link_libraries(taskrec_loop_alloc_tests PRIVATE taskrec_test_main taskrec_app taskrec_tooling)
 target_include_directories(taskrec_loop_alloc_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_loop_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")

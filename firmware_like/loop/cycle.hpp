@@ -1,0 +1,77 @@
+#pragma once
+// The data the stages share, one explicit struct read and written by name (docs/loop.md draws who reads and
+// writes what). The first block is the cycle's own and is reset at the start of every cycle; the rest is the
+// perception's state, carried from cycle to cycle. Fixed size, allocated once at init().
+#include <cstdint>
+
+#include "algo/actions/spotter.hpp"
+#include "algo/hand/hand.hpp"
+#include "algo/scene/scene.hpp"
+#include "hal/frame.hpp"
+#include "hal/ground_truth.hpp"
+
+namespace taskrec::loop {
+
+// The frame's depth summary, computed by `check` for the frame event.
+struct FrameDigest {
+  std::uint32_t valid_pixels = 0;
+  std::uint32_t digest = 0;  // a position-weighted sum of the depth: replays compare the pixels themselves
+  std::uint64_t sum_mm = 0;
+};
+
+// The object the tracker follows in the right hand.
+struct TrackedObject {
+  bool active = false;
+  Vec3 position;
+  long label = -1;
+  float p = 0;
+  scene::ObjectRow row{};  // its class probabilities (the DBN's correction fed back)
+  long scene_index = -1;   // its row in the scene (put back there when released), -1 none
+};
+
+// What the perception counted, for the `stats` event's `observations` (scoring against a ground truth
+// adds the rest: loop/scoring.hpp).
+struct PerceptionCounts {
+  std::size_t observations = 0;   // (action, object) observations given to the DBN
+  std::size_t gestures = 0;       // spotted gesture events (every gesture, control ones included)
+  std::size_t segmentations = 0;  // runs of segmentation and recognition
+  std::size_t corrections = 0;    // observations whose object the DBN's correction changed
+  std::size_t inferred = 0;       // of the observations, inferred releases
+};
+
+struct CycleData {
+  // --- this cycle (reset by the loop before the first stage) ---
+  std::uint64_t cycle = 0;
+  std::int64_t time_us = 0;      // the cycle's slot on the HAL clock
+  bool ended = false;            // grab: the stream ended (the loop stops after this stage)
+  hal::RgbdFrame frame;          // grab
+  bool frame_ok = false;
+  std::uint64_t frames = 0;      // grab: frames so far
+  hal::RgbdFrame person_frame;   // grab_person
+  bool person_ok = false;
+  FrameDigest digest;            // check
+  hal::Skeleton skeleton;        // skeleton
+  bool skeleton_ok = false;
+  hal::GroundTruth truth;        // the simulator's, read by the first stage that needs it
+  bool truth_ok = false;
+
+  // --- carried between cycles ---
+  hand::History hand_history;    // gestures (the hand), track (the tracked object's position)
+  hand::HandNow hand;            // gestures
+  hand::RestDetector rest;       // gestures
+  hand::HeldObject held;         // task (take, release, corrections), gestures (rest), objects (the check)
+  bool has_pending = false;      // gestures -> task: a spotted gesture the DBN knows
+  actions::GestureEvent pending{};
+  int last_gesture = -1;         // gestures: the last spotted gesture and its end frame (the live view)
+  std::uint64_t last_gesture_frame = 0;
+  bool segment_requested = true; // gestures (point, rest) -> objects: the first cycle, then on request
+  bool recognizing = false;      // objects -> recognize: a segmentation is being recognised
+  bool segmented = false;        // objects -> recognize: it was finished this cycle (recognised from the next)
+  scene::Scene scene;            // recognize: the last complete scene
+  TrackedObject tracked;         // task (start, stop), track (position), recognize (renumbering)
+  PerceptionCounts counts;
+
+  bool hand_full() const { return tracked.active || held.holding(); }
+};
+
+}  // namespace taskrec::loop

@@ -1,0 +1,57 @@
+#pragma once
+// objects: the table's segmentation, on the first cycle, on each recognition signal and for the check of a
+// resting hand, over three cycles so that none carries all of it (points and voxels; the plane and the
+// clusters; the clusters' colours and which are the person, with the first cycle's colour image and
+// skeleton kept for it). recognize: the descriptor and the SVM of a few clusters a cycle from the cycle
+// after; the complete scene (with the objects the person hides) replaces the old one: the `objects` event.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "algo/objects/recognizer.hpp"
+#include "algo/objects/segmenter.hpp"
+#include "firmware_like/loop/hal_set.hpp"
+#include "firmware_like/loop/scheduler.hpp"
+
+namespace taskrec::loop {
+
+class ObjectsStage final : public Stage {
+ public:
+  // Loads the object model (`path`) and the segmentation settings. false with `error` naming the file.
+  bool init(const StageContext& ctx, const std::string& path, std::string& error);
+  void run(CycleData& c) override;
+
+ private:
+  friend class RecognizeStage;
+  StageContext ctx_;
+  std::unique_ptr<objects::Segmenter> segmenter_;
+  std::unique_ptr<objects::ObjectRecognizer> recognizer_;
+  std::vector<long> svm_to_model_;  // SVM class -> model object
+  std::vector<float> points_;       // the frame's organised cloud, 3 per pixel
+  // The segmented frame, kept for the cycles after the first: its colours, skeleton and number.
+  int phase_ = 0;
+  std::vector<std::uint8_t> rgb_;
+  bool has_rgb_ = false, skeleton_ok_ = false;
+  hal::Skeleton skeleton_{};
+  std::uint64_t frame_ = 0;
+  Status status_ = Status::kOk;
+  std::array<bool, capacity::kMaxClusters> person_{};  // the clusters that are the person
+};
+
+class RecognizeStage final : public Stage {
+ public:
+  void init(const StageContext& ctx, ObjectsStage& objects);
+  void run(CycleData& c) override;
+
+ private:
+  void publish(CycleData& c);
+  StageContext ctx_;
+  ObjectsStage* objects_ = nullptr;
+  bool wait_ = false;  // the first cycle after the segmentation is skipped (it carried the person test)
+  std::size_t next_cluster_ = 0;
+  std::unique_ptr<scene::Scene> staged_ = std::make_unique<scene::Scene>();  // the scene being recognised
+  std::array<events::ObjectsEventObject, capacity::kMaxClusters> event_objects_{};
+};
+
+}  // namespace taskrec::loop
