@@ -1,4 +1,11 @@
 cmake_minimum_required(VERSION 3.25)
+
+# An in-source build (`cmake .`) litters the sources with CMakeFiles/ and a CMakeCache.txt: refused.
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  message(FATAL_ERROR "taskrec: build out of the source tree, e.g. `cmake -S . -B build`; remove the "
+                      "CMakeCache.txt and CMakeFiles/ this run left in ${CMAKE_SOURCE_DIR}")
+endif()
+
 project(taskrec VERSION 0.1.0 LANGUAGES CXX)
 
 # taskrec: task recognition and prediction for a robot watching a kitchen.
@@ -11,6 +18,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TASKREC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -20,10 +28,12 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(TASKREC_WERROR)
   add_compile_options(-Werror)
 endif()
+
 if(TASKREC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs highgui ml)

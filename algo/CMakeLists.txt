@@ -44,6 +44,7 @@ target_compile_options(taskrec_objects PRIVATE -fno-exceptions)
 # depth graph, for the libfreenect backend. Same rules as above.
 add_library(taskrec_body STATIC
   body/depth_skeleton.cpp
+  body/depth_skeleton_track.cpp
 )
 target_include_directories(taskrec_body PUBLIC ${TASKREC_ROOT})
 target_compile_options(taskrec_body PRIVATE -fno-exceptions)

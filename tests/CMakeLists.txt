@@ -38,3 +38,7 @@ add_subdirectory(actions)
 add_subdirectory(objects)
 add_subdirectory(body)
 add_subdirectory(scene)
+
+# The layer check of .ci/run: it passes on the repository and fails on a planted upward include.
+add_test(NAME "ci: the layer check fails on a planted upward include and on a file over 500 lines"
+  COMMAND bash ${TASKREC_ROOT}/tests/ci_layers_test.sh ${TASKREC_ROOT})
