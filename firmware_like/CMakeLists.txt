@@ -69,12 +69,13 @@ target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
 # binary links nothing of tools/.
 add_library(taskrec_app STATIC
   app/taskrec_app.cpp
+  app/config_search.cpp
   app/live_view.cpp
   app/run_plots.cpp
 )
 target_include_directories(taskrec_app PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay
-  taskrec_hal_freenect taskrec_hal_depth_skeleton ${OpenCV_LIBS})
+  taskrec_hal_freenect taskrec_hal_depth_skeleton taskrec_hal_systemd ${OpenCV_LIBS})
 target_compile_definitions(taskrec_app PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 target_compile_options(taskrec_app PRIVATE -fno-exceptions)
 add_dependencies(taskrec_app taskrec-plot)

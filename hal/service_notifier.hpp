@@ -8,8 +8,9 @@ namespace taskrec::hal {
 class ServiceNotifier {
  public:
   virtual ~ServiceNotifier() = default;
-  // Start-up is done: the loop's buffers are allocated and its first cycle is about to run.
-  virtual void ready() = 0;
+  // Start-up is done: the loop's buffers are allocated and its first cycle is about to run. A positive
+  // `watchdog_us` replaces the manager's watchdog interval (the unit's WatchdogSec) from then on.
+  virtual void ready(long long watchdog_us) = 0;
   // The loop completed cycles since the last call; sent at the rate the stage table gives.
   virtual void watchdog() = 0;
   // The run ends (end of stream, a signal, a fatal fault).
@@ -21,7 +22,7 @@ class ServiceNotifier {
 // Does nothing: a run from a terminal or a test.
 class NullServiceNotifier final : public ServiceNotifier {
  public:
-  void ready() override {}
+  void ready(long long) override {}
   void watchdog() override {}
   void stopping() override {}
   long long watchdog_interval_us() const override { return 0; }

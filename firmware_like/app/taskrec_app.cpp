@@ -9,15 +9,19 @@
 #include <memory>
 #include <ostream>
 
+#include "firmware_like/app/config_search.hpp"
 #include "firmware_like/app/live_view.hpp"
 #include "firmware_like/app/run_plots.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
 #include "firmware_like/io/scenario_config.hpp"
 #include "firmware_like/loop/runtime.hpp"
+#include "algo/capacity.hpp"
 #include "hal/common/clocks.hpp"
+#include "hal/common/datagram_sink.hpp"
 #include "hal/common/depth_skeleton_source.hpp"
 #include "hal/common/event_sinks.hpp"
+#include "hal/common/systemd_notifier.hpp"
 #include "hal/fake/sim_kitchen.hpp"
 #include "hal/freenect/freenect_camera.hpp"
 #include "hal/replay/recording_writer.hpp"
@@ -31,23 +35,29 @@ namespace taskrec::app {
 
 const char* usage() {
   return "usage: taskrec [--hal sim|kinect|replay] [--config FILE] [--scenario FILE] [--replay DIR]\n"
-         "               [--record DIR] [--frames N] [--fast] [--events FILE|-] [--out DIR] [--view]\n"
+         "               [--record DIR] [--frames N] [--fast] [--events FILE|-|udp://H:P|unix:PATH]\n"
+         "               [--events-remote] [--out DIR] [--view]\n"
          "               [--snapshot DIR] [--snapshot-every N] [--device N] [--progress] [--quiet] [--help]\n"
          "  --hal sim       the simulated kitchen (default), playing --scenario (default: the config's)\n"
          "  --hal kinect    a Kinect v1 through libfreenect (freenect.device_index in the config)\n"
          "  --hal replay    a recording in fakenect's format (--replay DIR; implied by --replay)\n"
-         "  --config FILE   the runtime configuration (default config/runtime.yaml of the source tree)\n"
+         "  --config FILE   the runtime configuration; without it $TASKREC_CONFIG, /etc/taskrec/runtime.yaml,\n"
+         "                  PREFIX/share/taskrec/runtime.yaml, then config/runtime.yaml of the source tree\n"
          "  --record DIR    also record the session (fakenect format + skeleton.txt + truth.txt)\n"
          "  --frames N      stop after N cycles\n"
          "  --fast          simulation and replay as fast as the machine allows (virtual time either way)\n"
          "  --events FILE   write the JSON-lines events to FILE (`-`: stdout; the summary then goes to stderr)\n"
+         "  --events udp://127.0.0.1:PORT | unix:PATH  send each event line as one datagram, never blocking:\n"
+         "                  what the receiver cannot take is dropped and counted (stats.events_dropped)\n"
+         "  --events-remote allow a udp:// destination that is not on this machine\n"
          "  --out DIR       write the events to DIR/events.jsonl (unless --events) and their plots to DIR/plots\n"
          "  --view          a live window: colour, depth, clusters, tracked object, skeleton, task bars\n"
          "  --snapshot DIR  the same picture as DIR/view_FRAME.png every --snapshot-every frames (default 30)\n"
          "  --device N      --hal kinect: libfreenect's device index N (default: freenect.device_index)\n"
          "  --progress      frames, faults and recorded frames on stderr once a second of stream\n"
          "  --quiet         no summary\n"
-         "Ctrl-C ends the run cleanly: the recording is closed and the summary printed.\n"
+         "Ctrl-C or SIGTERM ends the run cleanly: the recording is closed and the summary printed. SIGHUP is\n"
+         "refused (the configuration is read once, at start-up): restart the run to apply a change.\n"
          "With no arguments: the default simulated scenario, in real time, with a summary.\n"
          "The task DBN is fed the recognised gestures and objects (perception `real`). A configuration without\n"
          "gesture models or without a skeleton feeds it the simulator's true (action, object) at each subtask\n"
@@ -56,8 +66,9 @@ const char* usage() {
 
 namespace {
 
-volatile std::sig_atomic_t g_interrupted = 0;
+volatile std::sig_atomic_t g_interrupted = 0, g_hangup = 0;
 extern "C" void on_interrupt(int) { g_interrupted = 1; }
+extern "C" void on_hangup(int) { g_hangup = 1; }
 
 bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& err, bool& help) {
   help = false;
@@ -103,6 +114,8 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
       if (!value(o.record)) return false;
     } else if (a == "--events") {
       if (!value(o.events)) return false;
+    } else if (a == "--events-remote") {
+      o.events_remote = true;
     } else if (a == "--frames") {
       if (!count(0, ~0ull, "a number of cycles", o.frames)) return false;
     } else if (a == "--out") {
@@ -161,7 +174,9 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
     s << (first ? " (" : ", ") << loop::kFaultNames[k] << " " << n;
     first = false;
   }
-  s << (first ? "" : ")") << ", " << rt.overruns_total() << " overruns, " << rt.events_written() << " events\n";
+  s << (first ? "" : ")") << ", " << rt.overruns_total() << " overruns, " << rt.events_written() << " events";
+  if (rt.events_dropped() > 0) s << " (" << rt.events_dropped() << " dropped: the receiver could not take them)";
+  s << "\n";
   const auto& c = rt.cycle_timing();
   s << "  cycle p50 " << c.percentile(0.5) << " us, p99 " << c.percentile(0.99) << " us, max " << std::fixed
     << std::setprecision(0) << c.max_us() << " us of a " << period_us << " us period; allocations after start: ";
@@ -211,11 +226,13 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     out << usage();
     return 0;
   }
-  if (o.config.empty()) o.config = std::string(TASKREC_SOURCE_DIR) + "/config/runtime.yaml";
+  const ConfigChoice chosen =
+      find_runtime_config(o.config, std::getenv("TASKREC_CONFIG"), executable_path(), TASKREC_SOURCE_DIR, is_regular_file);
+  o.config = chosen.path;
   io::RuntimeConfig config;
   std::string error;
   if (!io::load_runtime_config(o.config, config, error)) {
-    err << "taskrec: " << error << "\n";
+    err << "taskrec: " << error << " (the configuration from " << chosen.source << ")\n";
     return 2;
   }
   auto model = std::make_unique<io::ModelConfig>();
@@ -342,7 +359,21 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     if (o.events.empty()) o.events = (std::filesystem::path(o.out) / "events.jsonl").string();
   }
-  if (!o.events.empty()) {
+  hal::DatagramEventSink datagram_sink;
+  const bool datagrams = hal::is_datagram_uri(o.events);
+  if (datagrams && !o.out.empty()) {
+    err << "taskrec: --out writes the events to a file for its plots; it does not go with --events " << o.events
+        << "\n";
+    return 2;
+  }
+  if (datagrams) {
+    // The longest line the loop writes is its event buffer's capacity: refused now if it cannot be one datagram.
+    if (!datagram_sink.open(o.events, o.events_remote, capacity::kMaxEventBytes, error)) {
+      err << "taskrec: --events: " << error << "\n";
+      return 2;
+    }
+    set.sink = &datagram_sink;
+  } else if (!o.events.empty()) {
     if (!file_sink.open(o.events, error)) {
       err << "taskrec: " << error << "\n";
       return 2;
@@ -353,6 +384,8 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   }
   set.clock = clock.get();
   set.perf = &perf;
+  hal::SystemdNotifier notifier;  // does nothing unless systemd started us (NOTIFY_SOCKET)
+  set.notifier = &notifier;
 
   LiveView view;
   if ((o.view || !o.snapshot.empty()) && !view.open(o.view, o.snapshot, o.snapshot_every, error)) {
@@ -371,11 +404,19 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   const auto t0 = std::chrono::steady_clock::now();
   runtime.start();
   g_interrupted = 0;
-  const auto previous_handler = std::signal(SIGINT, on_interrupt);
+  g_hangup = 0;
+  const auto previous_int = std::signal(SIGINT, on_interrupt);
+  const auto previous_term = std::signal(SIGTERM, on_interrupt);
+  const auto previous_hup = std::signal(SIGHUP, on_hangup);
   bool more = true;
   std::uint64_t progress_at = 0;
   while (more && !g_interrupted) {
     more = runtime.cycle();
+    if (g_hangup) {
+      g_hangup = 0;
+      err << "taskrec: SIGHUP ignored: the configuration (" << o.config
+          << ") is read once, at start-up; restart the run to apply a change\n";
+    }
     if (o.progress && runtime.cycles() >= progress_at) {
       progress_at = runtime.cycles() + static_cast<std::uint64_t>(1000000 / config.frame_period_us);
       err << "\r" << o.hal << ": " << runtime.frames() << " frames in " << runtime.cycles() << " cycles, "
@@ -387,14 +428,19 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       return 1;
     }
   }
-  std::signal(SIGINT, previous_handler);
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
+  std::signal(SIGHUP, previous_hup);
   if (o.progress) err << "\n";
   if (g_interrupted) err << "taskrec: interrupted after " << runtime.cycles() << " cycles\n";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   runtime.finish(wall);
   recorder.close();
   std::ostream& report = o.events == "-" ? err : out;
-  if (!o.quiet) summary(report, o, source, runtime, config.frame_period_us, wall);
+  if (!o.quiet) {
+    summary(report, o, source, runtime, config.frame_period_us, wall);
+    report << "  config " << o.config << " (" << chosen.source << ")\n";
+  }
   if (view.written() > 0 && !o.quiet) {
     report << "  view: " << view.written() << " snapshots in " << o.snapshot << " (last " << view.last_path() << ")\n";
   }

@@ -14,7 +14,8 @@ struct AppOptions {
   std::string scenario;
   std::string replay;
   std::string record;
-  std::string events;      // "" none, "-" stdout, else a file
+  std::string events;      // "" none, "-" stdout, udp://HOST:PORT or unix:PATH (datagrams), else a file
+  bool events_remote = false;  // --events-remote: a udp:// destination off this machine is allowed
   unsigned long long frames = 0;
   bool fast = false;
   bool quiet = false;      // no summary

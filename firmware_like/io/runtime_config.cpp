@@ -38,7 +38,7 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
   out.path = path;
   const std::string base = folder_of(path);
   if (!f.mapping(root, "runtime config", {"loop", "kinect", "freenect", "sim", "model", "scenario", "perception",
-                                           "person_camera"})) {
+                                           "person_camera", "service"})) {
     return false;
   }
   std::string model = "kitchen.yaml", scenario = "scenarios/prepare_tea_2.yaml";
@@ -162,6 +162,15 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
         !f.count(fr, "reconnect_every", 1, 100000, out.reconnect_every) ||
         !f.count(fr, "background_frames", 0, 1000, out.background_frames)) {
       return false;
+    }
+  }
+  if (const YamlNode* sv = root.find("service")) {
+    double watchdog_s = 0;
+    if (!f.mapping(*sv, "service", {"watchdog_s"}) || !f.number(sv, "watchdog_s", 0.5, 600, watchdog_s)) return false;
+    out.service_watchdog_us = static_cast<std::int64_t>(watchdog_s * 1e6);
+    if (out.service_watchdog_us < 4 * out.frame_period_us) {
+      return f.fail(sv->line, "`service.watchdog_s` must be at least four frame periods, so that the loop can kick "
+                              "it twice within the interval");
     }
   }
   return true;

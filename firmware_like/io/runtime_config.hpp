@@ -61,6 +61,9 @@ struct RuntimeConfig {
   hal::sim::KitchenLayout sim;           // the simulated kitchen; its `camera` is the table camera's pose
   int device_index = 0;                  // libfreenect's device index of the Kinect
   std::uint32_t reconnect_every = 30;    // cycles between reconnection attempts of a lost device
+  // Under systemd (Type=notify): the watchdog interval the loop announces with READY=1, in microseconds;
+  // 0 keeps the unit's WatchdogSec. The loop kicks the watchdog from its own cycles, four times an interval.
+  std::int64_t service_watchdog_us = 0;
   std::uint32_t background_frames = 30;  // --hal kinect: frames of the empty scene the depth skeleton learns
                                          // first; 0 = no skeleton from depth
   std::string model;                     // the task model, relative paths from the config's folder

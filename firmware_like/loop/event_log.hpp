@@ -63,6 +63,8 @@ class EventLog {
     return n;
   }
   void flush() { sink_->flush(); }
+  // Lines the sink took but dropped by design (a datagram sink whose receiver could not take them).
+  std::uint64_t dropped() const { return sink_ ? sink_->dropped() : 0; }
 
  private:
   hal::EventSink* sink_ = nullptr;

@@ -8,6 +8,7 @@
 #include "hal/ground_truth.hpp"
 #include "hal/replay/recording_writer.hpp"
 #include "hal/rgbd_camera.hpp"
+#include "hal/service_notifier.hpp"
 #include "hal/skeleton_source.hpp"
 
 namespace taskrec::dbn {
@@ -28,6 +29,8 @@ struct HalSet {
   // The person camera (config `person_camera:`): grabbed by `grab_person`; the skeleton source is then in
   // its frame, and the skeleton stage brings the joints into the table camera's frame.
   hal::RgbdCamera* person_camera = nullptr;
+  // The service manager (systemd): READY after start(), WATCHDOG from the cycles, STOPPING at the end.
+  hal::ServiceNotifier* notifier = nullptr;
 };
 
 struct StageContext {

@@ -135,6 +135,17 @@ void Runtime::start() {
   started_ = true;
   allocations_in_cycles_ = 0;
   allocations_at_start_ = options_.allocation_count ? static_cast<long long>(options_.allocation_count()) : -1;
+  // The service manager learns that start-up is done; its watchdog is then kicked four times an interval,
+  // counted in cycles, so a cycle that never ends stops the kicks.
+  watchdog_every_ = 0;
+  if (hal_.notifier) {
+    hal_.notifier->ready(config_.service_watchdog_us);
+    const long long interval_us = hal_.notifier->watchdog_interval_us();
+    if (interval_us > 0) {
+      const long long every = interval_us / (4 * static_cast<long long>(config_.frame_period_us));
+      watchdog_every_ = every > 1 ? static_cast<std::uint64_t>(every) : 1;
+    }
+  }
 }
 
 long long Runtime::allocations_after_start() const {
@@ -172,6 +183,7 @@ bool Runtime::cycle() {
   const std::size_t allocations_before = options_.allocation_count ? options_.allocation_count() : 0;
   const std::int64_t cycle_start = hal_.perf->now_ns();
   scheduler_.run(c, *hal_.perf);
+  if (watchdog_every_ && cycle_ % watchdog_every_ == 0) hal_.notifier->watchdog();
   const std::int64_t spent = hal_.perf->now_ns() - cycle_start;
   if (!c.ended) {
     cycle_timing_.add(spent);
@@ -201,6 +213,7 @@ void Runtime::finish(double wall_s) {
   }
   write_stats(wall_s);
   log_.flush();
+  if (hal_.notifier) hal_.notifier->stopping();
 }
 
 }  // namespace taskrec::loop

@@ -56,6 +56,7 @@ class Runtime {
   std::uint64_t faults_total() const { return log_.total(); }
   std::uint64_t overruns_total() const { return scheduler_.overruns(); }
   std::uint64_t events_written() const { return static_cast<std::uint64_t>(log_.seq()); }
+  std::uint64_t events_dropped() const { return log_.dropped(); }
   // Heap allocations inside cycle() since start(); -1 when not counted.
   long long allocations_after_start() const;
   const TimingStats& cycle_timing() const { return cycle_timing_; }
@@ -102,6 +103,7 @@ class Runtime {
   TimingStats cycle_timing_;
   std::int64_t load_max_permille_ = 0;
   std::uint64_t cycle_ = 0;
+  std::uint64_t watchdog_every_ = 0;  // cycles between WATCHDOG=1 kicks; 0: no service watchdog
   bool started_ = false;
   long long allocations_at_start_ = -1;
   std::size_t allocations_in_cycles_ = 0;  // inside cycle(): what the app does between cycles is not the loop's

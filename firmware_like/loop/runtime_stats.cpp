@@ -138,6 +138,9 @@ void Runtime::write_stats(double wall_s) {
   if (stages_->gestures || stages_->objects) write_observations(w, observations());
   w.key("events");
   w.integer(log_.seq() + 1);
+  // Lines a datagram sink dropped because its receiver could not take them (docs/deploy.md).
+  w.key("events_dropped");
+  w.integer(static_cast<long long>(log_.dropped()));
   w.key("wall_s");
   w.number(std::round(wall_s * 1000) / 1000);
   w.end_object();

@@ -12,7 +12,16 @@ SystemdNotifier::SystemdNotifier() {
   if (sd_watchdog_enabled(0, &usec) > 0) watchdog_us_ = static_cast<long long>(usec);
 }
 
-void SystemdNotifier::ready() {
+void SystemdNotifier::ready(long long watchdog_us) {
+  // Only a process systemd watches may change the interval; otherwise the message is READY=1 alone.
+  if (watchdog_us > 0 && watchdog_us_ > 0) {
+    if (sd_notifyf(0, "READY=1\nWATCHDOG_USEC=%lld", watchdog_us) < 0) {
+      ++failures_;
+      return;
+    }
+    watchdog_us_ = watchdog_us;
+    return;
+  }
   if (sd_notify(0, "READY=1") < 0) ++failures_;
 }
 

@@ -12,7 +12,7 @@
 
 #include "firmware_like/alloc_counter.hpp"
 #include "hal/common/datagram_sink.hpp"
-#include "tests/temp_path.hpp"
+#include "tests/hal/socket_support.hpp"
 #include "tools/listen/listener.hpp"
 
 using namespace taskrec;
@@ -24,19 +24,6 @@ std::vector<std::string> event_lines(std::size_t n) {
   for (std::size_t k = 0; k < n; ++k)
     lines.push_back("{\"type\":\"frame\",\"seq\":" + std::to_string(k) + ",\"pad\":\"" + std::string(k % 50, 'x') + "\"}");
   return lines;
-}
-
-// A UDP port on loopback that was free a moment ago.
-int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(fd);
-  return ntohs(a.sin_port);
 }
 
 void sends_every_line_in_order(const std::string& uri) {
@@ -103,7 +90,7 @@ TEST_CASE("datagram sink: a Unix socket receives every line in order, without a 
 }
 
 TEST_CASE("datagram sink: a UDP listener on loopback receives every line in order") {
-  sends_every_line_in_order("udp://127.0.0.1:" + std::to_string(free_udp_port()));
+  sends_every_line_in_order("udp://127.0.0.1:" + std::to_string(testing::free_udp_port()));
 }
 
 TEST_CASE("datagram sink: with no listener bound every line is dropped and counted, none blocks") {

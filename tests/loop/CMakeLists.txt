@@ -20,3 +20,11 @@ add_test(NAME "taskrec binary: --help exits 0" COMMAND taskrec --help)
 add_test(NAME "taskrec binary: 60 fast simulated cycles exit 0" COMMAND taskrec --fast --frames 60 --quiet)
 add_test(NAME "taskrec binary: a missing recording exits 2"
   COMMAND sh -c "\"$1\" --replay /nonexistent/recording --fast; test $? -eq 2" sh $<TARGET_FILE:taskrec>)
+
+# The runtime as a service: the systemd notifications from the loop and the datagram events to a listener.
+add_executable(taskrec_deploy_tests test_deploy.cpp)
+target_link_libraries(taskrec_deploy_tests PRIVATE taskrec_test_main taskrec_app taskrec_listen)
+target_include_directories(taskrec_deploy_tests PRIVATE ${TASKREC_ROOT})
+target_compile_definitions(taskrec_deploy_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
+  TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+doctest_discover_tests(taskrec_deploy_tests)
