@@ -23,6 +23,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TASKREC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TASKREC_WERROR "Treat warnings as errors" OFF)
+# OpenCV draws the live view and the plots, reads images and trains the object SVM. Without it (the aarch64
+# build, where Debian's OpenCV cannot be installed beside the host's) the core still builds and is tested:
+# the runtime with the simulator, replay, the DBN, objects and actions, and their tests.
+option(TASKREC_WITH_OPENCV "Build the parts that need OpenCV (live view, plots, image tools)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(TASKREC_WERROR)
@@ -36,7 +40,9 @@ endif()
 
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs highgui ml)
+if(TASKREC_WITH_OPENCV)
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs highgui ml)
+endif()
 find_package(doctest REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)

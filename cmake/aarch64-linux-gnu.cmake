@@ -20,5 +20,9 @@ set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig")
 
+# No fused multiply-add where the source has a multiply and an add: g++ contracts them by default in C++, and
+# FMA is baseline on aarch64 but not on x86-64, so the baseline code of both computes the same bits.
+set(CMAKE_CXX_FLAGS_INIT "-ffp-contract=off")
+
 set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64-static -L /usr/aarch64-linux-gnu)
 set(TASKREC_WITH_OPENCV OFF CACHE BOOL "OpenCV (live view, plots, image tools)" FORCE)

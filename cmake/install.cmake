@@ -41,6 +41,11 @@ install(FILES ${CMAKE_BINARY_DIR}/taskrecConfig.cmake ${CMAKE_BINARY_DIR}/taskre
 # The programs a user runs.
 set(TASKREC_INSTALLED_PROGRAMS taskrec taskrec-dbn taskrec-plot taskrec-record taskrec-listen taskrec-perceive
   taskrec-train-objects taskrec-train-gestures taskrec-depth-skeleton taskrec-sim-snapshot taskrec-bench)
+foreach(program ${TASKREC_INSTALLED_PROGRAMS})
+  if(NOT TARGET ${program})
+    list(REMOVE_ITEM TASKREC_INSTALLED_PROGRAMS ${program})  # not built without OpenCV
+  endif()
+endforeach()
 install(TARGETS ${TASKREC_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 
 # The shipped configuration and models: P/share/taskrec is the last place the runtime looks for

@@ -70,15 +70,20 @@ target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
 add_library(taskrec_app STATIC
   app/taskrec_app.cpp
   app/config_search.cpp
-  app/live_view.cpp
   app/run_plots.cpp
 )
-target_include_directories(taskrec_app PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay
-  taskrec_hal_freenect taskrec_hal_depth_skeleton taskrec_hal_systemd ${OpenCV_LIBS})
+  taskrec_hal_freenect taskrec_hal_depth_skeleton taskrec_hal_systemd)
+if(TASKREC_WITH_OPENCV)
+  target_sources(taskrec_app PRIVATE app/live_view.cpp)
+  target_include_directories(taskrec_app PUBLIC ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(taskrec_app PUBLIC ${OpenCV_LIBS})
+  add_dependencies(taskrec_app taskrec-plot)
+else()
+  target_sources(taskrec_app PRIVATE app/live_view_disabled.cpp)
+endif()
 target_compile_definitions(taskrec_app PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 target_compile_options(taskrec_app PRIVATE -fno-exceptions)
-add_dependencies(taskrec_app taskrec-plot)
 
 add_executable(taskrec taskrec_main.cpp alloc_counter.cpp)
 target_link_libraries(taskrec PRIVATE taskrec_app)

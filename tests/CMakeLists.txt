@@ -7,36 +7,44 @@ set(TASKREC_SHARED_DATA "${TASKREC_ROOT}/../shared/data" CACHE PATH "The shared 
 add_library(taskrec_test_main STATIC test_main.cpp)
 target_link_libraries(taskrec_test_main PUBLIC doctest::doctest)
 
-add_executable(taskrec_tests
+# The task DBN: model files, learning, filtering against brute force, prediction, correction.
+add_executable(taskrec_dbn_tests
   test_yaml.cpp
   test_model_config.cpp
   test_learn.cpp
   test_filter.cpp
   test_prediction.cpp
   test_correction.cpp
-  test_paper.cpp
-  test_dbn_cli.cpp
-  test_json.cpp
-  test_plot.cpp
 )
-target_link_libraries(taskrec_tests PRIVATE taskrec_test_main taskrec_tooling)
-target_compile_definitions(taskrec_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
+target_link_libraries(taskrec_dbn_tests PRIVATE taskrec_test_main taskrec_tool_common)
+target_compile_definitions(taskrec_dbn_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
-doctest_discover_tests(taskrec_tests)
+doctest_discover_tests(taskrec_dbn_tests)
 
 # Its own executable: it replaces the global operator new to count allocations.
 add_executable(taskrec_alloc_tests test_allocations.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
-target_link_libraries(taskrec_alloc_tests PRIVATE taskrec_test_main taskrec_tooling)
+target_link_libraries(taskrec_alloc_tests PRIVATE taskrec_test_main taskrec_tool_common)
 target_compile_definitions(taskrec_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 doctest_discover_tests(taskrec_alloc_tests)
-add_subdirectory(corpus)
+
+# The DBN tool, the paper's experiments and the plots (OpenCV).
+if(TASKREC_WITH_OPENCV)
+  add_executable(taskrec_tests test_paper.cpp test_dbn_cli.cpp test_json.cpp test_plot.cpp)
+  target_link_libraries(taskrec_tests PRIVATE taskrec_test_main taskrec_tooling)
+  target_compile_definitions(taskrec_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
+    TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+  doctest_discover_tests(taskrec_tests)
+  add_subdirectory(corpus)
+endif()
 
 # The HAL and loop tests (issue 3), each folder with its own executables.
 add_subdirectory(hal)
 add_subdirectory(loop)
 add_subdirectory(actions)
 add_subdirectory(objects)
-add_subdirectory(body)
+if(TASKREC_WITH_OPENCV)
+  add_subdirectory(body)
+endif()
 add_subdirectory(scene)
 
 # The layer check of .ci/run: it passes on the repository and fails on a planted upward include.

@@ -1,9 +1,18 @@
 # tools/: host-side programs. They may allocate and throw; they call algo/ and firmware_like/ for the work.
-add_library(taskrec_tooling STATIC
+# The parts that draw or read images need OpenCV and are built only with TASKREC_WITH_OPENCV (the default).
+
+# The readers of JSON and of the soft-evidence lines, and the synthetic models of the benchmarks and tests.
+add_library(taskrec_tool_common STATIC
   common/json_reader.cpp
   common/evidence_input.cpp
-  common/plot.cpp
   common/synthetic_model.cpp
+)
+target_include_directories(taskrec_tool_common PUBLIC ${TASKREC_ROOT})
+target_link_libraries(taskrec_tool_common PUBLIC taskrec_io taskrec_events taskrec_algo)
+
+if(TASKREC_WITH_OPENCV)
+add_library(taskrec_tooling STATIC
+  common/plot.cpp
   dbn/dbn_cli.cpp
   dbn/paper.cpp
   dbn/paper_report.cpp
@@ -18,7 +27,7 @@ add_library(taskrec_tooling STATIC
   plot/events_plot.cpp
 )
 target_include_directories(taskrec_tooling PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec_tooling PUBLIC taskrec_io taskrec_events taskrec_algo ${OpenCV_LIBS})
+target_link_libraries(taskrec_tooling PUBLIC taskrec_tool_common ${OpenCV_LIBS})
 # zlib reads the datasets' groundTruth.tar.gz in-process (tools/corpus/targz.cpp): no temporary directory and
 # no external `tar`. It is on every Debian machine that has OpenCV (libopencv depends on zlib1g).
 find_package(ZLIB REQUIRED)
@@ -27,11 +36,13 @@ target_compile_definitions(taskrec_tooling PRIVATE TASKREC_SOURCE_DIR="${TASKREC
 
 add_executable(taskrec-dbn dbn/main.cpp)
 target_link_libraries(taskrec-dbn PRIVATE taskrec_tooling)
+endif()
 
 # taskrec-record: a hardware session recorded through the runtime's own loop (issue 6).
 add_executable(taskrec-record record/record_main.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
 target_link_libraries(taskrec-record PRIVATE taskrec_app)
 
+if(TASKREC_WITH_OPENCV)
 # taskrec-plot: a run's events as PNG plots (issue 6).
 add_executable(taskrec-plot plot/plot_main.cpp)
 target_link_libraries(taskrec-plot PRIVATE taskrec_tooling)
@@ -47,6 +58,7 @@ add_executable(taskrec-sim-snapshot sim/snapshot_main.cpp)
 target_include_directories(taskrec-sim-snapshot PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec-sim-snapshot PRIVATE taskrec_runtime_io taskrec_hal_fake ${OpenCV_LIBS})
 target_compile_definitions(taskrec-sim-snapshot PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+endif()
 
 # Gesture recognition (issue 5): the MSRC-12 reader, the train/test protocols and taskrec-train-gestures.
 add_library(taskrec_actions_tooling STATIC actions/msrc12.cpp actions/gesture_eval.cpp actions/sim_users.cpp
@@ -57,6 +69,7 @@ target_link_libraries(taskrec_actions_tooling PUBLIC taskrec_actions taskrec_ges
 add_executable(taskrec-train-gestures actions/train_gestures_main.cpp)
 target_link_libraries(taskrec-train-gestures PRIVATE taskrec_actions_tooling taskrec_events)
 
+if(TASKREC_WITH_OPENCV)
 # Objects (issue 4): readers of real frames (PCD, depth images) and taskrec-perceive.
 add_library(taskrec_perception_io STATIC perception/lzf.cpp perception/pcd_reader.cpp perception/depth_image.cpp)
 target_include_directories(taskrec_perception_io PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
@@ -71,6 +84,7 @@ target_compile_definitions(taskrec-train-objects PRIVATE TASKREC_SOURCE_DIR="${T
 add_executable(taskrec-perceive perception/perceive_main.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
 target_link_libraries(taskrec-perceive PRIVATE taskrec_perception_io taskrec_objects_model_io taskrec_events)
 target_compile_definitions(taskrec-perceive PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+endif()
 # PCL's pipeline on the same frame, for the comparison in docs/objects.md; only when PCL is installed
 # (Debian's libpcl-dev), never needed by the default build. Found through pkg-config, not find_package(PCL):
 # Debian's PCLConfig.cmake loads VTK's, which fails the whole configuration when MPI is not installed.
@@ -86,6 +100,7 @@ endif()
 add_library(taskrec_body_tooling STATIC body/sim_check.cpp)
 target_include_directories(taskrec_body_tooling PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_body_tooling PUBLIC taskrec_body taskrec_hal_depth_skeleton taskrec_runtime_io taskrec_hal_fake)
+if(TASKREC_WITH_OPENCV)
 add_executable(taskrec-depth-skeleton body/depth_skeleton_main.cpp)
 target_include_directories(taskrec-depth-skeleton PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec-depth-skeleton PRIVATE taskrec_body_tooling ${OpenCV_LIBS})
@@ -93,6 +108,7 @@ target_compile_definitions(taskrec-depth-skeleton PRIVATE TASKREC_SOURCE_DIR="${
 # taskrec-bench skeleton (tools/bench/bench_skeleton.cpp) measures the depth skeleton.
 target_sources(taskrec-bench PRIVATE bench/bench_skeleton.cpp)
 target_link_libraries(taskrec-bench PRIVATE taskrec_body_tooling)
+endif()
 
 # taskrec-listen: the receiving end of `taskrec --events udp://...|unix:...` (docs/deploy.md).
 add_library(taskrec_listen STATIC listen/listener.cpp)

@@ -39,6 +39,9 @@ std::string object_name(const loop::Runtime& rt, long label) {
 
 }  // namespace
 
+LiveView::LiveView() : canvas_(std::make_unique<cv::Mat>()) {}
+LiveView::~LiveView() = default;
+
 bool LiveView::open(bool window, const std::string& snapshot_dir, std::uint32_t every, std::string& error) {
   window_ = window;
   dir_ = snapshot_dir;
@@ -55,7 +58,7 @@ bool LiveView::open(bool window, const std::string& snapshot_dir, std::uint32_t 
       return false;
     }
   }
-  canvas_.create(kH + kStrip, 2 * kW, CV_8UC3);
+  canvas_->create(kH + kStrip, 2 * kW, CV_8UC3);
   return true;
 }
 
@@ -174,16 +177,16 @@ bool LiveView::update(const loop::Runtime& rt, std::string& error) {
   if (!active() || !rt.frame_ok()) return true;
   const std::uint64_t n = seen_++;
   if (n % every_ != 0 && !window_) return true;
-  draw(rt, canvas_);
+  draw(rt, *canvas_);
   char buf[64];
   if (window_) {
-    cv::imshow("taskrec", canvas_);
+    cv::imshow("taskrec", *canvas_);
     cv::waitKey(1);
   }
   if (!dir_.empty() && n % every_ == 0) {
     std::snprintf(buf, sizeof buf, "view_%06llu.png", static_cast<unsigned long long>(rt.frame().number));
     last_path_ = (std::filesystem::path(dir_) / buf).string();
-    if (!cv::imwrite(last_path_, canvas_)) {
+    if (!cv::imwrite(last_path_, *canvas_)) {
       error = last_path_ + ": cannot write the snapshot";
       return false;
     }

@@ -5,16 +5,23 @@
 // not a stage of the loop, the app draws it between cycles, and its allocations are outside the loop's
 // zero-allocation count (the runtime counts allocations inside cycles only).
 #include <cstdint>
+#include <memory>
 #include <string>
-
-#include <opencv2/core.hpp>
 
 #include "firmware_like/loop/runtime.hpp"
 
+namespace cv {
+class Mat;
+}
+
 namespace taskrec::app {
 
+// A build without OpenCV (TASKREC_WITH_OPENCV=OFF, the aarch64 build) links live_view_disabled.cpp instead:
+// open() then refuses --view and --snapshot with a message, and update() does nothing.
 class LiveView {
  public:
+  LiveView();
+  ~LiveView();
   // `window`: show it in an OpenCV window (needs a display); `snapshot_dir` non-empty: write
   // view_NNNNNN.png there every `every` frames. false with `error` when the folder cannot be made or there
   // is no display.
@@ -35,7 +42,7 @@ class LiveView {
   std::uint64_t seen_ = 0;
   std::size_t written_ = 0;
   std::string last_path_;
-  cv::Mat canvas_;
+  std::unique_ptr<cv::Mat> canvas_;
 };
 
 }  // namespace taskrec::app

@@ -1,19 +1,29 @@
 # Loop tests: golden recordings, fault injection, stage timing, the binary's body. The allocation test is
 # its own executable because it replaces the global operator new.
-add_executable(taskrec_loop_tests test_loop.cpp test_app.cpp test_view.cpp test_two_kinects.cpp
-  test_scenarios.cpp test_golden.cpp)
-target_link_libraries(taskrec_loop_tests PRIVATE taskrec_test_main taskrec_app taskrec_tooling)
+add_executable(taskrec_loop_tests test_loop.cpp test_app.cpp test_two_kinects.cpp test_scenarios.cpp
+  test_golden.cpp)
+target_link_libraries(taskrec_loop_tests PRIVATE taskrec_test_main taskrec_app taskrec_tool_common)
 target_include_directories(taskrec_loop_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_loop_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_loop_tests)
 
 add_executable(taskrec_loop_alloc_tests test_loop_alloc.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
-target_link_libraries(taskrec_loop_alloc_tests PRIVATE taskrec_test_main taskrec_app taskrec_tooling)
+target_link_libraries(taskrec_loop_alloc_tests PRIVATE taskrec_test_main taskrec_app taskrec_tool_common)
 target_include_directories(taskrec_loop_alloc_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_loop_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_loop_alloc_tests)
+
+# The live view (OpenCV): its picture of a scenario's cycles.
+if(TASKREC_WITH_OPENCV)
+  add_executable(taskrec_view_tests test_view.cpp)
+  target_link_libraries(taskrec_view_tests PRIVATE taskrec_test_main taskrec_app)
+  target_include_directories(taskrec_view_tests PRIVATE ${TASKREC_ROOT})
+  target_compile_definitions(taskrec_view_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
+    TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
+  doctest_discover_tests(taskrec_view_tests)
+endif()
 
 # The binary as a process: help, a short fast simulated run, and the exit code of a missing recording.
 add_test(NAME "taskrec binary: --help exits 0" COMMAND taskrec --help)

@@ -1,7 +1,17 @@
 # Objects tests (issue 4): synthetic scenes, the PCD and depth-image readers, real frames from
 # ../shared/data (skipped when absent). The allocation test is its own executable because it replaces the
 # global operator new.
-add_executable(taskrec_objects_tests test_segmenter.cpp test_pcd.cpp test_real_data.cpp)
+# The segmentation on synthetic scenes and the descriptor: algo/objects alone.
+add_executable(taskrec_objects_core_tests test_segmenter.cpp test_descriptor.cpp)
+target_link_libraries(taskrec_objects_core_tests PRIVATE taskrec_test_main taskrec_objects)
+target_include_directories(taskrec_objects_core_tests PRIVATE ${TASKREC_ROOT})
+doctest_discover_tests(taskrec_objects_core_tests)
+
+# The rest reads real frames and trains the SVM with OpenCV.
+if(NOT TASKREC_WITH_OPENCV)
+  return()
+endif()
+add_executable(taskrec_objects_tests test_pcd.cpp test_real_data.cpp)
 target_link_libraries(taskrec_objects_tests PRIVATE taskrec_test_main taskrec_perception_io)
 target_include_directories(taskrec_objects_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_objects_tests PRIVATE TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
@@ -32,7 +42,7 @@ add_test(NAME "taskrec-bench objects: runs and prints figures"
 
 # The recogniser and the tracker (issue 4, second part): descriptor, SVM against OpenCV, the model file,
 # tracking on a simulated scenario, and a small training run of taskrec-train-objects end to end.
-add_executable(taskrec_objects_model_tests test_descriptor.cpp test_svm.cpp test_tracker.cpp)
+add_executable(taskrec_objects_model_tests test_svm.cpp test_tracker.cpp)
 target_link_libraries(taskrec_objects_model_tests PRIVATE taskrec_test_main taskrec_objects_training taskrec_runtime_io)
 target_include_directories(taskrec_objects_model_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_objects_model_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# CI: the aarch64 build (docs/deploy.md). Cross-compiles the core with Debian's crossbuild-essential-arm64
+# (cmake/aarch64-linux-gnu.cmake, without OpenCV) and runs its tests under qemu-aarch64-static: the DBN, the
+# object segmentation and descriptor, the actions, Algorithm 1 (scene and hand), the loop's allocation test,
+# the scenarios' recognition and the golden events of the four scenarios, which must equal x86's byte for
+# byte.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$root/build-arm64}
+cmake -S "$root" -B "$build" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/aarch64-linux-gnu.cmake" > "$build.configure.log" ||
+  { cat "$build.configure.log"; exit 1; }
+cmake --build "$build" -j2 > "$build.build.log" || { tail -n 50 "$build.build.log"; exit 1; }
+file "$build/bin/taskrec" | grep -q "ARM aarch64"
+run() {
+  local start=$(date +%s)
+  echo "cross: $*"
+  qemu-aarch64-static -L /usr/aarch64-linux-gnu "$@" 2>&1 | tail -n 3
+  local rc=${PIPESTATUS[0]}
+  echo "cross: $(basename "$1") exit $rc in $(( $(date +%s) - start )) s"
+  return "$rc"
+}
+bin="$build/bin"
+run "$bin/taskrec_dbn_tests"
+run "$bin/taskrec_alloc_tests"
+run "$bin/taskrec_actions_tests"
+run "$bin/taskrec_actions_alloc_tests"
+run "$bin/taskrec_objects_core_tests"
+run "$bin/taskrec_scene_tests"
+run "$bin/taskrec_loop_alloc_tests"
+run "$bin/taskrec_loop_tests" -tc='scenario*,golden*'
+run "$bin/taskrec" --fast --frames 90 --quiet --events /dev/null
+echo "cross: the aarch64 core passed its tests under qemu"
