@@ -19,6 +19,16 @@ model:
   # alpha / (transitions + 2 alpha)); better on long real sessions (docs/real-data.md). fixed: the same,
   # with the rate given as `switch_rate` (probability of a switch per slice, [0, 1)).
   task_switching: per_subtask
+  # smoothing: how the subtask chain P(S_t | S_{t-1}, T) generalises beyond the counts. add_alpha: the
+  # paper's add-alpha count above, kept here because three strict sequences per task are all this model
+  # knows and the paper's figures (Tea II 99 % at slice 3, the knife corrected) need near-certain
+  # transitions. witten_bell (the learner's default, what `taskrec-dbn train` writes for real data) or
+  # deleted_interpolation: an interpolated back-off to the task's own step distribution P(S | T) and a
+  # global_share of all tasks' steps, with the task persisting (switch_rate) and a switch restarting the
+  # subtask chain (restart_rate); backoff_scale is Witten-Bell's beta. unknown_prior > 0 adds the
+  # background task `unknown`. docs/dbn.md ("Learning") has the formulas and the paper's figures with
+  # each; docs/real-data.md the measurements on real people.
+  smoothing: add_alpha
   # storage: dense | sparse | auto (auto: sparse unless at least half of all transitions are listed).
   storage: auto
   # precision: auto | double | single, of the filter step (auto: single for sparse models of at least

@@ -11,6 +11,7 @@ add_executable(taskrec_tests
   test_yaml.cpp
   test_model_config.cpp
   test_learn.cpp
+  test_backoff.cpp
   test_filter.cpp
   test_prediction.cpp
   test_correction.cpp

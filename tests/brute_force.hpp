@@ -1,6 +1,6 @@
 #pragma once
 // Brute-force enumeration of the unrolled task DBN: every (T_1..T_n, S_1..S_n) path, its probability from
-// the model's reference accessors (not the filter's code), summed. Small models only: (|T||S|)^n paths.
+// the model's reference accessors (not the filter's code), summed; the restart of a switching model included. Small models only: (|T||S|)^n paths.
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -49,8 +49,7 @@ inline BruteForce enumerate(const dbn::TaskModel& m, const std::vector<dbn::Evid
     for (std::size_t i = 0; i < T; ++i) {
       for (std::size_t s = 0; s < S; ++s) {
         long double q = t == 0 ? static_cast<long double>(m.initial(i, s))
-                               : static_cast<long double>(m.subtask_transition(task[t - 1], sub[t - 1], s)) *
-                                     m.task_transition(task[t - 1], s, i);
+                               : static_cast<long double>(m.joint_transition(task[t - 1], sub[t - 1], i, s));
         if (with_evidence[t]) q *= evidence_likelihood(m, evidence[t], s);
         if (q == 0.0) continue;
         task[t] = i;

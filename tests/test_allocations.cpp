@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "algo/dbn/learn.hpp"
 #include "algo/dbn/predictor.hpp"
 #include "algo/dbn/recognizer.hpp"
 #include "firmware_like/alloc_counter.hpp"
@@ -87,5 +88,57 @@ TEST_CASE("recognizer, filter, predictor and step events allocate nothing after 
   const std::size_t allocations = allocation_count() - before;
   CHECK(allocations == 0);
   CHECK(events == 3 * 3 * 6);
+  CHECK_FALSE(w.overflowed());
+}
+
+TEST_CASE("the back-off model's steps allocate nothing: shape, restart and unknown, double and single, both engines") {
+  io::ModelConfig cfg;
+  std::string error;
+  REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", cfg, error));
+  std::vector<TrainingSequence> seqs;
+  for (const auto& ns : cfg.sequences) seqs.push_back(ns.sequence);
+  LearnOptions o;
+  o.smoothing = Smoothing::kWittenBell;
+  o.restart_rate = 0.01;
+  o.unknown_prior = 0.05;
+  TaskModel m = cfg.model;
+  REQUIRE(learn_by_counting(seqs, o, m) == Status::kOk);
+  REQUIRE(!m.subtask_backoff.empty());
+  TaskModel single = m;
+  REQUIRE(set_precision(single, Precision::kSingle) == Status::kOk);
+  TaskModel dense = m;
+  REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
+  TaskRecognizer exact_rec(m, cfg.recognition), dense_rec(dense, cfg.recognition);
+  TaskFilter single_exact(single, Engine::kExact), single_bk(single, Engine::kBoyenKoller), bk(m, Engine::kBoyenKoller);
+  Predictor predictor(m, 10);
+  std::vector<double> sub(10 * m.subtasks()), task(10 * m.tasks());
+  RemainingSequence rest;
+  std::vector<char> buffer(capacity::kMaxEventBytes);
+  events::JsonWriter w(buffer.data(), buffer.size());
+  Evidence e;
+  e.reset(m.objects(), m.actions());
+  e.set_action(io::find_name(m.action_names, "take"));
+  e.set_object(io::find_name(m.object_names, "cup"));
+  Evidence f = e;
+  f.set_action(io::find_name(m.action_names, "release"));
+  const std::size_t before = allocation_count();
+  for (int round = 0; round < 3; ++round) {
+    for (TaskRecognizer* rec : {&exact_rec, &dense_rec}) {
+      rec->reset();
+      for (int k = 0; k < 4; ++k) {
+        const StepReport r = rec->observe(k % 2 ? f : e);
+        w.clear();
+        events::write_step_event(w, *rec, r, k);
+      }
+    }
+    for (TaskFilter* flt : {&single_exact, &single_bk, &bk}) {
+      for (int k = 0; k < 4; ++k) flt->update(k % 2 ? f : e);
+      (void)flt->belief();
+    }
+    predictor.marginals(exact_rec.filter().belief(), 10, sub, task);
+    predictor.remaining(exact_rec.filter().belief(), rest);
+    predictor.completion(exact_rec.filter().belief());
+  }
+  CHECK(allocation_count() - before == 0);
   CHECK_FALSE(w.overflowed());
 }

@@ -48,6 +48,43 @@ tools::SyntheticSpec small_spec(std::uint64_t seed) {
   return spec;
 }
 
+// A small model learned with the back-off (Witten-Bell, a global share, a restart and the background
+// task `unknown`) from random training sequences: 2 or 3 tasks, 4 or 5 subtasks.
+TaskModel backoff_model(std::uint64_t seed, Smoothing smoothing = Smoothing::kWittenBell) {
+  std::mt19937_64 rng(seed);
+  TaskModel m;
+  m.object_names = {"none", "x", "y"};
+  m.action_names = {"none", "a", "b"};
+  m.subtask_action = {0, 1, 1, 2, 2};
+  m.subtask_object = {0, 1, 2, 1, 2};
+  const std::size_t S = std::uniform_int_distribution<std::size_t>(4, 5)(rng);
+  m.subtask_action.resize(S);
+  m.subtask_object.resize(S);
+  m.nothing = 0;
+  const std::size_t T = std::uniform_int_distribution<std::size_t>(2, 3)(rng);
+  for (std::size_t i = 0; i < T; ++i) m.task_names.push_back("t" + std::to_string(i));
+  std::vector<TrainingSequence> seqs;
+  for (int k = 0; k < 8; ++k) {
+    TrainingSequence q;
+    q.task = std::uniform_int_distribution<std::size_t>(0, T - 1)(rng);
+    const std::size_t n = std::uniform_int_distribution<std::size_t>(1, 4)(rng);
+    for (std::size_t t = 0; t < n; ++t) q.subtasks.push_back(std::uniform_int_distribution<std::uint32_t>(1, static_cast<std::uint32_t>(S - 1))(rng));
+    q.subtasks.push_back(0);
+    seqs.push_back(q);
+  }
+  LearnOptions o;
+  o.smoothing = smoothing;
+  o.global_share = 0.2;
+  o.alpha = 0.05;
+  o.switch_rate = 0.05;
+  o.restart_rate = 0.1;
+  o.unknown_prior = 0.1;
+  o.object_confusion = o.action_confusion = 0.2;
+  std::string detail;
+  REQUIRE_MESSAGE(learn_by_counting(seqs, o, m, &detail) == Status::kOk, detail);
+  return m;
+}
+
 // The models the kernel tests run on, sparse: four small random ones, three whose |T| exercises every block
 // of the gather (21 = 16 + 4 + 1; 48 = three blocks of 16 doubles, or 32 + 16 floats; 64 = four blocks of 16
 // doubles, two of 32 floats), and the paper's.
@@ -66,10 +103,40 @@ std::vector<TaskModel> kernel_models() {
   std::string error;
   REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", paper, error));
   models.push_back(paper.model);
+  // The back-off shape, the restart and the background task in the kernels.
+  models.push_back(backoff_model(11));
   return models;
 }
 
 }  // namespace
+
+TEST_CASE("exact filter with back-off, restart and the unknown task equals enumeration to 1e-12, dense and sparse") {
+  constexpr std::size_t kSlices = 4;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    CAPTURE(seed);
+    const TaskModel sparse = backoff_model(seed, seed % 2 ? Smoothing::kWittenBell : Smoothing::kDeletedInterpolation);
+    REQUIRE(!sparse.subtask_backoff.empty());
+    REQUIRE(sparse.unknown >= 0);
+    TaskModel dense = sparse;
+    REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
+    std::mt19937_64 rng(seed * 17);
+    const auto evidence = random_evidence(sparse, kSlices, rng);
+    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)}) {
+      CAPTURE(to_string(m->storage));
+      TaskFilter f(*m, Engine::kExact);
+      const std::size_t T = m->tasks(), S = m->subtasks();
+      for (std::size_t t = 1; t <= kSlices; ++t) {
+        REQUIRE(f.update(evidence[t - 1]).status == Status::kOk);
+        std::vector<Evidence> prefix(evidence.begin(), evidence.begin() + static_cast<long>(t));
+        const auto bf = testing::enumerate(*m, prefix, std::vector<bool>(t, true));
+        double worst = 0.0;
+        for (std::size_t k = 0; k < S * T; ++k) worst = std::max(worst, std::fabs(f.belief()[k] - bf.normalised(k)));
+        CHECK(worst <= 1e-12);
+        CHECK(f.log_likelihood() == doctest::Approx(static_cast<double>(std::log(bf.evidence))).epsilon(1e-12));
+      }
+    }
+  }
+}
 
 TEST_CASE("exact filter equals enumeration of the unrolled network to 1e-12, dense and sparse") {
   constexpr std::size_t kSlices = 5;
@@ -251,7 +318,7 @@ TEST_CASE("propagate, weigh, propagate_weighted and propagate_product equal the 
         CHECK(joint[s * T + i] == prior[s * T + i] * weight[s]);
         for (std::size_t s2 = 0; s2 < S; ++s2)
           for (std::size_t j = 0; j < T; ++j)
-            reference[s2 * T + j] += joint[s * T + i] * m.subtask_transition(i, s, s2) * m.task_transition(i, s2, j);
+            reference[s2 * T + j] += joint[s * T + i] * m.joint_transition(i, s, j, s2);
       }
     for (std::size_t i = 0; i < T; ++i) {
       double sum = 0.0;
@@ -372,7 +439,7 @@ TEST_CASE("single precision: weigh, propagate, propagate_weighted and propagate_
         ref_background[i] += b * m.subtask_background[s * T + i];
         for (std::size_t s2 = 0; s2 < S; ++s2)
           for (std::size_t j = 0; j < T; ++j) {
-            const double p = m.subtask_transition(i, s, s2) * m.task_transition(i, s2, j);
+            const double p = m.joint_transition(i, s, j, s2);
             ref[s2 * T + j] += b * p;
             ref_product[s2 * T + j] += bp * p;
           }

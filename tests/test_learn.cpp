@@ -26,6 +26,7 @@ TEST_CASE("learn_by_counting: add-alpha tables equal the hand count, in both sto
   const std::vector<TrainingSequence> seqs = {{0, {1, 2, 0}}, {0, {1, 0}}, {1, {2, 1, 0}}};
   TaskModel m = vocabulary();
   LearnOptions o;
+  o.smoothing = Smoothing::kAddAlpha;
   o.alpha = 0.5;
   o.object_confusion = 0.1;
   o.action_confusion = 0.2;
@@ -75,6 +76,7 @@ TEST_CASE("learn_by_counting: add-alpha tables equal the hand count, in both sto
 TEST_CASE("learn_by_counting: refuses what it cannot count") {
   TaskModel m = vocabulary();
   LearnOptions o;
+  o.smoothing = Smoothing::kAddAlpha;
   std::string detail;
   CHECK(learn_by_counting(std::vector<TrainingSequence>{{0, {}}}, o, m, &detail) == Status::kInvalidArgument);
   CHECK(detail == "an empty training sequence");
@@ -110,6 +112,7 @@ TEST_CASE("learn_by_counting: pooled task switching ties every task row to one c
   const std::vector<TrainingSequence> seqs = {{0, {1, 2, 0}}, {0, {1, 0}}, {1, {2, 1, 0}}};
   TaskModel m = vocabulary();
   LearnOptions o;
+  o.smoothing = Smoothing::kAddAlpha;
   o.alpha = 0.5;
   o.task_switching = TaskSwitching::kPooled;
   std::string detail;
@@ -127,6 +130,7 @@ TEST_CASE("learn_by_counting: a fixed task switching rate is used as given") {
   const std::vector<TrainingSequence> seqs = {{0, {1, 2, 0}}, {0, {1, 0}}, {1, {2, 1, 0}}};
   TaskModel m = vocabulary();
   LearnOptions o;
+  o.smoothing = Smoothing::kAddAlpha;
   o.task_switching = TaskSwitching::kFixed;
   o.switch_rate = 0.25;
   REQUIRE(learn_by_counting(seqs, o, m) == Status::kOk);
@@ -135,3 +139,51 @@ TEST_CASE("learn_by_counting: a fixed task switching rate is used as given") {
   o.switch_rate = 1.0;
   CHECK(learn_by_counting(seqs, o, m) == Status::kInvalidArgument);
 }
+
+TEST_CASE("Witten-Bell back-off: the CPT equals the hand computation") {
+  // t0: (a x) (b x) nothing;  t0: (a x) nothing;  t1: (b x) (a x) nothing.
+  const std::vector<TrainingSequence> seqs = {{0, {1, 2, 0}}, {0, {1, 0}}, {1, {2, 1, 0}}};
+  TaskModel m = vocabulary();
+  LearnOptions o;
+  o.smoothing = Smoothing::kWittenBell;
+  o.alpha = 0.3;         // the uniform share of G
+  o.global_share = 0.5;  // g
+  o.backoff_scale = 1.0;
+  o.switch_rate = 0.01;
+  o.restart_rate = 0.0;
+  std::string detail;
+  REQUIRE_MESSAGE(learn_by_counting(seqs, o, m, &detail) == Status::kOk, detail);
+  // Row (t0, s = 1): n = 2 transitions to d = 2 distinct successors (2 and 0): lambda = 2 / (2 + 2).
+  CHECK(witten_bell_lambda(2, 2, 1.0) == Approx(0.5));
+  // Destinations over all tasks: nothing 3, (a x) 1, (b x) 1 of 5, so G = 0.7 n / 5 + 0.3 / 3.
+  // u(. | t0) = 0.5 (t0's destinations: nothing 2, (b x) 1 of 3) + 0.5 G.
+  const double u0 = 0.5 * 2.0 / 3.0 + 0.5 * 0.52, u1 = 0.5 * 0.24, u2 = 0.5 * 1.0 / 3.0 + 0.5 * 0.24;
+  for (Storage storage : {Storage::kSparse, Storage::kDense}) {
+    CAPTURE(to_string(storage));
+    REQUIRE(convert_storage(m, storage) == Status::kOk);
+    CHECK(m.subtask_transition(0, 1, 2) == Approx(0.5 * 0.5 + 0.5 * u2).epsilon(1e-6));
+    CHECK(m.subtask_transition(0, 1, 0) == Approx(0.5 * 0.5 + 0.5 * u0).epsilon(1e-6));
+    CHECK(m.subtask_transition(0, 1, 1) == Approx(0.5 * u1).epsilon(1e-6));
+    // No counts from `nothing`: the row is u(. | t0) alone.
+    CHECK(m.subtask_transition(0, 0, 0) == Approx(u0).epsilon(1e-6));
+    CHECK(m.subtask_transition(0, 0, 1) == Approx(u1).epsilon(1e-6));
+    // The task persists whatever the subtask, counted or not: 1 - sigma, sigma / (|T| - 1).
+    for (std::size_t s2 = 0; s2 < 3; ++s2) {
+      CHECK(m.task_transition(0, s2, 0) == Approx(0.99));
+      CHECK(m.task_transition(0, s2, 1) == Approx(0.01));
+    }
+  }
+}
+
+TEST_CASE("deleted interpolation: more counts in a row, more weight on them") {
+  // Task t0 always goes (a x) -> (b x): its lambda for well-counted rows comes out near 1.
+  std::vector<TrainingSequence> seqs;
+  for (int k = 0; k < 20; ++k) seqs.push_back({0, {1, 2, 0}});
+  seqs.push_back({1, {2, 1, 0}});
+  TaskModel m = vocabulary();
+  LearnOptions o;
+  o.smoothing = Smoothing::kDeletedInterpolation;
+  REQUIRE(learn_by_counting(seqs, o, m) == Status::kOk);
+  CHECK(m.subtask_transition(0, 1, 2) > 0.95);
+}
+

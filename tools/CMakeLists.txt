@@ -13,6 +13,7 @@ add_library(taskrec_tooling STATIC
   corpus/targz.cpp
   eval/eval.cpp
   eval/eval_cli.cpp
+  eval/experiments.cpp
   eval/metrics.cpp
   eval/models.cpp
   plot/events_plot.cpp

@@ -1,6 +1,11 @@
 #include "algo/dbn/recognizer.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace taskrec::dbn {
+
+double surprise_of(double p) { return -std::log(std::max(p, 1e-300)); }
 
 TaskRecognizer::TaskRecognizer(const TaskModel& model, const RecognizerOptions& options)
     : options_(options), filter_(model, options.engine, options.filter) {
@@ -37,6 +42,8 @@ StepReport TaskRecognizer::observe(const Evidence& e) {
   if (r.status != Status::kOk) return r;
   r.accepted = true;
   r.t = filter_.slices();
+  r.surprise = surprise_of(r.update.evidence_probability);
+  r.deviation = r.surprise > options_.deviation_threshold;
   has_previous_ = true;
   previous_action_ = r.observed_action;
   previous_object_ = r.observed_object;

@@ -17,7 +17,14 @@ struct RecognizerOptions {
   double recognized_threshold = 0.6;  // a task counts as recognised above this probability
   double report_threshold = 0.05;     // outputs list subtasks above this probability
   double correction_floor = 0.01;     // see correction.hpp
+  // A step whose surprise -ln p(e_t | e_1..t-1) exceeds this is a `deviation` (an execution error: a step
+  // left out, two swapped, one of another task). `taskrec-dbn train` calibrates it on the training data.
+  double deviation_threshold = 4.6;   // -ln 0.01
 };
+
+// The surprise of an evidence probability, -ln p, with p floored at 1e-300 (an impossible step is very
+// surprising, not infinitely).
+double surprise_of(double evidence_probability);
 
 struct StepReport {
   bool accepted = false;     // false: the segmentation rule skipped it, or the evidence was rejected
@@ -29,6 +36,8 @@ struct StepReport {
   Corrected corrected_action;
   Corrected corrected_object;
   UpdateResult update;
+  double surprise = 0.0;     // -ln p(e_t | e_1..t-1) of an accepted step
+  bool deviation = false;    // surprise > deviation_threshold
 };
 
 class TaskRecognizer {

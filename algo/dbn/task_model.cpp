@@ -39,7 +39,7 @@ void LabelChannel::likelihood(const double* evidence, double* out) const {
 double TaskModel::subtask_transition(std::size_t i, std::size_t s, std::size_t s2) const {
   const std::size_t T = tasks(), S = subtasks();
   if (storage == Storage::kDense) return subtask_dense[(s2 * S + s) * T + i];
-  double p = subtask_background[s * T + i];
+  double p = subtask_background[s * T + i] * (subtask_backoff.empty() ? 1.0 : subtask_backoff[s2 * T + i]);
   for (std::uint32_t k = listed_begin[s2]; k < listed_begin[s2 + 1]; ++k) {
     if (listed_from[k] == s) p += listed_value[std::size_t{k} * T + i];
   }
@@ -54,6 +54,17 @@ double TaskModel::task_transition(std::size_t i, std::size_t s2, std::size_t j) 
     if (task_entry_from[k] == i && task_entry_to[k] == j) p += task_entry_value[k];
   }
   return p;
+}
+
+double TaskModel::restart_target(std::size_t i, std::size_t j) const {
+  if (i == j || tasks() < 2 || !(task_prior[i] < 1.0)) return 0.0;
+  return task_prior[j] / (1.0 - task_prior[i]);
+}
+
+double TaskModel::joint_transition(std::size_t i, std::size_t s, std::size_t j, std::size_t s2) const {
+  const double stay = subtask_transition(i, s, s2) * task_transition(i, s2, j);
+  if (restart <= 0.0) return stay;
+  return (1.0 - restart) * stay + restart * restart_target(i, j) * subtask_init[s2 * tasks() + j];
 }
 
 std::string TaskModel::subtask_name(std::size_t s) const {
@@ -148,6 +159,22 @@ Status TaskModel::validate(std::string* detail) const {
         return fail(detail, Status::kInvalidArgument, "single-precision tables do not match (set_precision())");
       }
     }
+    if (!subtask_backoff.empty()) {
+      if (subtask_backoff.size() != S * T) return fail(detail, Status::kInvalidArgument, "back-off shape size");
+      std::vector<double> shape_sum(T, 0.0);
+      for (std::size_t k = 0; k < S * T; ++k) {
+        if (!(subtask_backoff[k] >= 0.0)) return fail(detail, Status::kInvalidArgument, "a back-off value below 0");
+        shape_sum[k % T] += subtask_backoff[k];
+      }
+      for (std::size_t i = 0; i < T; ++i) {
+        if (std::fabs(shape_sum[i] / static_cast<double>(S) - 1.0) > 1e-9) {
+          return fail(detail, Status::kInvalidArgument, "the back-off distribution of " + task_names[i] + " does not sum to 1");
+        }
+      }
+      if (precision == Precision::kSingle && single.subtask_backoff.size() != S * T) {
+        return fail(detail, Status::kInvalidArgument, "single-precision tables do not match (set_precision())");
+      }
+    }
     if (listed_from.size() > kMaxSuccessorEntries) {
       return fail(detail, Status::kCapacityExceeded,
                   num(listed_from.size()) + " listed transitions > kMaxSuccessorEntries " + num(kMaxSuccessorEntries));
@@ -210,6 +237,8 @@ Status TaskModel::validate(std::string* detail) const {
         return st;
       }
     }
+  if (!(restart >= 0.0 && restart < 1.0)) return fail(detail, Status::kInvalidArgument, "restart outside [0, 1)");
+  if (unknown >= static_cast<long>(T)) return fail(detail, Status::kInvalidArgument, "unknown task out of range");
   for (const LabelChannel* ch : {&object_channel, &action_channel}) {
     const bool is_object = ch == &object_channel;
     if (ch->labels != (is_object ? O : A)) {
@@ -246,6 +275,7 @@ Status convert_storage(TaskModel& m, Storage to) {
     m.subtask_dense = std::move(sd);
     m.task_dense = std::move(td);
     m.subtask_background.clear();
+    m.subtask_backoff.clear();
     m.listed_begin.clear();
     m.listed_from.clear();
     m.listed_value.clear();
@@ -303,6 +333,7 @@ Status convert_storage(TaskModel& m, Storage to) {
   m.task_entry_value = std::move(tv);
   m.subtask_dense.clear();
   m.task_dense.clear();
+  m.subtask_backoff.clear();  // the lowest value of each row is its background: uniform
   set_listed_transitions(m, std::move(listed));
   return Status::kOk;
 }
@@ -317,6 +348,7 @@ Status set_precision(TaskModel& m, Precision p) {
   m.single.subtask_background = to_float(m.subtask_background);
   m.single.task_background = to_float(m.task_background);
   m.single.task_stay = to_float(m.task_stay);
+  m.single.subtask_backoff = to_float(m.subtask_backoff);
   m.single.task_entry_value.assign(m.task_entry_value.begin(), m.task_entry_value.end());
   m.single.task_entry_from.assign(m.task_entry_from.begin(), m.task_entry_from.end());
   m.single.task_entry_to.assign(m.task_entry_to.begin(), m.task_entry_to.end());

@@ -47,6 +47,7 @@ struct SingleTables {
   AlignedVector<float> subtask_background;       // [s * |T| + i], as TaskModel::subtask_background
   AlignedVector<float> task_background;          // [s2 * |T| + i]
   AlignedVector<float> task_stay;                // [s2 * |T| + i]
+  AlignedVector<float> subtask_backoff;          // [s2 * |T| + i], as TaskModel::subtask_backoff (or empty)
   std::vector<std::uint8_t> task_entry_from;     // i of switch k
   std::vector<std::uint8_t> task_entry_to;       // j of switch k
   std::vector<float> task_entry_value;           // extra mass of switch k
@@ -83,6 +84,12 @@ struct TaskModel {
   // Subtask transitions P(S_t = s2 | S_{t-1} = s, T_{t-1} = i).
   std::vector<double> subtask_dense;        // dense: [(s2 * |S| + s) * |T| + i], by destination as below
   std::vector<double> subtask_background;   // sparse: [s * |T| + i], added to every column s2
+  // sparse, optional: the back-off shape [s2 * |T| + i] = |S| · u(s2 | i), where u is the per-task back-off
+  // distribution of the subtask transition (it sums to |S| over s2 for every task). Column s2 of row
+  // (s, i) then gets subtask_background[s * |T| + i] · shape instead of the background alone: the rank-one
+  // part P(S | T) of an interpolated (back-off) CPT, one vector per task, so a step stays
+  // O(|T|·(|S| + nnz)). Empty: uniform, shape 1.
+  std::vector<double> subtask_backoff;
   std::vector<std::uint32_t> listed_begin;  // sparse: CSR rows over the destination s2, size |S| + 1
   std::vector<std::uint32_t> listed_from;   // sparse: the predecessor s of listed entry k
   // sparse: [k * |T| + i], extra mass of entry k for task i. Single precision: this is the largest table
@@ -97,6 +104,15 @@ struct TaskModel {
   std::vector<std::uint16_t> task_entry_from;   // sparse: i of switch k
   std::vector<std::uint16_t> task_entry_to;     // sparse: j of switch k (never i: staying is task_stay)
   std::vector<double> task_entry_value;         // sparse: extra mass of switch k
+
+  // Task switching with a restart: with probability `restart` per slice the person leaves task i for
+  // another task j, chosen with P(j | i) = task_prior[j] / (1 - task_prior[i]), and the subtask chain
+  // restarts in j from P(S_1 | T_1 = j):
+  //   P(s2, j | s, i) = (1 - restart) P(s2 | s, i) P(j | i, s2) + restart P(j | i) P(S_1 = s2 | j).
+  // Rank one per task again (it needs only the task marginal), so the step keeps its cost. [0, 1).
+  double restart = 0.0;
+  // The background task (`unknown`, "none of the known tasks") or -1; it is one more task of the tables.
+  long unknown = -1;
 
   // The filter step's precision; kSingle needs sparse storage and `single` built from the tables above
   // (set_precision(); convert_storage() keeps them in step).
@@ -115,6 +131,10 @@ struct TaskModel {
   double subtask_transition(std::size_t i, std::size_t s, std::size_t s2) const;
   double task_transition(std::size_t i, std::size_t s2, std::size_t j) const;
   double initial(std::size_t i, std::size_t s) const { return task_prior[i] * subtask_init[s * tasks() + i]; }
+  // P(T_t = j | T_{t-1} = i) of a restart (0 for j = i).
+  double restart_target(std::size_t i, std::size_t j) const;
+  // P(S_t = s2, T_t = j | S_{t-1} = s, T_{t-1} = i), the restart included.
+  double joint_transition(std::size_t i, std::size_t s, std::size_t j, std::size_t s2) const;
 
   // "take cup", or "nothing".
   std::string subtask_name(std::size_t s) const;

@@ -67,19 +67,23 @@ template <class V>
 struct Tables;
 template <>
 struct Tables<double> {
-  const double *subtask_background, *task_background, *task_stay, *task_entry_value;
+  const double *subtask_background, *subtask_backoff, *task_background, *task_stay, *task_entry_value;
   const std::uint16_t *task_entry_from, *task_entry_to;
   explicit Tables(const TaskModel& m)
-      : subtask_background(m.subtask_background.data()), task_background(m.task_background.data()),
+      : subtask_background(m.subtask_background.data()),
+        subtask_backoff(m.subtask_backoff.empty() ? nullptr : m.subtask_backoff.data()),
+        task_background(m.task_background.data()),
         task_stay(m.task_stay.data()), task_entry_value(m.task_entry_value.data()),
         task_entry_from(m.task_entry_from.data()), task_entry_to(m.task_entry_to.data()) {}
 };
 template <>
 struct Tables<float> {
-  const float *subtask_background, *task_background, *task_stay, *task_entry_value;
+  const float *subtask_background, *subtask_backoff, *task_background, *task_stay, *task_entry_value;
   const std::uint8_t *task_entry_from, *task_entry_to;
   explicit Tables(const TaskModel& m)
-      : subtask_background(m.single.subtask_background.data()), task_background(m.single.task_background.data()),
+      : subtask_background(m.single.subtask_background.data()),
+        subtask_backoff(m.single.subtask_backoff.empty() ? nullptr : m.single.subtask_backoff.data()),
+        task_background(m.single.task_background.data()),
         task_stay(m.single.task_stay.data()), task_entry_value(m.single.task_entry_value.data()),
         task_entry_from(m.single.task_entry_from.data()), task_entry_to(m.single.task_entry_to.data()) {}
 };
@@ -87,9 +91,14 @@ struct Tables<float> {
 // row[i0 .. i0+B) = background + sum over the listed predecessors k of joint(from[k], .) * value(k, .).
 template <std::size_t B, bool Weighted, class V>
 inline void gather_block(Joint<Weighted, V> joint, std::size_t T, const std::uint32_t* from, const float* values,
-                         std::uint32_t begin, std::uint32_t end, std::size_t i0, const V* background, V* row) {
+                         std::uint32_t begin, std::uint32_t end, std::size_t i0, const V* background,
+                         const V* shape, V* row) {
   V sum[B];
-  for (std::size_t i = 0; i < B; ++i) sum[i] = background[i0 + i];
+  if (shape) {
+    for (std::size_t i = 0; i < B; ++i) sum[i] = background[i0 + i] * shape[i0 + i];
+  } else {
+    for (std::size_t i = 0; i < B; ++i) sum[i] = background[i0 + i];
+  }
   for (std::uint32_t k = begin; k < end; ++k) {
     const V* __restrict b = joint.row(from[k]) + i0;
     const float* __restrict v = values + std::size_t{k} * T + i0;
@@ -112,9 +121,12 @@ constexpr std::size_t kFloats = 16;
 template <std::size_t N, bool Weighted>
 inline void gather_block_single(Joint<Weighted, float> joint, std::size_t T, const std::uint32_t* from,
                                 const float* values, std::uint32_t begin, std::uint32_t end, std::size_t i0,
-                                const float* background, float* row) {
+                                const float* background, const float* shape, float* row) {
   Floats sum[N];
   for (std::size_t n = 0; n < N; ++n) sum[n] = *reinterpret_cast<const Floats*>(background + i0 + n * kFloats);
+  if (shape) {
+    for (std::size_t n = 0; n < N; ++n) sum[n] *= *reinterpret_cast<const Floats*>(shape + i0 + n * kFloats);
+  }
   for (std::uint32_t k = begin; k < end; ++k) {
     const float* b = joint.row(from[k]) + i0;
     const float* v = values + std::size_t{k} * T + i0;
@@ -166,9 +178,11 @@ inline double add_to_marginal(const float* o, std::size_t T, double* tasks) {
   return sum;
 }
 
-// row(i) = sum_s joint(s, i) P(s2 | s, i); `background(i)` = sum_s joint(s, i) q(s, i) for sparse storage.
+// row(i) = sum_s joint(s, i) P(s2 | s, i); `background(i)` = sum_s joint(s, i) q(s, i) for sparse storage,
+// times the back-off shape of s2 (`shape_all`, [s2 * |T| + i]) when the model has one.
 template <bool Weighted, class V>
-inline void gather_row(const TaskModel& m, Joint<Weighted, V> joint, const V* background, std::size_t s2, V* row) {
+inline void gather_row(const TaskModel& m, Joint<Weighted, V> joint, const V* background, const V* shape_all,
+                       std::size_t s2, V* row) {
   const std::size_t T = m.tasks(), S = m.subtasks();
   if constexpr (std::is_same_v<V, double>) {
     if (m.storage == Storage::kDense) {
@@ -188,20 +202,21 @@ inline void gather_row(const TaskModel& m, Joint<Weighted, V> joint, const V* ba
   const std::uint32_t begin = m.listed_begin[s2], end = m.listed_begin[s2 + 1];
   const std::uint32_t* from = m.listed_from.data();
   const float* values = m.listed_value.data();
+  const V* shape = shape_all ? shape_all + s2 * T : nullptr;
   std::size_t i0 = 0;
   if constexpr (std::is_same_v<V, float>) {
     constexpr std::size_t kN = kSingleBlock / kFloats;
     for (; i0 + kSingleBlock <= T; i0 += kSingleBlock)
-      gather_block_single<kN, Weighted>(joint, T, from, values, begin, end, i0, background, row);
+      gather_block_single<kN, Weighted>(joint, T, from, values, begin, end, i0, background, shape, row);
     for (; i0 + kFloats <= T; i0 += kFloats)
-      gather_block_single<1, Weighted>(joint, T, from, values, begin, end, i0, background, row);
+      gather_block_single<1, Weighted>(joint, T, from, values, begin, end, i0, background, shape, row);
   } else {
     for (; i0 + kBlock <= T; i0 += kBlock)
-      gather_block<kBlock, Weighted, V>(joint, T, from, values, begin, end, i0, background, row);
+      gather_block<kBlock, Weighted, V>(joint, T, from, values, begin, end, i0, background, shape, row);
   }
   for (; i0 + kSmallBlock <= T; i0 += kSmallBlock)
-    gather_block<kSmallBlock, Weighted, V>(joint, T, from, values, begin, end, i0, background, row);
-  for (; i0 < T; ++i0) gather_block<1, Weighted, V>(joint, T, from, values, begin, end, i0, background, row);
+    gather_block<kSmallBlock, Weighted, V>(joint, T, from, values, begin, end, i0, background, shape, row);
+  for (; i0 < T; ++i0) gather_block<1, Weighted, V>(joint, T, from, values, begin, end, i0, background, shape, row);
 }
 
 // o(j) = sum_i row(i) P(j | i, s2)
@@ -233,6 +248,33 @@ inline void task_row(const TaskModel& m, const Tables<V>& t, std::size_t s2, con
   }
 }
 
+// The restart's weight per destination task: r(j) = restart · sum_{i != j} m(i) P(j | i) for the task
+// marginal m of the propagated joint, P(j | i) = prior(j) / (1 - prior(i)). O(|T|).
+inline void restart_weights(const TaskModel& m, const double* marginal, double* r) {
+  const std::size_t T = m.tasks();
+  double total = 0.0;
+  for (std::size_t i = 0; i < T; ++i) total += m.task_prior[i] < 1.0 ? marginal[i] / (1.0 - m.task_prior[i]) : 0.0;
+  for (std::size_t j = 0; j < T; ++j) {
+    const double own = m.task_prior[j] < 1.0 ? marginal[j] / (1.0 - m.task_prior[j]) : 0.0;
+    r[j] = m.restart * m.task_prior[j] * (total - own);
+  }
+}
+
+// The task marginal of a joint, for the restart.
+template <bool Weighted, class V>
+inline void joint_marginal(const TaskModel& m, Joint<Weighted, V> joint, double* marginal) {
+  const std::size_t T = m.tasks(), S = m.subtasks();
+  std::fill(marginal, marginal + T, 0.0);
+  for (std::size_t s = 0; s < S; ++s) {
+    const V* b = joint.row(s);
+    const V w = joint.scale(s);
+    for (std::size_t i = 0; i < T; ++i) marginal[i] += static_cast<double>(b[i] * w);
+  }
+}
+
+// Whether the model restarts (a restart needs another task to go to).
+inline bool restarts(const TaskModel& m) { return m.restart > 0.0 && m.tasks() > 1; }
+
 // Always inlined into the (cloned) public functions, so that it is compiled for each clone's target.
 template <bool Weighted>
 [[gnu::always_inline]] inline void propagate_joint(const TaskModel& m, Joint<Weighted> joint, double* out,
@@ -253,11 +295,23 @@ template <bool Weighted>
   }
   if (!background) background = own.data();
   if (tasks) std::fill(tasks, tasks + T, 0.0);
+  const bool restart = restarts(m);
+  alignas(kCacheLine) TaskRow restart_weight{};
+  if (restart) {
+    TaskRow marginal;
+    joint_marginal(m, joint, marginal.data());
+    restart_weights(m, marginal.data(), restart_weight.data());
+  }
+  const double keep = 1.0 - m.restart;
   alignas(kCacheLine) std::array<V, capacity::kMaxTasks> row;
   for (std::size_t s2 = 0; s2 < S; ++s2) {
-    gather_row(m, joint, background, s2, row.data());
+    gather_row(m, joint, background, tables.subtask_backoff, s2, row.data());
     double* o = out + s2 * T;
     task_row(m, tables, s2, row.data(), o);
+    if (restart) {
+      const double* init = &m.subtask_init[s2 * T];
+      for (std::size_t j = 0; j < T; ++j) o[j] = keep * o[j] + restart_weight[j] * init[j];
+    }
     if (tasks) {
       for (std::size_t j = 0; j < T; ++j) tasks[j] += o[j];
       subtasks[s2] = sum_of(o, T);
@@ -293,25 +347,31 @@ TASKREC_SIMD_CLONES
 void gather_pass(const TaskModel& m, const float* table, const float* weight, std::size_t stride,
                  const float* background, float* out) {
   const std::size_t T = m.tasks(), S = m.subtasks();
+  const float* shape = m.single.subtask_backoff.empty() ? nullptr : m.single.subtask_backoff.data();
   if (weight) {
     const Joint<true, float> joint{table, weight, stride};
-    for (std::size_t s2 = 0; s2 < S; ++s2) gather_row(m, joint, background, s2, out + s2 * T);
+    for (std::size_t s2 = 0; s2 < S; ++s2) gather_row(m, joint, background, shape, s2, out + s2 * T);
   } else {
     const Joint<false, float> joint{table, nullptr, stride};
-    for (std::size_t s2 = 0; s2 < S; ++s2) gather_row(m, joint, background, s2, out + s2 * T);
+    for (std::size_t s2 = 0; s2 < S; ++s2) gather_row(m, joint, background, shape, s2, out + s2 * T);
   }
 }
 
 TASKREC_SIMD_CLONES
-void task_pass(const TaskModel& m, float* out, double* tasks, double* subtasks) {
+void task_pass(const TaskModel& m, float* out, double* tasks, double* subtasks, const double* restart_weight) {
   const std::size_t T = m.tasks(), S = m.subtasks();
   const Tables<float> tables(m);
   if (tasks) std::fill(tasks, tasks + T, 0.0);
+  const float keep = static_cast<float>(1.0 - m.restart);
   alignas(kCacheLine) std::array<float, capacity::kMaxTasks> row;
   for (std::size_t s2 = 0; s2 < S; ++s2) {
     float* o = out + s2 * T;
     std::copy(o, o + T, row.data());
     task_row(m, tables, s2, row.data(), o);
+    if (restart_weight) {
+      const double* init = &m.subtask_init[s2 * T];
+      for (std::size_t j = 0; j < T; ++j) o[j] = keep * o[j] + static_cast<float>(restart_weight[j] * init[j]);
+    }
     if (tasks) subtasks[s2] = add_to_marginal(o, T, tasks);
   }
 }
@@ -334,8 +394,15 @@ template <bool Weighted>
   }
   alignas(kCacheLine) std::array<float, capacity::kMaxTasks> start;
   for (std::size_t i = 0; i < T; ++i) start[i] = static_cast<float>(background[i]);
+  alignas(kCacheLine) TaskRow restart_weight{};
+  const bool restart = restarts(m);
+  if (restart) {
+    TaskRow marginal;
+    joint_marginal(m, joint, marginal.data());
+    restart_weights(m, marginal.data(), restart_weight.data());
+  }
   single_precision::gather_pass(m, joint.table, Weighted ? joint.weight : nullptr, joint.stride, start.data(), out);
-  single_precision::task_pass(m, out, tasks, subtasks);
+  single_precision::task_pass(m, out, tasks, subtasks, restart ? restart_weight.data() : nullptr);
 }
 
 }  // namespace
@@ -440,9 +507,51 @@ void propagate_max(const TaskModel& m, const double* joint, double* out, unsigne
       }
     }
   }
+  // A restart into j: the best joint entry of each other task i, times P(j | i); the same for every s2
+  // up to the factor P(S_1 = s2 | j).
+  const bool restart = restarts(m);
+  TaskRow restart_best{};
+  std::array<unsigned, capacity::kMaxTasks> restart_arg{};
+  if (restart) {
+    TaskRow top;
+    top.fill(-1.0);
+    std::array<unsigned, capacity::kMaxTasks> top_arg{};
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t i = 0; i < T; ++i)
+        if (joint[s * T + i] > top[i]) {
+          top[i] = joint[s * T + i];
+          top_arg[i] = static_cast<unsigned>(s * T + i);
+        }
+    for (std::size_t j = 0; j < T; ++j) {
+      restart_best[j] = -1.0;
+      for (std::size_t i = 0; i < T; ++i) {
+        const double v = top[i] * m.restart_target(i, j) * m.restart;
+        if (i != j && v > restart_best[j]) {
+          restart_best[j] = v;
+          restart_arg[j] = top_arg[i];
+        }
+      }
+    }
+  }
+  const double keep = 1.0 - m.restart;
+  const double* shape_all = m.subtask_backoff.empty() ? nullptr : m.subtask_backoff.data();
   TaskRow mu;
   std::array<unsigned, capacity::kMaxTasks> mu_arg{};
   for (std::size_t s2 = 0; s2 < S; ++s2) {
+    double* o = out + s2 * T;
+    unsigned* a = arg + s2 * T;
+    // The restart's best path into (s2, j), compared with the best path that stays, below.
+    auto finish = [&] {
+      if (!restart) return;
+      for (std::size_t j = 0; j < T; ++j) {
+        const double r = restart_best[j] * m.subtask_init[s2 * T + j];
+        o[j] *= keep;
+        if (r > o[j]) {
+          o[j] = r;
+          a[j] = restart_arg[j];
+        }
+      }
+    };
     // mu(i) = max_s joint(s, i) P(s2 | s, i), with its joint index s * T + i.
     if (m.storage == Storage::kDense) {
       std::fill(mu.begin(), mu.begin() + T, -1.0);
@@ -457,12 +566,14 @@ void propagate_max(const TaskModel& m, const double* joint, double* out, unsigne
         }
       }
     } else {
-      std::copy(best.begin(), best.begin() + T, mu.begin());
+      const double* shape = shape_all ? shape_all + s2 * T : nullptr;
+      for (std::size_t i = 0; i < T; ++i) mu[i] = shape ? best[i] * shape[i] : best[i];
       std::copy(best_arg.begin(), best_arg.begin() + T, mu_arg.begin());
       for (std::uint32_t k = m.listed_begin[s2]; k < m.listed_begin[s2 + 1]; ++k) {
         const std::size_t s = m.listed_from[k];
         for (std::size_t i = 0; i < T; ++i) {
-          const double v = joint[s * T + i] * (m.subtask_background[s * T + i] + m.listed_value[std::size_t{k} * T + i]);
+          const double q = m.subtask_background[s * T + i] * (shape ? shape[i] : 1.0);
+          const double v = joint[s * T + i] * (q + m.listed_value[std::size_t{k} * T + i]);
           if (v > mu[i]) {
             mu[i] = v;
             mu_arg[i] = static_cast<unsigned>(s * T + i);
@@ -471,8 +582,6 @@ void propagate_max(const TaskModel& m, const double* joint, double* out, unsigne
       }
     }
     // out(s2, j) = max_i mu(i) P(j | i, s2)
-    double* o = out + s2 * T;
-    unsigned* a = arg + s2 * T;
     if (m.storage == Storage::kDense) {
       for (std::size_t j = 0; j < T; ++j) {
         o[j] = -1.0;
@@ -484,6 +593,7 @@ void propagate_max(const TaskModel& m, const double* joint, double* out, unsigne
           }
         }
       }
+      finish();
       continue;
     }
     const double* u = &m.task_background[s2 * T];
@@ -509,6 +619,7 @@ void propagate_max(const TaskModel& m, const double* joint, double* out, unsigne
         a[j] = mu_arg[i];
       }
     }
+    finish();
   }
 }
 

@@ -131,6 +131,12 @@ bool write_step_event(JsonWriter& w, const dbn::TaskRecognizer& rec, const dbn::
   w.number(r.update.evidence_probability);
   w.key("log_likelihood");
   w.number(f.log_likelihood());
+  w.key("surprise");
+  w.number(r.surprise);
+  w.key("deviation");
+  w.boolean(r.deviation);
+  w.key("unknown");
+  w.number(m.unknown >= 0 ? tasks[static_cast<std::size_t>(m.unknown)] : 0.0);
   w.end_object();
   return true;
 }

@@ -9,7 +9,9 @@
 //                                               report threshold, most probable first
 //  "next":[...],                                the one-step prediction made after this step, same form
 //  "corrected":{"action":{"label":"take","p":0.99},"object":{"label":"tea_box","p":0.99}},
-//  "inconsistent":false,"evidence_p":0.93,"log_likelihood":-1.2}
+//  "inconsistent":false,"evidence_p":0.93,"log_likelihood":-1.2,
+//  "surprise":0.07,"deviation":false,           -ln evidence_p; above the model's deviation threshold
+//  "unknown":0.0}                               p(none of the known tasks), 0 without a background task
 // {"type":"skip","seq":4,"t":3,"observed":{...}}   the segmentation rule skipped an unchanged pair
 #include <cstddef>
 

@@ -86,7 +86,8 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   const YamlNode* model = root.find("model");
   if (model && !c.mapping(*model, "model",
                           {"alpha", "task_switching", "switch_rate", "storage", "precision", "object_confusion",
-                           "action_confusion", "object_outputs", "action_outputs"})) {
+                           "action_confusion", "object_outputs", "action_outputs", "smoothing", "backoff_scale",
+                           "global_share", "restart_rate", "unknown_prior"})) {
     return false;
   }
   if (!c.number(model, "alpha", 1e-300, 1e6, out.learn.alpha)) return false;
@@ -99,6 +100,16 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
     else return c.fail(ts->line, "`task_switching` is per_subtask, pooled or fixed, found `" + ts->scalar + "`");
   }
   if (!c.number(model, "switch_rate", 0.0, 0.999999, out.learn.switch_rate)) return false;
+  if (const YamlNode* sm = model ? model->find("smoothing") : nullptr) {
+    if (sm->scalar == "witten_bell") out.learn.smoothing = dbn::Smoothing::kWittenBell;
+    else if (sm->scalar == "deleted_interpolation") out.learn.smoothing = dbn::Smoothing::kDeletedInterpolation;
+    else if (sm->scalar == "add_alpha") out.learn.smoothing = dbn::Smoothing::kAddAlpha;
+    else return c.fail(sm->line, "`smoothing` is witten_bell, deleted_interpolation or add_alpha, found `" + sm->scalar + "`");
+  }
+  if (!c.number(model, "backoff_scale", 1e-9, 1e9, out.learn.backoff_scale)) return false;
+  if (!c.number(model, "global_share", 0.0, 1.0, out.learn.global_share)) return false;
+  if (!c.number(model, "restart_rate", 0.0, 0.999999, out.learn.restart_rate)) return false;
+  if (!c.number(model, "unknown_prior", 0.0, 0.999999, out.learn.unknown_prior)) return false;
   if (out.learn.task_switching == dbn::TaskSwitching::kFixed && !(model && model->find("switch_rate"))) {
     return c.fail(model->line, "`task_switching: fixed` needs `switch_rate`");
   }
@@ -118,7 +129,7 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   const YamlNode* rec = root.find("recognition");
   if (rec && !c.mapping(*rec, "recognition",
                         {"engine", "recognized_threshold", "report_threshold", "correction_floor", "evidence_floor",
-                         "prediction_steps"})) {
+                         "prediction_steps", "deviation_threshold"})) {
     return false;
   }
   auto& ro = out.recognition;
@@ -131,6 +142,7 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   if (!c.number(rec, "report_threshold", 0.0, 1.0, ro.report_threshold)) return false;
   if (!c.number(rec, "correction_floor", 0.0, 1.0, ro.correction_floor)) return false;
   if (!c.number(rec, "evidence_floor", 1e-300, 1.0, ro.filter.evidence_floor)) return false;
+  if (!c.number(rec, "deviation_threshold", 0.0, 1e6, ro.deviation_threshold)) return false;
   if (!c.count(rec, "prediction_steps", 1, static_cast<long long>(capacity::kMaxPredictionSteps), out.prediction_steps)) {
     return false;
   }
@@ -271,7 +283,9 @@ std::string model_to_yaml(const ModelConfig& cfg) {
   os << "# taskrec task model, written by taskrec-dbn; the format is documented in config/kitchen.yaml.\n";
   list("objects", m.object_names, 1);
   list("actions", m.action_names, 1);
-  list("tasks", m.task_names, 0);
+  // The background task `unknown` is learned from the settings, not listed.
+  std::vector<std::string> known(m.task_names.begin(), m.task_names.begin() + static_cast<long>(m.unknown >= 0 ? static_cast<std::size_t>(m.unknown) : m.tasks()));
+  list("tasks", known, 0);
   os << "model:\n  alpha: " << cfg.learn.alpha << "\n  storage: "
      << (cfg.storage == StorageSetting::kAuto ? "auto" : cfg.storage == StorageSetting::kDense ? "dense" : "sparse")
      << "\n  precision: "
@@ -284,7 +298,12 @@ std::string model_to_yaml(const ModelConfig& cfg) {
          : cfg.learn.task_switching == dbn::TaskSwitching::kFixed ? "fixed"
                                                                   : "per_subtask")
      << "\n";
-  if (cfg.learn.task_switching == dbn::TaskSwitching::kFixed) os << "  switch_rate: " << cfg.learn.switch_rate << "\n";
+  if (cfg.learn.task_switching == dbn::TaskSwitching::kFixed || cfg.learn.smoothing != dbn::Smoothing::kAddAlpha) {
+    os << "  switch_rate: " << cfg.learn.switch_rate << "\n";
+  }
+  os << "  smoothing: " << dbn::to_string(cfg.learn.smoothing) << "\n  backoff_scale: " << cfg.learn.backoff_scale
+     << "\n  global_share: " << cfg.learn.global_share << "\n  restart_rate: " << cfg.learn.restart_rate
+     << "\n  unknown_prior: " << cfg.learn.unknown_prior << "\n";
   for (const auto* outputs : {&cfg.object_outputs, &cfg.action_outputs}) {
     if (outputs->empty()) continue;
     os << (outputs == &cfg.object_outputs ? "  object_outputs: [" : "  action_outputs: [");
@@ -295,7 +314,8 @@ std::string model_to_yaml(const ModelConfig& cfg) {
   os << "recognition:\n  engine: " << dbn::to_string(r.engine) << "\n  recognized_threshold: "
      << r.recognized_threshold << "\n  report_threshold: " << r.report_threshold
      << "\n  correction_floor: " << r.correction_floor << "\n  evidence_floor: " << r.filter.evidence_floor
-     << "\n  prediction_steps: " << cfg.prediction_steps << "\n";
+     << "\n  prediction_steps: " << cfg.prediction_steps << "\n  deviation_threshold: " << r.deviation_threshold
+     << "\n";
   os << "sequences:\n";
   for (const NamedSequence& ns : cfg.sequences) {
     os << "  - name: \"" << ns.name << "\"\n    task: " << m.task_names[ns.sequence.task] << "\n    steps: [";

@@ -37,7 +37,7 @@ const JsonValue& model(const JsonValue& j, const std::string& name) {
 TEST_CASE("taskrec-dbn train: a corpus becomes a model file that filter and predict read") {
   Scratch s("train");
   const std::string corpus = s.write("c.csv", kCorpus);
-  const auto r = run({"train", "--corpus", corpus, "--out", s.path("m.yaml"), "--alpha", "0.01"});
+  const auto r = run({"train", "--corpus", corpus, "--out", s.path("m.yaml"), "--alpha", "0.01", "--choose", "off"});
   REQUIRE_MESSAGE(r.status == 0, r.err);
   CHECK(r.err.find("3 sequences (0 empty skipped); 2 tasks, 3 objects, 2 actions, 4 subtasks") != std::string::npos);
   const auto f = run({"filter", "--model", s.path("m.yaml")}, "take x\ntake y\n");
@@ -76,7 +76,7 @@ TEST_CASE("taskrec-dbn train: a corpus becomes a model file that filter and pred
 TEST_CASE("taskrec-dbn eval --train --test --json: the schema and the hand-computed values") {
   Scratch s("evaljson");
   const auto r = run({"eval", "--train", s.write("train.csv", kCorpus), "--test", s.write("test.csv", kTest), "--json",
-                      "--alpha", "1e-9", "--confusion", "0"});
+                      "--alpha", "1e-9", "--confusion", "0", "--smoothing", "add_alpha", "--choose", "off"});
   REQUIRE_MESSAGE(r.status == 0, r.err);
   const JsonValue j = taskrec::tools::parse_json(r.out);
   CHECK(j.at("sequences").number == 3);
@@ -84,7 +84,11 @@ TEST_CASE("taskrec-dbn eval --train --test --json: the schema and the hand-compu
   CHECK(j.at("steps").number == 5);
   std::vector<std::string> names;
   for (const JsonValue& m : j.at("models").array) names.push_back(m.at("model").string);
-  CHECK(names == std::vector<std::string>{"dbn_exact", "dbn_bk", "prior", "bag", "bigram"});
+  CHECK(names == std::vector<std::string>{"dbn_exact", "dbn_bk", "dbn_add_alpha", "prior", "bag", "bigram",
+                                          "ngram_kn", "ngram_kn2"});
+  CHECK(j.at("chosen").array.size() == 1);
+  for (const char* k : {"next_top1_with_end", "next_top3_with_end", "next_log_loss_with_end", "end_detection"})
+    CHECK(model(j, "dbn_exact").find(k) != nullptr);
   const JsonValue& dbn = model(j, "dbn_exact");
   for (const char* k : {"1", "2", "3", "5", "10"}) CHECK(dbn.at("task_accuracy_at").find(k) != nullptr);
   CHECK(dbn.at("task_accuracy_at").at("1").number == doctest::Approx(2.0 / 3).epsilon(1e-5));
@@ -93,8 +97,8 @@ TEST_CASE("taskrec-dbn eval --train --test --json: the schema and the hand-compu
   CHECK(dbn.at("recognized_correct").number == doctest::Approx(1.0 / 3).epsilon(1e-5));
   CHECK(dbn.at("recognized_wrong").number == doctest::Approx(1.0 / 3).epsilon(1e-5));
   CHECK(dbn.at("mean_steps_to_recognition").number == doctest::Approx(1.0).epsilon(1e-5));
-  CHECK(dbn.at("next_top1").number == doctest::Approx(0.5).epsilon(1e-5));
-  CHECK(dbn.at("next_top3").number == doctest::Approx(1.0).epsilon(1e-5));
+  CHECK(dbn.at("next_top1_with_end").number == doctest::Approx(0.5).epsilon(1e-5));
+  CHECK(dbn.at("next_top3_with_end").number == doctest::Approx(1.0).epsilon(1e-5));
   CHECK(model(j, "prior").at("next_top1").number == 0.0);
   CHECK(r.err.find("eval: test (1/1)") != std::string::npos);  // progress on stderr, not stdout
 }

@@ -36,6 +36,8 @@ EvalResult run(const std::string& train, const std::string& test, std::vector<do
   f.test = read(test, "test.csv");
   EvalOptions opt;
   opt.train.learn.alpha = 1e-9;
+  opt.train.learn.smoothing = taskrec::dbn::Smoothing::kAddAlpha;  // the hand counts are add-alpha's
+  opt.choose = false;
   opt.train.learn.object_confusion = opt.train.learn.action_confusion = 0.0;
   opt.noise = std::move(noise);
   std::ostringstream progress;
@@ -73,9 +75,10 @@ void check(const Metrics& m, const Expected& e, const char* name) {
     CHECK(m.mean_steps_to_recognition() == doctest::Approx(e.steps).epsilon(tol));
   }
   CHECK(m.next_count == 2);  // q1 step 1 and q2 step 1 have successors
-  CHECK(m.next_top1() == doctest::Approx(e.top1).epsilon(tol));
-  CHECK(m.next_top3() == doctest::Approx(e.top3).epsilon(tol));
-  CHECK(m.next_log_loss() == doctest::Approx(e.log_loss).epsilon(1e-5));
+  // The raw prediction, the end marker's mass included (no test step here is followed by the end).
+  CHECK(m.next_top1_with_end() == doctest::Approx(e.top1).epsilon(tol));
+  CHECK(m.next_top3_with_end() == doctest::Approx(e.top3).epsilon(tol));
+  CHECK(m.next_log_loss_with_end() == doctest::Approx(e.log_loss).epsilon(1e-5));
 }
 
 }  // namespace
@@ -211,8 +214,10 @@ TEST_CASE("folds: groups never split, sizes balanced, every sequence tested once
 
 TEST_CASE("a fixed task switching rate replaces every learned task transition, and the model still validates") {
   const corpus::Corpus train = read(kTrain, "train.csv");
-  const io::ModelConfig cfg = corpus::train_model(train, {});
-  corpus::TrainSettings fixed;
+  corpus::TrainSettings counted;
+  counted.learn.smoothing = dbn::Smoothing::kAddAlpha;  // the paper's per-subtask task transitions
+  const io::ModelConfig cfg = corpus::train_model(train, counted);
+  corpus::TrainSettings fixed = counted;
   fixed.learn.task_switching = dbn::TaskSwitching::kFixed;
   fixed.learn.switch_rate = 0.02;
   const io::ModelConfig sw = corpus::train_model(train, fixed);

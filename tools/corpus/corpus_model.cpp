@@ -25,7 +25,8 @@ void check_capacity(const Corpus& c, std::size_t n, std::size_t cap, const char*
 
 }  // namespace
 
-io::ModelConfig train_model(const Corpus& train, const TrainSettings& settings, TrainReport* report) {
+io::ModelConfig train_model(const Corpus& train, const TrainSettings& settings, TrainReport* report,
+                            const Corpus* vocabulary) {
   io::ModelConfig cfg;
   cfg.path = train.source;
   cfg.learn = settings.learn;
@@ -66,6 +67,17 @@ io::ModelConfig train_model(const Corpus& train, const TrainSettings& settings, 
     ++r.sequences;
   }
   if (cfg.sequences.empty()) throw CorpusError(train.source + ": no non-empty sequence to train on");
+  if (vocabulary) {
+    for (const Sequence& s : vocabulary->sequences)
+      for (const Step& st : s.steps) {
+        const std::size_t a = intern(m.action_names, actions, st.action);
+        const std::size_t o = intern(m.object_names, objects, st.object);
+        if (pairs.emplace(std::make_pair(a, o), m.subtask_action.size()).second) {
+          m.subtask_action.push_back(static_cast<std::uint16_t>(a < 65535 ? a : 65535));
+          m.subtask_object.push_back(static_cast<std::uint16_t>(o < 65535 ? o : 65535));
+        }
+      }
+  }
   check_capacity(train, m.tasks(), capacity::kMaxTasks, "tasks", "kMaxTasks");
   check_capacity(train, m.objects(), capacity::kMaxObjects, "object labels (with `none`)", "kMaxObjects");
   check_capacity(train, m.actions(), capacity::kMaxActions, "action labels (with `none`)", "kMaxActions");

@@ -25,7 +25,10 @@ struct TrainReport {
 };
 
 // Throws CorpusError (naming corpus.source) when the data exceed algo/capacity.hpp or cannot be learned.
-io::ModelConfig train_model(const Corpus& train, const TrainSettings& settings, TrainReport* report = nullptr);
+// `vocabulary`, when given, adds its labels and steps to the model's vocabularies after the training
+// data's (the steps a perception system can report), without counting them: the tables come from `train`.
+io::ModelConfig train_model(const Corpus& train, const TrainSettings& settings, TrainReport* report = nullptr,
+                            const Corpus* vocabulary = nullptr);
 
 // Looks up corpus labels in a model's vocabularies; -1 for a label or pair the model has not seen.
 class Vocabulary {

@@ -136,7 +136,8 @@ EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std:
   const auto t0 = std::chrono::steady_clock::now();
   EvalResult r;
   r.folds = folds.size();
-  const std::vector<std::string> names = {"dbn_exact", "dbn_bk", "prior", "bag", "bigram"};
+  const std::vector<std::string> names = {"dbn_exact", "dbn_bk",  "dbn_add_alpha", "prior",
+                                          "bag",       "bigram",  "ngram_kn",      "ngram_kn2"};
   for (const std::string& n : names) r.models.push_back({n, {}});
   if (opt.switch_rate > 0) r.models.push_back({"dbn_exact_switch", {}});
   for (double rate : opt.noise) {
@@ -147,6 +148,9 @@ EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std:
   }
   std::set<std::string> tasks;
   const double threshold = opt.train.recognition.recognized_threshold;
+  UnknownTaskScores unknown_scores;
+  SwitchScores switch_scores;
+  std::array<ErrorScores, 3> error_scores;
   for (std::size_t f = 0; f < folds.size(); ++f) {
     const Fold& fold = folds[f];
     for (const corpus::Sequence& s : fold.test.sequences) {
@@ -154,16 +158,32 @@ EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std:
       ++r.sequences;
       r.steps += s.steps.size();
     }
+    // The hyper-parameters from the training part alone.
+    Chosen chosen{opt.train.learn.backoff_scale, opt.train.learn.global_share, opt.train.learn.switch_rate, 0.0, 0.0};
+    if (opt.choose) chosen = choose_hyperparameters(fold.train, opt.train);
+    corpus::TrainSettings settings = with_chosen(opt.train, chosen);
+    if (opt.errors > 0) {
+      chosen.deviation_threshold = calibrate_deviation(fold.train, settings, opt.errors, opt.seed * 4099ULL + f);
+      settings.recognition.deviation_threshold = chosen.deviation_threshold;
+    }
+    r.chosen.push_back(chosen);
     corpus::TrainReport tr;
-    const io::ModelConfig cfg = corpus::train_model(fold.train, opt.train, &tr);
+    const io::ModelConfig cfg = corpus::train_model(fold.train, settings, &tr);
+    corpus::TrainSettings paper = opt.train;
+    paper.learn.smoothing = dbn::Smoothing::kAddAlpha;
+    paper.learn.unknown_prior = 0.0;
+    const io::ModelConfig add_alpha = corpus::train_model(fold.train, paper);
     const std::vector<TestSequence> test =
         make_test_set(fold.test, cfg, 0.0, opt.seed, &r.unseen_test_steps, &r.unseen_test_tasks);
     std::vector<std::unique_ptr<EvalModel>> models;
     models.push_back(make_dbn(cfg, {dbn::Engine::kExact, 0.0, false, cfg.recognition.correction_floor}, "dbn_exact"));
     models.push_back(make_dbn(cfg, {dbn::Engine::kBoyenKoller, 0.0, false, cfg.recognition.correction_floor}, "dbn_bk"));
+    models.push_back(make_dbn(add_alpha, {dbn::Engine::kExact, 0.0, false, cfg.recognition.correction_floor}, "dbn_add_alpha"));
     models.push_back(make_prior(cfg));
     models.push_back(make_bag(cfg));
     models.push_back(make_bigram(cfg));
+    models.push_back(make_ngram_kn(cfg, 3));
+    models.push_back(make_ngram_kn(cfg, 2));
     io::ModelConfig switching;
     if (opt.switch_rate > 0) {
       corpus::TrainSettings fixed = opt.train;
@@ -172,10 +192,20 @@ EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std:
       switching = corpus::train_model(fold.train, fixed);
       models.push_back(make_dbn(switching, {dbn::Engine::kExact, 0.0, false, cfg.recognition.correction_floor}, "dbn_exact_switch"));
     }
+    const long nothing = static_cast<long>(cfg.model.nothing);
     for (std::size_t k = 0; k < models.size(); ++k) {
       Metrics m;
-      evaluate_model(*models[k], test, threshold, m);
+      evaluate_model(*models[k], test, threshold, m, nothing);
       r.models[k].metrics.add(m);
+    }
+    if (opt.unknown_task) {
+      corpus::TrainSettings u = settings;
+      u.learn.unknown_prior = opt.unknown_prior;
+      unknown_task_fold(fold, u, unknown_scores);
+    }
+    if (opt.switches > 0) switch_fold(fold, settings, opt.switches, opt.seed * 7ULL + f, switch_scores);
+    if (opt.errors > 0) {
+      errors_fold(fold, settings, opt.errors, chosen.deviation_threshold, opt.seed * 13ULL + f * 1009, error_scores);
     }
     for (std::size_t n = 0; n < opt.noise.size(); ++n) {
       const double rate = opt.noise[n];
@@ -186,7 +216,7 @@ EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std:
       nm.push_back(make_bigram(cfg));
       for (std::size_t k = 0; k < nm.size(); ++k) {
         Metrics m;
-        evaluate_model(*nm[k], noisy, threshold, m);
+        evaluate_model(*nm[k], noisy, threshold, m, nothing);
         r.noise[n].models[k].metrics.add(m);
       }
     }
@@ -197,6 +227,13 @@ EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std:
     progress << buf << std::flush;
   }
   r.tasks = tasks.size();
+  r.has_unknown = opt.unknown_task;
+  r.unknown_task = unknown_scores.result();
+  r.has_switch = opt.switches > 0;
+  r.switching = switch_scores.result();
+  r.has_errors = opt.errors > 0;
+  r.error_rate = opt.errors;
+  for (std::size_t k = 0; k < 3; ++k) r.errors[k] = error_scores[k].result();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -228,7 +265,13 @@ void model_json(std::ostream& out, const ModelResult& mr) {
       << ",\"recognized_wrong\":" << json_number(m.share_wrong())
       << ",\"mean_steps_to_recognition\":" << json_number(m.mean_steps_to_recognition())
       << ",\"next_top1\":" << json_number(m.next_top1()) << ",\"next_top3\":" << json_number(m.next_top3())
-      << ",\"next_log_loss\":" << json_number(m.next_log_loss()) << ",\"next_predictions\":" << m.next_count
+      << ",\"next_log_loss\":" << json_number(m.next_log_loss())
+      << ",\"next_top1_with_end\":" << json_number(m.next_top1_with_end())
+      << ",\"next_top3_with_end\":" << json_number(m.next_top3_with_end())
+      << ",\"next_log_loss_with_end\":" << json_number(m.next_log_loss_with_end())
+      << ",\"end_detection\":{\"precision\":" << json_number(m.end_precision())
+      << ",\"recall\":" << json_number(m.end_recall()) << "}"
+      << ",\"next_predictions\":" << m.next_count
       << ",\"next_unseen\":" << m.next_unseen << ",\"task_accuracy_by_step\":[";
   std::size_t last = 0;  // the curve up to the longest test sequence
   for (std::size_t t = 0; t < kCurveSteps; ++t) last = m.curve_count[t] > 0 ? t + 1 : last;
@@ -260,6 +303,39 @@ void write_json(std::ostream& out, const EvalResult& r) {
     }
     out << "]";
   }
+  out << ",\"chosen\":[";
+  for (std::size_t f = 0; f < r.chosen.size(); ++f) {
+    const Chosen& c = r.chosen[f];
+    out << (f ? "," : "") << "{\"fold\":" << f + 1 << ",\"backoff_scale\":" << json_number(c.backoff_scale)
+        << ",\"global_share\":" << json_number(c.global_share) << ",\"switch_rate\":" << json_number(c.switch_rate)
+        << ",\"inner_objective\":" << json_number(c.objective);
+    if (r.has_errors) out << ",\"deviation_threshold\":" << json_number(c.deviation_threshold);
+    out << "}";
+  }
+  out << "]";
+  if (r.has_unknown) {
+    const UnknownTaskResult& u = r.unknown_task;
+    out << ",\"unknown_task\":{\"auroc\":" << json_number(u.auroc) << ",\"unknown_recall\":"
+        << json_number(u.unknown_recall) << ",\"false_unknown_rate\":" << json_number(u.false_unknown_rate)
+        << ",\"positives\":" << u.positives << ",\"negatives\":" << u.negatives << "}";
+  }
+  if (r.has_switch) {
+    const SwitchResult& w = r.switching;
+    out << ",\"switch\":{\"accuracy_after_switch\":" << json_number(w.accuracy_after_switch)
+        << ",\"mean_steps_to_recognise_second\":" << json_number(w.mean_steps_to_recognise_second)
+        << ",\"recognised_share\":" << json_number(w.recognised_share)
+        << ",\"single_task_loss\":" << json_number(w.single_task_loss) << ",\"streams\":" << w.streams << "}";
+  }
+  if (r.has_errors) {
+    out << ",\"errors\":{\"rate\":" << json_number(r.error_rate);
+    for (ErrorKind k : kErrorKinds) {
+      const ErrorKindResult& e = r.errors[static_cast<std::size_t>(k)];
+      out << ",\"" << to_string(k) << "\":{\"auroc\":" << json_number(e.auroc) << ",\"precision\":"
+          << json_number(e.precision) << ",\"recall\":" << json_number(e.recall) << ",\"f1\":" << json_number(e.f1)
+          << ",\"errors\":" << e.errors << ",\"steps\":" << e.steps << "}";
+    }
+    out << "}";
+  }
   out << "}\n";
 }
 
@@ -287,6 +363,48 @@ void write_table(std::ostream& out, const EvalResult& r) {
   for (const NoiseResult& n : r.noise) {
     out << "\nnoise " << fmt(n.rate, "%.2f") << "\n";
     rows(n.models);
+  }
+  out << "\nnext step with the end marker (next1/next3/logloss _with_end), end detection (precision, recall):\n";
+  for (const ModelResult& mr : r.models) {
+    char row[300];
+    const Metrics& m = mr.metrics;
+    std::snprintf(row, sizeof row, "%-20s %6s %6s %7s   end %6s %6s\n", mr.model.c_str(), fmt(m.next_top1_with_end()).c_str(),
+                  fmt(m.next_top3_with_end()).c_str(), fmt(m.next_log_loss_with_end()).c_str(),
+                  fmt(m.end_precision()).c_str(), fmt(m.end_recall()).c_str());
+    out << row;
+  }
+  out << "\nchosen by inner cross-validation on each training part:\n";
+  for (std::size_t f = 0; f < r.chosen.size(); ++f) {
+    const Chosen& c = r.chosen[f];
+    char row[300];
+    std::snprintf(row, sizeof row, "  fold %zu: backoff_scale %g, global_share %g, switch_rate %g (inner objective %.4f)",
+                  f + 1, c.backoff_scale, c.global_share, c.switch_rate, c.objective);
+    out << row;
+    if (r.has_errors) out << ", deviation_threshold " << fmt(c.deviation_threshold);
+    out << "\n";
+  }
+  if (r.has_unknown) {
+    const UnknownTaskResult& u = r.unknown_task;
+    out << "\nunknown task (leave one task out): auroc " << fmt(u.auroc) << ", unknown_recall " << fmt(u.unknown_recall)
+        << ", false_unknown_rate " << fmt(u.false_unknown_rate) << " (" << u.positives << " unknown, " << u.negatives
+        << " known)\n";
+  }
+  if (r.has_switch) {
+    const SwitchResult& w = r.switching;
+    out << "\nswitch (" << w.streams << " joined streams): accuracy_after_switch " << fmt(w.accuracy_after_switch)
+        << ", mean_steps_to_recognise_second " << fmt(w.mean_steps_to_recognise_second, "%.2f") << " (recognised in "
+        << fmt(w.recognised_share) << "), single_task_loss " << fmt(w.single_task_loss, "%.4f") << "\n";
+  }
+  if (r.has_errors) {
+    out << "\nexecution errors at " << fmt(r.error_rate, "%.2f") << " of the steps:\n";
+    for (ErrorKind k : kErrorKinds) {
+      const ErrorKindResult& e = r.errors[static_cast<std::size_t>(k)];
+      char row[300];
+      std::snprintf(row, sizeof row, "  %-10s auroc %s precision %s recall %s f1 %s (%zu errors in %zu steps)\n",
+                    to_string(k), fmt(e.auroc).c_str(), fmt(e.precision).c_str(), fmt(e.recall).c_str(),
+                    fmt(e.f1).c_str(), e.errors, e.steps);
+      out << row;
+    }
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "tools/corpus/corpus.hpp"
 #include "tools/corpus/corpus_model.hpp"
+#include "tools/eval/experiments.hpp"
 #include "tools/eval/metrics.hpp"
 
 namespace taskrec::eval {
@@ -34,6 +35,13 @@ struct EvalOptions {
   // whatever S_t (learned with dbn::TaskSwitching::kFixed).
   double switch_rate = 0;
   unsigned long long seed = 1;
+  // Choose the back-off DBN's hyper-parameters per fold by inner cross-validation over its training part
+  // (choose_hyperparameters()); false: `train`'s values as given.
+  bool choose = true;
+  bool unknown_task = false;    // the leave-one-task-out experiment, with this prior of `unknown`
+  double unknown_prior = 0.05;
+  std::size_t switches = 0;     // > 0: that many joined streams per fold
+  double errors = 0;            // > 0: execution errors injected at this rate of the steps
 };
 
 struct ModelResult {
@@ -50,8 +58,16 @@ struct EvalResult {
   std::size_t sequences = 0, tasks = 0, steps = 0, folds = 0;
   std::size_t unseen_test_steps = 0;   // test steps whose (action, object) pair its training part lacked
   std::size_t unseen_test_tasks = 0;   // test sequences whose task its training part lacked
-  std::vector<ModelResult> models;     // dbn_exact, dbn_bk, prior, bag, bigram (, dbn_exact_switch)
+  // dbn_exact, dbn_bk, dbn_add_alpha (the add-alpha DBN of the paper's learning), prior, bag, bigram,
+  // ngram_kn, ngram_kn2 (, dbn_exact_switch)
+  std::vector<ModelResult> models;
   std::vector<NoiseResult> noise;
+  std::vector<Chosen> chosen;          // per fold
+  bool has_unknown = false, has_switch = false, has_errors = false;
+  UnknownTaskResult unknown_task;
+  SwitchResult switching;
+  std::array<ErrorKindResult, 3> errors;
+  double error_rate = 0;
   double seconds = 0;
 };
 

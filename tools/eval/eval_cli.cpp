@@ -9,6 +9,7 @@
 #include "tools/corpus/corpus_model.hpp"
 #include "tools/corpus/importers.hpp"
 #include "tools/eval/eval.hpp"
+#include "tools/eval/experiments.hpp"
 
 namespace taskrec::tools {
 
@@ -16,12 +17,17 @@ const char* kCorpusUsage =
     "  import  FORMAT SRC --out FILE.csv        FORMAT: breakfast | egtea | 50salads | epic\n"
     "          a dataset in its own format -> the plain corpus (docs/real-data.md); the report on stderr\n"
     "  train   --corpus FILE.csv --out MODEL.yaml [--alpha A] [--confusion C] [--engine exact|bk]\n"
-    "          [--storage auto|dense|sparse] [--threshold P]   a model file every --model option reads\n"
+    "          [--storage auto|dense|sparse] [--threshold P] [LEARNING] [--calibrate RATE]\n"
+    "          a model file every --model option reads (hyper-parameters by inner cross-validation unless\n"
+    "          --choose off; deviation threshold calibrated on errors injected at RATE, default 0.1, 0: none)\n"
     "  eval    (--train FILE.csv --test FILE.csv | --corpus FILE.csv (--folds K [--group-by group|sequence]\n"
     "          | --splits DIR)) [--alpha A] [--confusion C] [--threshold P] [--noise R,R,...] [--seed N]\n"
-    "          [--switch EPS] [--json] [--plots DIR] [--title TEXT]\n"
-    "          the DBN against the prior, bag and bigram baselines (--switch: also the DBN with a fixed task\n"
-    "          switching rate EPS)\n";
+    "          [--switch EPS] [LEARNING] [--unknown-task on|off] [--switches N] [--errors RATE]\n"
+    "          [--json] [--plots DIR] [--title TEXT]\n"
+    "          the DBN against the prior, bag, bigram and Kneser-Ney baselines (--switch: also the DBN with a\n"
+    "          fixed task switching rate EPS)\n"
+    "  LEARNING: [--smoothing witten_bell|deleted_interpolation|add_alpha] [--backoff-scale B]\n"
+    "          [--global-share G] [--restart R] [--unknown-prior P] [--choose on|off] [--task-switching ...]\n";
 
 namespace {
 
@@ -80,6 +86,14 @@ double number(const Options& o, const std::string& key, double lo, double hi, do
   return v;
 }
 
+// `--choose on|off`: hyper-parameters by inner cross-validation (on, the default) or as given.
+bool choose_flag(const Options& o) {
+  if (!o.has("--choose")) return true;
+  if (o.get("--choose") == "on") return true;
+  if (o.get("--choose") == "off") return false;
+  throw UsageError("`--choose` is on or off, found `" + o.get("--choose") + "`");
+}
+
 corpus::TrainSettings settings(const Options& o) {
   corpus::TrainSettings s;
   s.learn.alpha = number(o, "--alpha", 1e-12, 1e6, s.learn.alpha);
@@ -97,6 +111,17 @@ corpus::TrainSettings settings(const Options& o) {
     else if (v == "pooled") s.learn.task_switching = dbn::TaskSwitching::kPooled;
     else throw UsageError("`--task-switching` is per_subtask or pooled, found `" + v + "`");
   }
+  if (o.has("--smoothing")) {
+    const std::string& v = o.get("--smoothing");
+    if (v == "witten_bell") s.learn.smoothing = dbn::Smoothing::kWittenBell;
+    else if (v == "deleted_interpolation") s.learn.smoothing = dbn::Smoothing::kDeletedInterpolation;
+    else if (v == "add_alpha") s.learn.smoothing = dbn::Smoothing::kAddAlpha;
+    else throw UsageError("`--smoothing` is witten_bell, deleted_interpolation or add_alpha, found `" + v + "`");
+  }
+  s.learn.backoff_scale = number(o, "--backoff-scale", 1e-9, 1e9, s.learn.backoff_scale);
+  s.learn.global_share = number(o, "--global-share", 0.0, 1.0, s.learn.global_share);
+  s.learn.restart_rate = number(o, "--restart", 0.0, 0.999, s.learn.restart_rate);
+  s.learn.unknown_prior = number(o, "--unknown-prior", 0.0, 0.999, s.learn.unknown_prior);
   if (o.has("--storage")) {
     const std::string& v = o.get("--storage");
     if (v == "auto") s.storage = io::StorageSetting::kAuto;
@@ -127,12 +152,28 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
 }
 
 int run_train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  const Options o = parse(args, {"--corpus", "--out", "--alpha", "--confusion", "--engine", "--storage", "--threshold", "--task-switching"}, 0);
+  const Options o = parse(args, {"--corpus", "--out", "--alpha", "--confusion", "--engine", "--storage", "--threshold",
+                                 "--task-switching", "--smoothing", "--backoff-scale", "--global-share", "--restart",
+                                 "--unknown-prior", "--choose", "--calibrate"},
+                          0);
   if (!o.has("--corpus")) throw UsageError("--corpus FILE.csv is required");
   if (!o.has("--out")) throw UsageError("--out MODEL is required");
   const corpus::Corpus c = corpus::read_corpus_file(o.get("--corpus"));
   corpus::TrainReport report;
-  const io::ModelConfig cfg = corpus::train_model(c, settings(o), &report);
+  corpus::TrainSettings ts = settings(o);
+  if (choose_flag(o)) {
+    const eval::Chosen chosen = eval::choose_hyperparameters(c, ts);
+    ts = eval::with_chosen(ts, chosen);
+    err << "train: chosen by inner cross-validation: backoff_scale " << chosen.backoff_scale << ", global_share "
+        << chosen.global_share << ", switch_rate " << chosen.switch_rate << "\n";
+  }
+  const double calibrate = number(o, "--calibrate", 0.0, 0.5, 0.1);
+  if (calibrate > 0 && ts.learn.smoothing != dbn::Smoothing::kAddAlpha) {
+    ts.recognition.deviation_threshold = eval::calibrate_deviation(c, ts, calibrate, 1);
+    err << "train: deviation_threshold " << ts.recognition.deviation_threshold << " (best F1 on errors injected at "
+        << calibrate << " of held-out training steps)\n";
+  }
+  const io::ModelConfig cfg = corpus::train_model(c, ts, &report);
   write_file(o.get("--out"), io::model_to_yaml(cfg));
   err << "train: " << o.get("--corpus") << ": " << c.rows << " rows, " << c.merged
       << " merged by the segmentation rule, " << report.sequences << " sequences (" << report.empty_skipped
@@ -147,10 +188,22 @@ int run_eval_command(const std::vector<std::string>& args, std::ostream& out, st
   const Options o = parse(args,
                           {"--train", "--test", "--corpus", "--folds", "--group-by", "--splits", "--alpha",
                            "--confusion", "--threshold", "--noise", "--seed", "--json", "--plots", "--title", "--switch",
-                           "--task-switching"},
+                           "--task-switching", "--smoothing", "--backoff-scale", "--global-share", "--restart",
+                           "--unknown-prior", "--choose", "--unknown-task", "--switches", "--errors"},
                           0);
   eval::EvalOptions opt;
   opt.train = settings(o);
+  opt.choose = choose_flag(o);
+  if (o.has("--unknown-task")) {
+    if (o.get("--unknown-task") != "on" && o.get("--unknown-task") != "off") throw UsageError("`--unknown-task` is on or off");
+    opt.unknown_task = o.get("--unknown-task") == "on";
+  }
+  opt.unknown_prior = number(o, "--unknown-prior", 1e-9, 0.999, opt.unknown_prior);
+  opt.train.learn.unknown_prior = 0.0;  // the closed-world models; --unknown-prior is the experiment's
+  const double switches = number(o, "--switches", 0, 1e6, 0);
+  if (switches != static_cast<double>(static_cast<std::size_t>(switches))) throw UsageError("`--switches` is a whole number");
+  opt.switches = static_cast<std::size_t>(switches);
+  opt.errors = number(o, "--errors", 0.0, 0.5, 0.0);
   opt.seed = static_cast<unsigned long long>(number(o, "--seed", 0, 1e15, 1));
   opt.switch_rate = number(o, "--switch", 0.0, 0.999, 0.0);
   if (o.has("--noise")) {

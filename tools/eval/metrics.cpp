@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 namespace taskrec::eval {
 
@@ -45,13 +47,53 @@ void Metrics::add(const Metrics& o) {
   top3 += o.top3;
   log_loss += o.log_loss;
   next_unseen += o.next_unseen;
+  with_end_count += o.with_end_count;
+  with_end_top1 += o.with_end_top1;
+  with_end_top3 += o.with_end_top3;
+  with_end_log_loss += o.with_end_log_loss;
+  ends += o.ends;
+  end_hits += o.end_hits;
+  end_called += o.end_called;
   for (std::size_t t = 0; t < curve_sum.size(); ++t) {
     curve_sum[t] += o.curve_sum[t];
     curve_count[t] += o.curve_count[t];
   }
 }
 
-void evaluate_model(EvalModel& model, std::span<const TestSequence> test, double threshold, Metrics& m) {
+double auroc(std::span<const double> positive, std::span<const double> negative) {
+  if (positive.empty() || negative.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::pair<double, int>> all;
+  all.reserve(positive.size() + negative.size());
+  for (double v : positive) all.push_back({v, 1});
+  for (double v : negative) all.push_back({v, 0});
+  std::sort(all.begin(), all.end());
+  // Mann-Whitney: the sum of the positives' ranks, tied values sharing their mean rank.
+  double rank_sum = 0;
+  for (std::size_t k = 0; k < all.size();) {
+    std::size_t e = k;
+    while (e < all.size() && all[e].first == all[k].first) ++e;
+    const double mean_rank = (static_cast<double>(k + 1) + static_cast<double>(e)) / 2.0;
+    for (std::size_t q = k; q < e; ++q) rank_sum += all[q].second ? mean_rank : 0.0;
+    k = e;
+  }
+  const double np = static_cast<double>(positive.size()), nn = static_cast<double>(negative.size());
+  return (rank_sum - np * (np + 1) / 2.0) / (np * nn);
+}
+
+namespace {
+// Whether `nothing` is the single most probable entry (ties with it count as not calling the end).
+bool end_on_top(std::span<const double> p, long nothing) {
+  if (nothing < 0) return false;
+  const double v = p[static_cast<std::size_t>(nothing)];
+  for (std::size_t s = 0; s < p.size(); ++s)
+    if (static_cast<long>(s) != nothing && !(p[s] < v)) return false;
+  return true;
+}
+}  // namespace
+
+void evaluate_model(EvalModel& model, std::span<const TestSequence> test, double threshold, Metrics& m,
+                    long nothing) {
+  std::vector<double> going_on;
   for (const TestSequence& seq : test) {
     m.sequences += 1;
     const std::size_t n = seq.observed.size();
@@ -94,13 +136,35 @@ void evaluate_model(EvalModel& model, std::span<const TestSequence> test, double
           }
         }
       }
+      const auto next = model.next();
+      const bool called = end_on_top(next, nothing);
+      m.end_called += called ? 1 : 0;
+      if (t + 1 == n) {
+        m.ends += 1;
+        m.end_hits += called ? 1 : 0;
+      }
+      const long truth = t + 1 < n ? seq.truth[t + 1] : -1;
       if (t + 1 < n) {
-        const auto next = model.next();
-        const long truth = seq.truth[t + 1];
-        m.next_count += 1;
-        m.top1 += topk_credit(next, truth, 1);
-        m.top3 += topk_credit(next, truth, 3);
+        m.with_end_count += 1;
+        m.with_end_top1 += topk_credit(next, truth, 1);
+        m.with_end_top3 += topk_credit(next, truth, 3);
         const double p = truth >= 0 ? next[static_cast<std::size_t>(truth)] : 0.0;
+        m.with_end_log_loss += -std::log(std::max(p, kLogLossFloor));
+      }
+      if (t + 1 < n && truth != nothing) {
+        // The prediction given that the person goes on: `nothing` removed, the rest renormalised.
+        going_on.assign(next.begin(), next.end());
+        double rest = 1.0;
+        if (nothing >= 0) {
+          rest -= going_on[static_cast<std::size_t>(nothing)];
+          going_on[static_cast<std::size_t>(nothing)] = 0.0;
+        }
+        const double z = rest > 0 ? rest : 1.0;
+        for (double& v : going_on) v /= z;
+        m.next_count += 1;
+        m.top1 += topk_credit(going_on, truth, 1);
+        m.top3 += topk_credit(going_on, truth, 3);
+        const double p = truth >= 0 ? going_on[static_cast<std::size_t>(truth)] : 0.0;
         m.log_loss += -std::log(std::max(p, kLogLossFloor));
         if (truth < 0) m.next_unseen += 1;
       }

@@ -29,7 +29,14 @@ struct Metrics {
   std::array<double, kAccuracySteps.size()> at_sum{}, at_count{};
   double final_sum = 0, final_count = 0;
   double recognized_correct = 0, recognized_wrong = 0, recognition_steps = 0;
+  // Next step given that the person goes on: the prediction without `nothing`, renormalised, over the
+  // steps whose successor is a real step.
   double next_count = 0, top1 = 0, top3 = 0, log_loss = 0, next_unseen = 0;
+  // The raw prediction, `nothing` included, over every step with a successor (the measures before the
+  // continuation ones: `*_with_end`).
+  double with_end_count = 0, with_end_top1 = 0, with_end_top3 = 0, with_end_log_loss = 0;
+  // End detection: after the last step, `nothing` top (hits) of `ends`; `nothing` top anywhere (called).
+  double ends = 0, end_hits = 0, end_called = 0;
   std::array<double, kCurveSteps> curve_sum{}, curve_count{};
 
   void add(const Metrics& o);
@@ -42,6 +49,11 @@ struct Metrics {
   double next_top1() const { return ratio(top1, next_count); }
   double next_top3() const { return ratio(top3, next_count); }
   double next_log_loss() const { return ratio(log_loss, next_count); }
+  double next_top1_with_end() const { return ratio(with_end_top1, with_end_count); }
+  double next_top3_with_end() const { return ratio(with_end_top3, with_end_count); }
+  double next_log_loss_with_end() const { return ratio(with_end_log_loss, with_end_count); }
+  double end_precision() const { return ratio(end_hits, end_called); }
+  double end_recall() const { return ratio(end_hits, ends); }
   double curve(std::size_t t) const { return ratio(curve_sum[t], curve_count[t]); }
   static double ratio(double a, double b);
 };
@@ -54,6 +66,12 @@ struct TestSequence {
 };
 
 // Runs `model` over every sequence and adds its measures to `m`. `threshold`: recognition threshold.
-void evaluate_model(EvalModel& model, std::span<const TestSequence> test, double threshold, Metrics& m);
+// `nothing`: the end marker's index in the prediction (-1: none).
+void evaluate_model(EvalModel& model, std::span<const TestSequence> test, double threshold, Metrics& m,
+                    long nothing = 0);
+
+// The area under the ROC curve of scores for positives against negatives (ties count half), NaN when
+// either is empty.
+double auroc(std::span<const double> positive, std::span<const double> negative);
 
 }  // namespace taskrec::eval

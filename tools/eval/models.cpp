@@ -1,9 +1,12 @@
 #include "tools/eval/models.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <unordered_map>
 
 #include "algo/dbn/correction.hpp"
+#include "algo/dbn/recognizer.hpp"
 
 namespace taskrec::eval {
 
@@ -27,8 +30,10 @@ class DbnModel final : public EvalModel {
       e_.set_object(co.label);
       e_.set_action(ca.label);
     }
-    filter_.update(e_);  // evidence built here is always valid; an inconsistent slice is floored by the filter
+    // Evidence built here is always valid; an inconsistent slice is floored by the filter.
+    surprise_ = dbn::surprise_of(filter_.update(e_).evidence_probability);
   }
+  double surprise() const override { return surprise_; }
   std::span<const double> tasks() const override { return filter_.task_belief(); }
   std::span<const double> next() const override { return filter_.predicted_subtasks(); }
 
@@ -48,6 +53,7 @@ class DbnModel final : public EvalModel {
   std::string name_;
   dbn::TaskFilter filter_;
   dbn::Evidence e_;
+  double surprise_ = 0.0;
 };
 
 // Shared counts of the baselines, smoothed with the model's alpha.
@@ -205,6 +211,135 @@ class BigramModel final : public BaselineModel {
   bool first_ = true;
 };
 
+
+// Interpolated Kneser-Ney n-gram of order 3 (or 2) per task over the steps, with a start symbol S padding
+// the history. Discounts per order from the training counts, D = n1 / (n1 + 2 n2) (Ney, Essen and Kneser),
+// each task's own. The lowest order is the continuation distribution interpolated with the uniform over
+// the |S| steps, so no step is impossible.
+class KneserNey {
+ public:
+  KneserNey(std::size_t S, std::size_t order) : S_(S), order_(order) {}
+  void add(const std::vector<std::uint32_t>& seq) {
+    std::uint64_t u = S_, v = S_;  // the start symbol
+    for (std::uint32_t w : seq) {
+      if (order_ >= 3) bump(c3_, key(u, v, w), ctx3_, key2(u, v), fan3_);
+      bump(c2_, key2(v, w), ctx2_, v, fan2_);
+      u = v;
+      v = w;
+    }
+  }
+  void finish() {
+    // Continuation counts of the middle order: N1+(., v, w), and of the lowest: N1+(., w).
+    if (order_ >= 3) {
+      for (const auto& entry : c3_) cc2_[entry.first % (base() * base())] += 1;  // distinct u before (v, w)
+    } else {
+      cc2_ = c2_;  // order 2: the middle order is the highest, with its own counts
+    }
+    for (const auto& [vw, n] : cc2_) {
+      cctx2_[vw / base()] += n;
+      cfan2_[vw / base()] += 1;
+    }
+    for (const auto& entry : c2_) {
+      cc1_[entry.first % base()] += 1;  // distinct v before w
+      cc1_total_ += 1;
+    }
+    d3_ = discount(c3_);
+    d2_ = discount(cc2_);
+    d1_ = discount(cc1_);
+  }
+  // P(w | u, v).
+  double p(std::uint64_t u, std::uint64_t v, std::uint64_t w) const {
+    const double p1 = lowest(w);
+    const double p2 = middle(v, w, p1);
+    if (order_ < 3) return p2;
+    auto ctx = ctx3_.find(key2(u, v));
+    if (ctx == ctx3_.end()) return p2;
+    auto c = c3_.find(key(u, v, w));
+    const double count = c == c3_.end() ? 0.0 : c->second;
+    const double n = ctx->second, fan = fan3_.at(key2(u, v));
+    return std::max(count - d3_, 0.0) / n + d3_ * fan / n * p2;
+  }
+  // The whole distribution over w after (u, v) into `out` (size S), each entry as p().
+  void distribution(std::uint64_t u, std::uint64_t v, std::vector<double>& out) const {
+    for (std::size_t w = 0; w < S_; ++w) out[w] = p(u, v, w);
+  }
+  std::uint64_t start() const { return S_; }
+
+ private:
+  std::uint64_t base() const { return S_ + 1; }
+  std::uint64_t key(std::uint64_t u, std::uint64_t v, std::uint64_t w) const { return (u * base() + v) * base() + w; }
+  std::uint64_t key2(std::uint64_t v, std::uint64_t w) const { return v * base() + w; }
+  static void bump(std::unordered_map<std::uint64_t, double>& c, std::uint64_t k,
+                   std::unordered_map<std::uint64_t, double>& ctx, std::uint64_t context,
+                   std::unordered_map<std::uint64_t, double>& fan) {
+    if (c[k]++ == 0) fan[context] += 1;
+    ctx[context] += 1;
+  }
+  static double discount(const std::unordered_map<std::uint64_t, double>& c) {
+    double n1 = 0, n2 = 0;
+    for (const auto& [k, n] : c) {
+      (void)k;
+      n1 += n == 1;
+      n2 += n == 2;
+    }
+    return n1 + n2 > 0 ? std::clamp(n1 / (n1 + 2.0 * n2), 0.05, 0.95) : 0.5;
+  }
+  double lowest(std::uint64_t w) const {
+    const double uniform = 1.0 / static_cast<double>(S_);
+    if (cc1_total_ <= 0) return uniform;
+    auto it = cc1_.find(w);
+    const double n = it == cc1_.end() ? 0.0 : it->second;
+    return std::max(n - d1_, 0.0) / cc1_total_ + d1_ * static_cast<double>(cc1_.size()) / cc1_total_ * uniform;
+  }
+  double middle(std::uint64_t v, std::uint64_t w, double p1) const {
+    auto ctx = cctx2_.find(v);
+    if (ctx == cctx2_.end()) return p1;
+    auto c = cc2_.find(key2(v, w));
+    const double count = c == cc2_.end() ? 0.0 : c->second;
+    return std::max(count - d2_, 0.0) / ctx->second + d2_ * cfan2_.at(v) / ctx->second * p1;
+  }
+
+  std::size_t S_, order_;
+  std::unordered_map<std::uint64_t, double> c3_, ctx3_, fan3_, c2_, ctx2_, fan2_;
+  std::unordered_map<std::uint64_t, double> cc2_, cctx2_, cfan2_, cc1_;
+  double cc1_total_ = 0, d3_ = 0.5, d2_ = 0.5, d1_ = 0.5;
+};
+
+class KneserNeyModel final : public BaselineModel {
+ public:
+  KneserNeyModel(const io::ModelConfig& cfg, std::size_t order, std::string name) : BaselineModel(cfg, std::move(name)) {
+    for (std::size_t i = 0; i < c_.T; ++i) chains_.emplace_back(c_.S, order);
+    for (const io::NamedSequence& ns : cfg.sequences) chains_[ns.sequence.task].add(ns.sequence.subtasks);
+    for (KneserNey& k : chains_) k.finish();
+    dist_.assign(c_.S, 0.0);
+    reset();
+  }
+  void reset() override {
+    for (std::size_t i = 0; i < c_.T; ++i) logw_[i] = std::log(c_.task_prior[i]);
+    u_ = v_ = chains_.empty() ? 0 : chains_[0].start();
+  }
+  void observe(const Observation& o) override {
+    // An unseen step is a history the counts do not have: the chain backs off past it.
+    const std::uint64_t w = o.subtask >= 0 ? static_cast<std::uint64_t>(o.subtask) : chains_[0].start();
+    if (o.subtask >= 0) {
+      for (std::size_t i = 0; i < c_.T; ++i) logw_[i] += std::log(chains_[i].p(u_, v_, w));
+    }
+    u_ = v_;
+    v_ = w;
+    softmax(logw_, tasks_);
+    std::fill(next_.begin(), next_.end(), 0.0);
+    for (std::size_t i = 0; i < c_.T; ++i) {
+      chains_[i].distribution(u_, v_, dist_);
+      for (std::size_t s = 0; s < c_.S; ++s) next_[s] += tasks_[i] * dist_[s];
+    }
+  }
+
+ private:
+  std::vector<KneserNey> chains_;
+  std::vector<double> dist_;
+  std::uint64_t u_ = 0, v_ = 0;
+};
+
 }  // namespace
 
 std::unique_ptr<EvalModel> make_dbn(const io::ModelConfig& cfg, const DbnSettings& s, std::string name) {
@@ -213,5 +348,8 @@ std::unique_ptr<EvalModel> make_dbn(const io::ModelConfig& cfg, const DbnSetting
 std::unique_ptr<EvalModel> make_prior(const io::ModelConfig& cfg) { return std::make_unique<PriorModel>(cfg); }
 std::unique_ptr<EvalModel> make_bag(const io::ModelConfig& cfg) { return std::make_unique<BagModel>(cfg); }
 std::unique_ptr<EvalModel> make_bigram(const io::ModelConfig& cfg) { return std::make_unique<BigramModel>(cfg); }
+std::unique_ptr<EvalModel> make_ngram_kn(const io::ModelConfig& cfg, std::size_t order) {
+  return std::make_unique<KneserNeyModel>(cfg, order, order >= 3 ? "ngram_kn" : "ngram_kn2");
+}
 
 }  // namespace taskrec::eval

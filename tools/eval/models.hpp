@@ -12,6 +12,7 @@
 // A step unseen in training (subtask -1) leaves a baseline's posterior unchanged (its factor is 1 for
 // every task); after it, bigram predicts from the task's step frequencies (bag's P(s | T)). The DBN gets
 // such a step as evidence: labels it knows one-hot, a label it does not know as `unknown` (uniform).
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -36,6 +37,9 @@ class EvalModel {
   virtual void observe(const Observation& o) = 0;
   virtual std::span<const double> tasks() const = 0;  // P(T_t | steps 1..t)
   virtual std::span<const double> next() const = 0;   // P(S_{t+1} | steps 1..t)
+  // -ln p(observation t | observations 1..t-1) of the last step (the DBN's surprise); NaN for a model
+  // without one.
+  virtual double surprise() const { return std::numeric_limits<double>::quiet_NaN(); }
 };
 
 struct DbnSettings {
@@ -53,5 +57,8 @@ std::unique_ptr<EvalModel> make_dbn(const io::ModelConfig& cfg, const DbnSetting
 std::unique_ptr<EvalModel> make_prior(const io::ModelConfig& cfg);
 std::unique_ptr<EvalModel> make_bag(const io::ModelConfig& cfg);
 std::unique_ptr<EvalModel> make_bigram(const io::ModelConfig& cfg);
+// ngram_kn: per task an interpolated Kneser-Ney n-gram (order 3, or 2 for `ngram_kn2`) over the steps,
+// P(T | ·) ∝ P(T) Π P_KN(s_k | s_{k-2}, s_{k-1}, T); next step Σ_T P(T | ·) P_KN(s | history, T).
+std::unique_ptr<EvalModel> make_ngram_kn(const io::ModelConfig& cfg, std::size_t order = 3);
 
 }  // namespace taskrec::eval
