@@ -90,7 +90,7 @@ struct Tables<float> {
 
 // row[i0 .. i0+B) = background + sum over the listed predecessors k of joint(from[k], .) * value(k, .).
 template <std::size_t B, bool Weighted, class V>
-inline void gather_block(Joint<Weighted, V> joint, std::size_t T, const std::uint32_t* from, const float* values,
+[[gnu::always_inline]] inline void gather_block(Joint<Weighted, V> joint, std::size_t T, const std::uint32_t* from, const float* values,
                          std::uint32_t begin, std::uint32_t end, std::size_t i0, const V* background,
                          const V* shape, V* row) {
   V sum[B];
@@ -119,7 +119,7 @@ using Floats = float __attribute__((vector_size(64), aligned(4)));  // aligned(4
 constexpr std::size_t kFloats = 16;
 
 template <std::size_t N, bool Weighted>
-inline void gather_block_single(Joint<Weighted, float> joint, std::size_t T, const std::uint32_t* from,
+[[gnu::always_inline]] inline void gather_block_single(Joint<Weighted, float> joint, std::size_t T, const std::uint32_t* from,
                                 const float* values, std::uint32_t begin, std::uint32_t end, std::size_t i0,
                                 const float* background, const float* shape, float* row) {
   Floats sum[N];
@@ -181,7 +181,7 @@ inline double add_to_marginal(const float* o, std::size_t T, double* tasks) {
 // row(i) = sum_s joint(s, i) P(s2 | s, i); `background(i)` = sum_s joint(s, i) q(s, i) for sparse storage,
 // times the back-off shape of s2 (`shape_all`, [s2 * |T| + i]) when the model has one.
 template <bool Weighted, class V>
-inline void gather_row(const TaskModel& m, Joint<Weighted, V> joint, const V* background, const V* shape_all,
+[[gnu::always_inline]] inline void gather_row(const TaskModel& m, Joint<Weighted, V> joint, const V* background, const V* shape_all,
                        std::size_t s2, V* row) {
   const std::size_t T = m.tasks(), S = m.subtasks();
   if constexpr (std::is_same_v<V, double>) {
@@ -221,7 +221,7 @@ inline void gather_row(const TaskModel& m, Joint<Weighted, V> joint, const V* ba
 
 // o(j) = sum_i row(i) P(j | i, s2)
 template <class V>
-inline void task_row(const TaskModel& m, const Tables<V>& t, std::size_t s2, const V* row, V* o) {
+[[gnu::always_inline]] inline void task_row(const TaskModel& m, const Tables<V>& t, std::size_t s2, const V* row, V* o) {
   const std::size_t T = m.tasks();
   if constexpr (std::is_same_v<V, double>) {
     if (m.storage == Storage::kDense) {
@@ -250,7 +250,7 @@ inline void task_row(const TaskModel& m, const Tables<V>& t, std::size_t s2, con
 
 // The restart's weight per destination task: r(j) = restart · sum_{i != j} m(i) P(j | i) for the task
 // marginal m of the propagated joint, P(j | i) = prior(j) / (1 - prior(i)). O(|T|).
-inline void restart_weights(const TaskModel& m, const double* marginal, double* r) {
+[[gnu::always_inline]] inline void restart_weights(const TaskModel& m, const double* marginal, double* r) {
   const std::size_t T = m.tasks();
   double total = 0.0;
   for (std::size_t i = 0; i < T; ++i) total += m.task_prior[i] < 1.0 ? marginal[i] / (1.0 - m.task_prior[i]) : 0.0;
@@ -262,7 +262,7 @@ inline void restart_weights(const TaskModel& m, const double* marginal, double* 
 
 // The task marginal of a joint, for the restart.
 template <bool Weighted, class V>
-inline void joint_marginal(const TaskModel& m, Joint<Weighted, V> joint, double* marginal) {
+[[gnu::always_inline]] inline void joint_marginal(const TaskModel& m, Joint<Weighted, V> joint, double* marginal) {
   const std::size_t T = m.tasks(), S = m.subtasks();
   std::fill(marginal, marginal + T, 0.0);
   for (std::size_t s = 0; s < S; ++s) {
@@ -296,7 +296,7 @@ template <bool Weighted>
   if (!background) background = own.data();
   if (tasks) std::fill(tasks, tasks + T, 0.0);
   const bool restart = restarts(m);
-  alignas(kCacheLine) TaskRow restart_weight{};
+  alignas(kCacheLine) TaskRow restart_weight;
   if (restart) {
     TaskRow marginal;
     joint_marginal(m, joint, marginal.data());
@@ -394,7 +394,7 @@ template <bool Weighted>
   }
   alignas(kCacheLine) std::array<float, capacity::kMaxTasks> start;
   for (std::size_t i = 0; i < T; ++i) start[i] = static_cast<float>(background[i]);
-  alignas(kCacheLine) TaskRow restart_weight{};
+  alignas(kCacheLine) TaskRow restart_weight;
   const bool restart = restarts(m);
   if (restart) {
     TaskRow marginal;

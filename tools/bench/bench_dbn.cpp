@@ -8,6 +8,7 @@
 
 #include "algo/capacity.hpp"
 #include "algo/dbn/filter.hpp"
+#include "algo/dbn/learn.hpp"
 #include "firmware_like/alloc_counter.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "tools/bench/bench.hpp"
@@ -107,6 +108,21 @@ std::vector<dbn::Precision> precisions_of(const dbn::TaskModel& m) {
   return out;
 }
 
+// The same model with a per-task back-off distribution in its sparse background (random, seeded) and a
+// restart every 1000 slices: the rank-one parts of a back-off model, which a step must absorb at the cost
+// of O(|T|·|S|).
+dbn::TaskModel with_backoff(dbn::TaskModel m, std::uint64_t seed) {
+  const std::size_t T = m.tasks(), S = m.subtasks();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.05, 1.0);
+  m.subtask_backoff.assign(S * T, 0.0);
+  std::vector<double> sum(T, 0.0);
+  for (std::size_t k = 0; k < S * T; ++k) sum[k % T] += m.subtask_backoff[k] = u(rng);
+  for (std::size_t k = 0; k < S * T; ++k) m.subtask_backoff[k] *= static_cast<double>(S) / sum[k % T];
+  m.restart = 0.001;
+  return m;
+}
+
 }  // namespace
 
 int run_dbn(const Options& o) {
@@ -120,13 +136,26 @@ int run_dbn(const Options& o) {
     std::cerr << "taskrec-bench: " << error << "\n";
     return 2;
   }
-  for (dbn::Storage storage : {dbn::Storage::kDense, dbn::Storage::kSparse}) {
-    dbn::TaskModel m = paper.model;
-    dbn::convert_storage(m, storage);
-    dbn::set_precision(m, dbn::preferred_precision(m));
-    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
-      const Result r = measure(m, engine, o.seconds);
-      report(o, "paper", m.tasks(), m.subtasks(), storage, m.precision, engine, &r, "");
+  // The paper's model as its file learns it, and learned with the Witten-Bell back-off and a restart.
+  io::ModelConfig backoff = paper;
+  backoff.learn.smoothing = dbn::Smoothing::kWittenBell;
+  backoff.learn.backoff_scale = 0.1;
+  backoff.learn.restart_rate = 0.001;
+  std::vector<dbn::TrainingSequence> seqs;
+  for (const auto& ns : backoff.sequences) seqs.push_back(ns.sequence);
+  if (dbn::learn_by_counting(seqs, backoff.learn, backoff.model) != Status::kOk) {
+    std::cerr << "taskrec-bench: the back-off model of " << o.model << " cannot be learned\n";
+    return 2;
+  }
+  for (const io::ModelConfig* cfg : {&paper, &backoff}) {
+    for (dbn::Storage storage : {dbn::Storage::kDense, dbn::Storage::kSparse}) {
+      dbn::TaskModel m = cfg->model;
+      dbn::convert_storage(m, storage);
+      dbn::set_precision(m, dbn::preferred_precision(m));
+      for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+        const Result r = measure(m, engine, o.seconds);
+        report(o, cfg == &paper ? "paper" : "paper_backoff", m.tasks(), m.subtasks(), storage, m.precision, engine, &r, "");
+      }
     }
   }
   for (std::size_t T : {3, 16, 64}) {
@@ -154,6 +183,17 @@ int run_dbn(const Options& o) {
             }
             const Result r = measure(m, engine, o.seconds);
             report(o, "synthetic", T, S, storage, precision, engine, &r, "");
+          }
+        }
+      }
+      // The back-off parts on the sparse model, in the precisions above.
+      if (T == 64 && S == 2048) {
+        for (dbn::Precision precision : precisions_of(sparse)) {
+          dbn::TaskModel m = with_backoff(sparse, spec.seed);
+          dbn::set_precision(m, precision);
+          for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+            const Result r = measure(m, engine, o.seconds);
+            report(o, "synthetic_backoff", T, S, dbn::Storage::kSparse, precision, engine, &r, "");
           }
         }
       }
