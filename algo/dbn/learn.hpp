@@ -60,7 +60,7 @@ struct LearnOptions {
   TaskSwitching task_switching = TaskSwitching::kPerSubtask;
   // kFixed (add-alpha), and every back-off model: P(T_t != T_{t-1}) without a restart, [0, 1)
   double switch_rate = 0.0;
-  double restart_rate = 0.001;    // TaskModel::restart, [0, 1)
+  double restart_rate = 0.0;      // TaskModel::restart, [0, 1)
   double unknown_prior = 0.0;     // > 0: the background task `unknown` with this prior, [0, 1)
   double object_confusion = 0.01;  // default observation channels (see LabelChannel)
   double action_confusion = 0.01;

@@ -40,33 +40,36 @@ std::vector<Fold> inner_folds(const corpus::Corpus& train) {
   return {};
 }
 
-// The inner-CV objective of `settings`: per step, -ln p(true task) plus -ln p(true next step | goes on).
+// The inner-CV objective of `settings`: the mean over held-out sequences of -ln p(true task) after their
+// last step, plus the mean over their steps of -ln p(true next step | the person goes on).
 double objective(const std::vector<Fold>& folds, const corpus::TrainSettings& settings) {
-  double sum = 0, count = 0;
+  double task_sum = 0, sequences = 0, next_sum = 0, steps = 0;
   for (const Fold& f : folds) {
     const io::ModelConfig cfg = corpus::train_model(f.train, settings);
     const std::vector<TestSequence> test = make_test_set(f.test, cfg, 0.0, 1);
     auto model = dbn_of(cfg);
-    const long nothing = static_cast<long>(cfg.model.nothing);
+    const auto nothing = static_cast<std::size_t>(cfg.model.nothing);
     for (const TestSequence& seq : test) {
+      if (seq.observed.empty()) continue;
       model->reset();
       for (std::size_t t = 0; t < seq.observed.size(); ++t) {
         model->observe(seq.observed[t]);
-        const auto tasks = model->tasks();
-        const double pt = seq.task >= 0 ? tasks[static_cast<std::size_t>(seq.task)] : 0.0;
-        sum += -std::log(std::max(pt, kFloor));
         if (t + 1 < seq.observed.size()) {
           const auto next = model->next();
           const long truth = seq.truth[t + 1];
-          const double rest = 1.0 - next[static_cast<std::size_t>(nothing)];
+          const double rest = 1.0 - next[nothing];
           const double p = truth >= 0 && rest > 0 ? next[static_cast<std::size_t>(truth)] / rest : 0.0;
-          sum += -std::log(std::max(p, kFloor));
+          next_sum += -std::log(std::max(p, kFloor));
+          steps += 1;
         }
-        count += 1;
       }
+      const auto tasks = model->tasks();
+      const double pt = seq.task >= 0 ? tasks[static_cast<std::size_t>(seq.task)] : 0.0;
+      task_sum += -std::log(std::max(pt, kFloor));
+      sequences += 1;
     }
   }
-  return count > 0 ? sum / count : 0.0;
+  return (sequences > 0 ? task_sum / sequences : 0.0) + (steps > 0 ? next_sum / steps : 0.0);
 }
 
 }  // namespace
@@ -86,7 +89,8 @@ Chosen choose_hyperparameters(const corpus::Corpus& train, const corpus::TrainSe
   if (folds.empty()) return best;
   best.objective = objective(folds, with_chosen(base, best));
   // One coordinate at a time, each over its grid, keeping the best value found so far of the others.
-  const std::vector<double> scales = {0.1, 0.3, 1.0, 3.0}, shares = {0.01, 0.05, 0.2}, switches = {0.0, 1e-4, 1e-2};
+  const std::vector<double> scales = {0.1, 0.3, 1.0, 3.0, 10.0}, shares = {0.01, 0.05, 0.2, 0.5};
+  const std::vector<double> switches = {0.0, 1e-4, 1e-2};
   for (int coordinate = 0; coordinate < 3; ++coordinate) {
     const std::vector<double>& grid = coordinate == 0 ? scales : coordinate == 1 ? shares : switches;
     const Chosen start = best;
@@ -276,7 +280,9 @@ void unknown_task_fold(const Fold& fold, const corpus::TrainSettings& settings, 
 
 void switch_fold(const Fold& fold, const corpus::TrainSettings& settings, std::size_t streams,
                  unsigned long long seed, SwitchScores& out) {
-  const io::ModelConfig cfg = corpus::train_model(fold.train, settings);
+  corpus::TrainSettings switching = settings;
+  if (!(switching.learn.restart_rate > 0)) switching.learn.restart_rate = kSwitchRestart;
+  const io::ModelConfig cfg = corpus::train_model(fold.train, switching);
   corpus::TrainSettings still = settings;
   still.learn.restart_rate = 0.0;
   const io::ModelConfig without = corpus::train_model(fold.train, still);

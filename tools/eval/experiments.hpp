@@ -17,8 +17,8 @@ namespace taskrec::eval {
 
 struct Fold;
 
-// The hyper-parameters chosen for one fold, and the inner-CV objective they reached (the mean per step
-// of the task log loss plus the next-step log loss, in nats).
+// The hyper-parameters chosen for one fold, and the inner-CV objective they reached (the mean task log
+// loss after the last step plus the mean next-step log loss, in nats).
 struct Chosen {
   double backoff_scale = 1.0, global_share = 0.05, switch_rate = 0.0;
   double objective = 0.0;
@@ -86,7 +86,12 @@ struct ErrorScores {
   ErrorKindResult result() const;
 };
 
-// One fold of each experiment, added to the accumulators. `settings`: the fold's chosen settings.
+// The restart rate of the switch experiment when the settings have none: a switch every 10,000 slices.
+inline constexpr double kSwitchRestart = 1e-4;
+
+// One fold of each experiment, added to the accumulators. `settings`: the fold's chosen settings; the
+// switch experiment runs them with their restart rate, or kSwitchRestart when it is 0, against the same
+// settings without a restart (single_task_loss).
 void unknown_task_fold(const Fold& fold, const corpus::TrainSettings& settings, UnknownTaskScores& out);
 void switch_fold(const Fold& fold, const corpus::TrainSettings& settings, std::size_t streams,
                  unsigned long long seed, SwitchScores& out);
