@@ -38,7 +38,7 @@ TEST_CASE("back-off CPT: every row P(S | s, T) and P(T | T', s) sums to one, bot
     m.subtask_action = {0};
     m.subtask_object = {0};
     for (std::uint16_t k = 1; k <= 12; ++k) {
-      m.object_names.push_back("o" + std::to_string(k));
+      m.object_names.push_back(std::string("o").append(std::to_string(k)));
       m.subtask_action.push_back(1);
       m.subtask_object.push_back(k);
     }
@@ -96,10 +96,10 @@ eval::Fold hand_fold() {
   f.train.source = "hand train";
   f.test.source = "hand test";
   for (int k = 0; k < 6; ++k) {
-    const std::string g = "g" + std::to_string(k);
-    f.train.sequences.push_back(sequence("a" + g, "A", g, {"p", "q", "r"}));
-    f.train.sequences.push_back(sequence("b" + g, "B", g, {"u", "v", "w"}));
-    f.train.sequences.push_back(sequence("c" + g, "C", g, {"p", "v", "r", "u"}));
+    const std::string g = std::string("g").append(std::to_string(k));
+    f.train.sequences.push_back(sequence(std::string("a").append(g), "A", g, {"p", "q", "r"}));
+    f.train.sequences.push_back(sequence(std::string("b").append(g), "B", g, {"u", "v", "w"}));
+    f.train.sequences.push_back(sequence(std::string("c").append(g), "C", g, {"p", "v", "r", "u"}));
   }
   f.test.sequences.push_back(sequence("at", "A", "t", {"p", "q", "r"}));
   f.test.sequences.push_back(sequence("bt", "B", "t", {"u", "v", "w"}));

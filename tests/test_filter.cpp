@@ -62,7 +62,7 @@ TaskModel backoff_model(std::uint64_t seed, Smoothing smoothing = Smoothing::kWi
   m.subtask_object.resize(S);
   m.nothing = 0;
   const std::size_t T = std::uniform_int_distribution<std::size_t>(2, 3)(rng);
-  for (std::size_t i = 0; i < T; ++i) m.task_names.push_back("t" + std::to_string(i));
+  for (std::size_t i = 0; i < T; ++i) m.task_names.push_back(std::string("t").append(std::to_string(i)));
   std::vector<TrainingSequence> seqs;
   for (int k = 0; k < 8; ++k) {
     TrainingSequence q;

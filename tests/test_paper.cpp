@@ -45,58 +45,58 @@ const tools::PaperExperiment& experiment(const std::vector<tools::PaperExperimen
 
 TEST_CASE("Prepare Tea I: tea and coffee tie until the tea box, tea above 0.6 from it on") {
   for (const auto& cfg : kitchen_models()) {
-  CAPTURE(dbn::to_string(cfg.learn.smoothing));
-  const auto all = tools::paper_experiments();
-  const long tea = io::find_name(cfg.model.task_names, "prepare_tea");
-  const long coffee = io::find_name(cfg.model.task_names, "prepare_coffee");
-  for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
-    CAPTURE(dbn::to_string(engine));
-    const auto run = tools::run_paper_experiment(cfg, experiment(all, "prepare_tea_1"), engine);
-    REQUIRE(run.slices.size() == 9);
-    bool box = false;
-    for (const auto& s : run.slices) {
-      CAPTURE(s.t);
-      box |= s.observed == "take tea_box";
-      if (!box) {
-        CHECK(std::fabs(s.task[tea] - s.task[coffee]) <= 1e-9);
-      } else {
-        CHECK(s.task[tea] > 0.6);
+    CAPTURE(dbn::to_string(cfg.learn.smoothing));
+    const auto all = tools::paper_experiments();
+    const long tea = io::find_name(cfg.model.task_names, "prepare_tea");
+    const long coffee = io::find_name(cfg.model.task_names, "prepare_coffee");
+    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+      CAPTURE(dbn::to_string(engine));
+      const auto run = tools::run_paper_experiment(cfg, experiment(all, "prepare_tea_1"), engine);
+      REQUIRE(run.slices.size() == 9);
+      bool box = false;
+      for (const auto& s : run.slices) {
+        CAPTURE(s.t);
+        box |= s.observed == "take tea_box";
+        if (!box) {
+          CHECK(std::fabs(s.task[tea] - s.task[coffee]) <= 1e-9);
+        } else {
+          CHECK(s.task[tea] > 0.6);
+        }
       }
+      CHECK(run.slices[7].observed == "take tea_box");  // t = 8, as in the paper
+      const auto checks = tools::paper_checks(cfg, run);
+      CHECK(checks.next_has_both_boxes);
     }
-    CHECK(run.slices[7].observed == "take tea_box");  // t = 8, as in the paper
-    const auto checks = tools::paper_checks(cfg, run);
-    CHECK(checks.next_has_both_boxes);
-  }
   }
 }
 
 TEST_CASE("Prepare Tea II: recognised at t = 3 with p >= 0.99 and kept above 0.6 to the end") {
   for (const auto& cfg : kitchen_models()) {
-  CAPTURE(dbn::to_string(cfg.learn.smoothing));
-  const auto all = tools::paper_experiments();
-  const long tea = io::find_name(cfg.model.task_names, "prepare_tea");
-  for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
-    CAPTURE(dbn::to_string(engine));
-    const auto run = tools::run_paper_experiment(cfg, experiment(all, "prepare_tea_2"), engine);
-    CHECK(run.slices[2].task[tea] >= 0.99);
-    for (std::size_t t = 2; t < run.slices.size(); ++t) CHECK(run.slices[t].task[tea] > 0.6);
-  }
+    CAPTURE(dbn::to_string(cfg.learn.smoothing));
+    const auto all = tools::paper_experiments();
+    const long tea = io::find_name(cfg.model.task_names, "prepare_tea");
+    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+      CAPTURE(dbn::to_string(engine));
+      const auto run = tools::run_paper_experiment(cfg, experiment(all, "prepare_tea_2"), engine);
+      CHECK(run.slices[2].task[tea] >= 0.99);
+      for (std::size_t t = 2; t < run.slices.size(); ++t) CHECK(run.slices[t].task[tea] > 0.6);
+    }
   }
 }
 
 TEST_CASE("Prepare Food: the unknown object at the knife step is corrected to knife with p >= 0.9") {
   for (const auto& cfg : kitchen_models()) {
-  CAPTURE(dbn::to_string(cfg.learn.smoothing));
-  const auto all = tools::paper_experiments();
-  for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
-    CAPTURE(dbn::to_string(engine));
-    const auto run = tools::run_paper_experiment(cfg, experiment(all, "prepare_food"), engine);
-    const auto& slice = run.slices[6];
-    REQUIRE(slice.observed == "take unknown");
-    for (std::size_t o = 1; o < cfg.model.objects(); ++o) CHECK(slice.objects_before[o] == doctest::Approx(0.1));
-    REQUIRE(slice.corrected_object >= 0);
-    CHECK(cfg.model.object_names[static_cast<std::size_t>(slice.corrected_object)] == "knife");
-    CHECK(slice.corrected_object_p >= 0.9);
-  }
+    CAPTURE(dbn::to_string(cfg.learn.smoothing));
+    const auto all = tools::paper_experiments();
+    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+      CAPTURE(dbn::to_string(engine));
+      const auto run = tools::run_paper_experiment(cfg, experiment(all, "prepare_food"), engine);
+      const auto& slice = run.slices[6];
+      REQUIRE(slice.observed == "take unknown");
+      for (std::size_t o = 1; o < cfg.model.objects(); ++o) CHECK(slice.objects_before[o] == doctest::Approx(0.1));
+      REQUIRE(slice.corrected_object >= 0);
+      CHECK(cfg.model.object_names[static_cast<std::size_t>(slice.corrected_object)] == "knife");
+      CHECK(slice.corrected_object_p >= 0.9);
+    }
   }
 }
