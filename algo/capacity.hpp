@@ -109,6 +109,10 @@ inline constexpr std::size_t kMaxSmoothingFrames = 8;
 inline constexpr std::size_t kMaxVoxels = std::size_t{1} << 18;
 // Slots of the voxel hash: twice the voxels, so open addressing stays at most half full.
 inline constexpr std::size_t kVoxelHashSlots = 2 * kMaxVoxels;
+// The organised path's first hash (Segmenter::voxelize_above): 2^15 slots of 16 bytes, 512 KB, for up to
+// 16,384 voxels above the table (the milk-carton frame has 5,800); a frame with more is voxelized again
+// with the large one.
+inline constexpr std::size_t kSmallVoxelHashSlots = std::size_t{1} << 15;
 // Points whose voxel keys voxelize() computes ahead of accumulating them: 1024 keys are 8 KB, which stay
 // in the L1 cache with the chunk's 12 KB of points. Any size gives the same result.
 inline constexpr std::size_t kVoxelChunk = 1024;
@@ -120,6 +124,16 @@ inline constexpr std::size_t kMaxClusters = 64;
 // Points a RANSAC plane hypothesis is scored on (an even subsample of the downsampled cloud): 4096 give the
 // inlier fraction to about 1 %, and 256 hypotheses then cost about 1 M point tests.
 inline constexpr std::size_t kRansacScoringPoints = 4096;
+// Pixels of an organised cloud sampled for its plane (Segmenter::organized_plane): a VGA frame every 9th
+// pixel of every 9th row gives 72 x 54 = 3,888, a sample per 2.6 cm of table at 1.5 m, all of them
+// scored by RANSAC (kRansacScoringPoints).
+inline constexpr std::size_t kMaxPlaneSamples = kRansacScoringPoints;
+// Widest organised cloud whose pixel neighbours the organised clustering follows (two rows of voxel
+// indices are kept): 1280, SXGA; a wider one is clustered as an unorganised cloud.
+inline constexpr std::size_t kMaxImageWidth = 1280;
+// Pairs of different voxels of neighbouring pixels in one frame: the milk-carton frame lists about
+// 20,000; beyond this the frame is clustered as an unorganised cloud.
+inline constexpr std::size_t kMaxImageEdges = std::size_t{1} << 17;
 // Upper bound of the configured RANSAC iterations: 1024 find a plane holding 20 % of the points with
 // probability 1 - (1 - 0.2^3)^1024 > 0.9997.
 inline constexpr std::size_t kMaxRansacIterations = 1024;
@@ -153,6 +167,10 @@ inline constexpr std::size_t kMaxSupportVectors = 4096;
 // 1 cm; 8192 hold a forearm with the object in it. A larger cluster is not described (kCapacityExceeded).
 inline constexpr std::size_t kMaxDescribedVoxels = 8192;
 inline constexpr std::size_t kDescriptorHashSlots = 2 * kMaxDescribedVoxels;
+// Cells of the descriptor's dense voxel grid (16 bits each, 512 KB): the cluster's bounds in its
+// principal-axes frame plus the neighbourhood's reach. The board (42 x 27 x 5 voxels, 46 x 31 x 9 with the
+// reach) takes 13,000; a cluster whose bounds do not fit is described through the hash instead.
+inline constexpr std::size_t kDescriptorGridCells = std::size_t{1} << 18;
 // Particles of the object tracker: the issue asks for at least 200 and the default is 256 (a step took 323 us
 // at load average 3.6, about 1.3 us per particle with a 128-point template); 1024 would take about 1.3 ms.
 inline constexpr std::size_t kMaxParticles = 1024;

@@ -20,6 +20,73 @@ std::uint64_t offset_key(int dx, int dy, int dz) {
 
 float clamp01(float v) { return v < 0 ? 0 : (v > 1 ? 1 : v); }
 
+// A voxel's neighbour `o` (an index into the cube of offsets, or into the 26 adjacent cells): its index,
+// or VoxelHash::kMissing for an empty cell. Through the dense grid: one read at the voxel's cell plus
+// the offset's.
+struct DenseLookup {
+  const std::uint16_t* grid;
+  const std::uint32_t* cell;
+  // Occupancy by column: bit z of column[x * side_y + y] is cell (x, y, z); each voxel's column and z.
+  const std::uint64_t* column;
+  const std::uint32_t* column_of;
+  const std::uint8_t* z_of;
+  std::int64_t side_y, side_z;
+  int r;
+  // f(u, forward) for every occupied cell of the 26 around voxel v, in the order dx, dy, dz ascending;
+  // forward: the cell comes after v in that order.
+  template <typename F>
+  void adjacent(std::uint32_t v, F&& f) const {
+    const std::int64_t z = z_of[v];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const std::int64_t c = static_cast<std::int64_t>(column_of[v]) + dx * side_y + dy;
+        for (std::uint64_t bits = (column[c] >> (z - 1)) & 7u; bits; bits &= bits - 1) {
+          const int dz = __builtin_ctzll(bits) - 1;
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          f(static_cast<std::uint32_t>(grid[c * side_z + z + dz]), dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0))));
+        }
+      }
+  }
+  // f(u) for every occupied cell of the (2r+1)^3 cube around voxel v, in the order dx, dy, dz ascending
+  // (the hash lookup's order): the empty cells, most of the cube, cost nothing but a bit test.
+  template <typename F>
+  void cube(std::uint32_t v, F&& f) const {
+    const std::int64_t z = z_of[v];
+    const std::uint64_t window = (std::uint64_t{1} << (2 * r + 1)) - 1;
+    for (int dx = -r; dx <= r; ++dx)
+      for (int dy = -r; dy <= r; ++dy) {
+        const std::int64_t c = static_cast<std::int64_t>(column_of[v]) + dx * side_y + dy;
+        for (std::uint64_t bits = (column[c] >> (z - r)) & window; bits; bits &= bits - 1) {
+          const std::int64_t cz = z - r + __builtin_ctzll(bits);
+          f(static_cast<std::uint32_t>(grid[c * side_z + cz]));
+        }
+      }
+  }
+};
+
+// The same through the hash of voxel keys.
+struct HashLookup {
+  const VoxelHash* hash;
+  const std::uint64_t* key;
+  const std::uint64_t* cube_keys;
+  std::size_t cube_size;
+  const std::uint64_t* adjacent_keys;
+  const bool* adjacent_forward;
+  template <typename F>
+  void adjacent(std::uint32_t v, F&& f) const {
+    for (std::size_t o = 0; o < 26; ++o) {
+      const std::uint32_t u = hash->find(key[v] + adjacent_keys[o]);
+      if (u != VoxelHash::kMissing) f(u, adjacent_forward[o]);
+    }
+  }
+  template <typename F>
+  void cube(std::uint32_t v, F&& f) const {
+    for (std::size_t o = 0; o < cube_size; ++o) {
+      const std::uint32_t u = hash->find(key[v] + cube_keys[o]);
+      if (u != VoxelHash::kMissing) f(u);
+    }
+  }
+};
 }  // namespace
 
 Status Descriptor::validate(const DescriptorConfig& c) {
@@ -41,7 +108,14 @@ Descriptor::Descriptor(const DescriptorConfig& config)
       centroid_(3 * capacity::kMaxDescribedVoxels),
       normal_(3 * capacity::kMaxDescribedVoxels),
       type_(capacity::kMaxDescribedVoxels),
-      colour_(kColours * capacity::kMaxDescribedVoxels) {}
+      colour_(kColours * capacity::kMaxDescribedVoxels),
+      grid_(capacity::kDescriptorGridCells, kNoVoxel),
+      cell_(capacity::kMaxDescribedVoxels),
+      column_(capacity::kDescriptorGridCells / 16, 0),
+      column_of_(capacity::kMaxDescribedVoxels),
+      z_of_(capacity::kMaxDescribedVoxels),
+      used_(kMaxUsedColours * capacity::kMaxDescribedVoxels),
+      used_count_(capacity::kMaxDescribedVoxels) {}
 
 void Descriptor::colour_weights(const float rgb[3], float w[kColours]) {
   for (std::size_t k = 0; k < kColours; ++k) w[k] = 0;
@@ -104,41 +178,129 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
   for (int a = 0; a < 3; ++a) to_local.row(a) = frame.eigenvectors().col(2 - a).transpose().cast<float>();
   const Eigen::Vector3f o = origin.cast<float>();
   const float inv = 1.0f / config_.voxel_m;
-  bool dropped = false;
-  std::uint32_t n = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    const float* raw = xyz + 3 * i;
-    if (!(raw[0] == raw[0] && raw[1] == raw[1] && raw[2] == raw[2])) continue;
+  // A point's voxel in the canonical frame: floor(local / voxel) per axis; false when out of range.
+  const auto cell_of = [&](const float* raw, float p[3], std::int32_t f[3]) {
     const Eigen::Vector3f local = to_local * (Eigen::Vector3f(raw[0], raw[1], raw[2]) - o);
-    const float p[3] = {local.x(), local.y(), local.z()};
-    std::uint32_t c[3];
+    p[0] = local.x(), p[1] = local.y(), p[2] = local.z();
     bool inside = true;
     for (int a = 0; a < 3; ++a) {
-      const float f = std::floor(p[a] * inv);
-      if (!(f > -1e6f && f < 1e6f)) inside = false;
-      c[a] = static_cast<std::uint32_t>(static_cast<std::int64_t>(f) + kKeyBias);
+      const float c = std::floor(p[a] * inv);
+      if (!(c > -1e6f && c < 1e6f)) inside = false;
+      f[a] = inside ? static_cast<std::int32_t>(c) : 0;
     }
-    if (!inside) continue;
-    const std::uint64_t key = voxel_key(c[0], c[1], c[2]);
+    return inside;
+  };
+  // The voxels' bounds decide the lookup: a dense grid over the bounds plus the neighbourhood's reach on
+  // every side when it fits kDescriptorGridCells (an object on the table: one array read per neighbour,
+  // most of them empty space), else the hash. Both give every voxel the same index (the order of its first
+  // point), so the descriptor is the same either way.
+  const int r = config_.radius_voxels;
+  std::int32_t lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
+  bool any = false;
+  // visit(i, p, f) for every finite point i in range: its canonical coordinates p and its voxel f.
+  const auto each_point = [&](auto&& visit) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const float* raw = xyz + 3 * i;
+      if (!(raw[0] == raw[0] && raw[1] == raw[1] && raw[2] == raw[2])) continue;
+      float p[3];
+      std::int32_t f[3];
+      if (cell_of(raw, p, f)) visit(i, p, f);
+    }
+  };
+  each_point([&](std::size_t, const float*, const std::int32_t* f) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = any ? std::min(lo[a], f[a]) : f[a];
+      hi[a] = any ? std::max(hi[a], f[a]) : f[a];
+    }
+    any = true;
+  });
+  std::int64_t side[3];
+  for (int a = 0; a < 3; ++a) side[a] = static_cast<std::int64_t>(hi[a]) - lo[a] + 1 + 2 * r;
+  const bool dense = any && side[0] * side[1] * side[2] <= static_cast<std::int64_t>(capacity::kDescriptorGridCells) &&
+                     side[0] * side[1] <= static_cast<std::int64_t>(capacity::kDescriptorGridCells / 16) && side[2] <= 64;
+  const std::int64_t sy = side[1], sz = side[2];
+  const auto cell_index = [&](const std::int32_t* f) {
+    return static_cast<std::uint32_t>(((f[0] - lo[0] + r) * sy + (f[1] - lo[1] + r)) * sz + (f[2] - lo[2] + r));
+  };
+  // The hash lookup's neighbour offsets as key differences, in the order the passes below visit them:
+  // the (2r+1)^3 cube, then the 26 adjacent cells.
+  std::size_t cube = 0;
+  for (int dx = -r; dx <= r; ++dx)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dz = -r; dz <= r; ++dz, ++cube) {
+        cube_key_[cube] = offset_key(dx, dy, dz);
+      }
+  for (std::size_t a = 0, k = 0; a < 27; ++a) {
+    const int dx = static_cast<int>(a / 9) - 1, dy = static_cast<int>(a / 3 % 3) - 1, dz = static_cast<int>(a % 3) - 1;
+    if (dx == 0 && dy == 0 && dz == 0) continue;
+    adjacent_key_[k] = offset_key(dx, dy, dz);
+    adjacent_forward_[k] = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
+    ++k;
+  }
+  bool dropped = false;
+  std::uint32_t n = 0;
+  each_point([&](std::size_t i, const float* p, const std::int32_t* f) {
+    std::uint32_t v = VoxelHash::kMissing;
     bool inserted = false;
-    const std::uint32_t v = n < capacity::kMaxDescribedVoxels ? hash_.find_or_insert(key, n, inserted) : hash_.find(key);
+    if (dense) {
+      const std::uint32_t c = cell_index(f);
+      v = grid_[c];
+      if (v == kNoVoxel) {
+        if (n < capacity::kMaxDescribedVoxels) {
+          grid_[c] = static_cast<std::uint16_t>(n);
+          v = n;
+          cell_[n] = c;
+          inserted = true;
+        } else {
+          v = VoxelHash::kMissing;
+        }
+      }
+    } else {
+      const std::uint64_t key = voxel_key(static_cast<std::uint32_t>(static_cast<std::int64_t>(f[0]) + kKeyBias),
+                                          static_cast<std::uint32_t>(static_cast<std::int64_t>(f[1]) + kKeyBias),
+                                          static_cast<std::uint32_t>(static_cast<std::int64_t>(f[2]) + kKeyBias));
+      v = n < capacity::kMaxDescribedVoxels ? hash_.find_or_insert(key, n, inserted) : hash_.find(key);
+      if (inserted) key_[v] = key;
+    }
     if (v == VoxelHash::kMissing) {
       dropped = true;
-      continue;
+      return;
     }
     if (inserted) {
       for (int a = 0; a < 6; ++a) sum_[6 * v + static_cast<std::size_t>(a)] = 0;
       members_[v] = 0;
-      key_[v] = key;
       ++n;
     }
     float* s = &sum_[6 * v];
     s[0] += p[0], s[1] += p[1], s[2] += p[2];
     if (rgb) s[3] += rgb[3 * i], s[4] += rgb[3 * i + 1], s[5] += rgb[3 * i + 2];
     ++members_[v];
-  }
+  });
   voxels_ = n;
-  if (n == 0) return Status::kInvalidArgument;
+  if (dense)
+    for (std::uint32_t v = 0; v < n; ++v) {
+      column_of_[v] = static_cast<std::uint32_t>(cell_[v] / static_cast<std::uint64_t>(sz));
+      z_of_[v] = static_cast<std::uint8_t>(cell_[v] % static_cast<std::uint64_t>(sz));
+      column_[column_of_[v]] |= std::uint64_t{1} << z_of_[v];
+    }
+  const Status shaped =
+      n == 0  ? Status::kInvalidArgument
+      : dense ? describe_voxels(DenseLookup{grid_.data(), cell_.data(), column_.data(), column_of_.data(), z_of_.data(), sy, sz, r},
+                                rgb != nullptr, out)
+              : describe_voxels(HashLookup{&hash_, key_.data(), cube_key_, cube, adjacent_key_, adjacent_forward_},
+                                rgb != nullptr, out);
+  if (dense)
+    for (std::uint32_t v = 0; v < n; ++v) {  // empty again for the next call
+      grid_[cell_[v]] = kNoVoxel;
+      column_[column_of_[v]] = 0;
+    }
+  if (shaped != Status::kOk) return shaped;
+  return dropped ? Status::kCapacityExceeded : Status::kOk;
+}
+
+template <typename Lookup>
+Status Descriptor::describe_voxels(const Lookup& find, bool colour, float* out) {
+  const std::uint32_t n = static_cast<std::uint32_t>(voxels_);
 
   // Centroids, colours, and the size cues from the centroids' covariance.
   double mean[3] = {0, 0, 0};
@@ -150,7 +312,14 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
       col[a] = sum_[6 * v + 3 + static_cast<std::size_t>(a)] * w;
       mean[a] += centroid_[3 * v + static_cast<std::size_t>(a)];
     }
-    if (rgb) colour_weights(col, &colour_[kColours * v]);
+    if (colour) {
+      const float* w = &colour_[kColours * v];
+      colour_weights(col, &colour_[kColours * v]);
+      std::uint8_t used = 0;
+      for (std::size_t a = 0; a < kColours; ++a)
+        if (w[a] != 0) used_[kMaxUsedColours * v + used++] = static_cast<std::uint8_t>(a);
+      used_count_[v] = used;
+    }
   }
   for (double& m : mean) m /= n;
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
@@ -182,18 +351,14 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
     Eigen::Matrix3f c = Eigen::Matrix3f::Zero();
     Eigen::Vector3f m = Eigen::Vector3f::Zero();
     std::uint32_t k = 0;
-    for (int dx = -r; dx <= r; ++dx)
-      for (int dy = -r; dy <= r; ++dy)
-        for (int dz = -r; dz <= r; ++dz) {
-          const std::uint32_t u = hash_.find(key_[v] + offset_key(dx, dy, dz));
-          if (u == VoxelHash::kMissing) continue;
-          const float* q = &centroid_[3 * u];
-          const Eigen::Vector3f d(q[0] - p[0], q[1] - p[1], q[2] - p[2]);
-          if (d.squaredNorm() > reach2) continue;
-          m += d;
-          c += d * d.transpose();
-          ++k;
-        }
+    find.cube(v, [&](std::uint32_t u) {
+      const float* q = &centroid_[3 * u];
+      const Eigen::Vector3f d(q[0] - p[0], q[1] - p[1], q[2] - p[2]);
+      if (d.squaredNorm() > reach2) return;
+      m += d;
+      c += d * d.transpose();
+      ++k;
+    });
     float* nv = &normal_[3 * v];
     if (k < config_.min_neighbours) {
       type_[v] = static_cast<std::uint8_t>(SurfaceType::kNoise);
@@ -219,22 +384,19 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
     const float* p = &centroid_[3 * v];
     const float* nv = &normal_[3 * v];
     std::size_t k = 0;
-    for (int dx = -r; dx <= r; ++dx)
-      for (int dy = -r; dy <= r; ++dy)
-        for (int dz = -r; dz <= r; ++dz) {
-          const std::uint32_t u = hash_.find(key_[v] + offset_key(dx, dy, dz));
-          if (u == VoxelHash::kMissing || type_[u] == static_cast<std::uint8_t>(SurfaceType::kNoise)) continue;
-          const float* q = &centroid_[3 * u];
-          const float ex = q[0] - p[0], ey = q[1] - p[1], ez = q[2] - p[2];
-          const float d2 = ex * ex + ey * ey + ez * ez;
-          if (d2 < min_d2 || d2 > reach2) continue;
-          const float* nu = &normal_[3 * u];
-          const float cosa = std::min(1.0f, std::fabs(nv[0] * nu[0] + nv[1] * nu[1] + nv[2] * nu[2]));
-          // 2 sin(alpha / 2) = sqrt(2 (1 - cos alpha)); a radius over 1 m counts as flat.
-          const float chord = std::sqrt(2.0f * (1.0f - cosa));
-          const float d = std::sqrt(d2);
-          radii[k++] = chord * 1.0f > d ? d / chord : 1.0f;
-        }
+    find.cube(v, [&](std::uint32_t u) {
+      if (type_[u] == static_cast<std::uint8_t>(SurfaceType::kNoise)) return;
+      const float* q = &centroid_[3 * u];
+      const float ex = q[0] - p[0], ey = q[1] - p[1], ez = q[2] - p[2];
+      const float d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 < min_d2 || d2 > reach2) return;
+      const float* nu = &normal_[3 * u];
+      const float cosa = std::min(1.0f, std::fabs(nv[0] * nu[0] + nv[1] * nu[1] + nv[2] * nu[2]));
+      // 2 sin(alpha / 2) = sqrt(2 (1 - cos alpha)); a radius over 1 m counts as flat.
+      const float chord = std::sqrt(2.0f * (1.0f - cosa));
+      const float d = std::sqrt(d2);
+      radii[k++] = chord * 1.0f > d ? d / chord : 1.0f;
+    });
     if (k < 3) {
       type_[v] = static_cast<std::uint8_t>(SurfaceType::kNoise);
       continue;
@@ -242,7 +404,8 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
     const std::size_t lo = k / 10, hi = k - 1 - k / 10;
     std::nth_element(radii, radii + lo, radii + k);
     const float r_min = radii[lo];
-    std::nth_element(radii, radii + hi, radii + k);
+    // The hi-th smallest lies after the lo-th: only that part is searched (the same order statistic).
+    if (hi > lo) std::nth_element(radii + lo + 1, radii + hi, radii + k);
     const float r_max = radii[hi];
     SurfaceType t = SurfaceType::kPlane;
     if (r_min < config_.edge_radius_m) {
@@ -259,46 +422,46 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
 
   // Transitions and co-occurrences over the 26-neighbourhood: occupied pairs once each (the 13 forward
   // offsets), an occupied voxel and an empty cell once per empty cell.
-  double shape_total = 0, pair_total = 0;
+  // The shape bins count in integers (as the float sums of ones did, exactly, below 2^24).
+  std::uint32_t shape_count[kShapeBins] = {};
+  std::uint64_t shape_total = 0, pair_total = 0;
   for (std::uint32_t v = 0; v < n; ++v) {
     const std::size_t tv = type_[v];
     const float* cv = &colour_[kColours * v];
-    if (rgb)
+    if (colour)
       for (std::size_t a = 0; a < kColours; ++a) out[kColourOffset + a] += cv[a];
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const std::uint32_t u = hash_.find(key_[v] + offset_key(dx, dy, dz));
-          if (u == VoxelHash::kMissing) {
-            out[kShapeOffset + pair_bin(0, tv, kSurfaceTypes) - 1] += 1;
-            shape_total += 1;
-            continue;
-          }
-          const bool forward = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
-          if (!forward) continue;
-          out[kShapeOffset + pair_bin(tv, type_[u], kSurfaceTypes) - 1] += 1;
-          shape_total += 1;
-          pair_total += 1;
-          if (!rgb) continue;
-          const float* cu = &colour_[kColours * u];
-          for (std::size_t a = 0; a < kColours; ++a) {
-            if (cv[a] == 0) continue;
-            for (std::size_t b = 0; b < kColours; ++b) {
-              if (cu[b] == 0) continue;
-              // The unordered pair {a, b}: a symmetric matrix folded onto its upper triangle.
-              out[kColourPairOffset + pair_bin(a, b, kColours)] += cv[a] * cu[b];
-            }
-          }
+    std::uint32_t occupied = 0;
+    find.adjacent(v, [&](std::uint32_t u, bool forward) {
+      ++occupied;
+      if (!forward) return;
+      ++shape_count[pair_bin(tv, type_[u], kSurfaceTypes) - 1];
+      ++shape_total;
+      ++pair_total;
+      if (!colour) return;
+      const float* cu = &colour_[kColours * u];
+      // The non-zero weights only (at most four of the 14: two hues, dark and light), in increasing
+      // order, so the sums receive the same products in the same order as over all 14 x 14.
+      for (std::uint8_t i = 0; i < used_count_[v]; ++i) {
+        const std::size_t a = used_[kMaxUsedColours * v + i];
+        for (std::uint8_t j = 0; j < used_count_[u]; ++j) {
+          const std::size_t b = used_[kMaxUsedColours * u + j];
+          // The unordered pair {a, b}: a symmetric matrix folded onto its upper triangle.
+          out[kColourPairOffset + pair_bin(a, b, kColours)] += cv[a] * cu[b];
         }
+      }
+    });
+    // Each empty cell of the 26 once: the pair (empty, this voxel's type).
+    shape_count[pair_bin(0, tv, kSurfaceTypes) - 1] += 26 - occupied;
+    shape_total += 26 - occupied;
   }
   if (shape_total > 0)
-    for (std::size_t k = 0; k < kShapeBins; ++k) out[kShapeOffset + k] = static_cast<float>(out[kShapeOffset + k] / shape_total);
+    for (std::size_t k = 0; k < kShapeBins; ++k)
+      out[kShapeOffset + k] = static_cast<float>(static_cast<float>(shape_count[k]) / static_cast<double>(shape_total));
   for (std::size_t k = 0; k < kColours; ++k) out[kColourOffset + k] /= static_cast<float>(n);
   if (pair_total > 0)
     for (std::size_t k = 0; k < kColourPairBins; ++k)
-      out[kColourPairOffset + k] = static_cast<float>(out[kColourPairOffset + k] / pair_total);
-  return dropped ? Status::kCapacityExceeded : Status::kOk;
+      out[kColourPairOffset + k] = static_cast<float>(out[kColourPairOffset + k] / static_cast<double>(pair_total));
+  return Status::kOk;
 }
 
 }  // namespace taskrec::objects

@@ -89,6 +89,29 @@ class Descriptor {
   std::vector<float> normal_;    // 3 per voxel
   std::vector<std::uint8_t> type_;
   std::vector<float> colour_;    // kColours per voxel
+  // The dense lookup: the voxel of every cell of the bounds (kNoVoxel: empty), and each voxel's cell.
+  static constexpr std::uint16_t kNoVoxel = 0xffff;
+  static_assert(capacity::kMaxDescribedVoxels < kNoVoxel, "voxel indices fit the grid's 16 bits");
+  std::vector<std::uint16_t> grid_;
+  std::vector<std::uint32_t> cell_;
+  // Neighbour offsets in visiting order: the (2r+1)^3 cube and the 26 adjacent cells, as key
+  // differences and as grid index differences; whether an adjacent cell comes after the voxel.
+  static constexpr std::size_t kMaxCube = 7 * 7 * 7;
+  std::uint64_t cube_key_[kMaxCube] = {};
+  // The dense grid's occupancy by column (bit z of the column of cells (x, y, *)), each voxel's column
+  // and z, for visiting only the occupied cells of a neighbourhood.
+  std::vector<std::uint64_t> column_;
+  std::vector<std::uint32_t> column_of_;
+  std::vector<std::uint8_t> z_of_;
+  // Each voxel's colours of non-zero weight, in increasing order (a soft colour has at most four).
+  static constexpr std::size_t kMaxUsedColours = kColours;
+  std::vector<std::uint8_t> used_;
+  std::vector<std::uint8_t> used_count_;
+  std::uint64_t adjacent_key_[26] = {};
+  bool adjacent_forward_[26] = {};
+
+  template <typename Lookup>
+  Status describe_voxels(const Lookup& find, bool colour, float* out);
 };
 
 }  // namespace taskrec::objects

@@ -26,26 +26,45 @@ struct SplitMix64 {
 }  // namespace
 
 // One least-squares refit on the points within the plane distance of (n, d); `inliers` is their count.
-void Segmenter::refine_plane(double n[3], double& d, std::uint32_t& inliers) const {
+void Segmenter::refine_plane(const float* points, std::uint32_t count, double n[3], double& d,
+                             std::uint32_t& inliers) const {
   const double band = config_.plane_distance_m;
   // The sums of the inliers' coordinates and of their products, each in point order (what Eigen's
   // mean += q and second += q q^T would add, without the three products that are repeated).
   double sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+  double total = 0;
   inliers = 0;
-  for (std::uint32_t i = 0; i < counts_.downsampled_points; ++i) {
-    const float* p = &centroid_[3 * i];
-    const double x = p[0], y = p[1], z = p[2];
-    if (std::abs(n[0] * x + n[1] * y + n[2] * z + d) > band) continue;
-    sx += x, sy += y, sz += z;
-    sxx += x * x, sxy += x * y, sxz += x * z, syy += y * y, syz += y * z, szz += z * z;
-    ++inliers;
+  if (weigh_by_depth_) {
+    // Pixels of a camera: each stands for a patch of surface of area proportional to z^2, so weighing
+    // each by z^2 fits the plane as a uniform sampling of the surface would (the voxel grid's), not
+    // one dominated by the near, densely sampled part.
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const float* p = &points[3 * i];
+      const double x = p[0], y = p[1], z = p[2];
+      if (std::abs(n[0] * x + n[1] * y + n[2] * z + d) > band) continue;
+      const double w = z * z;
+      sx += w * x, sy += w * y, sz += w * z;
+      sxx += w * x * x, sxy += w * x * y, sxz += w * x * z, syy += w * y * y, syz += w * y * z, szz += w * z * z;
+      total += w;
+      ++inliers;
+    }
+  } else {
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const float* p = &points[3 * i];
+      const double x = p[0], y = p[1], z = p[2];
+      if (std::abs(n[0] * x + n[1] * y + n[2] * z + d) > band) continue;
+      sx += x, sy += y, sz += z;
+      sxx += x * x, sxy += x * y, sxz += x * z, syy += y * y, syz += y * z, szz += z * z;
+      ++inliers;
+    }
+    total = inliers;
   }
-  if (inliers < 3) return;
+  if (inliers < 3 || !(total > 0)) return;
   Eigen::Vector3d mean(sx, sy, sz);
   Eigen::Matrix3d second;
   second << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
-  mean /= inliers;
-  const Eigen::Matrix3d cov = second / inliers - mean * mean.transpose();
+  mean /= total;
+  const Eigen::Matrix3d cov = second / total - mean * mean.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   const Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();  // eigenvalues ascending
   if (!normal.allFinite()) return;
@@ -55,13 +74,16 @@ void Segmenter::refine_plane(double n[3], double& d, std::uint32_t& inliers) con
 }
 
 Status Segmenter::track_plane() {
-  counts_.plane_kept = false;
   if (config_status_ != Status::kOk) return config_status_;
+  return track_plane_to(centroid_.data(), counts_.downsampled_points);
+}
+
+Status Segmenter::track_plane_to(const float* points, std::uint32_t count) {
+  counts_.plane_kept = false;
   if (previous_plane_.found) {
     const float band = config_.plane_distance_m;
     std::uint32_t inliers = 0;
-    for (std::uint32_t i = 0; i < counts_.downsampled_points; ++i)
-      inliers += std::abs(previous_plane_.distance(&centroid_[3 * i])) <= band;
+    for (std::uint32_t i = 0; i < count; ++i) inliers += std::abs(previous_plane_.distance(&points[3 * i])) <= band;
     if (inliers >= config_.min_plane_points &&
         static_cast<float>(inliers) >= config_.keep_fraction * static_cast<float>(previous_plane_.inliers)) {
       plane_ = previous_plane_;
@@ -70,13 +92,46 @@ Status Segmenter::track_plane() {
       return Status::kOk;
     }
   }
-  return fit_plane();
+  return fit_plane_to(points, count);
+}
+
+Status Segmenter::organized_plane(const float* xyz, std::size_t width, std::size_t height, bool track) {
+  begin_frame();
+  if (config_status_ != Status::kOk) return config_status_;
+  if (xyz == nullptr && width * height > 0) return Status::kInvalidArgument;
+  // The sample: every s-th pixel of every s-th row, s the smallest step that keeps it within
+  // kMaxPlaneSamples, starting half a step in (the grid's cells are sampled at their centres).
+  std::size_t s = 1;
+  while (((width + s - 1) / s) * ((height + s - 1) / s) > capacity::kMaxPlaneSamples) ++s;
+  const float* lo = config_.crop_min;
+  const float* hi = config_.crop_max;
+  float* out = sample_.data();
+  std::uint32_t n = 0;
+  for (std::size_t v = s / 2; v < height; v += s)
+    for (std::size_t u = s / 2; u < width; u += s) {
+      const float* q = xyz + 3 * (v * width + u);
+      if (!(q[0] >= lo[0] && q[0] <= hi[0] && q[1] >= lo[1] && q[1] <= hi[1] && q[2] >= lo[2] && q[2] <= hi[2]))
+        continue;  // NaN (a hole) or outside the crop
+      out[3 * n] = q[0], out[3 * n + 1] = q[1], out[3 * n + 2] = q[2];
+      ++n;
+    }
+  counts_.plane_samples = n;
+  weigh_by_depth_ = true;
+  const Status st = track ? track_plane_to(out, n) : fit_plane_to(out, n);
+  weigh_by_depth_ = false;
+  return st;
 }
 
 Status Segmenter::fit_plane() {
+  if (config_status_ != Status::kOk) {
+    plane_ = Plane{};
+    return config_status_;
+  }
+  return fit_plane_to(centroid_.data(), counts_.downsampled_points);
+}
+
+Status Segmenter::fit_plane_to(const float* points, std::uint32_t n) {
   plane_ = Plane{};
-  if (config_status_ != Status::kOk) return config_status_;
-  const std::uint32_t n = counts_.downsampled_points;
   if (n < 3 || n < config_.min_plane_points) return Status::kOk;  // too few points for a table
 
   const std::uint32_t stride =
@@ -90,7 +145,7 @@ Status Segmenter::fit_plane() {
   float* sy = sx + capacity::kRansacScoringPoints;
   float* sz = sy + capacity::kRansacScoringPoints;
   for (std::uint32_t k = 0; k < scored; ++k) {
-    const float* p = &centroid_[3 * static_cast<std::size_t>(k) * stride];
+    const float* p = &points[3 * static_cast<std::size_t>(k) * stride];
     sx[k] = p[0], sy[k] = p[1], sz[k] = p[2];
   }
   SplitMix64 rng{config_.seed};
@@ -105,9 +160,9 @@ Status Segmenter::fit_plane() {
     if (it >= kMinRansacIterations && static_cast<double>(it) >= needed) break;
     const std::uint32_t i0 = rng.below(n), i1 = rng.below(n), i2 = rng.below(n);
     if (i0 == i1 || i1 == i2 || i0 == i2) continue;
-    const float* p0 = &centroid_[3 * i0];
-    const float* p1 = &centroid_[3 * i1];
-    const float* p2 = &centroid_[3 * i2];
+    const float* p0 = &points[3 * i0];
+    const float* p1 = &points[3 * i1];
+    const float* p2 = &points[3 * i2];
     const float u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
     const float v[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
     float h[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
@@ -131,11 +186,11 @@ Status Segmenter::fit_plane() {
   double normal[3] = {best[0], best[1], best[2]};
   double d = best[3];
   std::uint32_t inliers = 0;
-  for (std::uint32_t r = 0; r < config_.refine_iterations; ++r) refine_plane(normal, d, inliers);
+  for (std::uint32_t r = 0; r < config_.refine_iterations; ++r) refine_plane(points, n, normal, d, inliers);
   // The inliers of the final plane.
   inliers = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
-    const float* p = &centroid_[3 * i];
+    const float* p = &points[3 * i];
     inliers += std::abs(normal[0] * p[0] + normal[1] * p[1] + normal[2] * p[2] + d) <= band;
   }
   if (inliers < config_.min_plane_points) return Status::kOk;

@@ -1,5 +1,6 @@
 #include "algo/objects/recognizer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -9,7 +10,9 @@ ObjectRecognizer::ObjectRecognizer()
     : colour_sum_(3 * capacity::kMaxVoxels),
       colour_count_(capacity::kMaxVoxels),
       points_(3 * capacity::kMaxObjectVoxels),
-      rgb_(3 * capacity::kMaxObjectVoxels) {}
+      rgb_(3 * capacity::kMaxObjectVoxels),
+      mask_(capacity::kVoxelChunk / 8),
+      keys_(capacity::kVoxelChunk) {}
 
 Status ObjectRecognizer::configure(const ObjectModel& model) {
   if (model.classes != model.svm.classes) return Status::kInvalidArgument;
@@ -26,7 +29,6 @@ Status ObjectRecognizer::gather(const float* xyz, const std::uint8_t* rgb, std::
   segmenter_ = &seg;
   clusters_ = seg.cluster_count();
   const std::size_t n = seg.counts().downsampled_points;
-  const Plane& plane = seg.plane();
   // Counting sort of the clusters' points.
   std::size_t size[capacity::kMaxClusters] = {};
   for (std::size_t i = 0; i < n; ++i) {
@@ -42,18 +44,31 @@ Status ObjectRecognizer::gather(const float* xyz, const std::uint8_t* rgb, std::
     colour_count_[i] = 0;
   }
   if (rgb) {
-    // Only points above the plane can be in a cluster: the plane test saves most voxel lookups.
+    // Only points above the plane can be in a cluster: the plane test, eight points at a time, saves most
+    // voxel lookups, and a run of points in one voxel (neighbouring pixels) looks it up once.
     const float floor = 0.5f * seg.config().plane_distance_m;
-    for (std::size_t i = 0; i < count; ++i) {
-      const float* p = xyz + 3 * i;
-      if (!(plane.distance(p) > floor)) continue;  // false for NaN too
-      const std::int32_t v = seg.voxel_of(p);
-      if (v < 0 || seg.cluster_of(static_cast<std::size_t>(v)) < 0) continue;
-      const auto u = static_cast<std::size_t>(v);
-      colour_sum_[3 * u] += rgb[3 * i];
-      colour_sum_[3 * u + 1] += rgb[3 * i + 1];
-      colour_sum_[3 * u + 2] += rgb[3 * i + 2];
-      ++colour_count_[u];
+    std::uint64_t last_key = ~std::uint64_t{0};
+    std::int32_t last_voxel = -1;
+    for (std::size_t c = 0; c < count; c += capacity::kVoxelChunk) {
+      const std::size_t len = std::min(capacity::kVoxelChunk, count - c);
+      if (seg.mask_above(xyz + 3 * c, len, floor, mask_.data(), keys_.data()) == 0) continue;
+      for (std::size_t g = 0; g < (len + 7) / 8; ++g) {
+        for (unsigned bits = mask_[g]; bits; bits &= bits - 1) {
+          const std::size_t j = 8 * g + static_cast<std::size_t>(__builtin_ctz(bits));
+          if (keys_[j] != last_key) {
+            last_key = keys_[j];
+            last_voxel = seg.voxel_of_key(last_key);
+            if (last_voxel >= 0 && seg.cluster_of(static_cast<std::size_t>(last_voxel)) < 0) last_voxel = -1;
+          }
+          if (last_voxel < 0) continue;
+          const auto u = static_cast<std::size_t>(last_voxel);
+          const std::size_t i = c + j;
+          colour_sum_[3 * u] += rgb[3 * i];
+          colour_sum_[3 * u + 1] += rgb[3 * i + 1];
+          colour_sum_[3 * u + 2] += rgb[3 * i + 2];
+          ++colour_count_[u];
+        }
+      }
     }
   }
   std::size_t at[capacity::kMaxClusters];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -42,6 +43,21 @@ struct RunSum {
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TASKREC_VOXEL_AVX2 1
+// Eight points (24 floats at q) as x, y and z vectors: each half of four points transposed as in the SSE2
+// path, then the halves joined.
+__attribute__((target("avx2"))) inline void load8_xyz(const float* q, __m256& x, __m256& y, __m256& z) {
+  __m128 xs[2], ys[2], zs[2];
+  for (int h = 0; h < 2; ++h) {
+    const __m128 a = _mm_loadu_ps(q + 12 * h), b = _mm_loadu_ps(q + 12 * h + 4), c = _mm_loadu_ps(q + 12 * h + 8);
+    const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
+    const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
+    xs[h] = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
+    ys[h] = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
+    zs[h] = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
+  }
+  x = _mm256_set_m128(xs[1], xs[0]), y = _mm256_set_m128(ys[1], ys[0]), z = _mm256_set_m128(zs[1], zs[0]);
+}
+
 // chunk_keys() eight points at a time with AVX2 (chosen at run time: the build targets plain x86-64): the
 // same float operations per point as the SSE2 and scalar paths, so the same keys. Returns how many points
 // it did, a multiple of 8.
@@ -56,18 +72,8 @@ __attribute__((target("avx2"))) std::size_t keys_avx2(const float* p, std::size_
   __m256i finite8 = _mm256_setzero_si256(), cropped8 = _mm256_setzero_si256();  // per lane
   std::size_t i = 0;
   for (; i + 8 <= count; i += 8) {
-    const float* q = p + 3 * i;
-    // Each half of four points transposed as in the SSE2 path, then the halves joined.
-    __m128 xs[2], ys[2], zs[2];
-    for (int h = 0; h < 2; ++h) {
-      const __m128 a = _mm_loadu_ps(q + 12 * h), b = _mm_loadu_ps(q + 12 * h + 4), c = _mm_loadu_ps(q + 12 * h + 8);
-      const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
-      const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
-      xs[h] = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
-      ys[h] = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
-      zs[h] = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
-    }
-    const __m256 x = _mm256_set_m128(xs[1], xs[0]), y = _mm256_set_m128(ys[1], ys[0]), z = _mm256_set_m128(zs[1], zs[0]);
+    __m256 x, y, z;
+    load8_xyz(p + 3 * i, x, y, z);
     const __m256 fin = _mm256_and_ps(_mm256_cmp_ps(x, y, _CMP_ORD_Q), _mm256_cmp_ps(z, z, _CMP_ORD_Q));
     const __m256 in_x = _mm256_and_ps(_mm256_cmp_ps(x, lo0, _CMP_GE_OQ), _mm256_cmp_ps(x, hi0, _CMP_LE_OQ));
     const __m256 in_y = _mm256_and_ps(_mm256_cmp_ps(y, lo1, _CMP_GE_OQ), _mm256_cmp_ps(y, hi1, _CMP_LE_OQ));
@@ -90,6 +96,47 @@ __attribute__((target("avx2"))) std::size_t keys_avx2(const float* p, std::size_
   _mm256_store_si256(reinterpret_cast<__m256i*>(f8), finite8);
   _mm256_store_si256(reinterpret_cast<__m256i*>(c8), cropped8);
   for (int k = 0; k < 8; ++k) finite += f8[k], cropped += c8[k];
+  return i;
+}
+// band_mask() eight points at a time with AVX2: the points' x, y, z transposed as in keys_avx2, then the
+// crop and band tests; bit j of mask[k] is point 8k + j. Returns how many points it did, a multiple of 8.
+__attribute__((target("avx2"))) std::size_t band_mask_avx2(const float* p, std::size_t count, const float* lo,
+                                                           const float* hi, const float* band, const float* base,
+                                                           float inv_voxel, std::uint8_t* mask, std::uint64_t* keys,
+                                                           std::uint32_t& finite, std::uint32_t& kept) {
+  const __m256 b0 = _mm256_set1_ps(base[0]), b1 = _mm256_set1_ps(base[1]), b2 = _mm256_set1_ps(base[2]);
+  const __m256 inv = _mm256_set1_ps(inv_voxel), zero = _mm256_setzero_ps();
+  const __m256 lo0 = _mm256_set1_ps(lo[0]), lo1 = _mm256_set1_ps(lo[1]), lo2 = _mm256_set1_ps(lo[2]);
+  const __m256 hi0 = _mm256_set1_ps(hi[0]), hi1 = _mm256_set1_ps(hi[1]), hi2 = _mm256_set1_ps(hi[2]);
+  const __m256 pa = _mm256_set1_ps(band[0]), pb = _mm256_set1_ps(band[1]), pc = _mm256_set1_ps(band[2]);
+  const __m256 pd = _mm256_set1_ps(band[3]), h_lo = _mm256_set1_ps(band[4]), h_hi = _mm256_set1_ps(band[5]);
+  std::size_t i = 0;
+  for (; i + 8 <= count; i += 8) {
+    __m256 x, y, z;
+    load8_xyz(p + 3 * i, x, y, z);
+    const __m256 fin = _mm256_and_ps(_mm256_cmp_ps(x, y, _CMP_ORD_Q), _mm256_cmp_ps(z, z, _CMP_ORD_Q));
+    // Plane::distance's operations in its order, so the same test as the scalar path.
+    const __m256 h = _mm256_add_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, pa), _mm256_mul_ps(y, pb)), _mm256_mul_ps(z, pc)), pd);
+    __m256 in = _mm256_and_ps(_mm256_cmp_ps(h, h_lo, _CMP_GT_OQ), _mm256_cmp_ps(h, h_hi, _CMP_LE_OQ));
+    in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(x, lo0, _CMP_GE_OQ), _mm256_cmp_ps(x, hi0, _CMP_LE_OQ)));
+    in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(y, lo1, _CMP_GE_OQ), _mm256_cmp_ps(y, hi1, _CMP_LE_OQ)));
+    in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(z, lo2, _CMP_GE_OQ), _mm256_cmp_ps(z, hi2, _CMP_LE_OQ)));
+    const int bits = _mm256_movemask_ps(in);
+    finite += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(fin))));
+    kept += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(bits)));
+    mask[i / 8] = static_cast<std::uint8_t>(bits);
+    if (bits == 0) continue;  // most of a frame: the table, the floor, holes
+    // The keys as keys_avx2 computes them (only those of the points kept are read).
+    const __m256i ix = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(x, inv), b0), zero));
+    const __m256i iy = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(y, inv), b1), zero));
+    const __m256i iz = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(z, inv), b2), zero));
+    const __m256i high = _mm256_or_si256(_mm256_slli_epi32(ix, 2 * kVoxelAxisBits - 32), _mm256_srli_epi32(iy, 32 - kVoxelAxisBits));
+    const __m256i low = _mm256_or_si256(_mm256_slli_epi32(iy, kVoxelAxisBits), iz);
+    const __m256i k0145 = _mm256_unpacklo_epi32(low, high), k2367 = _mm256_unpackhi_epi32(low, high);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + i), _mm256_permute2x128_si256(k0145, k2367, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + i + 4), _mm256_permute2x128_si256(k0145, k2367, 0x31));
+  }
   return i;
 }
 #endif
@@ -123,11 +170,17 @@ Segmenter::Segmenter(const SegmenterConfig& config)
     : config_(config),
       config_status_(validate(config)),
       voxels_(capacity::kVoxelHashSlots, VoxelHash::Layout::kBlocks),
+      small_voxels_(capacity::kSmallVoxelHashSlots, VoxelHash::Layout::kBlocks),
       sum_(4 * capacity::kMaxVoxels),
       members_(capacity::kMaxVoxels),
       key_(capacity::kMaxVoxels),
       centroid_(3 * capacity::kMaxVoxels),
       score_xyz_(3 * capacity::kRansacScoringPoints),
+      sample_(3 * capacity::kMaxPlaneSamples),
+      band_mask_(capacity::kVoxelChunk / 8),
+      row_runs_(2 * capacity::kMaxImageWidth),
+      edges_(capacity::kMaxImageEdges),
+      object_of_(capacity::kMaxVoxels),
       object_point_(capacity::kMaxObjectVoxels),
       sorted_(capacity::kMaxObjectVoxels + 1),
       parent_(capacity::kMaxObjectVoxels),
@@ -139,6 +192,7 @@ Segmenter::Segmenter(const SegmenterConfig& config)
       chunk_key_(capacity::kVoxelChunk) {
   if (config_status_ != Status::kOk) return;
   inv_voxel_ = 1.0f / config_.voxel_m;
+  band_margin_ = kBandMargin * config_.voxel_m;
 #if defined(TASKREC_VOXEL_AVX2)
   avx2_ = __builtin_cpu_supports("avx2");
 #endif
@@ -248,12 +302,210 @@ void Segmenter::chunk_keys(const float* p, std::size_t count, std::uint64_t* key
   }
 }
 
-Status Segmenter::voxelize(const float* xyz, std::size_t count) {
+std::uint32_t Segmenter::band_mask(const float* p, std::size_t count, const float* band, std::uint8_t* mask,
+                                   std::uint64_t* keys, std::uint32_t& finite) const {
+  const float* lo = config_.crop_min;
+  const float* hi = config_.crop_max;
+  std::uint32_t kept = 0;
+  std::size_t i = 0;
+#if defined(TASKREC_VOXEL_AVX2)
+  if (avx2_) i = band_mask_avx2(p, count, lo, hi, band, base_, inv_voxel_, mask, keys, finite, kept);
+#endif
+  for (; i < count; i += 8) {  // eight points (the last byte: those that remain) at a time
+    unsigned bits = 0;
+    for (std::size_t j = 0; j < 8 && i + j < count; ++j) {
+      const float* q = p + 3 * (i + j);
+      if (!(q[0] == q[0] && q[1] == q[1] && q[2] == q[2])) continue;
+      ++finite;
+      const float h = band[0] * q[0] + band[1] * q[1] + band[2] * q[2] + band[3];
+      if (!(h > band[4] && h <= band[5])) continue;
+      if (!(in_range(q[0], lo[0], hi[0]) && in_range(q[1], lo[1], hi[1]) && in_range(q[2], lo[2], hi[2]))) continue;
+      bits |= 1u << j;
+      ++kept;
+      std::uint32_t c[3];
+      for (int a = 0; a < 3; ++a) {  // voxel_of()'s arithmetic: the same voxel as the other paths
+        const float t = q[a] * inv_voxel_ - base_[a];
+        c[a] = t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
+      }
+      keys[i + j] = voxel_key(c[0], c[1], c[2]);
+    }
+    mask[i / 8] = static_cast<std::uint8_t>(bits);
+  }
+  return kept;
+}
+
+void Segmenter::begin_frame() {
   counts_ = SegmentationCounts{};
   if (plane_.found) previous_plane_ = plane_;
   plane_ = Plane{};
   cluster_count_ = 0;
+  edge_count_ = 0;
+  edges_valid_ = false;
   voxels_.clear();
+  active_ = &voxels_;
+}
+
+Status Segmenter::segment_organized(const float* xyz, std::size_t width, std::size_t height, bool track) {
+  const Status p = organized_plane(xyz, width, height, track);
+  if (p == Status::kInvalidArgument) return p;
+  const Status v = voxelize_above(xyz, width, height);
+  const Status c = cluster();
+  if (p != Status::kOk) return p;
+  return v != Status::kOk ? v : c;
+}
+
+Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_t height) {
+  edge_count_ = 0;
+  edges_valid_ = false;
+  if (config_status_ != Status::kOk) return config_status_;
+  if (!plane_.found) return Status::kOk;  // no table, no objects on it: nothing to voxelize
+  if (xyz == nullptr && width * height > 0) return Status::kInvalidArgument;
+  // The band: a point farther than the plane distance minus the margin above the plane (and not beyond
+  // the highest object plus the margin) can lie in a voxel whose centroid is above the plane distance.
+  const float band[6] = {plane_.a, plane_.b, plane_.c, plane_.d, config_.plane_distance_m - band_margin_,
+                         config_.max_height_m + band_margin_};
+  // Image adjacency: each row as its runs of consecutive pixels in one voxel; a run and the run before it
+  // in the row (when they touch), and a run and each run of the row above that overlaps it in columns,
+  // are pairs of voxels of neighbouring pixels (4-connectivity), listed as edges for cluster().
+  const bool adjacency = height > 1 && width <= capacity::kMaxImageWidth;
+  PixelRun* above = row_runs_.data();
+  PixelRun* here = above + capacity::kMaxImageWidth;
+  std::size_t above_count = 0, here_count = 0;
+  bool edges_full = !adjacency;
+  // The pairs listed lately, in a small direct-mapped table: along a boundary between two voxels the same
+  // pair comes back pixel after pixel and row after row (depth noise moves the boundary to and fro), and
+  // listing it once is enough. A pair missing from the table is listed again: only a repeat.
+  constexpr int kRecentBits = 8;
+  std::uint64_t recent[1u << kRecentBits];  // all ones: no pair (voxel indices are below kNoVoxel)
+  const auto edge = [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint64_t pair = a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
+    std::uint64_t& slot = recent[(pair * 0x9E3779B97F4A7C15ull) >> (64 - kRecentBits)];
+    if (slot == pair) return;
+    slot = pair;
+    if (edge_count_ == capacity::kMaxImageEdges) {
+      edges_full = true;
+      return;
+    }
+    edges_[edge_count_++] = Edge{a, b};
+  };
+
+  // The frame's voxels go into the small hash (a few thousand voxels above a table fit its 512 KB, most
+  // lookups hit the cache), or, when they do not fit, into the large one in a second pass.
+  const SegmentationCounts entry = counts_;
+  std::uint32_t n = 0;
+  constexpr std::uint64_t kNoRun = kNoKey - 1;  // no run yet, or the last point was dropped
+  std::uint64_t run_key = kNoRun;
+  std::uint32_t run = kNoVoxel;
+  RunSum sum;
+  std::uint32_t members = 0;
+  std::uint8_t* mask = band_mask_.data();
+  std::uint64_t* key = chunk_key_.data();
+  const float* const end = xyz + 3 * width * height;
+  const auto pass = [&](VoxelHash& hash, bool last) {
+    hash.clear();
+    active_ = &hash;
+    counts_ = entry;
+    n = 0;
+    run_key = kNoRun;
+    run = kNoVoxel;
+    members = 0;
+    edge_count_ = 0;
+    edges_full = !adjacency;
+    std::memset(recent, 0xff, sizeof recent);
+    above_count = here_count = 0;
+    // The run being extended: its voxel and its first and last pixel.
+    std::uint32_t run_voxel = kNoVoxel;
+    std::size_t run_first = 0, run_last = 0;
+    const auto close_run = [&] {
+      if (run_voxel == kNoVoxel) return;
+      if (here_count > 0 && here[here_count - 1].last + 1 == run_first) edge(here[here_count - 1].voxel, run_voxel);
+      here[here_count++] = PixelRun{static_cast<std::uint32_t>(run_first), static_cast<std::uint32_t>(run_last), run_voxel};
+      run_voxel = kNoVoxel;
+    };
+    for (std::size_t v = 0; v < height; ++v) {
+      const float* row = xyz + 3 * v * width;
+      for (std::size_t u0 = 0; u0 < width; u0 += capacity::kVoxelChunk) {
+        // One bit per pixel of the chunk, eight pixels a byte: finite, inside the crop and the band.
+        const std::size_t len = std::min(capacity::kVoxelChunk, width - u0);
+        const std::uint32_t in_band = band_mask(row + 3 * u0, len, band, mask, key, counts_.input_points);
+        counts_.cropped_points += in_band;
+        for (std::size_t g = 0; in_band > 0 && g < (len + 7) / 8; ++g) {
+          for (unsigned bits = mask[g]; bits; bits &= bits - 1) {
+            const std::size_t u = u0 + 8 * g + static_cast<std::size_t>(__builtin_ctz(bits));
+            const float* q = row + 3 * u;
+            const std::uint64_t k = key[u - u0];
+            if (k != run_key) {
+              if (run_key != kNoRun) {
+                sum.store(&sum_[4 * run]);
+                members_[run] = members;
+              }
+              bool inserted = false;
+              const std::uint32_t id = n < capacity::kMaxVoxels ? hash.find_or_insert(k, n, inserted) : hash.find(k);
+              if (id == VoxelHash::kMissing) {
+                if (!last) return false;  // the small hash is full: again with the large one
+                ++counts_.dropped_points;  // the grid is full: the point is dropped
+                run_key = kNoRun;
+                if (adjacency) close_run();
+                continue;
+              }
+              if (inserted) {
+                sum.zero();
+                members = 0;
+                key_[id] = k;
+                ++n;
+              } else {
+                sum.load(&sum_[4 * id]);
+                members = members_[id];
+              }
+              run_key = k;
+              run = id;
+            }
+            sum.add(q, end);
+            ++members;
+            if (!adjacency) continue;
+            if (run == run_voxel && u == run_last + 1) {
+              run_last = u;
+            } else {
+              close_run();
+              run_voxel = run, run_first = run_last = u;
+            }
+          }
+        }
+      }
+      if (!adjacency) continue;
+      close_run();
+      // The runs of the two rows, both in column order: every pair that overlaps.
+      for (std::size_t a = 0, b = 0; a < above_count && b < here_count;) {
+        const PixelRun& x = above[a];
+        const PixelRun& y = here[b];
+        if (x.first <= y.last && y.first <= x.last && x.voxel != y.voxel) edge(x.voxel, y.voxel);
+        if (x.last < y.last) ++a;
+        else ++b;
+      }
+      std::swap(above, here);
+      above_count = here_count;
+      here_count = 0;
+    }
+    return true;
+  };
+  if (!pass(small_voxels_, false)) pass(voxels_, true);
+  if (run_key != kNoRun) {
+    sum.store(&sum_[4 * run]);
+    members_[run] = members;
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const float inv = 1.0f / static_cast<float>(members_[i]);
+    for (int a = 0; a < 3; ++a) centroid_[3 * i + a] = sum_[4 * i + a] * inv;
+  }
+  counts_.downsampled_points = n;
+  counts_.image_edges = static_cast<std::uint32_t>(edge_count_);
+  edges_valid_ = !edges_full;
+  if (!edges_valid_) edge_count_ = 0;
+  return counts_.dropped_points ? Status::kCapacityExceeded : Status::kOk;
+}
+
+Status Segmenter::voxelize(const float* xyz, std::size_t count) {
+  begin_frame();
   if (config_status_ != Status::kOk) return config_status_;
   // The points go in chunks of kVoxelChunk: first the keys of a chunk's points, four at a time, then the
   // points into their voxels. A run of consecutive points in one voxel (neighbouring pixels of an
@@ -324,8 +576,15 @@ std::int32_t Segmenter::voxel_of(const float* p) const {
     const float t = p[a] * inv_voxel_ - base_[a];
     c[a] = t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
   }
-  const std::uint32_t v = voxels_.find(voxel_key(c[0], c[1], c[2]));
+  const std::uint32_t v = active_->find(voxel_key(c[0], c[1], c[2]));
   return v == VoxelHash::kMissing ? -1 : static_cast<std::int32_t>(v);
+}
+
+std::uint32_t Segmenter::mask_above(const float* xyz, std::size_t count, float min_height, std::uint8_t* mask,
+                                    std::uint64_t* keys) const {
+  const float band[6] = {plane_.a, plane_.b, plane_.c, plane_.d, min_height, std::numeric_limits<float>::infinity()};
+  std::uint32_t finite = 0;
+  return band_mask(xyz, std::min(count, capacity::kVoxelChunk), band, mask, keys, finite);
 }
 
 std::uint32_t Segmenter::find_root(std::uint32_t i) {
@@ -336,32 +595,8 @@ std::uint32_t Segmenter::find_root(std::uint32_t i) {
   return i;
 }
 
-Status Segmenter::cluster() {
-  cluster_count_ = 0;
-  counts_.object_voxels = counts_.dropped_object_voxels = counts_.small_clusters = counts_.dropped_clusters = 0;
-  const std::uint32_t n = counts_.downsampled_points;
-  for (std::uint32_t i = 0; i < n; ++i) point_cluster_[i] = -1;
-  if (config_status_ != Status::kOk) return config_status_;
-  if (!plane_.found) return Status::kOk;  // no table, no objects on it
-
-  // The voxels above the plane.
-  std::uint32_t m = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const float h = plane_.distance(&centroid_[3 * i]);
-    if (!(h > config_.plane_distance_m && h <= config_.max_height_m)) continue;
-    if (m >= capacity::kMaxObjectVoxels) {
-      ++counts_.dropped_object_voxels;
-      continue;
-    }
-    object_point_[m] = i;
-    const float* c = &centroid_[3 * i];
-    sorted_[m] = SortedVoxel{static_cast<std::int64_t>(key_[i]), m, {c[0], c[1], c[2]}};
-    parent_[m] = m;
-    component_[m] = -1;
-    ++m;
-  }
-  counts_.object_voxels = m;
-
+// Union of every pair of neighbouring object voxels whose points are within the tolerance (any cloud).
+void Segmenter::join_sorted_neighbours(std::uint32_t m) {
   // Union of every pair of neighbouring voxels whose points are within the tolerance. The object voxels
   // sorted by key (x, then y, then z): the neighbours of a voxel in one column (dx, dy) are the voxels
   // whose keys lie between its key plus the column's first and last offsets, consecutive in that order,
@@ -400,6 +635,63 @@ Status Segmenter::cluster() {
         }
       }
     }
+  }
+
+}
+
+// Union of the object voxels of neighbouring pixels (the edges voxelize_above() listed) whose points are
+// within the tolerance: organised Euclidean clustering (Trevor et al. 2013) on the voxels, so a component
+// is a surface connected in the image without a jump in depth larger than the tolerance.
+void Segmenter::join_image_neighbours() {
+  const float tol2 = config_.tolerance_m * config_.tolerance_m;
+  for (std::size_t e = 0; e < edge_count_; ++e) {
+    const std::uint32_t a = object_of_[edges_[e].a], b = object_of_[edges_[e].b];
+    if (a == kNoVoxel || b == kNoVoxel) continue;  // on the plane or too high
+    const float* p = &centroid_[3 * edges_[e].a];
+    const float* q = &centroid_[3 * edges_[e].b];
+    const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+    if (dx * dx + dy * dy + dz * dz > tol2) continue;
+    const std::uint32_t ra = find_root(a), rb = find_root(b);
+    if (ra == rb) continue;
+    if (ra < rb) {  // the smaller index is the root
+      parent_[rb] = ra;
+    } else {
+      parent_[ra] = rb;
+    }
+  }
+}
+
+Status Segmenter::cluster() {
+  cluster_count_ = 0;
+  counts_.object_voxels = counts_.dropped_object_voxels = counts_.small_clusters = counts_.dropped_clusters = 0;
+  const std::uint32_t n = counts_.downsampled_points;
+  for (std::uint32_t i = 0; i < n; ++i) point_cluster_[i] = -1;
+  if (config_status_ != Status::kOk) return config_status_;
+  if (!plane_.found) return Status::kOk;  // no table, no objects on it
+
+  // The voxels above the plane.
+  std::uint32_t m = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    object_of_[i] = kNoVoxel;
+    const float h = plane_.distance(&centroid_[3 * i]);
+    if (!(h > config_.plane_distance_m && h <= config_.max_height_m)) continue;
+    if (m >= capacity::kMaxObjectVoxels) {
+      ++counts_.dropped_object_voxels;
+      continue;
+    }
+    object_point_[m] = i;
+    object_of_[i] = m;
+    const float* c = &centroid_[3 * i];
+    if (!edges_valid_) sorted_[m] = SortedVoxel{static_cast<std::int64_t>(key_[i]), m, {c[0], c[1], c[2]}};
+    parent_[m] = m;
+    component_[m] = -1;
+    ++m;
+  }
+  counts_.object_voxels = m;
+  if (edges_valid_) {
+    join_image_neighbours();
+  } else {
+    join_sorted_neighbours(m);
   }
 
   // Components, numbered in the order of their first voxel.

@@ -62,6 +62,8 @@ struct SegmentationCounts {
   std::uint32_t small_clusters = 0;    // components below the minimum size, dropped
   std::uint32_t dropped_clusters = 0;  // large enough, beyond kMaxClusters (the smallest go)
   bool plane_kept = false;             // track_plane() kept the previous frame's plane
+  std::uint32_t plane_samples = 0;     // organized_plane(): the sampled pixels the plane was fitted to
+  std::uint32_t image_edges = 0;       // voxelize_above(): pairs of voxels of neighbouring pixels listed
 };
 
 class Segmenter {
@@ -83,6 +85,24 @@ class Segmenter {
   Status cluster();
   Status segment(const float* xyz, std::size_t count);
 
+  // An organised cloud (`width` x `height` points, row-major, NaN holes: a Kinect frame) in image space,
+  // where most of the frame is table and floor that no cluster needs:
+  //   organized_plane: the plane from an even grid of the pixels (at most kMaxPlaneSamples of them),
+  //     fitted as fit_plane() does, or with `track` the previous frame's plane kept while it still fits
+  //     the sample (as track_plane(); plane().inliers then counts sampled pixels);
+  //   voxelize_above: only the points that can lie in a voxel above the plane band are voxelized (h
+  //     above the plane distance minus the band margin, up to max_height_m plus it), so the downsampled
+  //     cloud holds the objects and the table's edge, not the table;
+  //   cluster() as for any cloud.
+  //   cluster(): the object voxels of neighbouring pixels (left, up) joined when within the tolerance,
+  //     instead of every pair of voxels within it (organised Euclidean clustering, Trevor et al. 2013:
+  //     two surfaces are one object when they touch in the image without a depth jump).
+  // Call them in this order; segment_organized() runs the three. Unorganised clouds (a PCD without
+  // WIDTH x HEIGHT organisation) use voxelize / fit_plane / cluster.
+  Status organized_plane(const float* xyz, std::size_t width, std::size_t height, bool track = false);
+  Status voxelize_above(const float* xyz, std::size_t width, std::size_t height);
+  Status segment_organized(const float* xyz, std::size_t width, std::size_t height, bool track = false);
+
   const SegmenterConfig& config() const { return config_; }
   const SegmentationCounts& counts() const { return counts_; }
   // The downsampled cloud, 3 floats per point, counts().downsampled_points of them.
@@ -95,23 +115,52 @@ class Segmenter {
   // The downsampled point whose voxel holds `p` this frame, or -1 (NaN, outside the crop, or a voxel
   // that was dropped): how the recogniser gives each cluster the colours of its input points.
   std::int32_t voxel_of(const float* p) const;
+  // The same for many points: bit j of mask[k] says point 8k + j of the `count` (at most kVoxelChunk) at
+  // `xyz` is inside the crop and more than `min_height` above this frame's plane (Plane::distance), and
+  // then keys[i] is its voxel key, for voxel_of_key(). Returns how many such points there are. Eight
+  // points at a time (AVX2 when the CPU has it): the recogniser's colour gather over a whole frame.
+  std::uint32_t mask_above(const float* xyz, std::size_t count, float min_height, std::uint8_t* mask,
+                           std::uint64_t* keys) const;
+  std::int32_t voxel_of_key(std::uint64_t key) const {
+    const std::uint32_t v = active_->find(key);
+    return v == VoxelHash::kMissing ? -1 : static_cast<std::int32_t>(v);
+  }
 
  private:
   static constexpr std::uint64_t kNoKey = ~std::uint64_t{0};  // no voxel key has bit 63 set
   void chunk_keys(const float* p, std::size_t count, std::uint64_t* keys, std::uint32_t& finite,
                   std::uint32_t& cropped) const;
   std::uint32_t find_root(std::uint32_t i);
-  void refine_plane(double n[3], double& d, std::uint32_t& inliers) const;
+  void begin_frame();
+  // Bit j of mask[k]: point 8k + j of the `count` at `p` is finite, inside the crop and at a distance
+  // from the plane band[0..3] in (band[4], band[5]]; keys[i] is the voxel key of each such point i.
+  // Returns how many there are; adds the finite ones to `finite`.
+  std::uint32_t band_mask(const float* p, std::size_t count, const float* band, std::uint8_t* mask,
+                          std::uint64_t* keys, std::uint32_t& finite) const;
+  void join_sorted_neighbours(std::uint32_t object_voxels);
+  void join_image_neighbours();
+  Status fit_plane_to(const float* points, std::uint32_t count);
+  Status track_plane_to(const float* points, std::uint32_t count);
+  void refine_plane(const float* points, std::uint32_t count, double n[3], double& d, std::uint32_t& inliers) const;
 
   SegmenterConfig config_;
   Status config_status_;
   float inv_voxel_ = 100.0f;
   float base_[3] = {0, 0, 0};  // floor(crop_min / voxel) per axis: voxel indices count from there
   bool avx2_ = false;          // the CPU has AVX2: voxelize() computes keys eight points at a time
+  // voxelize_above(): how far below the plane distance (in voxels, and in metres) a point is still
+  // voxelized. A voxel's points lie within its diagonal of one another, so with the full diagonal
+  // (sqrt 3) every point of every voxel above the plane distance would be kept; half a voxel keeps the
+  // table's surface noise out and biases the lowest object voxels by a few millimetres at most.
+  static constexpr float kBandMargin = 0.5f;
+  bool weigh_by_depth_ = false;  // refine_plane(): points weighed by z^2 (organized_plane's pixels)
+  float band_margin_ = 0;
   SegmentationCounts counts_;
 
   // Voxel grid: hash from coordinates to the downsampled point, running sums, then centroids.
   VoxelHash voxels_;
+  VoxelHash small_voxels_;  // voxelize_above(): the frame's voxels when they fit
+  const VoxelHash* active_ = &voxels_;  // the hash of this frame's voxels, for voxel_of()
   std::vector<float> sum_;              // 4 per voxel (x, y, z and an unused lane), kMaxVoxels
   std::vector<std::uint32_t> members_;  // points per voxel
   std::vector<std::uint64_t> key_;      // coordinates per voxel
@@ -120,6 +169,24 @@ class Segmenter {
   Plane plane_;
   Plane previous_plane_;  // the last plane found, for track_plane()
   std::vector<float> score_xyz_;  // fit_plane(): the scoring subsample, x then y then z, kRansacScoringPoints each
+  std::vector<float> sample_;     // organized_plane(): the sampled pixels, 3 floats each, kMaxPlaneSamples
+  // voxelize_above(): the band mask of a chunk of a row, the runs of pixels of two rows, and the
+  // pairs of different voxels of neighbouring pixels; edges_valid_ when they are all listed (the frame
+  // was organised and no wider than kMaxImageWidth, and at most kMaxImageEdges pairs).
+  static constexpr std::uint32_t kNoVoxel = 0xffffffffu;
+  struct Edge {
+    std::uint32_t a, b;  // downsampled points
+  };
+  std::vector<std::uint8_t> band_mask_;
+  struct PixelRun {
+    std::uint32_t first, last;  // columns
+    std::uint32_t voxel;        // downsampled point
+  };
+  std::vector<PixelRun> row_runs_;  // two rows of runs, kMaxImageWidth each
+  std::vector<Edge> edges_;
+  std::size_t edge_count_ = 0;
+  bool edges_valid_ = false;
+  std::vector<std::uint32_t> object_of_;  // cluster(): downsampled point -> object voxel, kNoVoxel for none
 
   // Clustering: voxels above the plane, union-find over them.
   struct SortedVoxel {

@@ -102,10 +102,14 @@ float Tracker::score(const float* x, const float* r) const {
     const float p0 = r ? r[0] * q[0] + r[1] * q[1] + r[2] * q[2] : q[0];
     const float p1 = r ? r[3] * q[0] + r[4] * q[1] + r[5] * q[2] : q[1];
     const float p2 = r ? r[6] * q[0] + r[7] * q[1] + r[8] * q[2] : q[2];
-    const int i = static_cast<int>(std::floor((x[0] + p0 - origin_[0]) * inv));
-    const int j = static_cast<int>(std::floor((x[1] + p1 - origin_[1]) * inv));
-    const int k = static_cast<int>(std::floor((x[2] + p2 - origin_[2]) * inv));
-    if (i < 0 || j < 0 || k < 0 || i >= kSide || j >= kSide || k >= kSide) continue;
+    const float ti = (x[0] + p0 - origin_[0]) * inv;
+    const float tj = (x[1] + p1 - origin_[1]) * inv;
+    const float tk = (x[2] + p2 - origin_[2]) * inv;
+    // floor(t) is a cell of the grid only for 0 <= t < kSide (false for NaN too), and there floor is the
+    // truncation: no call to floor per coordinate.
+    constexpr float side = static_cast<float>(kSide);
+    if (!(ti >= 0 && tj >= 0 && tk >= 0 && ti < side && tj < side && tk < side)) continue;
+    const int i = static_cast<int>(ti), j = static_cast<int>(tj), k = static_cast<int>(tk);
     hits += grid_[(static_cast<std::size_t>(i) * kSide + static_cast<std::size_t>(j)) * kSide + static_cast<std::size_t>(k)];
   }
   return static_cast<float>(hits) / static_cast<float>(2 * template_count_);

@@ -53,6 +53,8 @@ TEST_CASE("real data: the milk-carton frame segments without allocating") {
   objects::Segmenter seg(objects::SegmenterConfig{});
   const std::size_t before = allocation_count();
   for (int frame = 0; frame < 2; ++frame) REQUIRE(seg.segment(c.xyz.data(), c.size()) == Status::kOk);
+  for (int frame = 0; frame < 3; ++frame)
+    REQUIRE(seg.segment_organized(c.xyz.data(), c.width, c.height, frame > 0) == Status::kOk);
   CHECK(allocation_count() - before == 0);
   CHECK(seg.cluster_count() > 0);
 }

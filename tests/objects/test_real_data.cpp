@@ -37,8 +37,30 @@ const float kPclCentroids[][3] = {{0.905626974f, -0.698962406f, 1.79700337f},
                                   {0.168189953f, -0.0730099866f, 0.701440564f},
                                   {-0.220101837f, -0.0167221571f, 0.651598272f}};
 
+// PCL's clusters of at least 300 points on the grabber frame frame_20121214T142255.814212.pcd, the same
+// settings (docs/objects.md, "Real frames against PCL").
+const float kPclGrabberCentroids[][3] = {
+    {0.438f, -0.401f, 1.242f}, {-0.091f, -0.017f, 0.825f}, {0.191f, 0.012f, 0.904f}, {-0.045f, -0.588f, 1.485f}};
+
 double distance(const float* a, const float* b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+// Every cluster of `seg` has one of `pcl` within 3 cm, and every one of `pcl` one of `seg`.
+template <std::size_t N>
+void check_within_3cm(const objects::Segmenter& seg, const float (&pcl)[N][3]) {
+  const std::size_t n = seg.cluster_count();
+  CHECK(n == N);
+  for (const auto& c : pcl) {
+    double best = 1e9;
+    for (std::size_t k = 0; k < n; ++k) best = std::min(best, distance(c, seg.cluster_at(k).centroid));
+    CHECK(best < 0.03);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    double best = 1e9;
+    for (const auto& c : pcl) best = std::min(best, distance(c, seg.cluster_at(k).centroid));
+    CHECK(best < 0.03);
+  }
 }
 
 }  // namespace
@@ -113,16 +135,30 @@ TEST_CASE("real data: on the milk-carton scene the plane is the floor and the cl
   CHECK(p.inliers > seg.counts().downsampled_points * 8 / 10);
   CHECK(p.b < -0.8f);
   CHECK(p.d == doctest::Approx(0.4665).epsilon(0.01));
-  const std::size_t n = seg.cluster_count();
-  CHECK(n == std::size(kPclCentroids));
-  for (const auto& pcl : kPclCentroids) {
-    double best = 1e9;
-    for (std::size_t k = 0; k < n; ++k) best = std::min(best, distance(pcl, seg.cluster_at(k).centroid));
-    CHECK(best < 0.03);
-  }
-  for (std::size_t k = 0; k < n; ++k) {
-    double best = 1e9;
-    for (const auto& pcl : kPclCentroids) best = std::min(best, distance(pcl, seg.cluster_at(k).centroid));
-    CHECK(best < 0.03);
-  }
+  check_within_3cm(seg, kPclCentroids);
+}
+
+
+TEST_CASE("real data: the organised path on the milk-carton and grabber frames matches PCL's clusters within 3 cm") {
+  const std::string milk = kData + "/pcl_kinect_tabletop/milk_cartoon_all_small_clorox.pcd";
+  const std::string grabber = kData + "/pcl_grabber_sequence/frame_20121214T142255.814212.pcd";
+  if (!present(milk) || !present(grabber)) return;
+  objects::SegmenterConfig config;
+  config.min_cluster_points = 300;
+  objects::Segmenter seg(config);
+  tools::PointCloud c;
+  std::string error;
+  REQUIRE_MESSAGE(tools::read_pcd(milk, c, error), error);
+  REQUIRE(seg.segment_organized(c.xyz.data(), c.width, c.height) == Status::kOk);
+  REQUIRE(seg.plane().found);
+  CHECK(seg.plane().b < -0.8f);  // the floor, as PCL's
+  CHECK(seg.plane().d == doctest::Approx(0.4665).epsilon(0.01));
+  check_within_3cm(seg, kPclCentroids);
+  // The plane kept on the next frame (the loop's case) gives the same clusters.
+  REQUIRE(seg.segment_organized(c.xyz.data(), c.width, c.height, true) == Status::kOk);
+  CHECK(seg.counts().plane_kept);
+  check_within_3cm(seg, kPclCentroids);
+  REQUIRE_MESSAGE(tools::read_pcd(grabber, c, error), error);
+  REQUIRE(seg.segment_organized(c.xyz.data(), c.width, c.height) == Status::kOk);
+  check_within_3cm(seg, kPclGrabberCentroids);
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "algo/objects/depth_to_points.hpp"
 #include "algo/objects/segmenter.hpp"
@@ -270,4 +271,124 @@ TEST_CASE("track_plane keeps the table while it fits and fits again when it has 
   CHECK_FALSE(seg.counts().plane_kept);
   REQUIRE(seg.plane().found);
   CHECK(std::abs(seg.plane().d - 0.8) < 1e-3);
+}
+
+namespace {
+
+// A Kinect-like organised frame, 640 x 480 (fx = fy = 525, cx = 319.5, cy = 239.5): a table plane seen
+// from above, and fronto-parallel boxes standing on it (an image rectangle whose depth is the box's front
+// face where that is nearer than the table). Pixels that see neither are holes (NaN).
+struct Box2d {
+  int u0, u1, v0, v1;  // image rectangle
+  float z;             // depth of its front face, m
+};
+
+std::vector<float> organised_frame(const Eigen::Vector3d& normal, double d, const std::vector<Box2d>& boxes) {
+  const Eigen::Vector3d n = normal.normalized();
+  std::vector<float> xyz(3 * 640 * 480, std::numeric_limits<float>::quiet_NaN());
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u) {
+      const Eigen::Vector3d ray((u - 319.5) / 525.0, (v - 239.5) / 525.0, 1.0);
+      double z = std::numeric_limits<double>::infinity();
+      const double along = n.dot(ray);
+      if (along < -1e-6) z = -d / along;  // the table, in front of the camera
+      for (const Box2d& b : boxes)
+        if (u >= b.u0 && u <= b.u1 && v >= b.v0 && v <= b.v1) z = std::min(z, static_cast<double>(b.z));
+      if (!(z < 4.0)) continue;
+      float* p = &xyz[3 * (static_cast<std::size_t>(v) * 640 + static_cast<std::size_t>(u))];
+      p[0] = static_cast<float>(ray.x() * z), p[1] = static_cast<float>(ray.y() * z), p[2] = static_cast<float>(z);
+    }
+  return xyz;
+}
+
+}  // namespace
+
+TEST_CASE("an organised frame: the image-space path finds the plane and the clusters of the unorganised one") {
+  const Eigen::Vector3d normal(0.0, -1.0, -0.6);
+  const std::vector<float> xyz =
+      organised_frame(normal, 0.9, {{200, 260, 150, 300, 1.2f}, {380, 450, 180, 320, 1.3f}});
+  SegmenterConfig config;
+  config.min_cluster_points = 50;
+  Segmenter whole(config), organised(config);
+  REQUIRE(whole.segment(xyz.data(), 640 * 480) == Status::kOk);
+  REQUIRE(organised.segment_organized(xyz.data(), 640, 480) == Status::kOk);
+  const Plane& p = organised.plane();
+  REQUIRE(p.found);
+  const Eigen::Vector3d n = normal.normalized();
+  CHECK(std::abs(p.a - n.x()) < 1e-3);
+  CHECK(std::abs(p.b - n.y()) < 1e-3);
+  CHECK(std::abs(p.c - n.z()) < 1e-3);
+  CHECK(std::abs(p.d - 0.9) < 1e-3);
+  CHECK(organised.counts().plane_samples > 1000);
+  CHECK(organised.counts().plane_samples <= capacity::kMaxPlaneSamples);
+  // Only the points above the table are voxelized: far fewer voxels than the whole frame's.
+  CHECK(organised.counts().downsampled_points < whole.counts().downsampled_points / 4);
+  CHECK(organised.counts().image_edges > 0);
+  REQUIRE(whole.cluster_count() == 2);
+  REQUIRE(organised.cluster_count() == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Cluster& a = whole.cluster_at(k);
+    const Cluster& b = organised.cluster_at(k);
+    const Eigen::Vector3d ca(a.centroid[0], a.centroid[1], a.centroid[2]);
+    CHECK(centroid_distance(b, ca) < 0.005);
+    // The boxes' voxels well above the table are the same voxels: the sizes differ only near the table.
+    CHECK(std::abs(static_cast<double>(a.points) - b.points) < 0.05 * a.points);
+  }
+}
+
+TEST_CASE("an organised frame: surfaces that touch in the image with a depth jump beyond the tolerance are two clusters") {
+  // The second box stands right beside the first in the image but 10 cm deeper: one surface in the image,
+  // two objects in space.
+  const std::vector<float> xyz =
+      organised_frame(Eigen::Vector3d(0.0, -1.0, -0.6), 0.9, {{200, 260, 150, 300, 1.2f}, {261, 330, 150, 300, 1.3f}});
+  SegmenterConfig config;
+  config.min_cluster_points = 50;
+  Segmenter seg(config);
+  REQUIRE(seg.segment_organized(xyz.data(), 640, 480) == Status::kOk);
+  CHECK(seg.cluster_count() == 2);
+  // Within the tolerance (1 cm deeper) they are one.
+  const std::vector<float> near =
+      organised_frame(Eigen::Vector3d(0.0, -1.0, -0.6), 0.9, {{200, 260, 150, 300, 1.2f}, {261, 330, 150, 300, 1.21f}});
+  REQUIRE(seg.segment_organized(near.data(), 640, 480) == Status::kOk);
+  CHECK(seg.cluster_count() == 1);
+}
+
+TEST_CASE("an organised frame with more voxels above the table than the small hash holds: none is dropped") {
+  // A wall of 300 x 210 pixels at 1 m in the upper half of the image, above a table 1.5 m below the camera
+  // that fills the lower half: at 3 mm voxels the wall alone has about 25,000, more than the 16,384 of the
+  // first hash, so the frame is voxelized again with the large one.
+  const std::vector<float> xyz = organised_frame(Eigen::Vector3d(0.0, -1.0, -0.2), 1.5, {{150, 450, 20, 230, 1.0f}});
+  SegmenterConfig config;
+  config.voxel_m = 0.003f;
+  config.tolerance_m = 0.006f;
+  Segmenter seg(config);
+  REQUIRE(seg.organized_plane(xyz.data(), 640, 480) == Status::kOk);
+  REQUIRE(seg.plane().found);
+  REQUIRE(seg.voxelize_above(xyz.data(), 640, 480) == Status::kOk);
+  CHECK(seg.counts().dropped_points == 0);
+  CHECK(seg.counts().downsampled_points > capacity::kSmallVoxelHashSlots / 2);
+  REQUIRE(seg.cluster() == Status::kOk);
+  REQUIRE(seg.cluster_count() >= 1);
+  // voxel_of finds a wall point's voxel in the hash that holds them.
+  const float* p = &xyz[3 * (120 * 640 + 300)];
+  const std::int32_t v = seg.voxel_of(p);
+  REQUIRE(v >= 0);
+  CHECK(seg.cluster_of(static_cast<std::size_t>(v)) == 0);
+}
+
+TEST_CASE("an organised frame: the plane kept from the previous frame while it still fits the pixel sample") {
+  const std::vector<float> xyz = organised_frame(Eigen::Vector3d(0.0, -1.0, -0.6), 0.9, {{200, 260, 150, 300, 1.2f}});
+  Segmenter seg(SegmenterConfig{});
+  REQUIRE(seg.segment_organized(xyz.data(), 640, 480, true) == Status::kOk);
+  CHECK_FALSE(seg.counts().plane_kept);  // no previous plane: fitted
+  const Plane first = seg.plane();
+  REQUIRE(seg.segment_organized(xyz.data(), 640, 480, true) == Status::kOk);
+  CHECK(seg.counts().plane_kept);
+  CHECK(seg.plane().d == first.d);
+  CHECK(seg.cluster_count() == 1);
+  // The table moved by 5 cm: fitted again.
+  const std::vector<float> moved = organised_frame(Eigen::Vector3d(0.0, -1.0, -0.6), 0.95, {{200, 260, 150, 300, 1.2f}});
+  REQUIRE(seg.segment_organized(moved.data(), 640, 480, true) == Status::kOk);
+  CHECK_FALSE(seg.counts().plane_kept);
+  CHECK(std::abs(seg.plane().d - 0.95) < 1e-3);
 }

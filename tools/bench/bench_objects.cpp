@@ -1,7 +1,11 @@
-// The `objects` suite: the table-top segmentation (voxel grid, plane, clusters) per frame on real Kinect
-// frames from ../shared/data, each stage's median and the whole's median, 10th and 90th percentiles, with heap
-// allocations per frame; and depth to points on a 640x480 depth image.
+// The `objects` suite: the table-top segmentation per frame on real Kinect frames from ../shared/data, the
+// previous (unorganised) path and the organised one interleaved, each step's median and the whole's median,
+// 10th and 90th percentiles and their ratio, with heap allocations per frame; the organised path against
+// PCL's pipeline in the same run (when taskrec-pcl-reference is built); recognition per cluster and a
+// tracker step; and depth to points on a 640x480 depth image.
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <chrono>
 #include <cstdlib>
 #include <cstdio>
@@ -34,6 +38,13 @@ double us(clock_type::time_point a, clock_type::time_point b) {
   return std::chrono::duration<double, std::micro>(b - a).count();
 }
 
+// This executable's path, to find the PCL reference beside it.
+std::string self_path() {
+  std::error_code error;
+  const std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? std::string(".") : p.string();
+}
+
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
@@ -55,49 +66,181 @@ std::vector<double> time_frames(double seconds, Frame&& frame) {
   return t;
 }
 
-// `track`: the plane by track_plane() (kept from the previous frame while it fits, Algorithm 1's
-// segment_table on the first cycle only) instead of fit_plane() on every frame.
-void segmentation(const Options& o, const std::string& name, const tools::PointCloud& cloud, bool track) {
-  objects::Segmenter seg(objects::SegmenterConfig{});
-  std::vector<double> tv, tp, tc;
-  tv.reserve(1 << 16);
-  tp.reserve(1 << 16);
-  tc.reserve(1 << 16);
-  std::size_t frames = 0, allocations = 0;
-  const std::vector<double> total = time_frames(o.seconds, [&] {
+// One way of segmenting a frame: its three steps, timed one by one.
+struct Path {
+  const char* name;
+  objects::Segmenter seg;
+  std::vector<double> t1, t2, t3, total;
+  std::size_t allocations = 0, frames = 0;
+  explicit Path(const char* n, const objects::SegmenterConfig& c) : name(n), seg(c) {
+    for (auto* v : {&t1, &t2, &t3, &total}) v->reserve(1 << 15);
+  }
+};
+
+// The frame's segmentation three ways, interleaved frame by frame so that the machine's load falls on
+// all alike:
+//   previous: voxelize / fit_plane / cluster, the unorganised path (every point voxelized, RANSAC on the
+//             voxel grid, the sorted sweep over all neighbour pairs): what ran on every frame before;
+//   organised: organized_plane / voxelize_above / cluster (the plane from a pixel sample, only the points
+//             above the table voxelized, clusters joined along pixel neighbours);
+//   organised, plane kept: the same with the previous frame's plane verified (the loop's case).
+// The columns are each step's median (for the organised path: plane, then voxel, then cluster), the
+// whole frame's median, 10th and 90th percentiles, and the previous path's median over this one's.
+void segmentation(const Options& o, const std::string& name, const tools::PointCloud& cloud,
+                  double& organised_median) {
+  objects::SegmenterConfig config;
+  auto previous = std::make_unique<Path>("previous (unorganised)", config);
+  auto organised = std::make_unique<Path>("organised", config);
+  auto kept = std::make_unique<Path>("organised, plane kept", config);
+  const float* xyz = cloud.xyz.data();
+  const auto frame = [&](Path& p, int way) {
     const std::size_t before = allocation_count();
     const auto t0 = clock_type::now();
-    seg.voxelize(cloud.xyz.data(), cloud.size());
+    if (way == 0) p.seg.voxelize(xyz, cloud.size());
+    else p.seg.organized_plane(xyz, cloud.width, cloud.height, way == 2);
     const auto t1 = clock_type::now();
-    if (track)
-      seg.track_plane();
-    else
-      seg.fit_plane();
+    if (way == 0) p.seg.fit_plane();
+    else p.seg.voxelize_above(xyz, cloud.width, cloud.height);
     const auto t2 = clock_type::now();
-    seg.cluster();
+    p.seg.cluster();
     const auto t3 = clock_type::now();
-    allocations += allocation_count() - before;
-    ++frames;
-    if (tv.size() < tv.capacity()) {
-      tv.push_back(us(t0, t1));
-      tp.push_back(us(t1, t2));
-      tc.push_back(us(t2, t3));
+    p.allocations += allocation_count() - before;
+    ++p.frames;
+    if (p.total.size() < p.total.capacity()) {
+      p.t1.push_back(us(t0, t1));
+      p.t2.push_back(us(t1, t2));
+      p.t3.push_back(us(t2, t3));
+      p.total.push_back(us(t0, t3));
     }
+  };
+  time_frames(o.seconds, [&] {
+    frame(*previous, 0);
+    frame(*organised, 1);
+    frame(*kept, 2);
   });
-  const double per_frame = static_cast<double>(allocations) / static_cast<double>(frames);
+  const double base = quantile(previous->total, 0.5);
+  for (Path* p : {previous.get(), organised.get(), kept.get()}) {
+    const objects::SegmentationCounts& n = p->seg.counts();
+    const double per_frame = static_cast<double>(p->allocations) / static_cast<double>(p->frames);
+    const double median = quantile(p->total, 0.5);
+    const std::string label = name + ": " + p->name;
+    if (o.json) {
+      std::printf("{\"suite\":\"objects\",\"case\":\"segmentation\",\"frame\":\"%s\",\"path\":\"%s\",\"input_points\":%u,"
+                  "\"downsampled_points\":%u,\"clusters\":%zu,\"step1_us\":%.1f,\"step2_us\":%.1f,\"step3_us\":%.1f,"
+                  "\"total_median_us\":%.1f,\"total_p10_us\":%.1f,\"total_p90_us\":%.1f,\"previous_over_this\":%.2f,"
+                  "\"allocations_per_frame\":%.3g,\"frames\":%zu}\n",
+                  name.c_str(), p->name, n.input_points, n.downsampled_points, p->seg.cluster_count(),
+                  quantile(p->t1, 0.5), quantile(p->t2, 0.5), quantile(p->t3, 0.5), median,
+                  quantile(p->total, 0.1), quantile(p->total, 0.9), base / median, per_frame, p->total.size());
+    } else {
+      std::printf("%-62s %7u %6u %4zu %8.1f %8.1f %8.1f %9.1f %9.1f %9.1f %6.2fx %6.3g %6zu\n", label.c_str(),
+                  n.input_points, n.downsampled_points, p->seg.cluster_count(), quantile(p->t1, 0.5),
+                  quantile(p->t2, 0.5), quantile(p->t3, 0.5), median, quantile(p->total, 0.1),
+                  quantile(p->total, 0.9), base / median, per_frame, p->total.size());
+    }
+  }
+  organised_median = quantile(organised->total, 0.5);
+  std::fflush(stdout);
+}
+
+// PCL 1.13's pipeline on the same frame (taskrec-pcl-reference, built beside this binary when
+// libpcl-dev is installed): its median total and its clusters of at least `min_points`. False when the
+// reference is not there or did not run.
+struct PclRun {
+  double total_us = 0;
+  std::vector<std::array<float, 3>> centroids;
+};
+
+bool run_pcl(const std::string& exe, const std::string& pcd, int repeat, std::uint32_t min_points, PclRun& out) {
+  const std::string command = "'" + exe + "' '" + pcd + "' --repeat " + std::to_string(repeat) + " --min-points " +
+                              std::to_string(min_points) + " 2>/dev/null";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return false;
+  std::string text;
+  char buffer[4096];
+  for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) text.append(buffer, got);
+  if (pclose(pipe) != 0) return false;
+  const std::size_t total = text.find("\"total\":");
+  if (total == std::string::npos) return false;
+  out.total_us = std::strtod(text.c_str() + total + 8, nullptr);
+  out.centroids.clear();
+  for (std::size_t at = text.find("\"centroid\":["); at != std::string::npos; at = text.find("\"centroid\":[", at + 1)) {
+    std::array<float, 3> c{};
+    const char* q = text.c_str() + at + 12;
+    for (int a = 0; a < 3; ++a) {
+      char* stop = nullptr;
+      c[static_cast<std::size_t>(a)] = std::strtof(q, &stop);
+      q = stop + 1;  // past the comma
+    }
+    out.centroids.push_back(c);
+  }
+  return true;
+}
+
+// Every cluster of one set has a cluster of the other within `within` metres, both ways.
+bool clusters_match(const std::vector<std::array<float, 3>>& a, const std::vector<std::array<float, 3>>& b,
+                    double within, double& worst) {
+  worst = 0;
+  const auto one_way = [&](const std::vector<std::array<float, 3>>& from, const std::vector<std::array<float, 3>>& to) {
+    for (const auto& p : from) {
+      double best = 1e9;
+      for (const auto& q : to) {
+        const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+        best = std::min(best, std::sqrt(dx * dx + dy * dy + dz * dz));
+      }
+      worst = std::max(worst, best);
+    }
+  };
+  one_way(a, b);
+  one_way(b, a);
+  return worst < within && !a.empty() && !b.empty();
+}
+
+// The organised segmentation against PCL in one run: PCL's pipeline three times between rounds of ours
+// (each of a third of the time), the median of each; and the clusters of at least 300 points of both.
+void against_pcl(const Options& o, const std::string& name, const std::string& pcd, const tools::PointCloud& cloud) {
+  const std::string exe = (std::filesystem::path(self_path()).parent_path() / "taskrec-pcl-reference").string();
+  if (!std::filesystem::exists(exe)) {
+    std::printf("%s: PCL comparison skipped (%s is absent: it is built where libpcl-dev is installed)\n",
+                name.c_str(), exe.c_str());
+    return;
+  }
+  objects::SegmenterConfig config;
+  config.min_cluster_points = 300;
+  auto seg = std::make_unique<objects::Segmenter>(config);
+  std::vector<double> ours, pcl;
+  ours.reserve(1 << 15);
+  PclRun run;
+  // PCL's pipeline takes tens of milliseconds a frame: 10 repeats a round for a figure, 1 for a smoke run.
+  const int repeat = o.seconds >= 1.0 ? 10 : 1;
+  for (int round = 0; round < 3; ++round) {
+    const std::vector<double> t = time_frames(o.seconds / 3, [&] {
+      seg->segment_organized(cloud.xyz.data(), cloud.width, cloud.height);
+    });
+    ours.insert(ours.end(), t.begin(), t.end());
+    if (!run_pcl(exe, pcd, repeat, config.min_cluster_points, run)) {
+      std::printf("%s: PCL comparison skipped (%s did not run)\n", name.c_str(), exe.c_str());
+      return;
+    }
+    pcl.push_back(run.total_us);
+  }
+  std::vector<std::array<float, 3>> mine;
+  for (std::size_t k = 0; k < seg->cluster_count(); ++k) {
+    const objects::Cluster& c = seg->cluster_at(k);
+    mine.push_back({c.centroid[0], c.centroid[1], c.centroid[2]});
+  }
+  double worst = 0;
+  const bool match = clusters_match(mine, run.centroids, 0.03, worst);
+  const double a = quantile(ours, 0.5), b = quantile(pcl, 0.5);
   if (o.json) {
-    std::printf("{\"suite\":\"objects\",\"case\":\"segmentation\",\"frame\":\"%s\",\"input_points\":%u,"
-                "\"downsampled_points\":%u,\"clusters\":%zu,\"voxel_us\":%.1f,\"plane_us\":%.1f,\"cluster_us\":%.1f,"
-                "\"total_median_us\":%.1f,\"total_p10_us\":%.1f,\"total_p90_us\":%.1f,\"allocations_per_frame\":%.3g,"
-                "\"frames\":%zu}\n",
-                name.c_str(), seg.counts().input_points, seg.counts().downsampled_points, seg.cluster_count(),
-                quantile(tv, 0.5), quantile(tp, 0.5), quantile(tc, 0.5), quantile(total, 0.5), quantile(total, 0.1),
-                quantile(total, 0.9), per_frame, total.size());
+    std::printf("{\"suite\":\"objects\",\"case\":\"against_pcl\",\"frame\":\"%s\",\"organised_median_us\":%.1f,"
+                "\"pcl_median_us\":%.1f,\"pcl_over_organised\":%.1f,\"clusters\":%zu,\"pcl_clusters\":%zu,"
+                "\"clusters_within_3cm_both_ways\":%s,\"worst_cluster_distance_m\":%.4f}\n",
+                name.c_str(), a, b, b / a, mine.size(), run.centroids.size(), match ? "true" : "false", worst);
   } else {
-    std::printf("%-48s %7u %6u %4zu %8.1f %8.1f %8.1f %9.1f %9.1f %9.1f %8.3g %7zu\n", name.c_str(),
-                seg.counts().input_points, seg.counts().downsampled_points, seg.cluster_count(), quantile(tv, 0.5),
-                quantile(tp, 0.5), quantile(tc, 0.5), quantile(total, 0.5), quantile(total, 0.1), quantile(total, 0.9),
-                per_frame, total.size());
+    std::printf("%s against PCL 1.13 (clusters of >= 300 points): organised %.1f us, PCL %.1f us median (of 3 runs "
+                "of %d, between ours): %.1fx; clusters %zu vs %zu, %s within 3 cm both ways (farthest %.1f cm)\n",
+                name.c_str(), a, b, repeat, b / a, mine.size(), run.centroids.size(), match ? "all" : "NOT all", 100 * worst);
   }
   std::fflush(stdout);
 }
@@ -159,9 +302,10 @@ void recognition_and_tracking(const Options& o, const std::string& name, const t
                 name.c_str(), tracker->config().particles, tracker->template_size(), seg->counts().downsampled_points,
                 quantile(t_track, 0.5), quantile(t_track, 0.9), track_allocs);
   } else {
-    std::printf("\nrecognition, %s: %zu clusters gathered, described and classified in %.1f us median "
-                "(one classification %.2f us, %zu support vectors), %.3g allocations per frame\n",
-                name.c_str(), seg->cluster_count(), quantile(t_rec, 0.5), quantile(t_classify, 0.5),
+    std::printf("\nrecognition, %s: %zu clusters gathered, described and classified in %.1f us median, %.1f us "
+                "per cluster (one classification %.2f us, %zu support vectors), %.3g allocations per frame\n",
+                name.c_str(), seg->cluster_count(), quantile(t_rec, 0.5),
+                quantile(t_rec, 0.5) / static_cast<double>(seg->cluster_count()), quantile(t_classify, 0.5),
                 model.svm.support_count(), rec_allocs);
     std::printf("tracking, %s: %zu particles, %zu template points over %u points: %.1f us median, %.1f us p90, "
                 "%.3g allocations per frame\n",
@@ -184,10 +328,12 @@ int run_objects(const Options& o) {
     return 0;
   }
   if (!o.json) {
-    std::printf("segmentation per frame (1 cm voxels, 1 cm plane distance, 2 cm tolerance), microseconds\n");
+    std::printf("segmentation per frame (1 cm voxels, 1 cm plane distance, 2 cm tolerance), microseconds; the three\n"
+                "ways interleaved frame by frame. Steps: previous = voxel, plane, cluster; organised = plane (from\n"
+                "a pixel sample), voxel (points above the table only), cluster (along pixel neighbours)\n");
     // total p10: a frame that the other jobs on the machine did not preempt, for runs on a loaded machine.
-    std::printf("%-48s %7s %6s %4s %8s %8s %8s %9s %9s %9s %8s %7s\n", "frame", "points", "voxels", "clus", "voxel",
-                "plane", "cluster", "total", "total p10", "total p90", "allocs", "frames");
+    std::printf("%-62s %7s %6s %4s %8s %8s %8s %9s %9s %9s %7s %6s %6s\n", "frame: path", "points", "voxels", "clus",
+                "step 1", "step 2", "step 3", "total", "total p10", "total p90", "ratio", "allocs", "frames");
   }
   for (const std::string& pcd : {scene + ".pcd", grabber + ".pcd"}) {
     if (!std::filesystem::exists(pcd)) continue;
@@ -198,8 +344,9 @@ int run_objects(const Options& o) {
       return 2;
     }
     const std::string name = std::filesystem::path(pcd).filename().string();
-    segmentation(o, name, cloud, false);
-    segmentation(o, name + " (plane kept)", cloud, true);
+    double organised = 0;
+    segmentation(o, name, cloud, organised);
+    against_pcl(o, name, pcd, cloud);
     if (pcd == scene + ".pcd") recognition_and_tracking(o, name, cloud);
   }
   // Depth to points: the milk scene's depth image, 640 x 480.

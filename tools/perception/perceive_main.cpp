@@ -133,13 +133,15 @@ int main(int argc, char** argv) {
   const std::uint8_t* rgb = cloud.has_rgb ? cloud.rgb.data() : nullptr;
 
   objects::Segmenter segmenter(config);
+  const bool organised = cloud.height > 1 && cloud.width > 1 && cloud.width * cloud.height == cloud.size();
   using clock = std::chrono::steady_clock;
   const auto us = [](clock::time_point a, clock::time_point b) {
     return std::chrono::duration<double, std::micro>(b - a).count();
   };
-  std::vector<double> t_voxel, t_plane, t_cluster, t_total, t_describe, t_classify;
+  std::vector<double> t_voxel, t_plane, t_cluster, t_total, t_describe, t_classify, t_per_cluster;
   t_describe.reserve(static_cast<std::size_t>(repeat));
   t_classify.reserve(static_cast<std::size_t>(repeat));
+  t_per_cluster.reserve(static_cast<std::size_t>(repeat));
   t_voxel.reserve(static_cast<std::size_t>(repeat));
   t_plane.reserve(static_cast<std::size_t>(repeat));
   t_cluster.reserve(static_cast<std::size_t>(repeat));
@@ -147,10 +149,14 @@ int main(int argc, char** argv) {
   Status status = Status::kOk;
   const std::size_t allocations_before = allocation_count();
   for (long r = 0; r < repeat; ++r) {
+    // An organised frame (a Kinect's) in image space: the plane from a pixel sample, then only the points
+    // above it voxelized; an unorganised cloud voxelized whole, then the plane.
     const auto t0 = clock::now();
-    const Status sv = segmenter.voxelize(cloud.xyz.data(), cloud.size());
+    const Status sv = organised ? segmenter.organized_plane(cloud.xyz.data(), cloud.width, cloud.height)
+                                : segmenter.voxelize(cloud.xyz.data(), cloud.size());
     const auto t1 = clock::now();
-    const Status sp = segmenter.fit_plane();
+    const Status sp = organised ? segmenter.voxelize_above(cloud.xyz.data(), cloud.width, cloud.height)
+                                : segmenter.fit_plane();
     const auto t2 = clock::now();
     const Status sc = segmenter.cluster();
     const auto t3 = clock::now();
@@ -171,10 +177,12 @@ int main(int argc, char** argv) {
       }
       t_describe.push_back(describe_us);
       t_classify.push_back(classify_us);
+      const double clusters = static_cast<double>(std::min(segmenter.cluster_count(), kMaxReported));
+      t_per_cluster.push_back(clusters > 0 ? (describe_us + classify_us) / clusters : 0.0);
     }
     status = sv != Status::kOk ? sv : sp != Status::kOk ? sp : sc;
-    t_voxel.push_back(us(t0, t1));
-    t_plane.push_back(us(t1, t2));
+    t_voxel.push_back(us(organised ? t1 : t0, organised ? t2 : t1));
+    t_plane.push_back(us(organised ? t0 : t1, organised ? t1 : t2));
     t_cluster.push_back(us(t2, t3));
     t_total.push_back(us(t0, clock::now()));
   }
@@ -186,6 +194,8 @@ int main(int argc, char** argv) {
   const objects::SegmentationCounts& n = segmenter.counts();
   const objects::Plane& plane = segmenter.plane();
   w.begin_object();
+  w.key("organised");
+  w.boolean(organised);
   w.key("input_points");
   w.integer(n.input_points);
   w.key("downsampled_points");
@@ -239,6 +249,9 @@ int main(int argc, char** argv) {
   else w.null();
   w.key("classify");
   if (recognizer) w.number(median(t_classify));
+  else w.null();
+  w.key("describe_classify_per_cluster");
+  if (recognizer && segmenter.cluster_count() > 0) w.number(median(t_per_cluster));
   else w.null();
   w.key("total");
   w.number(median(t_total));
