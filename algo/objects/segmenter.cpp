@@ -41,6 +41,34 @@ struct RunSum {
 };
 
 
+#if defined(__SSE2__)
+// Four points (12 floats at q: x0y0z0x1 y1z1x2y2 z2x3y3z3) as x, y and z vectors.
+inline void load4_xyz(const float* q, __m128& x, __m128& y, __m128& z) {
+  const __m128 a = _mm_loadu_ps(q), b = _mm_loadu_ps(q + 4), c = _mm_loadu_ps(q + 8);
+  const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
+  const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
+  x = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
+  y = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
+  z = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
+}
+
+// The band and crop tests of four points (Plane::distance's operations in its order): bit j for point j;
+// `fin` gets the bits of the finite ones.
+inline unsigned band_bits4(const float* q, const float* lo, const float* hi, const float* band, unsigned& fin) {
+  __m128 x, y, z;
+  load4_xyz(q, x, y, z);
+  fin = static_cast<unsigned>(_mm_movemask_ps(_mm_and_ps(_mm_cmpord_ps(x, y), _mm_cmpord_ps(z, z))));
+  const __m128 h = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(band[0])), _mm_mul_ps(y, _mm_set1_ps(band[1]))),
+                                         _mm_mul_ps(z, _mm_set1_ps(band[2]))),
+                              _mm_set1_ps(band[3]));
+  __m128 in = _mm_and_ps(_mm_cmpgt_ps(h, _mm_set1_ps(band[4])), _mm_cmple_ps(h, _mm_set1_ps(band[5])));
+  in = _mm_and_ps(in, _mm_and_ps(_mm_cmpge_ps(x, _mm_set1_ps(lo[0])), _mm_cmple_ps(x, _mm_set1_ps(hi[0]))));
+  in = _mm_and_ps(in, _mm_and_ps(_mm_cmpge_ps(y, _mm_set1_ps(lo[1])), _mm_cmple_ps(y, _mm_set1_ps(hi[1]))));
+  in = _mm_and_ps(in, _mm_and_ps(_mm_cmpge_ps(z, _mm_set1_ps(lo[2])), _mm_cmple_ps(z, _mm_set1_ps(hi[2]))));
+  return static_cast<unsigned>(_mm_movemask_ps(in));
+}
+#endif
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #define TASKREC_VOXEL_AVX2 1
 // Eight points (24 floats at q) as x, y and z vectors: each half of four points transposed as in the SSE2
@@ -255,13 +283,8 @@ void Segmenter::chunk_keys(const float* p, std::size_t count, std::uint64_t* key
   const __m128 inv = _mm_set1_ps(inv_voxel_), zero = _mm_setzero_ps();
   __m128i finite4 = _mm_setzero_si128(), cropped4 = _mm_setzero_si128();  // per lane
   for (; i + 4 <= count; i += 4) {
-    const float* q = p + 3 * i;
-    const __m128 a = _mm_loadu_ps(q), b = _mm_loadu_ps(q + 4), c = _mm_loadu_ps(q + 8);  // x0y0z0x1 y1z1x2y2 z2x3y3z3
-    const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
-    const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
-    const __m128 x = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
-    const __m128 y = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
-    const __m128 z = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
+    __m128 x, y, z;
+    load4_xyz(p + 3 * i, x, y, z);
     const __m128 fin = _mm_and_ps(_mm_cmpord_ps(x, y), _mm_cmpord_ps(z, z));  // ordered: neither is NaN
     // Comparisons with NaN are false: a NaN point is never inside.
     const __m128 in_x = _mm_and_ps(_mm_cmpge_ps(x, lo0), _mm_cmple_ps(x, hi0));
@@ -302,6 +325,14 @@ void Segmenter::chunk_keys(const float* p, std::size_t count, std::uint64_t* key
   }
 }
 
+void Segmenter::set_avx2(bool on) {
+#if defined(TASKREC_VOXEL_AVX2)
+  avx2_ = on && __builtin_cpu_supports("avx2");
+#else
+  (void)on;
+#endif
+}
+
 std::uint32_t Segmenter::band_mask(const float* p, std::size_t count, const float* band, std::uint8_t* mask,
                                    std::uint64_t* keys, std::uint32_t& finite) const {
   const float* lo = config_.crop_min;
@@ -310,6 +341,27 @@ std::uint32_t Segmenter::band_mask(const float* p, std::size_t count, const floa
   std::size_t i = 0;
 #if defined(TASKREC_VOXEL_AVX2)
   if (avx2_) i = band_mask_avx2(p, count, lo, hi, band, base_, inv_voxel_, mask, keys, finite, kept);
+#endif
+  const auto key_of = [&](const float* q) {
+    std::uint32_t c[3];
+    for (int a = 0; a < 3; ++a) {  // voxel_of()'s arithmetic: the same voxel as the other paths
+      const float t = q[a] * inv_voxel_ - base_[a];
+      c[a] = t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
+    }
+    return voxel_key(c[0], c[1], c[2]);
+  };
+#if defined(__SSE2__)
+  for (; i + 8 <= count; i += 8) {  // four points at a time, the keys of the kept ones one by one
+    unsigned fin_lo = 0, fin_hi = 0;
+    const unsigned bits = band_bits4(p + 3 * i, lo, hi, band, fin_lo) | band_bits4(p + 3 * i + 12, lo, hi, band, fin_hi) << 4;
+    finite += static_cast<std::uint32_t>(__builtin_popcount(fin_lo | fin_hi << 4));
+    kept += static_cast<std::uint32_t>(__builtin_popcount(bits));
+    mask[i / 8] = static_cast<std::uint8_t>(bits);
+    for (unsigned b = bits; b; b &= b - 1) {
+      const std::size_t j = static_cast<std::size_t>(__builtin_ctz(b));
+      keys[i + j] = key_of(p + 3 * (i + j));
+    }
+  }
 #endif
   for (; i < count; i += 8) {  // eight points (the last byte: those that remain) at a time
     unsigned bits = 0;
@@ -322,12 +374,7 @@ std::uint32_t Segmenter::band_mask(const float* p, std::size_t count, const floa
       if (!(in_range(q[0], lo[0], hi[0]) && in_range(q[1], lo[1], hi[1]) && in_range(q[2], lo[2], hi[2]))) continue;
       bits |= 1u << j;
       ++kept;
-      std::uint32_t c[3];
-      for (int a = 0; a < 3; ++a) {  // voxel_of()'s arithmetic: the same voxel as the other paths
-        const float t = q[a] * inv_voxel_ - base_[a];
-        c[a] = t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
-      }
-      keys[i + j] = voxel_key(c[0], c[1], c[2]);
+      keys[i + j] = key_of(q);
     }
     mask[i / 8] = static_cast<std::uint8_t>(bits);
   }

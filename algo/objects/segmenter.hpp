@@ -54,7 +54,7 @@ struct Cluster {
 
 struct SegmentationCounts {
   std::uint32_t input_points = 0;      // finite points given
-  std::uint32_t cropped_points = 0;    // finite points inside the crop
+  std::uint32_t cropped_points = 0;    // finite points inside the crop (voxelize_above: and the band)
   std::uint32_t dropped_points = 0;    // points whose voxel did not fit in kMaxVoxels
   std::uint32_t downsampled_points = 0;
   std::uint32_t object_voxels = 0;     // voxels above the plane, clustered
@@ -104,6 +104,9 @@ class Segmenter {
   Status segment_organized(const float* xyz, std::size_t width, std::size_t height, bool track = false);
 
   const SegmenterConfig& config() const { return config_; }
+  // The AVX2 kernels (chosen at construction when the CPU has AVX2) off or on again, for comparing the
+  // paths: every path computes the same keys and masks, so the results are the same bit for bit.
+  void set_avx2(bool on);
   const SegmentationCounts& counts() const { return counts_; }
   // The downsampled cloud, 3 floats per point, counts().downsampled_points of them.
   const float* downsampled() const { return centroid_.data(); }

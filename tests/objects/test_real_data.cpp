@@ -162,3 +162,30 @@ TEST_CASE("real data: the organised path on the milk-carton and grabber frames m
   REQUIRE(seg.segment_organized(c.xyz.data(), c.width, c.height) == Status::kOk);
   check_within_3cm(seg, kPclGrabberCentroids);
 }
+
+TEST_CASE("real data: the organised path gives the same voxels and clusters with and without the AVX2 kernels") {
+  const std::string milk = kData + "/pcl_kinect_tabletop/milk_cartoon_all_small_clorox.pcd";
+  if (!present(milk)) return;
+  tools::PointCloud c;
+  std::string error;
+  REQUIRE_MESSAGE(tools::read_pcd(milk, c, error), error);
+  objects::Segmenter a(objects::SegmenterConfig{}), b(objects::SegmenterConfig{});
+  b.set_avx2(false);  // SSE2 and scalar
+  REQUIRE(a.segment_organized(c.xyz.data(), c.width, c.height) == Status::kOk);
+  REQUIRE(b.segment_organized(c.xyz.data(), c.width, c.height) == Status::kOk);
+  CHECK(a.counts().input_points == b.counts().input_points);
+  CHECK(a.counts().cropped_points == b.counts().cropped_points);
+  REQUIRE(a.counts().downsampled_points == b.counts().downsampled_points);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < 3 * a.counts().downsampled_points; ++i) differ += a.downsampled()[i] != b.downsampled()[i];
+  CHECK(differ == 0);
+  REQUIRE(a.cluster_count() == b.cluster_count());
+  for (std::size_t k = 0; k < a.cluster_count(); ++k) CHECK(a.cluster_at(k).points == b.cluster_at(k).points);
+  // The unorganised path too (its keys four at a time with SSE2).
+  REQUIRE(a.segment(c.xyz.data(), c.size()) == Status::kOk);
+  REQUIRE(b.segment(c.xyz.data(), c.size()) == Status::kOk);
+  REQUIRE(a.counts().downsampled_points == b.counts().downsampled_points);
+  differ = 0;
+  for (std::size_t i = 0; i < 3 * a.counts().downsampled_points; ++i) differ += a.downsampled()[i] != b.downsampled()[i];
+  CHECK(differ == 0);
+}
