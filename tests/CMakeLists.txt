@@ -12,7 +12,6 @@ add_executable(taskrec_dbn_tests
   test_yaml.cpp
   test_model_config.cpp
   test_learn.cpp
-  test_backoff.cpp
   test_filter.cpp
   test_prediction.cpp
   test_correction.cpp
@@ -30,7 +29,7 @@ doctest_discover_tests(taskrec_alloc_tests)
 
 # The DBN tool, the paper's experiments and the plots (OpenCV).
 if(TASKREC_WITH_OPENCV)
-  add_executable(taskrec_tests test_paper.cpp test_dbn_cli.cpp test_json.cpp test_plot.cpp)
+  add_executable(taskrec_tests test_backoff.cpp test_paper.cpp test_dbn_cli.cpp test_json.cpp test_plot.cpp)
   target_link_libraries(taskrec_tests PRIVATE taskrec_test_main taskrec_tooling)
   target_compile_definitions(taskrec_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
     TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
