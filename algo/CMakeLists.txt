@@ -14,7 +14,7 @@ target_link_libraries(taskrec_algo PUBLIC Eigen3::Eigen)
 target_compile_options(taskrec_algo PRIVATE -fno-exceptions)
 
 # algo/actions/: invariant motion features, gesture HMMs, the sliding-window recogniser and (load-time)
-# Baum-Welch training (issue 5).
+# Baum-Welch training.
 add_library(taskrec_actions STATIC
   actions/features.cpp
   actions/hmm.cpp
@@ -26,7 +26,7 @@ add_library(taskrec_actions STATIC
 target_include_directories(taskrec_actions PUBLIC ${TASKREC_ROOT})
 target_compile_options(taskrec_actions PRIVATE -fno-exceptions)
 
-# The objects module (issue 4): depth to points, voxel grid, table plane, clusters. Same rules as above.
+# The objects module: depth to points, voxel grid, table plane, clusters. Same rules as above.
 add_library(taskrec_objects STATIC
   objects/depth_to_points.cpp
   objects/segmenter.cpp
@@ -40,7 +40,7 @@ target_include_directories(taskrec_objects PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_objects PUBLIC Eigen3::Eigen)
 target_compile_options(taskrec_objects PRIVATE -fno-exceptions)
 
-# The depth-only skeleton (issue 5): the person, the torso and the hands as geodesic extrema of a subsampled
+# The depth-only skeleton: the person, the torso and the hands as geodesic extrema of a subsampled
 # depth graph, for the libfreenect backend. Same rules as above.
 add_library(taskrec_body STATIC
   body/depth_skeleton.cpp

@@ -51,7 +51,7 @@ inline constexpr std::size_t kFrameHeight = 480;
 inline constexpr std::size_t kFramePixels = kFrameWidth * kFrameHeight;
 // Joints of a skeleton: the paper's right hand, left hand, right elbow, left elbow and torso.
 inline constexpr std::size_t kSkeletonJoints = 5;
-// Rows of the loop's stage table: grab, check, record, perception stages of issues 4-6 (segment, track,
+// Rows of the loop's stage table: grab, check, record, the perception stages (segment, track,
 // gestures, DBN, correction), events; 16 leaves room for the second Kinect's stages.
 inline constexpr std::size_t kMaxStages = 16;
 // Timing histograms have 1 us bins up to this bound (a cycle at 30 Hz has 33,333 us); longer samples go

@@ -49,7 +49,7 @@ loop:
       divider: 1
       budget_us: 1000
 
-# Perception (issues 4-6). Relative paths are from this file's folder; an empty path turns the stage off.
+# Perception. Relative paths are from this file's folder; an empty path turns the stage off.
 perception:
   gestures: gestures.yaml    # the gesture HMMs, written by taskrec-train-gestures
   objects: objects_svm.yaml  # the object SVM, written by taskrec-train-objects

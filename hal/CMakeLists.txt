@@ -40,7 +40,7 @@ add_library(taskrec_hal_freenect STATIC
 target_link_libraries(taskrec_hal_freenect PUBLIC taskrec_hal_common PkgConfig::FREENECT)
 target_compile_options(taskrec_hal_freenect PRIVATE -fno-exceptions)
 
-# The depth-only skeleton as a skeleton source wrapping any camera (for the libfreenect backend, issue 5).
+# The depth-only skeleton as a skeleton source wrapping any camera (for the libfreenect backend).
 add_library(taskrec_hal_depth_skeleton STATIC
   common/depth_skeleton_source.cpp
 )

@@ -1,7 +1,7 @@
 #pragma once
 // What really happened in a frame: only the simulator knows it, and recordings of the simulator keep it
-// (truth.txt beside the frames). Tests and the interim oracle-perception stage read it; real perception
-// (issues 4 and 5) never does.
+// (truth.txt beside the frames). Tests, the scoring of observations and the oracle-perception stage read
+// it; real perception never does.
 #include <cstddef>
 #include <cstdint>
 

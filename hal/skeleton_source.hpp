@@ -1,6 +1,6 @@
 #pragma once
-// A source of upper-body joints: the simulator's ground truth, a recorded skeleton stream, and later
-// (issue 5) MSRC-12 files and the depth-only tracker for the libfreenect backend, which has no skeleton.
+// A source of upper-body joints: the simulator's ground truth or a recorded skeleton stream. (With a
+// Kinect through libfreenect, which has no skeleton, the loop's skeleton stage finds it in the depth.)
 #include "hal/frame.hpp"
 #include "hal/status.hpp"
 

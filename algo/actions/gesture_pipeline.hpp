@@ -1,5 +1,5 @@
 #pragma once
-// The whole per-frame gesture path of the runtime (issue 5): pose -> smoothing -> invariant features ->
+// The whole per-frame gesture path of the runtime: pose -> smoothing -> invariant features ->
 // (a) the sliding-window recogniser with its calibrated threshold model: the per-frame n-best list (the
 // DBN's soft evidence), and (b) the spotter's Viterbi network: one event per gesture execution. firmware_like/actions/gesture_stage.hpp feeds it
 // hal::Skeleton frames; tools and tests feed it BodyPose directly. Nothing allocates after configure(); the

@@ -1,5 +1,5 @@
 #pragma once
-// Gesture spotting on a continuous stream (issue 5): one event per execution of a gesture, with its start
+// Gesture spotting on a continuous stream: one event per execution of a gesture, with its start
 // and end frame and an n-best list, from a Viterbi pass over a network of all models (Lee and Kim 1999,
 // Section 4): every gesture HMM and the threshold (filler) model hang between one hub state; a path leaves
 // the hub into the first state of a gesture or into any filler state and returns to it from a gesture's

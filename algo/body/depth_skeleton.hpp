@@ -1,5 +1,5 @@
 #pragma once
-// Upper-body joints from depth alone, for the libfreenect backend, which has no skeleton (issue 5).
+// Upper-body joints from depth alone, for the libfreenect backend, which has no skeleton.
 //
 // Per frame (docs/depth_skeleton.md):
 //  1. A graph of subsampled pixels: one node per `step` x `step` block, at its 3-D point; 8-neighbours joined

@@ -1,6 +1,6 @@
 # Prepare Food, the paper's third experiment: food_1, the knife being the object the real Kinect could
 # hardly see. Here the simulated depth sensor misses every pixel of the knife (hard_to_see), so the objects
-# module finds no knife at all and the DBN's correction has to restore it (issue 6's test). Format:
+# module finds no knife at all and the DBN's correction has to restore it (tests/loop/test_scenarios.cpp). Format:
 # prepare_tea_1.yaml.
 name: prepare_food
 task: prepare_food

@@ -1,5 +1,5 @@
 #pragma once
-// The gesture stage of the runtime loop (issue 5): the models of config/gestures.yaml loaded at init, one
+// The gesture stage of the runtime loop: the models of config/gestures.yaml loaded at init, one
 // hal::Skeleton pushed per frame, the per-frame n-best list and the spotted gesture events out.
 //
 //   io::GestureConfig config;  std::string error;

@@ -1,5 +1,5 @@
 #pragma once
-// The gesture models of the runtime (issue 5): config/gestures.yaml, written by taskrec-train-gestures and
+// The gesture models of the runtime: config/gestures.yaml, written by taskrec-train-gestures and
 // read at init. Start-up code: allocates, reports errors as values "<file>:<line>: <what>" naming the
 // field, never throws. The format (config/gestures.yaml's header documents it too):
 //
