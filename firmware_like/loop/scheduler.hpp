@@ -16,15 +16,14 @@
 
 namespace taskrec::loop {
 
-struct StatsReport;
-
 // A stage: owns its state; its own init() (each needs different parts of the HAL and the configuration);
-// run() once per due cycle, reading and writing the cycle's data; report() adds its figures to `stats`.
+// run() once per due cycle, reading and writing the cycle's data. What the `stats` event reports of the
+// stages is the scheduler's timing of each row, CycleData's counts, the task DBN's summary and the scoring
+// (loop/runtime_stats.cpp).
 class Stage {
  public:
   virtual ~Stage() = default;
   virtual void run(CycleData& cycle) = 0;
-  virtual void report(StatsReport&) const {}
 };
 
 struct StageReport {
