@@ -6,7 +6,7 @@ add_library(taskrec_io STATIC
   io/model_config.cpp
 )
 target_include_directories(taskrec_io PUBLIC ${TASKREC_ROOT})
-target_link_libraries(taskrec_io PUBLIC taskrec_algo)
+target_link_libraries(taskrec_io PUBLIC taskrec_algo taskrec_hal_common)
 target_compile_options(taskrec_io PRIVATE -fno-exceptions)
 
 # Gesture recognition at run time (issue 5): config/gestures.yaml's reader and writer (start-up code) and

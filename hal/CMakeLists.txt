@@ -6,6 +6,7 @@ add_library(taskrec_hal_common STATIC
   common/clocks.cpp
   common/event_sinks.cpp
   common/raw_file.cpp
+  common/excerpt.cpp
   common/names.cpp
 )
 target_include_directories(taskrec_hal_common PUBLIC ${TASKREC_ROOT})

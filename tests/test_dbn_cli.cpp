@@ -143,10 +143,10 @@ TEST_CASE("taskrec-dbn: a bad model, a missing file and bad usage exit with stat
                      "slices)\n");
   r = run({"filter", "--model", "/nonexistent.yaml"});
   CHECK(r.status == 2);
-  CHECK(r.err == "taskrec-dbn: /nonexistent.yaml: cannot open file\n");
+  CHECK(r.err == "taskrec-dbn: /nonexistent.yaml: cannot open file: No such file or directory\n");
   r = run({"filter", "--model", kModel, "--input", "/nonexistent.txt"});
   CHECK(r.status == 2);
-  CHECK(r.err == "taskrec-dbn: /nonexistent.txt: cannot open file\n");
+  CHECK(r.err == "taskrec-dbn: /nonexistent.txt: cannot open file: No such file or directory\n");
   CHECK(run({"filter"}).status == 2);
   CHECK(run({"filter", "--model", kModel, "--engine", "fast"}).status == 2);
   CHECK(run({"filter", "--model", kModel, "--colour", "red"}).status == 2);

@@ -81,5 +81,5 @@ TEST_CASE("yaml: a missing file is named") {
   YamlNode root;
   std::string error;
   CHECK_FALSE(taskrec::io::load_yaml_file("/nonexistent/x.yaml", root, error));
-  CHECK(error == "/nonexistent/x.yaml: cannot open file");
+  CHECK(error == "/nonexistent/x.yaml: cannot open file: No such file or directory");
 }

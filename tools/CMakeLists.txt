@@ -1,4 +1,9 @@
 # tools/: host-side programs. They may allocate and throw; they call algo/ and firmware_like/ for the work.
+# Every tool checks its command-line numbers and output paths through tools/common/cli_args.hpp.
+add_library(taskrec_cli STATIC common/cli_args.cpp)
+target_include_directories(taskrec_cli PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(taskrec_cli PUBLIC taskrec_hal_common ${OpenCV_LIBS})
+
 add_library(taskrec_tooling STATIC
   common/json_reader.cpp
   common/evidence_input.cpp
@@ -18,7 +23,7 @@ add_library(taskrec_tooling STATIC
   plot/events_plot.cpp
 )
 target_include_directories(taskrec_tooling PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec_tooling PUBLIC taskrec_io taskrec_events taskrec_algo ${OpenCV_LIBS})
+target_link_libraries(taskrec_tooling PUBLIC taskrec_io taskrec_events taskrec_algo taskrec_cli ${OpenCV_LIBS})
 # zlib reads the datasets' groundTruth.tar.gz in-process (tools/corpus/targz.cpp): no temporary directory and
 # no external `tar`. It is on every Debian machine that has OpenCV (libopencv depends on zlib1g).
 find_package(ZLIB REQUIRED)
@@ -45,14 +50,14 @@ target_link_libraries(taskrec-bench PRIVATE taskrec_tooling taskrec_loop taskrec
 # taskrec-sim-snapshot: pictures of the simulated kitchen (docs/hal.md).
 add_executable(taskrec-sim-snapshot sim/snapshot_main.cpp)
 target_include_directories(taskrec-sim-snapshot PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec-sim-snapshot PRIVATE taskrec_runtime_io taskrec_hal_fake ${OpenCV_LIBS})
+target_link_libraries(taskrec-sim-snapshot PRIVATE taskrec_runtime_io taskrec_hal_fake taskrec_cli ${OpenCV_LIBS})
 target_compile_definitions(taskrec-sim-snapshot PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 
 # Gesture recognition (issue 5): the MSRC-12 reader, the train/test protocols and taskrec-train-gestures.
 add_library(taskrec_actions_tooling STATIC actions/msrc12.cpp actions/gesture_eval.cpp actions/sim_users.cpp
   actions/sim_gesture_eval.cpp actions/scenario_spotting.cpp)
 target_include_directories(taskrec_actions_tooling PUBLIC ${TASKREC_ROOT})
-target_link_libraries(taskrec_actions_tooling PUBLIC taskrec_actions taskrec_gestures taskrec_hal_fake taskrec_runtime_io)
+target_link_libraries(taskrec_actions_tooling PUBLIC taskrec_actions taskrec_gestures taskrec_hal_fake taskrec_runtime_io taskrec_cli)
 
 add_executable(taskrec-train-gestures actions/train_gestures_main.cpp)
 target_link_libraries(taskrec-train-gestures PRIVATE taskrec_actions_tooling taskrec_events)
@@ -60,13 +65,13 @@ target_link_libraries(taskrec-train-gestures PRIVATE taskrec_actions_tooling tas
 # Objects (issue 4): readers of real frames (PCD, depth images) and taskrec-perceive.
 add_library(taskrec_perception_io STATIC perception/lzf.cpp perception/pcd_reader.cpp perception/depth_image.cpp)
 target_include_directories(taskrec_perception_io PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec_perception_io PUBLIC taskrec_objects ${OpenCV_LIBS})
+target_link_libraries(taskrec_perception_io PUBLIC taskrec_objects taskrec_cli ${OpenCV_LIBS})
 # The recogniser's model file (start-up code, yaml_lite), the simulated training views and the SVM training.
 add_library(taskrec_objects_training STATIC perception/sim_views.cpp perception/svm_train.cpp)
 target_include_directories(taskrec_objects_training PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_objects_training PUBLIC taskrec_objects_model_io taskrec_hal_fake ${OpenCV_LIBS})
 add_executable(taskrec-train-objects perception/train_objects_main.cpp)
-target_link_libraries(taskrec-train-objects PRIVATE taskrec_objects_training)
+target_link_libraries(taskrec-train-objects PRIVATE taskrec_objects_training taskrec_cli)
 target_compile_definitions(taskrec-train-objects PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 add_executable(taskrec-perceive perception/perceive_main.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
 target_link_libraries(taskrec-perceive PRIVATE taskrec_perception_io taskrec_objects_model_io taskrec_events)
@@ -85,7 +90,7 @@ endif()
 # taskrec-depth-skeleton (real depth images, pictures for docs/depth_skeleton.md).
 add_library(taskrec_body_tooling STATIC body/sim_check.cpp)
 target_include_directories(taskrec_body_tooling PUBLIC ${TASKREC_ROOT})
-target_link_libraries(taskrec_body_tooling PUBLIC taskrec_body taskrec_hal_depth_skeleton taskrec_runtime_io taskrec_hal_fake)
+target_link_libraries(taskrec_body_tooling PUBLIC taskrec_body taskrec_hal_depth_skeleton taskrec_runtime_io taskrec_hal_fake taskrec_cli taskrec_perception_io)
 add_executable(taskrec-depth-skeleton body/depth_skeleton_main.cpp)
 target_include_directories(taskrec-depth-skeleton PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec-depth-skeleton PRIVATE taskrec_body_tooling ${OpenCV_LIBS})

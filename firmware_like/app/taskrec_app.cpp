@@ -239,7 +239,8 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   std::string source;
   if (o.hal == "sim") {
     const std::string path = o.scenario.empty() ? config.scenario : o.scenario;
-    if (!io::load_scenario(path, scenario, error)) {
+    if (!io::load_scenario(path, scenario, error) ||
+        !io::check_scenario_task(scenario, model->model.task_names, path, config.model, error)) {
       err << "taskrec: " << error << "\n";
       return 2;
     }

@@ -85,21 +85,64 @@ class JsonWriter {
     if (!first_[depth_]) put(',');
     first_[depth_] = false;
   }
+  // A JSON string: `"` and `\` escaped, control bytes as \u00XX, valid UTF-8 copied as it is and every
+  // byte that does not start a valid UTF-8 sequence (a stray continuation byte, an overlong form, a
+  // surrogate, a code point above U+10FFFF, a sequence cut short) written as \ufffd, so a line is valid
+  // UTF-8 JSON whatever bytes a file name or a label held.
   void quoted(std::string_view s) {
     put('"');
-    for (char c : s) {
+    std::size_t k = 0;
+    while (k < s.size()) {
+      const auto c = static_cast<unsigned char>(s[k]);
       if (c == '"' || c == '\\') {
         put('\\');
-        put(c);
-      } else if (static_cast<unsigned char>(c) < 0x20) {
+        put(static_cast<char>(c));
+        ++k;
+      } else if (c < 0x20) {
         char tmp[8];
-        std::snprintf(tmp, sizeof tmp, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+        std::snprintf(tmp, sizeof tmp, "\\u%04x", static_cast<unsigned>(c));
         append(tmp);
+        ++k;
+      } else if (c < 0x80) {
+        put(static_cast<char>(c));
+        ++k;
       } else {
-        put(c);
+        const std::size_t n = utf8_length(s, k);
+        if (n == 0) {
+          append("\\ufffd");
+          ++k;
+        } else {
+          append(s.substr(k, n));
+          k += n;
+        }
       }
     }
     put('"');
+  }
+  // The length of the valid UTF-8 sequence of 2 to 4 bytes at s[k], or 0 when it is not one (RFC 3629).
+  static std::size_t utf8_length(std::string_view s, std::size_t k) {
+    const auto b = [&](std::size_t i) { return static_cast<unsigned char>(s[k + i]); };
+    const unsigned c = b(0);
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xbf;  // the range of the second byte
+    if (c >= 0xc2 && c <= 0xdf) {
+      n = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      n = 3;
+      if (c == 0xe0) lo = 0xa0;  // no overlong form
+      if (c == 0xed) hi = 0x9f;  // no UTF-16 surrogate
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      n = 4;
+      if (c == 0xf0) lo = 0x90;  // no overlong form
+      if (c == 0xf4) hi = 0x8f;  // nothing above U+10FFFF
+    } else {
+      return 0;
+    }
+    if (k + n > s.size() || b(1) < lo || b(1) > hi) return 0;
+    for (std::size_t i = 2; i < n; ++i) {
+      if (b(i) < 0x80 || b(i) > 0xbf) return 0;
+    }
+    return n;
   }
   void append(std::string_view s) {
     for (char c : s) put(c);

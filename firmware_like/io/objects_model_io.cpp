@@ -7,9 +7,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
+#include "firmware_like/io/yaml_fields.hpp"
 #include "firmware_like/io/yaml_lite.hpp"
+#include "hal/common/excerpt.hpp"
 
 namespace taskrec::io {
 
@@ -20,12 +23,13 @@ bool fail(std::string& error, const std::string& path, int line, const std::stri
   return false;
 }
 
-bool scalar_number(const io::YamlNode& n, double& out) {
-  if (!n.is_scalar() || n.scalar.empty()) return false;
-  char* stop = nullptr;
-  errno = 0;
-  out = std::strtod(n.scalar.c_str(), &stop);
-  return *stop == '\0' && errno == 0 && std::isfinite(out);
+// A scalar as a number; `why` says what is wrong (a NUL byte, NaN, out of a double's range, not a number).
+bool scalar_number(const io::YamlNode& n, double& out, std::string& why) {
+  if (!n.is_scalar()) {
+    why = "a list or mapping, not a number";
+    return false;
+  }
+  return scalar_to_number(n.scalar, false, out, why);
 }
 
 template <typename T>
@@ -42,10 +46,16 @@ bool numbers(const io::YamlNode& root, const char* key, std::size_t expected, st
   out.reserve(n->items.size());
   for (const io::YamlNode& item : n->items) {
     double v = 0;
-    if (!scalar_number(item, v)) return fail(error, path, item.line, std::string("`") + key + "`: `" + item.scalar + "` is not a number");
+    std::string why;
+    if (!scalar_number(item, v, why)) return fail(error, path, item.line, std::string("`") + key + "`: " + why);
     if constexpr (std::is_integral_v<T>) {
-      if (v < 0 || v != static_cast<double>(static_cast<long long>(v)) || v > 4294967295.0)
-        return fail(error, path, item.line, std::string("`") + key + "`: `" + item.scalar + "` is not an index");
+      if (v < 0 || v > 4294967295.0 || v != static_cast<double>(static_cast<long long>(v)))
+        return fail(error, path, item.line, std::string("`") + key + "`: `" + hal::excerpt(item.scalar) + "` is not an index");
+    } else {
+      // Stored as float: a value beyond float's range would become infinite.
+      if (std::fabs(v) > static_cast<double>(std::numeric_limits<T>::max()))
+        return fail(error, path, item.line, std::string("`") + key + "`: `" + hal::excerpt(item.scalar) +
+                                                "` is beyond the range of a float");
     }
     out.push_back(static_cast<T>(v));
   }
@@ -56,7 +66,8 @@ bool number(const io::YamlNode& root, const char* key, double lo, double hi, dou
             std::string& error) {
   const io::YamlNode* n = root.find(key);
   if (!n) return fail(error, path, root.line, std::string("missing `") + key + "`");
-  if (!scalar_number(*n, out) || out < lo || out > hi)
+  std::string why;
+  if (!scalar_number(*n, out, why) || out < lo || out > hi)
     return fail(error, path, n->line, std::string("`") + key + "` must be a number in [" + std::to_string(lo) + ", " +
                                           std::to_string(hi) + "]");
   return true;
@@ -79,6 +90,13 @@ bool load_objects_model(const std::string& path, objects::ObjectModel& m, std::s
   io::YamlNode root;
   if (!io::load_yaml_file(path, root, error)) return false;
   if (!root.is_map()) return fail(error, path, 1, "the model is not a mapping");
+  // A misspelt or foreign key must not be ignored: every key is one this reader knows.
+  YamlFields fields(path, error);
+  if (!fields.mapping(root, "the objects model",
+                      {"classes", "descriptor", "dims", "kernel", "gamma", "probability_power", "mean", "scale",
+                       "centre_forward", "centre_up", "rho", "platt_a", "platt_b", "begin", "sv_index", "alpha",
+                       "support_vectors"}))
+    return false;
   m = objects::ObjectModel{};
   const io::YamlNode* classes = root.find("classes");
   if (!classes || !classes->is_sequence()) return fail(error, path, root.line, "missing list `classes`");
@@ -88,12 +106,21 @@ bool load_objects_model(const std::string& path, objects::ObjectModel& m, std::s
   m.classes = classes->items.size();
   for (std::size_t k = 0; k < m.classes; ++k) {
     const std::string& s = classes->items[k].scalar;
-    if (s.empty() || s.size() >= capacity::kMaxNameLength)
+    if (!classes->items[k].is_scalar() || s.empty() || s.size() >= capacity::kMaxNameLength ||
+        s.find('\0') != std::string::npos)
       return fail(error, path, classes->items[k].line, "a class name must have 1 to 47 characters");
+    for (std::size_t j = 0; j < k; ++j) {
+      if (classes->items[j].scalar == s)
+        return fail(error, path, classes->items[k].line, "class `" + s + "` is listed twice (also line " +
+                                                             std::to_string(classes->items[j].line) + ")");
+    }
     std::memcpy(m.names[k], s.c_str(), s.size() + 1);
   }
   const io::YamlNode* d = root.find("descriptor");
   if (!d || !d->is_map()) return fail(error, path, root.line, "missing mapping `descriptor`");
+  if (!fields.mapping(*d, "descriptor",
+                      {"voxel_m", "radius_voxels", "min_neighbours", "edge_radius_m", "plane_radius_m", "sphere_ratio"}))
+    return false;
   double v = 0;
   if (!number(*d, "voxel_m", 0.003, 0.05, v, path, error)) return false;
   m.descriptor.voxel_m = static_cast<float>(v);

@@ -57,6 +57,8 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
   const YamlNode* stages = loop->find("stages");
   if (!stages) return f.fail(loop->line, "missing `loop.stages` (the stage table)");
   if (!stages->is_sequence()) return f.fail(stages->line, "`stages` must be a list");
+  // A loop without a stage would grab nothing and end at once with exit status 0: refused.
+  if (stages->items.empty()) return f.fail(stages->line, "`stages` lists no stage: a loop of no stage grabs no frame");
   for (const YamlNode& item : stages->items) {
     StageSetting s;
     s.line = item.line;

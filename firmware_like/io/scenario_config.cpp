@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "firmware_like/io/yaml_fields.hpp"
+#include "hal/common/excerpt.hpp"
+#include "hal/common/raw_file.hpp"
 #include "hal/fake/kitchen.hpp"
 
 namespace taskrec::io {
@@ -93,7 +95,7 @@ bool scenario_from_text(const std::string& text, const std::string& file, hal::s
     for (const YamlNode& item : hard->items) {
       const int object = object_index(item.scalar);
       if (object < 0) {
-        return f.fail(item.line, std::string("hard_to_see: unknown object `").append(item.scalar).append("` (").append(
+        return f.fail(item.line, std::string("hard_to_see: unknown object `").append(hal::excerpt(item.scalar)).append("` (").append(
                                      object_list()).append(")"));
       }
       out.hard_to_see[static_cast<std::size_t>(object)] = true;
@@ -157,18 +159,21 @@ bool scenario_from_text(const std::string& text, const std::string& file, hal::s
 
 bool load_scenario(const std::string& path, hal::sim::Scenario& out, std::string& error) {
   std::string text;
-  {
-    std::FILE* fp = std::fopen(path.c_str(), "rb");
-    if (!fp) {
-      error = std::string(path).append(": cannot open the scenario file");
-      return false;
-    }
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, fp)) > 0) text.append(buf, n);
-    std::fclose(fp);
-  }
+  if (hal::read_whole_file(path, hal::kMaxTextFileBytes, text, error) != hal::HalStatus::kOk) return false;
   return scenario_from_text(text, path, out, error);
+}
+
+bool check_scenario_task(const hal::sim::Scenario& scenario, const std::vector<std::string>& task_names,
+                         const std::string& scenario_file, const std::string& model_file, std::string& error) {
+  if (scenario.expected_task.empty()) return true;
+  std::string list;
+  for (const std::string& t : task_names) {
+    if (t == scenario.expected_task) return true;
+    list.append(list.empty() ? "" : ", ").append(t);
+  }
+  error = std::string(scenario_file).append(": task `").append(hal::excerpt(scenario.expected_task))
+              .append("` is not a task of the model ").append(model_file).append(" (").append(list).append(")");
+  return false;
 }
 
 }  // namespace taskrec::io

@@ -1,11 +1,48 @@
 #include "firmware_like/io/yaml_fields.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
 
+#include "hal/common/excerpt.hpp"
+
 namespace taskrec::io {
+
+bool scalar_to_number(const std::string& s, bool integer, double& out, std::string& why) {
+  const std::size_t nul = s.find('\0');
+  if (nul != std::string::npos) {
+    why = "found `" + hal::excerpt(s) + "`: a NUL byte at offset " + std::to_string(nul) + " inside the number";
+    return false;
+  }
+  char* end = nullptr;
+  errno = 0;
+  const double v = integer ? static_cast<double>(std::strtoll(s.c_str(), &end, 10)) : std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size()) {
+    why = "found `" + hal::excerpt(s) + "`";
+    return false;
+  }
+  if (!integer && std::isnan(v)) {
+    why = "found `" + hal::excerpt(s) + "`, which is NaN";
+    return false;
+  }
+  if (!integer && std::isinf(v) && errno != ERANGE) {
+    why = "found `" + hal::excerpt(s) + "`, which is infinite";
+    return false;
+  }
+  if (errno == ERANGE || !std::isfinite(v)) {
+    // strtod sets ERANGE on underflow as well: a denormal or a zero from many digits is still a number.
+    if (!integer && std::isfinite(v) && std::fabs(v) < 1.0) {
+      out = v;
+      return true;
+    }
+    why = "found `" + hal::excerpt(s) + "`, beyond the range of " + (integer ? "a 64-bit integer" : "a double");
+    return false;
+  }
+  out = v;
+  return true;
+}
 
 bool YamlFields::fail(int line, const std::string& what) {
   error_ = std::string(file_).append(":").append(std::to_string(line)).append(": ").append(what);
@@ -21,7 +58,7 @@ bool YamlFields::mapping(const YamlNode& node, const std::string& what, std::ini
       std::string list;
       for (const char* a : allowed) list.append(list.empty() ? "" : ", ").append(a);
       const int line = k < node.key_lines.size() ? node.key_lines[k] : node.line;
-      return fail(line, std::string("unknown key `").append(node.map[k].first).append("` in `").append(what).append(
+      return fail(line, std::string("unknown key `").append(hal::excerpt(node.map[k].first)).append("` in `").append(what).append(
                             "` (known: ").append(list).append(")"));
     }
   }
@@ -30,15 +67,12 @@ bool YamlFields::mapping(const YamlNode& node, const std::string& what, std::ini
 
 bool YamlFields::number(const YamlNode& node, const std::string& field, double lo, double hi, double& out) {
   if (!node.is_scalar() || node.scalar.empty()) return fail(node.line, "`" + field + "` must be a number");
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(node.scalar.c_str(), &end);
-  if (errno != 0 || end == node.scalar.c_str() || *end != '\0') {
-    return fail(node.line, "`" + field + "` must be a number, found `" + node.scalar + "`");
-  }
+  double v = 0;
+  std::string why;
+  if (!scalar_to_number(node.scalar, false, v, why)) return fail(node.line, "`" + field + "` must be a number, " + why);
   if (!(v >= lo && v <= hi)) {
     std::ostringstream os;  // %g-like: 1e-300, 0.5, 1e+06
-    os << "`" << field << "` = " << node.scalar << " is outside [" << lo << ", " << hi << "]";
+    os << "`" << field << "` = " << hal::excerpt(node.scalar) << " is outside [" << lo << ", " << hi << "]";
     return fail(node.line, os.str());
   }
   out = v;
@@ -48,14 +82,12 @@ bool YamlFields::number(const YamlNode& node, const std::string& field, double l
 bool YamlFields::integer(const YamlNode& node, const std::string& field, long long lo, long long hi,
                          long long& out) {
   if (!node.is_scalar() || node.scalar.empty()) return fail(node.line, "`" + field + "` must be an integer");
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(node.scalar.c_str(), &end, 10);
-  if (errno != 0 || *end != '\0') {
-    return fail(node.line, "`" + field + "` must be an integer, found `" + node.scalar + "`");
-  }
+  double d = 0;
+  std::string why;
+  if (!scalar_to_number(node.scalar, true, d, why)) return fail(node.line, "`" + field + "` must be an integer, " + why);
+  const long long v = std::strtoll(node.scalar.c_str(), nullptr, 10);
   if (v < lo || v > hi) {
-    return fail(node.line, "`" + field + "` = " + node.scalar + " is outside [" + std::to_string(lo) + ", " +
+    return fail(node.line, "`" + field + "` = " + hal::excerpt(node.scalar) + " is outside [" + std::to_string(lo) + ", " +
                                std::to_string(hi) + "]");
   }
   out = v;

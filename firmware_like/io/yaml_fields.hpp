@@ -10,6 +10,11 @@
 
 namespace taskrec::io {
 
+// A YAML scalar as a finite number: all of it, so a NUL byte inside or trailing characters are refused
+// (a NUL is reported as such), as are NaN and values beyond a double (or a 64-bit integer when `integer`).
+// On false, `why` is "found `SCALAR`" (a bounded excerpt) and what is wrong with it.
+bool scalar_to_number(const std::string& scalar, bool integer, double& out, std::string& why);
+
 class YamlFields {
  public:
   YamlFields(const std::string& file, std::string& error) : file_(file), error_(error) {}

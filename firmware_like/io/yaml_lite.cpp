@@ -1,5 +1,7 @@
 #include "firmware_like/io/yaml_lite.hpp"
 
+#include "hal/common/raw_file.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -304,14 +306,9 @@ bool parse_yaml(const std::string& text, const std::string& file, YamlNode& root
 }
 
 bool load_yaml_file(const std::string& path, YamlNode& root, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open file";
-    return false;
-  }
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return parse_yaml(buf.str(), path, root, error);
+  std::string text;
+  if (hal::read_whole_file(path, hal::kMaxTextFileBytes, text, error) != hal::HalStatus::kOk) return false;
+  return parse_yaml(text, path, root, error);
 }
 
 }  // namespace taskrec::io

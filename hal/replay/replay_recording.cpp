@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <iterator>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <utility>
 
+#include "hal/common/excerpt.hpp"
 #include "hal/common/raw_file.hpp"
 #include "hal/replay/fakenect_format.hpp"
 
@@ -19,14 +22,12 @@ ReplayRecording::ReplayRecording(std::string dir, const KinectModel& model, cons
 
 namespace {
 
-bool read_text(const std::string& path, std::string& text, bool& exists) {
-  std::ifstream in(path, std::ios::binary);
-  exists = static_cast<bool>(in);
-  if (!in) return false;
-  std::ostringstream os;
-  os << in.rdbuf();
-  text = os.str();
-  return true;
+// The whole of one of the recording's text files. `exists` is false when it is absent (the optional files
+// then count as not recorded); a file that is there but is not a regular file of bounded size is an error.
+bool read_text(const std::string& path, std::string& text, bool& exists, std::string& what) {
+  const HalStatus s = read_whole_file(path, kMaxTextFileBytes, text, what);
+  exists = s != HalStatus::kMissingFile;
+  return s == HalStatus::kOk;
 }
 
 }  // namespace
@@ -35,8 +36,8 @@ bool ReplayRecording::load_index(std::string& what) {
   const std::string path = dir_ + "/INDEX.txt";
   std::string text;
   bool exists = false;
-  if (!read_text(path, text, exists)) {
-    what = std::string(path).append(": cannot open (a fakenect recording needs INDEX.txt)");
+  if (!read_text(path, text, exists, what)) {
+    if (!exists) what = std::string(path).append(": cannot open (a fakenect recording needs INDEX.txt)");
     return false;
   }
   std::istringstream in(text);
@@ -46,7 +47,7 @@ bool ReplayRecording::load_index(std::string& what) {
     if (line.empty()) continue;
     fakenect::IndexEntry e;
     if (!fakenect::parse_index_line(line.c_str(), line.size(), e)) {
-      what = std::string(path).append(":").append(std::to_string(number)).append(": `").append(line).append(
+      what = std::string(path).append(":").append(std::to_string(number)).append(": `").append(excerpt(line)).append(
           "` is not a fakenect file name (d-<time>-<timestamp>.pgm, r-...ppm or a-...dump)");
       return false;
     }
@@ -78,7 +79,7 @@ bool ReplayRecording::load_meta(std::string& what) {
   const std::string path = dir_ + "/taskrec.txt";
   std::string text;
   bool exists = false;
-  if (!read_text(path, text, exists)) return true;  // a plain fakenect recording: a Kinect's, unregistered
+  if (!read_text(path, text, exists, what)) return !exists;  // absent: a plain fakenect recording, a Kinect's
   std::istringstream in(text);
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
@@ -88,6 +89,11 @@ bool ReplayRecording::load_meta(std::string& what) {
     ls >> key >> value;
     const std::string where = std::string(path).append(":").append(std::to_string(number)).append(": ");
     if (key == "source") {
+      // The source decides how frames are numbered (grab()): only the two recorders' values are known.
+      if (value != "sim" && value != "kinect") {
+        what = where + "source is `" + excerpt(value) + "`, expected sim or kinect";
+        return false;
+      }
       source_ = value;
     } else if (key == "disparity_registered") {
       if (value != "0" && value != "1") {
@@ -108,7 +114,7 @@ bool ReplayRecording::load_meta(std::string& what) {
       do objects_.push_back(name);
       while (ls >> name);
     } else {
-      what = where + "unknown key `" + key + "`";
+      what = where + "unknown key `" + excerpt(key) + "`";
       return false;
     }
   }
@@ -119,21 +125,57 @@ bool ReplayRecording::load_skeleton(std::string& what) {
   const std::string path = dir_ + "/skeleton.txt";
   std::string text;
   bool exists = false;
-  if (!read_text(path, text, exists)) return true;  // no skeleton stream: a Kinect through libfreenect
+  if (!read_text(path, text, exists, what)) return !exists;  // absent: no skeleton stream (libfreenect)
   std::istringstream in(text);
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty() || line[0] == '#') continue;
+    const std::string where = std::string(path).append(":").append(std::to_string(number)).append(": ");
     std::istringstream ls(line);
-    Skeleton s;
-    int tracked = 0;
-    ls >> s.frame >> s.time_us >> tracked;
-    for (auto& j : s.joints) ls >> j.x >> j.y >> j.z >> j.confidence;
-    std::string extra;
-    if (!ls || (ls >> extra)) {
-      what = std::string(path).append(":").append(std::to_string(number)).append(
-          ": expected `frame time_us tracked` and 5 x (x y z confidence)");
+    std::string words[3 + 4 * kJoints], extra;
+    std::size_t n = 0;
+    while (n < std::size(words) && ls >> words[n]) ++n;
+    if (n < std::size(words) || (ls >> extra)) {
+      what = where + "expected `frame time_us tracked` and 5 x (x y z confidence), found " +
+             std::to_string(n + (extra.empty() ? 0 : 1)) + (extra.empty() ? "" : " or more") + " values";
       return false;
+    }
+    Skeleton s;
+    char* end = nullptr;
+    const unsigned long long frame = std::strtoull(words[0].c_str(), &end, 10);
+    if (words[0][0] == '-' || *end != '\0') {
+      what = where + "frame `" + excerpt(words[0]) + "` is not a frame number";
+      return false;
+    }
+    const long long time_us = std::strtoll(words[1].c_str(), &end, 10);
+    if (*end != '\0') {
+      what = where + "time_us `" + excerpt(words[1]) + "` is not a whole number of microseconds";
+      return false;
+    }
+    if (words[2] != "0" && words[2] != "1") {
+      what = where + "tracked `" + excerpt(words[2]) + "` is not 0 or 1";
+      return false;
+    }
+    s.frame = frame;
+    s.time_us = time_us;
+    const int tracked = words[2] == "1";
+    static const char* const kComponents[4] = {"x", "y", "z", "confidence"};
+    for (std::size_t j = 0; j < kJoints; ++j) {
+      float* const component[4] = {&s.joints[j].x, &s.joints[j].y, &s.joints[j].z, &s.joints[j].confidence};
+      for (std::size_t c = 0; c < 4; ++c) {
+        const std::string& w = words[3 + 4 * j + c];
+        const float v = std::strtof(w.c_str(), &end);
+        const std::string name = std::string(kJointNames[j]).append(".").append(kComponents[c]);
+        if (*end != '\0') {
+          what = where + name + " `" + excerpt(w) + "` is not a number";
+          return false;
+        }
+        if (!std::isfinite(v)) {
+          what = where + name + " is " + (std::isnan(v) ? "NaN" : "infinite") + ": a recorded joint must be finite";
+          return false;
+        }
+        *component[c] = v;
+      }
     }
     s.tracked = tracked != 0;
     skeleton_.push_back(s);
@@ -145,7 +187,7 @@ bool ReplayRecording::load_truth(std::string& what) {
   const std::string path = dir_ + "/truth.txt";
   std::string text;
   bool exists = false;
-  if (!read_text(path, text, exists)) return true;
+  if (!read_text(path, text, exists, what)) return !exists;
   std::istringstream in(text);
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {

@@ -88,7 +88,7 @@ TEST_CASE("corpus: malformed input names the file, the line and the problem") {
     read_corpus_file("/nonexistent/x.csv");
     FAIL("no error");
   } catch (const CorpusError& e) {
-    CHECK(std::string(e.what()) == "/nonexistent/x.csv: cannot open file");
+    CHECK(std::string(e.what()) == "/nonexistent/x.csv: cannot open file: No such file or directory");
   }
 }
 

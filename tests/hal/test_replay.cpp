@@ -148,7 +148,7 @@ TEST_CASE("bad recordings: each gives a status and a message naming the file") {
   SUBCASE("missing file") {
     TempDir dir("bad");
     CHECK(grab_one(dir, "", m) == hal::HalStatus::kMissingFile);
-    CHECK(m.find("d-0.000000-1.pgm: No such file") != std::string::npos);
+    CHECK(m.find("d-0.000000-1.pgm: cannot open file: No such file") != std::string::npos);
   }
   SUBCASE("out-of-range disparity is counted, not hidden") {
     TempDir dir("bad");

@@ -200,5 +200,5 @@ TEST_CASE("scenario files: the four in config/scenarios load, and errors name th
                                      error));
   CHECK(error.find("bad.yaml:5: unknown fault kind `melt`") == 0);
   CHECK_FALSE(io::load_scenario("/nonexistent/s.yaml", s, error));
-  CHECK(error == "/nonexistent/s.yaml: cannot open the scenario file");
+  CHECK(error == "/nonexistent/s.yaml: cannot open file: No such file or directory");
 }

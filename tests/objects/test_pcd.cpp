@@ -188,7 +188,7 @@ TEST_CASE("PCD truncated or malformed: refused with the file and what is wrong")
   PointCloud c;
   std::string error;
   CHECK_FALSE(read_pcd(temp_path("does_not_exist.pcd"), c, error));
-  CHECK(error.find("cannot be opened") != std::string::npos);
+  CHECK(error.find("cannot open file") != std::string::npos);
 }
 
 TEST_CASE("LZF: literal runs, short and long back-references, and malformed streams") {
@@ -229,7 +229,7 @@ TEST_CASE("depth images: the wrong type or size is refused, a good one becomes a
   CHECK_FALSE(read_depth_image(small, k, c, error));
   CHECK(error.find("is 320x240") != std::string::npos);
   CHECK_FALSE(read_depth_image(temp_path("missing.png"), k, c, error));
-  CHECK(error.find("cannot be read") != std::string::npos);
+  CHECK(error.find("cannot open file") != std::string::npos);
   const std::string good = temp_path("depth.png");
   cv::Mat d(480, 640, CV_16UC1, cv::Scalar(1200));
   d.at<std::uint16_t>(10, 20) = 0;

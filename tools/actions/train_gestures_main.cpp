@@ -19,6 +19,8 @@
 #include "tools/actions/gesture_eval.hpp"
 #include "tools/actions/scenario_spotting.hpp"
 #include "tools/actions/sim_gesture_eval.hpp"
+#include "hal/common/excerpt.hpp"
+#include "tools/common/cli_args.hpp"
 
 namespace {
 
@@ -154,7 +156,7 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
     f << taskrec::io::gesture_config_to_yaml(r.config, comment);
     if (!f) {
       std::cerr << "taskrec-train-gestures: cannot write " << out_path << "\n";
-      return 2;
+      return taskrec::tools::kExitOutputFailed;
     }
   }
   if (json) {
@@ -267,12 +269,7 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
 }
 
 std::size_t parse_count(const std::string& option, const char* text) {
-  char* e = nullptr;
-  const long v = std::strtol(text, &e, 10);
-  if (e == text || *e != '\0' || v < 0 || v > 100000) {
-    throw std::invalid_argument(std::string(option).append(" expects a non-negative integer, got `").append(text).append("`"));
-  }
-  return static_cast<std::size_t>(v);
+  return taskrec::tools::count_option(option, text, 0, 100000, "a whole number in [0, 100000]");
 }
 
 }  // namespace
@@ -325,13 +322,14 @@ int main(int argc, char** argv) {
       } else if (a == "--rest-states" && has_value) {
         so.rest_states = parse_count(a, argv[++k]);
       } else if (a == "--smoothing" && has_value) {
-        so.runtime.smoothing = o.smoothing = parse_count(a, argv[++k]);
+        so.runtime.smoothing = o.smoothing = taskrec::tools::count_option(
+            a, argv[++k], 1, taskrec::capacity::kMaxSmoothingFrames, "frames of the moving average in [1, 8]");
       } else if (a == "--noise" && has_value) {
-        so.noise_sigma_m = std::strtof(argv[++k], nullptr);
+        so.noise_sigma_m = static_cast<float>(taskrec::tools::real_option(a, argv[++k], 0, 0.5, "metres of joint noise in [0, 0.5]"));
       } else if (a == "--train-clean" && has_value) {
         so.train_clean = parse_count(a, argv[++k]) != 0;
       } else if (a == "--dropout" && has_value) {
-        so.dropout_per_frame = std::strtof(argv[++k], nullptr);
+        so.dropout_per_frame = static_cast<float>(taskrec::tools::real_option(a, argv[++k], 0, 1, "a probability in [0, 1]"));
       } else if (a == "--out" && has_value) {
         out_path = argv[++k];
       } else if (a == "--msrc12" && has_value) {
@@ -347,16 +345,14 @@ int main(int argc, char** argv) {
         o.training.states = parse_count(a, argv[++k]);
         states_given = true;
       } else if (a == "--variance-floor" && has_value) {
-        char* e = nullptr;
-        o.training.variance_floor = std::strtod(argv[++k], &e);
+        o.training.variance_floor = taskrec::tools::real_option(a, argv[++k], 1e-9, 1e6, "a positive variance in [1e-9, 1e6]");
         floor_given = true;
-        if (*e != '\0' || !(o.training.variance_floor > 0)) throw std::invalid_argument("--variance-floor expects a positive number");
       } else if (a == "--before" && has_value) {
         o.before = parse_count(a, argv[++k]);
       } else if (a == "--after" && has_value) {
         o.after = parse_count(a, argv[++k]);
       } else {
-        throw std::invalid_argument(std::string("unknown option or missing value `").append(a).append("`"));
+        throw std::invalid_argument(std::string("unknown option or missing value `").append(taskrec::hal::excerpt(a)).append("`"));
       }
     }
     if (o.training.states < 1 || o.training.states > taskrec::capacity::kMaxHmmStates) {
@@ -376,7 +372,7 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--msrc12 DIR, --sim or --scenario FILE is required");
     }
     if (o.protocol != "cross-performer" && o.protocol != "leave-one-out") {
-      throw std::invalid_argument(std::string("unknown protocol `").append(o.protocol).append("`"));
+      throw std::invalid_argument(std::string("unknown protocol `").append(taskrec::hal::excerpt(o.protocol)).append("`"));
     }
     if (o.training.states < 1 || o.training.states > taskrec::capacity::kMaxHmmStates) {
       throw std::invalid_argument("--states must be in 1..16");

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tools/bench/bench.hpp"
+#include "tools/common/cli_args.hpp"
 
 #ifndef TASKREC_SOURCE_DIR
 #define TASKREC_SOURCE_DIR "."
@@ -30,7 +31,12 @@ int main(int argc, char** argv) {
     if (a == "--json") {
       o.json = true;
     } else if (a == "--seconds" && k + 1 < argc) {
-      o.seconds = std::atof(argv[++k]);
+      try {
+        o.seconds = taskrec::tools::real_option(a, argv[++k], 0.01, 86400, "seconds per case in [0.01, 86400]");
+      } catch (const taskrec::tools::UsageError& e) {
+        std::cerr << "taskrec-bench: " << e.what() << "\n";
+        return taskrec::tools::kExitBadInput;
+      }
     } else if (a == "--model" && k + 1 < argc) {
       o.model = argv[++k];
     } else {

@@ -21,7 +21,10 @@
 #include "algo/body/depth_skeleton.hpp"
 #include "firmware_like/io/runtime_config.hpp"
 #include "firmware_like/io/scenario_config.hpp"
+#include "hal/common/excerpt.hpp"
 #include "tools/body/sim_check.hpp"
+#include "tools/common/cli_args.hpp"
+#include "tools/perception/point_cloud.hpp"
 
 #ifndef TASKREC_SOURCE_DIR
 #define TASKREC_SOURCE_DIR "."
@@ -38,7 +41,10 @@ const char* kUsage =
 
 bool parse_intrinsics(const std::string& text, body::DepthSkeletonConfig& c) {
   float v[4];
-  if (std::sscanf(text.c_str(), "%f,%f,%f,%f", &v[0], &v[1], &v[2], &v[3]) != 4 || !(v[0] > 0) || !(v[1] > 0)) return false;
+  objects::Intrinsics in;
+  std::string error;
+  if (!tools::parse_intrinsics(text, in, error)) return false;
+  v[0] = in.fx, v[1] = in.fy, v[2] = in.cx, v[3] = in.cy;
   c.fx = v[0], c.fy = v[1], c.cx = v[2], c.cy = v[3];
   return true;
 }
@@ -106,11 +112,15 @@ bool write_sheet(const std::vector<cv::Mat>& pictures, const std::string& out) {
     small.copyTo(sheet(cv::Rect(static_cast<int>(k % static_cast<std::size_t>(cols)) * 320,
                                 static_cast<int>(k / static_cast<std::size_t>(cols)) * 240, 320, 240)));
   }
-  if (!cv::imwrite(out, sheet)) {
-    std::cerr << "taskrec-depth-skeleton: cannot write " << out << "\n";
+  bool written = false;
+  try {
+    written = cv::imwrite(out, sheet);
+  } catch (const cv::Exception& e) {
+    std::cerr << "taskrec-depth-skeleton: cannot write " << out << ": " << hal::excerpt(e.what(), 200) << "\n";
     return false;
   }
-  return true;
+  if (!written) std::cerr << "taskrec-depth-skeleton: cannot write " << out << "\n";
+  return written;
 }
 
 void print_joint(const char* name, const body::JointEstimate& j, bool comma) {
@@ -127,12 +137,13 @@ int run_files(const std::vector<std::string>& files, const body::DepthSkeletonCo
   std::vector<cv::Mat> pictures;
   int failures = 0;
   for (const std::string& path : files) {
-    const cv::Mat depth = cv::imread(path, cv::IMREAD_ANYDEPTH);
-    if (depth.empty() || depth.type() != CV_16UC1 || depth.cols != 640 || depth.rows != 480) {
-      std::cerr << "taskrec-depth-skeleton: " << path << ": not a 640x480 16-bit depth image in millimetres\n";
-      return 2;
+    // The project's depth reader: a regular file, its header's size checked before OpenCV decodes it.
+    cv::Mat d;
+    std::string error;
+    if (!tools::read_depth_mm(path, d, error)) {
+      std::cerr << "taskrec-depth-skeleton: " << error << "\n";
+      return tools::kExitBadInput;
     }
-    const cv::Mat d = depth.isContinuous() ? depth : depth.clone();
     t.reset();  // each file alone: no smoothing across unrelated frames
     body::Skeleton s;
     const body::BodyStatus st = t.track(d.ptr<std::uint16_t>(), 640, 480, s);
@@ -157,7 +168,7 @@ int run_files(const std::vector<std::string>& files, const body::DepthSkeletonCo
     }
     if (!out.empty()) pictures.push_back(draw(d, t, s, name.substr(0, name.find('.'))));
   }
-  if (!out.empty() && !pictures.empty() && !write_sheet(pictures, out)) return 2;
+  if (!out.empty() && !pictures.empty() && !write_sheet(pictures, out)) return tools::kExitOutputFailed;
   return failures == 0 ? 0 : 1;
 }
 
@@ -212,7 +223,7 @@ int run_scenario(const std::string& config_path, const std::string& scenario_pat
     std::cerr << "taskrec-depth-skeleton: " << error << "\n";
     return 2;
   }
-  if (!pictures.empty() && !write_sheet(pictures, out)) return 2;
+  if (!pictures.empty() && !write_sheet(pictures, out)) return tools::kExitOutputFailed;
   std::vector<float> us(r.track_us.begin(), r.track_us.end());
   const double f = static_cast<double>(r.frames ? r.frames : 1);
   if (json) {
@@ -260,39 +271,50 @@ int main(int argc, char** argv) {
   std::size_t background = 5, step = 0;
   float smoothing = 0;
   std::vector<long> frames;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (a == "--help") {
-      std::cout << kUsage;
-      return 0;
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--out" && k + 1 < argc) {
-      out = argv[++k];
-    } else if (a == "--frame" && k + 1 < argc) {
-      frames.push_back(std::atol(argv[++k]));
-    } else if (a == "--scenario" && k + 1 < argc) {
-      scenario = argv[++k];
-    } else if (a == "--config" && k + 1 < argc) {
-      config = argv[++k];
-    } else if (a == "--background" && k + 1 < argc) {
-      background = static_cast<std::size_t>(std::atol(argv[++k]));
-    } else if (a == "--smoothing" && k + 1 < argc) {
-      smoothing = static_cast<float>(std::atof(argv[++k]));
-    } else if (a == "--step" && k + 1 < argc) {
-      step = static_cast<std::size_t>(std::atol(argv[++k]));
-      c.step = step;
-    } else if (a == "--intrinsics" && k + 1 < argc) {
-      if (!parse_intrinsics(argv[++k], c)) {
-        std::cerr << "taskrec-depth-skeleton: --intrinsics wants fx,fy,cx,cy with positive focal lengths\n";
-        return 2;
+  try {
+    for (int k = 1; k < argc; ++k) {
+      const std::string a = argv[k];
+      if (a == "--help") {
+        std::cout << kUsage;
+        return 0;
+      } else if (a == "--json") {
+        json = true;
+      } else if (a == "--out" && k + 1 < argc) {
+        out = argv[++k];
+      } else if (a == "--frame" && k + 1 < argc) {
+        frames.push_back(static_cast<long>(tools::count_option(a, argv[++k], 0, 1000000, "a frame number in [0, 1000000]")));
+      } else if (a == "--scenario" && k + 1 < argc) {
+        scenario = argv[++k];
+      } else if (a == "--config" && k + 1 < argc) {
+        config = argv[++k];
+      } else if (a == "--background" && k + 1 < argc) {
+        background = tools::count_option(a, argv[++k], 0, 1000, "a number of empty-kitchen frames in [0, 1000]");
+      } else if (a == "--smoothing" && k + 1 < argc) {
+        smoothing = static_cast<float>(tools::real_option(a, argv[++k], 0.001, 1, "the new measurement's weight in (0, 1]"));
+      } else if (a == "--step" && k + 1 < argc) {
+        step = tools::count_option(a, argv[++k], 2, 16, "pixels per graph node in [2, 16]");
+        c.step = step;
+      } else if (a == "--intrinsics" && k + 1 < argc) {
+        if (!parse_intrinsics(argv[++k], c)) {
+          std::cerr << "taskrec-depth-skeleton: --intrinsics wants fx,fy,cx,cy with positive focal lengths\n";
+          return tools::kExitBadInput;
+        }
+      } else if (!a.empty() && a[0] == '-') {
+        std::cerr << "taskrec-depth-skeleton: unknown option or missing value `" << hal::excerpt(a) << "`\n" << kUsage;
+        return tools::kExitBadInput;
+      } else {
+        files.push_back(a);
       }
-    } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "taskrec-depth-skeleton: unknown option `" << a << "`\n" << kUsage;
-      return 2;
-    } else {
-      files.push_back(a);
     }
+  } catch (const tools::UsageError& e) {
+    std::cerr << "taskrec-depth-skeleton: " << e.what() << "\n";
+    return tools::kExitBadInput;
+  }
+  // The output picture is checked before any work: an unknown extension or a directory is refused at once.
+  std::string error;
+  if (!out.empty() && !tools::check_image_output(out, error)) {
+    std::cerr << "taskrec-depth-skeleton: --out " << error << "\n";
+    return tools::kExitBadInput;
   }
   if (!scenario.empty()) return run_scenario(config, scenario, background, smoothing, step, json, out, frames);
   if (files.empty()) {

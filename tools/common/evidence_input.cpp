@@ -1,8 +1,10 @@
 #include "tools/common/evidence_input.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "hal/common/excerpt.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "tools/common/json_reader.hpp"
 
@@ -19,22 +21,25 @@ void fill(const JsonValue& j, const std::vector<std::string>& names, const char*
       return;
     }
     const long l = io::find_name(names, j.string);
-    if (l < 0) throw JsonError(std::string("unknown ") + what + " `" + j.string + "`");
+    if (l < 0) throw JsonError(std::string("unknown ") + what + " `" + hal::excerpt(j.string) + "`");
     v[l] = 1.0;
     return;
   }
   if (!j.is_object()) throw JsonError(std::string("`") + what + "` must be a label or an object of probabilities");
-  double sum = 0.0;
+  double largest = 0.0;
   for (const auto& [label, p] : j.object) {
     const long l = io::find_name(names, label);
-    if (l < 0) throw JsonError(std::string("unknown ") + what + " `" + label + "`");
+    if (l < 0) throw JsonError(std::string("unknown ") + what + " `" + hal::excerpt(label) + "`");
     if (!p.is_number() || !std::isfinite(p.number) || p.number < 0.0) {
-      throw JsonError(std::string("`") + what + "." + label + "` must be a non-negative number");
+      throw JsonError(std::string("`") + what + "." + hal::excerpt(label) + "` must be a non-negative number");
     }
     v[l] = p.number;
-    sum += p.number;
+    largest = std::max(largest, p.number);
   }
-  if (!(sum > 0.0)) throw JsonError(std::string("`") + what + "` has no positive probability");
+  if (!(largest > 0.0)) throw JsonError(std::string("`") + what + "` has no positive probability");
+  // Only the ratios matter (the filter normalises the evidence's product): dividing by the largest keeps
+  // them and makes every value at most 1, so values near the largest double cannot sum to infinity.
+  for (std::size_t k = 0; k < n; ++k) v[k] /= largest;
 }
 
 }  // namespace
@@ -49,7 +54,7 @@ LineKind parse_evidence_line(const dbn::TaskModel& m, const std::string& raw, db
       const JsonValue j = parse_json(line);
       if (!j.is_object()) throw JsonError("expected a JSON object");
       for (const auto& [k, v] : j.object) {
-        if (k != "action" && k != "object") throw JsonError("unknown field `" + k + "`");
+        if (k != "action" && k != "object") throw JsonError("unknown field `" + hal::excerpt(k) + "`");
       }
       fill(j.at("action"), m.action_names, "action", e.action.data(), m.actions());
       fill(j.at("object"), m.object_names, "object", e.object.data(), m.objects());
@@ -68,17 +73,17 @@ LineKind parse_evidence_line(const dbn::TaskModel& m, const std::string& raw, db
     return LineKind::kEvidence;
   }
   if (o.empty() || !extra.empty()) {
-    error = "expected `ACTION OBJECT` or a JSON object, found `" + line + "`";
+    error = "expected `ACTION OBJECT` or a JSON object, found `" + hal::excerpt(line) + "`";
     return LineKind::kError;
   }
   const long action = a == "unknown" ? -1 : io::find_name(m.action_names, a);
   const long object = o == "unknown" ? -1 : io::find_name(m.object_names, o);
   if (a != "unknown" && action < 0) {
-    error = "unknown action `" + a + "`";
+    error = "unknown action `" + hal::excerpt(a) + "`";
     return LineKind::kError;
   }
   if (o != "unknown" && object < 0) {
-    error = "unknown object `" + o + "`";
+    error = "unknown object `" + hal::excerpt(o) + "`";
     return LineKind::kError;
   }
   e.set_action(action);

@@ -1,6 +1,10 @@
 #include "tools/common/json_reader.hpp"
 
+#include <cctype>
+#include <cmath>
 #include <cstdlib>
+
+#include "hal/common/excerpt.hpp"
 
 namespace taskrec::tools {
 
@@ -13,7 +17,7 @@ const JsonValue* JsonValue::find(const std::string& key) const {
 
 const JsonValue& JsonValue::at(const std::string& key) const {
   const JsonValue* v = find(key);
-  if (!v) throw JsonError("missing field `" + key + "`");
+  if (!v) throw JsonError("missing field `" + hal::excerpt(key) + "`");
   return *v;
 }
 
@@ -63,7 +67,7 @@ class Reader {
         if (p_ >= t_.size() || t_[p_] != '"') fail("expected a string key");
         std::string k = str();
         for (const auto& kv : v.object) {
-          if (kv.first == k) fail("duplicate key `" + k + "`");
+          if (kv.first == k) fail("duplicate key `" + hal::excerpt(k) + "`");
         }
         expect(':');
         v.object.emplace_back(std::move(k), value(depth + 1));
@@ -90,16 +94,43 @@ class Reader {
     } else if (t_.compare(p_, 4, "null") == 0) {
       p_ += 4;
     } else if (c == '-' || (c >= '0' && c <= '9')) {
-      const char* begin = t_.c_str() + p_;
-      char* end = nullptr;
-      v.number = std::strtod(begin, &end);
-      if (end == begin) fail("bad number");
-      p_ += static_cast<std::size_t>(end - begin);
+      v.number = number();
       v.kind = JsonValue::Kind::kNumber;
     } else {
-      fail(std::string("unexpected `") + c + "`");
+      fail("unexpected `" + hal::excerpt(t_.substr(p_, 1)) + "`");
     }
     return v;
+  }
+  // A number by JSON's grammar, -?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?, that a double holds.
+  double number() {
+    const std::size_t begin = p_;
+    const auto digits = [&] {
+      const std::size_t from = p_;
+      while (p_ < t_.size() && t_[p_] >= '0' && t_[p_] <= '9') ++p_;
+      return p_ > from;
+    };
+    if (t_[p_] == '-') ++p_;
+    if (p_ < t_.size() && t_[p_] == '0') {
+      ++p_;
+    } else if (!digits()) {
+      fail("bad number: a digit must follow `-`");
+    }
+    if (p_ < t_.size() && t_[p_] == '.') {
+      ++p_;
+      if (!digits()) fail("bad number: a digit must follow `.`");
+    }
+    if (p_ < t_.size() && (t_[p_] == 'e' || t_[p_] == 'E')) {
+      ++p_;
+      if (p_ < t_.size() && (t_[p_] == '+' || t_[p_] == '-')) ++p_;
+      if (!digits()) fail("bad number: a digit must follow the exponent");
+    }
+    if (p_ < t_.size() && t_[p_] == '\0') fail("a NUL byte inside a number");
+    if (p_ < t_.size() && ((t_[p_] >= 'a' && t_[p_] <= 'z') || (t_[p_] >= 'A' && t_[p_] <= 'Z') || t_[p_] == '.'))
+      fail("bad number: `" + hal::excerpt(t_.substr(begin, p_ + 1 - begin)) + "`");
+    const std::string text = t_.substr(begin, p_ - begin);
+    const double x = std::strtod(text.c_str(), nullptr);
+    if (!std::isfinite(x)) fail("number `" + hal::excerpt(text) + "` is beyond the range of a double");
+    return x;
   }
   std::string str() {
     ++p_;  // opening quote
@@ -125,6 +156,9 @@ class Reader {
         case 't': out += '\t'; break;
         case 'u': {
           if (p_ + 4 > t_.size()) fail("bad \\u escape");
+          for (std::size_t k = 0; k < 4; ++k) {
+            if (!std::isxdigit(static_cast<unsigned char>(t_[p_ + k]))) fail("bad \\u escape: four hex digits expected");
+          }
           const unsigned code = static_cast<unsigned>(std::strtoul(t_.substr(p_, 4).c_str(), nullptr, 16));
           p_ += 4;
           if (code < 0x80) {

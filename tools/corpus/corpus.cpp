@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "algo/capacity.hpp"
+#include "hal/common/excerpt.hpp"
+#include "hal/common/raw_file.hpp"
 
 namespace taskrec::corpus {
 
@@ -45,8 +47,8 @@ std::string check_chars(const std::string& s, const char* what, bool (*ok)(char)
   if (s.empty()) return std::string("empty `").append(what).append("`");
   for (char c : s) {
     if (!ok(c)) {
-      std::string shown = c == ' ' ? "space" : c == '\t' ? "tab" : c == '"' ? "quote" : std::string(1, c);
-      return std::string("`").append(what).append("` `").append(s).append("` has the character ").append(shown).append(
+      std::string shown = c == ' ' ? "space" : c == '\t' ? "tab" : c == '"' ? "quote" : c == '\0' ? "NUL" : hal::excerpt(std::string(1, c));
+      return std::string("`").append(what).append("` `").append(hal::excerpt(s)).append("` has the character ").append(shown).append(
           " (allowed: ").append(allowed).append(")");
     }
   }
@@ -59,7 +61,7 @@ std::string check_label(const std::string& label, const char* what) {
   std::string e = check_chars(label, what, label_char, "letters, digits and _ . -");
   if (!e.empty()) return e;
   if (label.size() > capacity::kMaxNameLength) {
-    return std::string("`").append(what).append("` `").append(label).append("` is longer than kMaxNameLength (")
+    return std::string("`").append(what).append("` `").append(hal::excerpt(label)).append("` is longer than kMaxNameLength (")
         .append(std::to_string(capacity::kMaxNameLength)).append(" bytes)");
   }
   if (label == "unknown" || label == "nothing") {
@@ -87,7 +89,7 @@ Corpus read_corpus(std::istream& in, const std::string& name) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (!header) {
-      if (line != kHeader) throw fail(number, std::string("the header must be `").append(kHeader).append("`, found `").append(line).append("`"));
+      if (line != kHeader) throw fail(number, std::string("the header must be `").append(kHeader).append("`, found `").append(hal::excerpt(line)).append("`"));
       header = true;
       continue;
     }
@@ -126,14 +128,14 @@ Corpus read_corpus(std::istream& in, const std::string& name) {
       c.sequences.push_back(std::move(s));
       ended.push_back(false);
     } else if (it->second + 1 != c.sequences.size()) {
-      throw fail(number, std::string("sequence `").append(id).append("` (first row at line ")
+      throw fail(number, std::string("sequence `").append(hal::excerpt(id)).append("` (first row at line ")
                              .append(std::to_string(c.sequences[it->second].line))
                              .append(") continues after other sequences; the rows of a sequence must be contiguous"));
     }
     Sequence& s = c.sequences[it->second];
-    if (s.task != task) throw fail(number, std::string("sequence `").append(id).append("` has task `").append(s.task).append("` on its first row and `").append(task).append("` here"));
-    if (s.group != group) throw fail(number, std::string("sequence `").append(id).append("` has group `").append(s.group).append("` on its first row and `").append(group).append("` here"));
-    if (ended[it->second]) throw fail(number, std::string("sequence `").append(id).append("` continues after its end marker (none,none)"));
+    if (s.task != task) throw fail(number, std::string("sequence `").append(hal::excerpt(id)).append("` has task `").append(hal::excerpt(s.task)).append("` on its first row and `").append(hal::excerpt(task)).append("` here"));
+    if (s.group != group) throw fail(number, std::string("sequence `").append(hal::excerpt(id)).append("` has group `").append(hal::excerpt(s.group)).append("` on its first row and `").append(hal::excerpt(group)).append("` here"));
+    if (ended[it->second]) throw fail(number, std::string("sequence `").append(hal::excerpt(id)).append("` continues after its end marker (none,none)"));
     if (end_marker) {
       ended[it->second] = true;
       continue;
@@ -145,8 +147,9 @@ Corpus read_corpus(std::istream& in, const std::string& name) {
 }
 
 Corpus read_corpus_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw CorpusError(path + ": cannot open file");
+  std::string text, error;
+  if (hal::read_whole_file(path, hal::kMaxTextFileBytes, text, error) != hal::HalStatus::kOk) throw CorpusError(error);
+  std::istringstream in(text);
   return read_corpus(in, path);
 }
 

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <tuple>
 
+#include "hal/common/excerpt.hpp"
+#include "hal/common/raw_file.hpp"
 #include "tools/corpus/targz.hpp"
 
 namespace taskrec::corpus {
@@ -21,12 +23,11 @@ CorpusError error_at(const std::string& file, long line, const std::string& what
   return CorpusError(std::string(file).append(":").append(std::to_string(line)).append(": ").append(what));
 }
 
+// The whole of a regular annotation file of bounded size.
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CorpusError(path + ": cannot open file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+  std::string text, error;
+  if (hal::read_whole_file(path, hal::kMaxTextFileBytes, text, error) != hal::HalStatus::kOk) throw CorpusError(error);
+  return text;
 }
 
 std::string base_name(const std::string& name) {
@@ -512,11 +513,15 @@ Corpus import_epic(const std::string& src, std::ostream& report) {
 
 Corpus import_dataset(const std::string& format, const std::string& src, std::ostream& report) {
   if (!fs::exists(src)) throw CorpusError(src + ": no such file or directory");
-  if (format == "breakfast") return import_breakfast(src, report);
-  if (format == "egtea") return import_egtea(src, report);
-  if (format == "50salads") return import_50salads(src, report);
-  if (format == "epic") return import_epic(src, report);
-  throw CorpusError("unknown import format `" + format + "` (breakfast, egtea, 50salads, epic)");
+  Corpus c;
+  if (format == "breakfast") c = import_breakfast(src, report);
+  else if (format == "egtea") c = import_egtea(src, report);
+  else if (format == "50salads") c = import_50salads(src, report);
+  else if (format == "epic") c = import_epic(src, report);
+  else throw CorpusError("unknown import format `" + hal::excerpt(format) + "` (breakfast, egtea, 50salads, epic)");
+  // A corpus of no sequence trains nothing: an empty or wrong annotation file, not a result.
+  if (c.sequences.empty()) throw CorpusError(src + ": no sequence found in the " + format + " annotations");
+  return c;
 }
 
 }  // namespace taskrec::corpus

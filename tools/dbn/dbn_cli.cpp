@@ -6,10 +6,14 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "algo/dbn/predictor.hpp"
 #include "firmware_like/events/step_event.hpp"
 #include "firmware_like/io/model_config.hpp"
+#include "hal/common/excerpt.hpp"
+#include "hal/common/raw_file.hpp"
+#include "tools/common/cli_args.hpp"
 #include "tools/common/evidence_input.hpp"
 #include "tools/dbn/paper.hpp"
 #include "tools/dbn/paper_report.hpp"
@@ -52,7 +56,7 @@ bool parse_args(const std::vector<std::string>& args, const std::vector<std::str
     bool known = false;
     for (const std::string& name : allowed) known |= a == name;
     if (!known) {
-      err << "taskrec-dbn " << out.command << ": unknown option `" << a << "`\n" << kUsage;
+      err << "taskrec-dbn " << hal::excerpt(out.command) << ": unknown option `" << hal::excerpt(a) << "`\n" << kUsage;
       return false;
     }
     if (k + 1 >= args.size()) {
@@ -87,7 +91,7 @@ std::optional<io::ModelConfig> load_model(const Args& a, std::ostream& err, bool
     } else if (e->second == "bk") {
       cfg.recognition.engine = dbn::Engine::kBoyenKoller;
     } else {
-      err << "taskrec-dbn: --engine is exact or bk, found `" << e->second << "`\n";
+      err << "taskrec-dbn: --engine is exact or bk, found `" << hal::excerpt(e->second) << "`\n";
       return std::nullopt;
     }
   }
@@ -98,7 +102,7 @@ std::optional<io::ModelConfig> load_model(const Args& a, std::ostream& err, bool
 struct Input {
   std::string name = "<stdin>";
   std::istream* stream = nullptr;
-  std::unique_ptr<std::ifstream> file;
+  std::unique_ptr<std::istringstream> file;
 };
 
 bool open_input(const Args& a, std::istream& in, Input& input, std::ostream& err, bool required) {
@@ -112,11 +116,13 @@ bool open_input(const Args& a, std::istream& in, Input& input, std::ostream& err
     return true;
   }
   input.name = it->second;
-  input.file = std::make_unique<std::ifstream>(it->second);
-  if (!*input.file) {
-    err << "taskrec-dbn: " << it->second << ": cannot open file\n";
+  // A regular file of bounded size: a directory or a FIFO is refused, never read as an empty stream.
+  std::string text, error;
+  if (hal::read_whole_file(it->second, hal::kMaxTextFileBytes, text, error) != hal::HalStatus::kOk) {
+    err << "taskrec-dbn: " << error << "\n";
     return false;
   }
+  input.file = std::make_unique<std::istringstream>(std::move(text));
   input.stream = input.file.get();
   return true;
 }
@@ -169,11 +175,10 @@ int run_predict(const Args& a, std::istream& in, std::ostream& out, std::ostream
   if (!cfg) return kUsageError;
   std::size_t steps = cfg->prediction_steps;
   if (auto it = a.options.find("--steps"); it != a.options.end()) {
-    char* end = nullptr;
-    const long v = std::strtol(it->second.c_str(), &end, 10);
-    if (*end != '\0' || v < 1 || v > static_cast<long>(capacity::kMaxPredictionSteps)) {
+    unsigned long long v = 0;
+    if (!parse_count(it->second, 1, capacity::kMaxPredictionSteps, v)) {
       err << "taskrec-dbn predict: --steps is a whole number from 1 to " << capacity::kMaxPredictionSteps
-          << ", found `" << it->second << "`\n";
+          << ", found `" << hal::excerpt(it->second) << "`\n";
       return kUsageError;
     }
     steps = static_cast<std::size_t>(v);
@@ -264,6 +269,13 @@ int run_paper(const Args& a, std::ostream& out, std::ostream& err) {
     err << "taskrec-dbn paper: --out DIR is required\n";
     return kUsageError;
   }
+  // The experiments observe the paper's labels: a model without them is refused, naming the file.
+  const std::string model_path =
+      a.options.count("--model") ? a.options.at("--model") : std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml";
+  if (const std::string missing = paper_labels_missing(cfg->model); !missing.empty()) {
+    err << "taskrec-dbn paper: " << model_path << ": " << missing << "\n";
+    return kUsageError;
+  }
   std::vector<PaperRun> runs;
   for (const PaperExperiment& ex : paper_experiments()) {
     for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
@@ -302,7 +314,7 @@ int dbn_main(const std::vector<std::string>& args, std::istream& in, std::ostrea
     return run_paper(a, out, err);
   }
   if (is_corpus_command(cmd)) return corpus_main(args, out, err);  // import, train, eval: tools/eval/
-  err << "taskrec-dbn: unknown command `" << cmd << "`\n" << kUsage;
+  err << "taskrec-dbn: unknown command `" << hal::excerpt(cmd) << "`\n" << kUsage;
   return kUsageError;
 }
 

@@ -18,6 +18,20 @@ std::vector<PaperExperiment> paper_experiments() {
   };
 }
 
+std::string paper_labels_missing(const dbn::TaskModel& m) {
+  for (const PaperExperiment& ex : paper_experiments()) {
+    for (const std::string& step : ex.steps) {
+      const std::size_t space = step.find(' ');
+      const std::string a = step.substr(0, space), o = step.substr(space + 1);
+      if (io::find_name(m.action_names, a) < 0)
+        return "the model has no action `" + a + "`, which the paper's " + ex.name + " observes";
+      if (o != "unknown" && io::find_name(m.object_names, o) < 0)
+        return "the model has no object `" + o + "`, which the paper's " + ex.name + " observes";
+    }
+  }
+  return {};
+}
+
 PaperRun run_paper_experiment(const io::ModelConfig& config, const PaperExperiment& ex, dbn::Engine engine) {
   const dbn::TaskModel& m = config.model;
   dbn::RecognizerOptions options = config.recognition;

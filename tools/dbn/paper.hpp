@@ -37,6 +37,8 @@ std::vector<PaperExperiment> paper_experiments();
 
 // Runs one experiment through a TaskRecognizer with hard evidence; `take unknown` is the uniform
 // object vector (every object of the paper at 0.1, `none` at 0).
+// Empty when the model has every action and object the experiments observe; otherwise the first missing.
+std::string paper_labels_missing(const dbn::TaskModel& model);
 PaperRun run_paper_experiment(const io::ModelConfig& config, const PaperExperiment& experiment,
                               dbn::Engine engine);
 

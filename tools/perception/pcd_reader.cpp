@@ -3,10 +3,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "hal/common/excerpt.hpp"
+#include "hal/common/raw_file.hpp"
 #include "tools/perception/lzf.hpp"
 #include "tools/perception/point_cloud.hpp"
 
@@ -80,9 +81,12 @@ void set_rgb(PointCloud& c, std::size_t i, std::uint32_t bits) {
 }  // namespace
 
 bool read_pcd(const std::string& path, PointCloud& cloud, std::string& error) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return fail(error, path, "cannot be opened");
-  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  std::string bytes;
+  if (hal::read_whole_file(path, kMaxPcdBytes, bytes, error) != hal::HalStatus::kOk) return false;
+  return parse_pcd(bytes, path, cloud, error);
+}
+
+bool parse_pcd(const std::string& bytes, const std::string& path, PointCloud& cloud, std::string& error) {
 
   std::vector<Field> fields;
   bool have_size = false, have_type = false, have_width = false, have_height = false, have_points = false;
@@ -120,13 +124,13 @@ bool read_pcd(const std::string& path, PointCloud& cloud, std::string& error) {
         std::size_t x = 0;
         if (key == "TYPE") {
           if (v.size() != 1 || (v[0] != 'F' && v[0] != 'U' && v[0] != 'I'))
-            return fail(error, path, std::string(where).append("TYPE of field `").append(fields[k].name)
-                                         .append("` is `").append(v).append("`, not F, U or I"));
+            return fail(error, path, std::string(where).append("TYPE of field `").append(hal::excerpt(fields[k].name))
+                                         .append("` is `").append(hal::excerpt(v)).append("`, not F, U or I"));
           fields[k].type = v[0];
         } else if (!parse_size(v, x) || (key == "SIZE" && x != 1 && x != 2 && x != 4 && x != 8) ||
                    (key == "COUNT" && x == 0)) {
-          return fail(error, path, std::string(where).append(key).append(" of field `").append(fields[k].name)
-                                       .append("` is `").append(v).append("`"));
+          return fail(error, path, std::string(where).append(key).append(" of field `").append(hal::excerpt(fields[k].name))
+                                       .append("` is `").append(hal::excerpt(v)).append("`"));
         } else if (key == "SIZE") {
           fields[k].size = x;
         } else {
@@ -152,25 +156,33 @@ bool read_pcd(const std::string& path, PointCloud& cloud, std::string& error) {
       data = w[1];
       continue;
     }
-    return fail(error, path, std::string(where).append("unknown header field `").append(key).append("`"));
+    return fail(error, path, std::string(where).append("unknown header field `").append(hal::excerpt(key)).append("`"));
   }
   if (fields.empty()) return fail(error, path, "header: no FIELDS");
   if (!have_size) return fail(error, path, "header: no SIZE");
   if (!have_type) return fail(error, path, "header: no TYPE");
   if (!have_width) return fail(error, path, "header: no WIDTH");
   if (!have_height) height = 1;
-  if (!have_points) points = width * height;
-  if (width * height != points)
-    return fail(error, path, std::string("header: WIDTH x HEIGHT = ").append(std::to_string(width * height))
+  std::size_t area = 0;
+  if (__builtin_mul_overflow(width, height, &area))
+    return fail(error, path, std::string("header: WIDTH x HEIGHT = ").append(std::to_string(width)).append(" x ")
+                                 .append(std::to_string(height)).append(" overflows"));
+  if (!have_points) points = area;
+  if (area != points)
+    return fail(error, path, std::string("header: WIDTH x HEIGHT = ").append(std::to_string(area))
                                  .append(" but POINTS = ").append(std::to_string(points)));
   std::size_t record = 0;
   int ix = -1, iy = -1, iz = -1, irgb = -1;
   for (std::size_t k = 0; k < fields.size(); ++k) {
     Field& f = fields[k];
     if (f.type == 'F' && f.size != 4 && f.size != 8)
-      return fail(error, path, std::string("header: SIZE of float field `").append(f.name).append("` is not 4 or 8"));
+      return fail(error, path, std::string("header: SIZE of float field `").append(hal::excerpt(f.name)).append("` is not 4 or 8"));
     f.offset = record;
-    record += f.size * f.count;
+    std::size_t bytes_per_field = 0;
+    if (__builtin_mul_overflow(f.size, f.count, &bytes_per_field) ||
+        __builtin_add_overflow(record, bytes_per_field, &record))
+      return fail(error, path, std::string("header: the record size overflows at field `").append(hal::excerpt(f.name))
+                                   .append("`"));
     const int idx = static_cast<int>(k);
     if (f.name == "x") ix = idx;
     if (f.name == "y") iy = idx;
@@ -180,8 +192,38 @@ bool read_pcd(const std::string& path, PointCloud& cloud, std::string& error) {
   if (ix < 0 || iy < 0 || iz < 0) return fail(error, path, "header: FIELDS has no x, y and z");
   for (int i : {ix, iy, iz})
     if (fields[static_cast<std::size_t>(i)].type != 'F' || fields[static_cast<std::size_t>(i)].count != 1)
-      return fail(error, path, std::string("header: field `").append(fields[static_cast<std::size_t>(i)].name)
+      return fail(error, path, std::string("header: field `").append(hal::excerpt(fields[static_cast<std::size_t>(i)].name))
                                    .append("` is not one float"));
+
+  // Every header count is checked against the bytes that follow before anything is allocated.
+  const std::size_t available = pos <= bytes.size() ? bytes.size() - pos : 0;
+  std::size_t need = 0;
+  if (__builtin_mul_overflow(points, record, &need))
+    return fail(error, path, std::string("header: POINTS ").append(std::to_string(points)).append(" x ")
+                                 .append(std::to_string(record)).append(" bytes per point overflows"));
+  std::size_t values = 0;  // numbers per point in ascii
+  for (const Field& f : fields) values += f.count;
+  // An ascii point takes at least a digit and a separator: a bound on POINTS without reading the rows.
+  if (data == "ascii" && points > 0 && (available + 1) / 2 < points)
+    return fail(error, path, std::string("ascii data truncated: ").append(std::to_string(available))
+                                 .append(" bytes cannot hold POINTS ").append(std::to_string(points)));
+  if (data == "binary" && available < need)
+    return fail(error, path, std::string("binary data truncated: ").append(std::to_string(available))
+                                 .append(" bytes, ").append(std::to_string(need)).append(" expected"));
+  if (data == "binary_compressed" && available < 8)
+    return fail(error, path, "binary_compressed data truncated: no size words");
+  if (data == "binary_compressed") {
+    std::uint32_t packed = 0;
+    std::memcpy(&packed, bytes.data() + pos, 4);
+    if (available - 8 < packed)
+      return fail(error, path, std::string("binary_compressed data truncated: ").append(std::to_string(available - 8))
+                                   .append(" bytes, ").append(std::to_string(packed)).append(" stated"));
+    // An LZF back-reference of at most 264 bytes takes 3 bytes of the stream: no stream expands more than 88 times.
+    if (need / 88 > packed)
+      return fail(error, path, std::string("binary_compressed: ").append(std::to_string(packed))
+                                   .append(" compressed bytes cannot hold the ").append(std::to_string(need))
+                                   .append(" bytes of POINTS ").append(std::to_string(points)));
+  }
 
   cloud = PointCloud{};
   cloud.width = width;
@@ -212,13 +254,13 @@ bool read_pcd(const std::string& path, PointCloud& cloud, std::string& error) {
         for (std::size_t c = 0; c < f.count; ++c, ++t) {
           if (t >= w.size())
             return fail(error, path, std::string("line ").append(std::to_string(line_no)).append(": field `")
-                                         .append(f.name).append("` missing"));
+                                         .append(hal::excerpt(f.name)).append("` missing"));
           const std::string& s = w[t];
           char* stop = nullptr;
           const double v = std::strtod(s.c_str(), &stop);
           if (stop == s.c_str() || *stop != '\0')
             return fail(error, path, std::string("line ").append(std::to_string(line_no)).append(": field `")
-                                         .append(f.name).append("` is `").append(s).append("`, not a number"));
+                                         .append(hal::excerpt(f.name)).append("` is `").append(hal::excerpt(s)).append("`, not a number"));
           if (static_cast<int>(k) == irgb) {
             if (f.type == 'F') {
               const float fv = static_cast<float>(v);
@@ -242,16 +284,10 @@ bool read_pcd(const std::string& path, PointCloud& cloud, std::string& error) {
   }
 
   const std::uint8_t* raw = reinterpret_cast<const std::uint8_t*>(bytes.data()) + std::min(pos, bytes.size());
-  const std::size_t available = pos <= bytes.size() ? bytes.size() - pos : 0;
-  const std::size_t need = points * record;
   std::vector<std::uint8_t> columns;
   const std::uint8_t* body = raw;
   bool by_column = false;
-  if (data == "binary") {
-    if (available < need)
-      return fail(error, path, std::string("binary data truncated: ").append(std::to_string(available))
-                                   .append(" bytes, ").append(std::to_string(need)).append(" expected"));
-  } else {
+  if (data != "binary") {
     if (available < 8) return fail(error, path, "binary_compressed data truncated: no size words");
     std::uint32_t packed = 0, unpacked = 0;
     std::memcpy(&packed, raw, 4);

@@ -22,6 +22,8 @@
 #include "firmware_like/alloc_counter.hpp"
 #include "firmware_like/events/json_writer.hpp"
 #include "firmware_like/io/objects_model_io.hpp"
+#include "hal/common/excerpt.hpp"
+#include "tools/common/cli_args.hpp"
 #include "tools/perception/point_cloud.hpp"
 
 namespace {
@@ -36,11 +38,6 @@ int bad(const std::string& what) {
   return 2;
 }
 
-bool number(const char* s, double& out) {
-  char* stop = nullptr;
-  out = std::strtod(s, &stop);
-  return stop != s && *stop == '\0';
-}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -76,25 +73,27 @@ int main(int argc, char** argv) {
     if (a == "--intrinsics" && has_value) {
       intrinsics_text = argv[++k];
     } else if (a == "--repeat" && has_value) {
-      if (!number(argv[++k], v) || v < 1 || v > 100000 || v != static_cast<long>(v))
-        return bad(std::string("--repeat `").append(argv[k]).append("` is not a whole number in [1, 100000]"));
-      repeat = static_cast<long>(v);
+      unsigned long long n = 0;
+      if (!tools::parse_count(argv[++k], 1, 100000, n))
+        return bad(std::string("--repeat `").append(hal::excerpt(argv[k])).append("` is not a whole number in [1, 100000]"));
+      repeat = static_cast<long>(n);
     } else if ((a == "--voxel" || a == "--plane-dist" || a == "--tolerance") && has_value) {
-      if (!number(argv[++k], v) || !(v > 0))
-        return bad(std::string(a).append(" `").append(argv[k]).append("` is not a positive number of metres"));
+      if (!tools::parse_real(argv[++k], 1e-6, 10, v))
+        return bad(std::string(a).append(" `").append(hal::excerpt(argv[k])).append("` is not a positive number of metres (at most 10)"));
       (a == "--voxel" ? config.voxel_m : a == "--plane-dist" ? config.plane_distance_m : config.tolerance_m) =
           static_cast<float>(v);
     } else if (a == "--min-points" && has_value) {
-      if (!number(argv[++k], v) || v < 1 || v > 1e7 || v != static_cast<long>(v))
-        return bad(std::string("--min-points `").append(argv[k]).append("` is not a whole number >= 1"));
-      config.min_cluster_points = static_cast<std::uint32_t>(v);
+      unsigned long long n = 0;
+      if (!tools::parse_count(argv[++k], 1, 10000000, n))
+        return bad(std::string("--min-points `").append(hal::excerpt(argv[k])).append("` is not a whole number in [1, 10000000]"));
+      config.min_cluster_points = static_cast<std::uint32_t>(n);
     } else if (a == "--model" && has_value) {
       model_path = argv[++k];
       model_given = true;
     } else if (!a.empty() && a[0] != '-' && file.empty()) {
       file = a;
     } else {
-      return bad(std::string("unknown option or missing value `").append(a).append("`"));
+      return bad(std::string("unknown option or missing value `").append(hal::excerpt(a)).append("`"));
     }
   }
   if (file.empty()) return bad("no FILE");

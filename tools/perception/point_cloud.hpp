@@ -8,6 +8,10 @@
 
 #include "algo/objects/depth_to_points.hpp"
 
+namespace cv {
+class Mat;
+}
+
 namespace taskrec::tools {
 
 struct PointCloud {
@@ -23,6 +27,19 @@ struct PointCloud {
 // PCD v0.5-0.7, DATA ascii, binary or binary_compressed (LZF, fields stored as columns), organised or
 // not. Needs float x, y and z fields; reads rgb/rgba (packed B, G, R, A) when present; skips the others.
 bool read_pcd(const std::string& path, PointCloud& cloud, std::string& error);
+
+// The largest PCD and depth image file the readers accept: a Kinect frame's cloud in ASCII is about 20 MB.
+inline constexpr std::size_t kMaxPcdBytes = std::size_t{128} << 20;
+inline constexpr std::size_t kMaxDepthImageBytes = std::size_t{64} << 20;
+
+// PCD from the file's bytes (`name` in messages): the same reader, for tests and the fuzz target.
+bool parse_pcd(const std::string& bytes, const std::string& name, PointCloud& cloud, std::string& error);
+
+// A 16-bit depth PNG or TIFF from its bytes: the header's width and height are checked against the Kinect
+// frame before OpenCV decodes anything, and OpenCV's own failures become `error`. `depth` is continuous.
+bool decode_depth_image(const std::string& bytes, const std::string& name, cv::Mat& depth, std::string& error);
+// The same from a regular file of at most kMaxDepthImageBytes.
+bool read_depth_mm(const std::string& path, cv::Mat& depth, std::string& error);
 
 // A 16-bit single-channel depth image in millimetres (PNG or TIFF, 0 = no reading) to an organised cloud
 // with the intrinsics. The image must be the Kinect frame size (capacity::kFrameWidth x kFrameHeight).

@@ -15,6 +15,8 @@
 #include "algo/objects/recognizer.hpp"
 #include "hal/fake/kitchen.hpp"
 #include "firmware_like/io/objects_model_io.hpp"
+#include "hal/common/excerpt.hpp"
+#include "tools/common/cli_args.hpp"
 #include "tools/perception/sim_views.hpp"
 #include "tools/perception/svm_train.hpp"
 
@@ -35,9 +37,11 @@ int bad(const std::string& what) {
 }
 
 bool whole(const char* s, long lo, long hi, long& out) {
-  char* stop = nullptr;
-  out = std::strtol(s, &stop, 10);
-  return stop != s && *stop == '\0' && out >= lo && out <= hi;
+  unsigned long long v = 0;
+  if (!taskrec::tools::parse_count(s, static_cast<unsigned long long>(lo), static_cast<unsigned long long>(hi), v))
+    return false;
+  out = static_cast<long>(v);
+  return true;
 }
 
 }  // namespace
@@ -68,7 +72,7 @@ int main(int argc, char** argv) {
     } else if (a == "--out" && v) {
       out = argv[++k];
     } else {
-      return bad("unknown option or missing value `" + a + "`");
+      return bad("unknown option or missing value `" + hal::excerpt(a) + "`");
     }
   }
   using clock = std::chrono::steady_clock;

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
+#include "hal/common/raw_file.hpp"
 #include "tools/common/json_reader.hpp"
 #include "tools/common/plot.hpp"
 
@@ -89,8 +91,10 @@ double nice_tick(double range, int ticks) {
 }  // namespace
 
 EventPlotsReport plot_events(const std::string& events_path, const std::string& out_dir) {
-  std::ifstream in(events_path);
-  if (!in) throw PlotInputError(events_path + ": cannot open");
+  std::string text, read_error;
+  if (hal::read_whole_file(events_path, hal::kMaxTextFileBytes, text, read_error) != hal::HalStatus::kOk)
+    throw PlotInputError(read_error);
+  std::istringstream in(text);
   EventPlotsReport report;
   std::vector<Step> steps;
   std::vector<StageRow> stages;
@@ -123,11 +127,11 @@ EventPlotsReport plot_events(const std::string& events_path, const std::string& 
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw PlotInputError(out_dir + ": cannot create the folder: " + ec.message());
+  if (ec) throw PlotOutputError(out_dir + ": cannot create the folder: " + ec.message());
   std::string error;
   const auto write = [&](const std::string& name, const cv::Mat& image) {
     const std::string path = (std::filesystem::path(out_dir) / name).string();
-    if (!write_png(path, image, error)) throw PlotInputError(error);
+    if (!write_png(path, image, error)) throw PlotOutputError(error);
     report.written.push_back(path);
   };
 

@@ -1,7 +1,8 @@
 #pragma once
 // Plots of a run's events (the JSON lines `taskrec --events FILE` writes): the task probabilities over the
 // slices, the predicted next subtasks, and the stage timings of the final `stats` event. Host-side: reads
-// the whole file, allocates, throws PlotInputError naming the file and the line.
+// the whole file, allocates, throws PlotInputError naming the file and the line,
+// PlotOutputError when an output cannot be written.
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -9,6 +10,10 @@
 namespace taskrec::tools {
 
 struct PlotInputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+// The plots' folder or a PNG could not be written (taskrec-plot exits 1, not 2).
+struct PlotOutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 

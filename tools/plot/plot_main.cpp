@@ -1,5 +1,5 @@
 // taskrec-plot EVENTS.jsonl --out DIR: the run's plots as PNG (task probability, predicted subtasks,
-// stage timing). Exit 2 on bad input, naming the file and line.
+// stage timing). Exit 2 on bad input, naming the file and line; 1 when a plot cannot be written.
 #include <iostream>
 #include <string>
 
@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
     for (const auto& [type, n] : r.other_types) std::cout << ", " << n << " " << type << " (not plotted)";
     std::cout << "\n";
     for (const auto& p : r.written) std::cout << "  " << p << "\n";
+  } catch (const taskrec::tools::PlotOutputError& e) {
+    std::cerr << "taskrec-plot: " << e.what() << "\n";
+    return 1;  // an output that cannot be written
   } catch (const std::exception& e) {
     std::cerr << "taskrec-plot: " << e.what() << "\n";
     return 2;

@@ -13,7 +13,9 @@
 #include "firmware_like/io/runtime_config.hpp"
 #include "firmware_like/io/scenario_config.hpp"
 #include "hal/common/clocks.hpp"
+#include "hal/common/excerpt.hpp"
 #include "hal/fake/sim_kitchen.hpp"
+#include "tools/common/cli_args.hpp"
 
 #ifndef TASKREC_SOURCE_DIR
 #define TASKREC_SOURCE_DIR "."
@@ -25,21 +27,32 @@ int main(int argc, char** argv) {
   std::string config_path = std::string(TASKREC_SOURCE_DIR) + "/config/runtime.yaml";
   std::string scenario_path, out;
   std::vector<long> frames;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (a == "--scenario" && k + 1 < argc) scenario_path = argv[++k];
-    else if (a == "--config" && k + 1 < argc) config_path = argv[++k];
-    else if (a == "--frame" && k + 1 < argc) frames.push_back(std::atol(argv[++k]));
-    else if (a == "--out" && k + 1 < argc) out = argv[++k];
-    else {
-      std::cerr << "usage: taskrec-sim-snapshot [--scenario FILE] [--config FILE] --frame N [--frame M ...] "
-                   "--out FILE.png\n";
-      return 2;
+  try {
+    for (int k = 1; k < argc; ++k) {
+      const std::string a = argv[k];
+      if (a == "--scenario" && k + 1 < argc) scenario_path = argv[++k];
+      else if (a == "--config" && k + 1 < argc) config_path = argv[++k];
+      else if (a == "--frame" && k + 1 < argc)
+        frames.push_back(static_cast<long>(tools::count_option(a, argv[++k], 0, 1000000, "a frame number in [0, 1000000]")));
+      else if (a == "--out" && k + 1 < argc) out = argv[++k];
+      else {
+        std::cerr << "usage: taskrec-sim-snapshot [--scenario FILE] [--config FILE] --frame N [--frame M ...] "
+                     "--out FILE.png\n";
+        return tools::kExitBadInput;
+      }
     }
+  } catch (const tools::UsageError& e) {
+    std::cerr << "taskrec-sim-snapshot: " << e.what() << "\n";
+    return tools::kExitBadInput;
   }
   if (frames.empty() || out.empty()) {
     std::cerr << "taskrec-sim-snapshot: needs --frame and --out\n";
-    return 2;
+    return tools::kExitBadInput;
+  }
+  std::string out_error;
+  if (!tools::check_image_output(out, out_error)) {
+    std::cerr << "taskrec-sim-snapshot: --out " << out_error << "\n";
+    return tools::kExitBadInput;
   }
   io::RuntimeConfig config;
   std::string error;
@@ -99,9 +112,16 @@ int main(int argc, char** argv) {
   }
   cv::Mat all;
   cv::vconcat(rows, all);
-  if (!cv::imwrite(out, all)) {
+  bool written = false;
+  try {
+    written = cv::imwrite(out, all);
+  } catch (const cv::Exception& e) {
+    std::cerr << "taskrec-sim-snapshot: cannot write " << out << ": " << hal::excerpt(e.what(), 200) << "\n";
+    return tools::kExitOutputFailed;
+  }
+  if (!written) {
     std::cerr << "taskrec-sim-snapshot: cannot write " << out << "\n";
-    return 1;
+    return tools::kExitOutputFailed;
   }
   return 0;
 }

@@ -1,0 +1,182 @@
+// Inputs that were accepted silently, each now refused with one line naming the file (and line) and exit
+// status 2 where a tool reads them; and the exit-status rule (2 bad input, 1 an output not written).
+#include <doctest/doctest.h>
+
+#include <filesystem>
+
+#include "algo/objects/recognizer.hpp"
+#include "firmware_like/io/objects_model_io.hpp"
+#include "firmware_like/io/runtime_config.hpp"
+#include "firmware_like/io/scenario_config.hpp"
+#include "hal/replay/replay_recording.hpp"
+#include "tests/reliability/reliability_support.hpp"
+
+using namespace taskrec;
+using namespace taskrec::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = TASKREC_SOURCE_DIR;
+
+// `text` with its first `from` replaced by `to`.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+std::string objects_error(const std::string& text) {
+  const std::string path = temp_path("objects.yaml").string();
+  write_bytes(path, text);
+  objects::ObjectModel m;
+  std::string error;
+  const bool ok = io::load_objects_model(path, m, error);
+  fs::remove(path);
+  return ok ? std::string("(accepted)") : error;
+}
+
+std::string replay_error(const std::string& meta, const std::string& skeleton = "") {
+  const std::string dir = temp_path("rec_meta").string();
+  fs::create_directories(dir);
+  write_bytes(dir + "/INDEX.txt", "d-0.000000-1.pgm\n");
+  write_bytes(dir + "/taskrec.txt", meta);
+  if (!skeleton.empty()) write_bytes(dir + "/skeleton.txt", skeleton);
+  io::RuntimeConfig config;
+  std::string error;
+  REQUIRE(io::load_runtime_config(kSource + "/config/runtime.yaml", config, error));
+  hal::ReplayRecording r(dir, config.kinect, nullptr);
+  const hal::HalStatus s = r.open();
+  fs::remove_all(dir);
+  return s == hal::HalStatus::kOk ? std::string("(accepted)") : std::string(r.last_error());
+}
+
+}  // namespace
+
+TEST_CASE("objects_svm.yaml: unknown fields, duplicate classes and a scale of 1e39 are refused") {
+  const std::string good = read_all(kSource + "/config/objects_svm.yaml");
+  REQUIRE(objects_error(good) == "(accepted)");
+  CHECK(objects_error(good + "colour: blue\n").find("unknown key `colour` in `the objects model`") != std::string::npos);
+  CHECK(objects_error(replaced(good, "  voxel_m:", "  voxel_size: 1\n  voxel_m:")).find("unknown key `voxel_size`") !=
+        std::string::npos);
+  const std::string twice = objects_error(replaced(good, "pear,", "apple,"));
+  CHECK(twice.find(":6: class `apple` is listed twice (also line 6)") != std::string::npos);
+  const std::string huge = objects_error(replaced(good, "scale: [3.95237565", "scale: [1e39"));
+  CHECK(huge.find(":42: `scale`: `1e39` is beyond the range of a float") != std::string::npos);
+}
+
+TEST_CASE("taskrec.txt: `source toaster` is refused, naming the file and line") {
+  CHECK(replay_error("source sim\n") == "(accepted)");
+  CHECK(replay_error("source kinect\n") == "(accepted)");
+  const std::string e = replay_error("# meta\nsource toaster\n");
+  CHECK(e.find("taskrec.txt:2: source is `toaster`, expected sim or kinect") != std::string::npos);
+}
+
+TEST_CASE("skeleton.txt: a NaN joint says NaN") {
+  std::string line = "0 0 1";
+  for (int j = 0; j < 5; ++j) line += j == 1 ? " 0.1 nan 0.9 1" : " 0.1 0.2 0.9 1";
+  const std::string e = replay_error("source sim\n", line + "\n");
+  CHECK(e.find("skeleton.txt:1: left_hand.y is NaN") != std::string::npos);
+  const std::string words = replay_error("source sim\n", "0 0 1 0.1 0.2\n");
+  CHECK(words.find("skeleton.txt:1: expected `frame time_us tracked` and 5 x (x y z confidence), found 5 values") !=
+        std::string::npos);
+}
+
+TEST_CASE("a scenario's task that the model does not have is refused: `task: prepare_pizza`") {
+  hal::sim::Scenario s;
+  std::string error;
+  REQUIRE(io::load_scenario(kSource + "/config/scenarios/prepare_tea_1.yaml", s, error));
+  const std::vector<std::string> tasks = {"prepare_food", "prepare_tea", "prepare_coffee"};
+  CHECK(io::check_scenario_task(s, tasks, "s.yaml", "kitchen.yaml", error));
+  s.expected_task = "prepare_pizza";
+  CHECK_FALSE(io::check_scenario_task(s, tasks, "s.yaml", "kitchen.yaml", error));
+  CHECK(error == "s.yaml: task `prepare_pizza` is not a task of the model kitchen.yaml (prepare_food, prepare_tea, "
+                 "prepare_coffee)");
+  // Through the runtime.
+  const std::string pizza = temp_path("pizza.yaml").string();
+  write_bytes(pizza, replaced(read_all(kSource + "/config/scenarios/prepare_tea_1.yaml"), "task: prepare_tea",
+                              "task: prepare_pizza"));
+  const ToolRun r = run_tool("taskrec", {"--fast", "--scenario", pizza, "--events", temp_path("pizza.jsonl").string()});
+  CHECK(r.status == 2);
+  CHECK(r.err.find(pizza + ": task `prepare_pizza` is not a task of the model") != std::string::npos);
+  fs::remove(pizza);
+}
+
+TEST_CASE("runtime configuration: `stages: []` is refused") {
+  const std::string text = read_all(kSource + "/config/runtime.yaml");
+  const std::size_t begin = text.find("  stages:\n");
+  REQUIRE(begin != std::string::npos);
+  std::size_t end = text.find("\n", begin + 10);
+  while (end + 1 < text.size() && text.compare(end + 1, 4, "    ") == 0) end = text.find('\n', end + 1);
+  const std::string copy = temp_path("runtime_no_stages.yaml").string();
+  write_bytes(copy, text.substr(0, begin) + "  stages: []" + text.substr(end));
+  io::RuntimeConfig c;
+  std::string error;
+  CHECK_FALSE(io::load_runtime_config(copy, c, error));
+  CHECK(error.find(copy + ":15: `stages` lists no stage") != std::string::npos);
+  fs::remove(copy);
+}
+
+TEST_CASE("tools' numbers are range-checked: --frame -1, --noise nan, --smoothing 9") {
+  const ToolRun f = run_tool("taskrec-sim-snapshot", {"--frame", "-1", "--out", temp_path("x.png").string()});
+  CHECK(f.status == 2);
+  CHECK(f.err == "taskrec-sim-snapshot: --frame -1: expected a frame number in [0, 1000000]\n");
+  const ToolRun n = run_tool("taskrec-train-gestures", {"--sim", "--noise", "nan"});
+  CHECK(n.status == 2);
+  CHECK(n.err.rfind("taskrec-train-gestures: --noise nan: expected metres of joint noise in [0, 0.5]\n", 0) == 0);
+  const ToolRun s = run_tool("taskrec-train-gestures", {"--sim", "--smoothing", "9"});
+  CHECK(s.status == 2);
+  CHECK(s.err.rfind("taskrec-train-gestures: --smoothing 9: expected frames of the moving average in [1, 8]\n", 0) == 0);
+  CHECK(run_tool("taskrec-train-gestures", {"--sim", "--dropout", "2"}).status == 2);
+  CHECK(run_tool("taskrec-dbn", {"predict", "--model", kSource + "/config/kitchen.yaml", "--input", "/dev/null",
+                                 "--steps", "0"}).status == 2);
+}
+
+TEST_CASE("taskrec-dbn filter: --input naming a directory or a FIFO is refused") {
+  const std::string model = kSource + "/config/kitchen.yaml";
+  const std::string dir = temp_path("input_dir").string();
+  fs::create_directories(dir);
+  const ToolRun r = run_tool("taskrec-dbn", {"filter", "--model", model, "--input", dir});
+  CHECK(r.status == 2);
+  CHECK(r.err == "taskrec-dbn: " + dir + ": is a directory, not a regular file\n");
+  CHECK(r.out.empty());
+  const ToolRun dev = run_tool("taskrec-dbn", {"filter", "--model", model, "--input", "/dev/zero"}, 10);
+  CHECK(dev.status == 2);
+  CHECK(dev.err == "taskrec-dbn: /dev/zero: is a character device, not a regular file\n");
+}
+
+TEST_CASE("taskrec-dbn import egtea: an empty annotation file (0 sequences) is refused") {
+  const std::string dir = temp_path("egtea_empty").string();
+  fs::create_directories(dir);
+  write_bytes(dir + "/action_labels.csv", "");
+  const ToolRun r = run_tool("taskrec-dbn", {"import", "egtea", dir, "--out", temp_path("eg.csv").string()});
+  CHECK(r.status == 2);
+  CHECK(r.err.find(dir + ": no sequence found in the egtea annotations") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("taskrec-dbn paper: a model without the paper's labels is refused, naming the file") {
+  const std::string model = temp_path("no_paper_labels.yaml").string();
+  std::string text = read_all(kSource + "/config/kitchen.yaml");
+  for (std::size_t at; (at = text.find("tea_box")) != std::string::npos;) text.replace(at, 7, "tea_bag");
+  write_bytes(model, text);
+  const ToolRun r = run_tool("taskrec-dbn", {"paper", "--model", model, "--out", temp_path("paper_out").string()});
+  CHECK(r.status == 2);
+  CHECK(r.err == "taskrec-dbn paper: " + model + ": the model has no object `tea_box`, which the paper's "
+                                                 "prepare_tea_1 observes\n");
+  fs::remove(model);
+}
+
+TEST_CASE("exit status: an output that cannot be written is 1, bad input 2 (taskrec-plot)") {
+  const std::string events = temp_path("plot_events.jsonl").string();
+  write_bytes(events, R"({"type":"step","seq":0,"t":1,"observed":{"action":"take","object":"cup"},"task":{"a":1},"next":[]})"
+                      "\n");
+  const std::string blocker = temp_path("plot_blocker").string();
+  write_bytes(blocker, "a file where the folder should be");
+  const ToolRun out = run_tool("taskrec-plot", {events, "--out", blocker + "/plots"});
+  CHECK(out.status == 1);
+  const ToolRun in = run_tool("taskrec-plot", {blocker, "--out", temp_path("plots_ok").string()});
+  CHECK(in.status == 2);
+  fs::remove(events);
+  fs::remove(blocker);
+}
