@@ -38,6 +38,7 @@ const char* usage() {
          "  --hal replay    a recording in fakenect's format (--replay DIR; implied by --replay)\n"
          "  --config FILE   the runtime configuration (default config/runtime.yaml of the source tree)\n"
          "  --record DIR    also record the session (fakenect format + skeleton.txt + truth.txt)\n"
+         "  --overwrite     let --record replace a recording already in DIR\n"
          "  --frames N      stop after N cycles\n"
          "  --fast          simulation and replay as fast as the machine allows (virtual time either way)\n"
          "  --events FILE   write the JSON-lines events to FILE (`-`: stdout; the summary then goes to stderr)\n"
@@ -117,6 +118,8 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
       unsigned long long n = 0;
       if (!count(0, 15, "libfreenect's device index in [0, 15]", n)) return false;
       o.device = static_cast<int>(n);
+    } else if (a == "--overwrite") {
+      o.overwrite = true;
     } else if (a == "--progress") {
       o.progress = true;
     } else if (a == "--view") {
@@ -320,6 +323,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     info.source = o.hal == "kinect" ? "kinect" : (o.hal == "replay" ? replay->source() : "sim");
     info.disparity_registered = o.hal == "sim" || (replay && replay->disparity_registered());
     info.frame_period_us = config.frame_period_us;
+    info.overwrite = o.overwrite;
     if (set.truth) {
       for (std::size_t k = 0; k < set.truth->object_count(); ++k) info.objects.push_back(set.truth->object_name(k));
     }

@@ -14,6 +14,7 @@ struct AppOptions {
   std::string scenario;
   std::string replay;
   std::string record;
+  bool overwrite = false;  // --overwrite: --record may replace an existing recording
   std::string events;      // "" none, "-" stdout, else a file
   unsigned long long frames = 0;
   bool fast = false;

@@ -14,6 +14,15 @@
 namespace taskrec::io {
 
 struct YamlNode {
+  // Declared here and defaulted in yaml_lite.cpp, where YamlNode is complete: `map` holds pairs with a
+  // YamlNode inside, which clang's libstdc++ checks refuse to instantiate while the class is incomplete.
+  YamlNode();
+  YamlNode(const YamlNode&);
+  YamlNode(YamlNode&&) noexcept;
+  YamlNode& operator=(const YamlNode&);
+  YamlNode& operator=(YamlNode&&) noexcept;
+  ~YamlNode();
+
   enum class Kind { kScalar, kMap, kSequence };
   Kind kind = Kind::kScalar;
   int line = 0;                                      // 1-based line where the node starts

@@ -30,6 +30,31 @@ bool RecordingWriter::open(const std::string& dir, const RecordingInfo& info, st
     error = std::string("cannot create the recording folder ").append(dir).append(": ").append(std::strerror(errno));
     return false;
   }
+  const std::string old_index = dir + "/INDEX.txt";
+  struct stat st {};
+  if (::stat(old_index.c_str(), &st) == 0) {
+    if (!info.overwrite) {
+      error = std::string(dir).append(": holds a recording already (INDEX.txt); --overwrite replaces it");
+      return false;
+    }
+    std::string text;
+    if (read_whole_file(old_index, kMaxTextFileBytes, text, error) != HalStatus::kOk) return false;
+    std::size_t at = 0;
+    while (at < text.size()) {
+      std::size_t end = text.find('\n', at);
+      if (end == std::string::npos) end = text.size();
+      std::string name = text.substr(at, end - at);
+      at = end + 1;
+      if (!name.empty() && name.back() == '\r') name.pop_back();
+      fakenect::IndexEntry e;
+      // Only names of fakenect's form inside the folder: never a path elsewhere.
+      if (name.find('/') != std::string::npos || !fakenect::parse_index_line(name.c_str(), name.size(), e)) continue;
+      if (::unlink((dir + "/" + name).c_str()) != 0 && errno != ENOENT) {
+        error = std::string("cannot remove ").append(dir).append("/").append(name).append(": ").append(std::strerror(errno));
+        return false;
+      }
+    }
+  }
   const auto create = [&](const char* name, int& fd) {
     const std::string path = dir + "/" + name;
     fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

@@ -17,6 +17,9 @@ struct RecordingInfo {
   bool disparity_registered = true;   // the simulator's disparity is in colour pixels already
   std::int64_t frame_period_us = 33333;
   std::vector<std::string> objects;   // the scene's object names (ground-truth indices)
+  // A folder that holds a recording (an INDEX.txt) is refused unless this is set; then the frames its
+  // INDEX.txt lists are removed first, so that no stale frame of the old recording stays beside the new.
+  bool overwrite = false;
 };
 
 class RecordingWriter {

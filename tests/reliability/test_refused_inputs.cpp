@@ -180,3 +180,30 @@ TEST_CASE("exit status: an output that cannot be written is 1, bad input 2 (task
   fs::remove(events);
   fs::remove(blocker);
 }
+
+TEST_CASE("taskrec --record into an existing recording is refused unless --overwrite, which leaves no stale frame") {
+  const std::string dir = temp_path("rec_twice").string();
+  fs::remove_all(dir);
+  const auto depth_frames = [&] {
+    std::size_t n = 0;
+    for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".pgm";
+    return n;
+  };
+  REQUIRE(run_tool("taskrec", {"--fast", "--frames", "30", "--record", dir, "--events", dir + ".1.jsonl"}, 60).status == 0);
+  const std::size_t first = depth_frames();
+  REQUIRE(first > 10);
+  const std::string index = read_all(dir + "/INDEX.txt");
+  const ToolRun again = run_tool("taskrec", {"--fast", "--frames", "10", "--record", dir, "--events", dir + ".2.jsonl"}, 60);
+  CHECK(again.status == 2);
+  CHECK(again.err == "taskrec: " + dir + ": holds a recording already (INDEX.txt); --overwrite replaces it\n");
+  CHECK(read_all(dir + "/INDEX.txt") == index);  // untouched
+  const ToolRun over = run_tool("taskrec", {"--fast", "--frames", "10", "--record", dir, "--overwrite", "--events",
+                                            dir + ".3.jsonl"}, 60);
+  CHECK(over.status == 0);
+  std::size_t listed = 0;
+  std::istringstream in(read_all(dir + "/INDEX.txt"));
+  for (std::string line; std::getline(in, line);) listed += line.rfind("d-", 0) == 0;
+  CHECK(listed < first);
+  CHECK(depth_frames() == listed);  // the old recording's other frames are gone
+  fs::remove_all(dir);
+}

@@ -6,7 +6,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
+
+#include "hal/common/excerpt.hpp"
+#include "hal/common/raw_file.hpp"
 
 namespace taskrec::tools {
 namespace {
@@ -53,6 +57,18 @@ bool parse_name(const std::string& name, int& gesture, int& performer) {
 
 }  // namespace
 
+namespace {
+
+// The whole of a regular file of bounded size (a FIFO or a folder is refused, not read as empty).
+std::string read_input(const std::string& path) {
+  std::string text, error;
+  if (hal::read_whole_file(path, hal::kMaxTextFileBytes, text, error) != hal::HalStatus::kOk)
+    throw std::runtime_error(error);
+  return text;
+}
+
+}  // namespace
+
 Msrc12Sequence read_msrc12_sequence(const std::string& stem) {
   Msrc12Sequence seq;
   seq.name = std::filesystem::path(stem).filename().string();
@@ -62,8 +78,7 @@ Msrc12Sequence read_msrc12_sequence(const std::string& stem) {
   if (seq.gesture < 1 || seq.gesture > 12) fail(stem + ".csv", 0, "gesture id outside 1..12");
 
   const std::string csv = stem + ".csv";
-  std::ifstream in(csv);
-  if (!in) fail(csv, 0, "cannot open");
+  std::istringstream in(read_input(csv));
   std::string text;
   std::size_t line_no = 0;
   double v[kColumns];
@@ -98,6 +113,8 @@ Msrc12Sequence read_msrc12_sequence(const std::string& stem) {
       // In a frame with a skeleton a joint exactly at the sensor's origin has vanished.
       pose.tracked[j] = any && !(q[0] == 0.0 && q[1] == 0.0 && q[2] == 0.0);
     }
+    // The time in microseconds: a whole number a double holds exactly (2^53 us is 285 years).
+    if (!(v[0] >= 0 && v[0] <= 9007199254740992.0)) fail(csv, line_no, "the time (column 1) is not in [0, 2^53] us");
     seq.poses.push_back(pose);
     seq.time_us.push_back(static_cast<std::int64_t>(v[0]));
     if (seq.time_us.size() > 1 && seq.time_us.back() < seq.time_us[seq.time_us.size() - 2]) {
@@ -107,8 +124,7 @@ Msrc12Sequence read_msrc12_sequence(const std::string& stem) {
   if (seq.poses.empty()) fail(csv, 0, "no frames");
 
   const std::string tags = stem + ".tagstream";
-  std::ifstream tin(tags);
-  if (!tin) fail(tags, 0, "cannot open");
+  std::istringstream tin(read_input(tags));
   line_no = 0;
   while (std::getline(tin, text)) {
     ++line_no;
@@ -121,12 +137,14 @@ Msrc12Sequence read_msrc12_sequence(const std::string& stem) {
     const std::size_t semi = text.find(';');
     if (semi == std::string::npos) fail(tags, line_no, "expected `<tick>;<tag>`");
     char* e = nullptr;
+    errno = 0;
     const long long tick = std::strtoll(text.c_str(), &e, 10);
-    if (e != text.c_str() + semi || tick < 0) fail(tags, line_no, "the tick is not a non-negative integer");
+    if (e != text.c_str() + semi || tick < 0 || errno == ERANGE || tick > 9007199254740992LL)
+      fail(tags, line_no, "the tick is not an integer in [0, 2^53]");
     const std::string tag = text.substr(semi + 1);
     const std::string expect = std::string("G").append(std::to_string(seq.gesture)).append(" ");
     if (tag.rfind(expect, 0) != 0) {
-      fail(tags, line_no, std::string("tag `").append(tag).append("` is not of gesture G").append(std::to_string(seq.gesture)));
+      fail(tags, line_no, std::string("tag `").append(hal::excerpt(tag)).append("` is not of gesture G").append(std::to_string(seq.gesture)));
     }
     // The upstream conversion (load_tagstream.m), in integer arithmetic.
     const long long usec = (tick * 1000 + 49875 / 2) / 49875;

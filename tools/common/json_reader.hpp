@@ -13,6 +13,15 @@ struct JsonError : std::runtime_error {
 };
 
 struct JsonValue {
+  // Defaulted in json_reader.cpp, where JsonValue is complete (`object` holds pairs with a JsonValue
+  // inside, which clang's libstdc++ checks refuse to instantiate while the class is incomplete).
+  JsonValue();
+  JsonValue(const JsonValue&);
+  JsonValue(JsonValue&&) noexcept;
+  JsonValue& operator=(const JsonValue&);
+  JsonValue& operator=(JsonValue&&) noexcept;
+  ~JsonValue();
+
   enum class Kind { kNull, kBool, kNumber, kString, kArray, kObject };
   Kind kind = Kind::kNull;
   bool boolean = false;
