@@ -68,7 +68,8 @@ struct Evidence {
       if (!std::isfinite(v[k]) || v[k] < 0.0) return Status::kInvalidArgument;
       sum += v[k];
     }
-    return sum > 0.0 ? Status::kOk : Status::kInvalidArgument;
+    // A sum that overflows (values near the largest double) would make the update's normaliser infinite.
+    return sum > 0.0 && std::isfinite(sum) ? Status::kOk : Status::kInvalidArgument;
   }
 };
 

@@ -1,0 +1,104 @@
+// The numerics under attack: the task DBN fed adversarial soft evidence — zeros, NaN, +-inf, negative
+// values, denormals, 1e300, vectors that sum to 0 or overflow, labels no task explains — by both engines
+// in both precisions. After every step the belief must be finite and normalised, and every bad vector
+// must be refused (a status, counted), never used. TASKREC_NUMERICS_STEPS sets the steps per
+// configuration (default 20000; docs/reliability.md records a run of 10^6).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <random>
+
+#include "algo/dbn/recognizer.hpp"
+#include "firmware_like/io/model_config.hpp"
+
+using namespace taskrec;
+
+namespace {
+
+enum class Attack { kValid, kZero, kNaN, kInf, kNegInf, kNegative, kDenormal, kHuge, kOverflowSum, kUnexplained };
+constexpr int kAttacks = 10;
+
+// Fills one side of the evidence with attack `a`; returns whether the vector is valid evidence.
+bool fill(Attack a, double* v, std::size_t n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+  for (std::size_t k = 0; k < n; ++k) v[k] = u(rng);
+  const std::size_t at = pick(rng);
+  switch (a) {
+    case Attack::kValid: return true;
+    case Attack::kZero: for (std::size_t k = 0; k < n; ++k) v[k] = 0.0; return false;
+    case Attack::kNaN: v[at] = std::numeric_limits<double>::quiet_NaN(); return false;
+    case Attack::kInf: v[at] = std::numeric_limits<double>::infinity(); return false;
+    case Attack::kNegInf: v[at] = -std::numeric_limits<double>::infinity(); return false;
+    case Attack::kNegative: v[at] = -u(rng) - 1e-300; return false;
+    case Attack::kDenormal: for (std::size_t k = 0; k < n; ++k) v[k] = 4.9e-324 * static_cast<double>(k % 3); return true;
+    case Attack::kHuge: for (std::size_t k = 0; k < n; ++k) v[k] = 1e300 * u(rng); return true;
+    case Attack::kOverflowSum: for (std::size_t k = 0; k < n; ++k) v[k] = 1e308; return false;
+    case Attack::kUnexplained: for (std::size_t k = 0; k < n; ++k) v[k] = 0.0; v[at] = 1.0; return true;
+  }
+  return true;
+}
+
+bool any_positive(const double* v, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k)
+    if (v[k] > 0) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("DBN numerics: adversarial evidence leaves the belief finite and normalised, both engines and precisions") {
+  io::ModelConfig cfg;
+  std::string error;
+  REQUIRE_MESSAGE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", cfg, error), error);
+  const char* env = std::getenv("TASKREC_NUMERICS_STEPS");
+  const long steps = env ? std::atol(env) : 20000;
+  for (dbn::Precision precision : {dbn::Precision::kDouble, dbn::Precision::kSingle}) {
+    dbn::TaskModel m = cfg.model;
+    REQUIRE(dbn::set_precision(m, precision) == Status::kOk);
+    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+      const std::string precision_name = to_string(precision);
+      CAPTURE(precision_name);
+      CAPTURE(static_cast<int>(engine));
+      dbn::RecognizerOptions options = cfg.recognition;
+      options.engine = engine;
+      dbn::TaskRecognizer rec(m, options);
+      std::mt19937_64 rng(14);
+      std::uniform_int_distribution<int> attack(0, kAttacks - 1);
+      long refused = 0, bad = 0, accepted = 0, inconsistent = 0, unnormalised = 0;
+      dbn::Evidence e;
+      for (long step = 0; step < steps; ++step) {
+        e.reset(m.objects(), m.actions());
+        const bool ok_object = fill(static_cast<Attack>(attack(rng)), e.object.data(), m.objects(), rng);
+        const bool ok_action = fill(static_cast<Attack>(attack(rng)), e.action.data(), m.actions(), rng);
+        const bool valid = ok_object && ok_action && any_positive(e.object.data(), m.objects()) &&
+                           any_positive(e.action.data(), m.actions());
+        bad += !valid;
+        const dbn::StepReport r = rec.observe(e);
+        if (!valid) refused += r.status == Status::kInvalidArgument;
+        if (!valid && r.accepted) break;  // a bad vector used: reported below
+        accepted += r.accepted;
+        inconsistent += r.accepted && r.update.inconsistent;
+        double sum = 0;
+        bool finite = true;
+        for (double p : rec.filter().task_belief()) {
+          finite = finite && std::isfinite(p) && p >= 0;
+          sum += p;
+        }
+        if (!finite || std::fabs(sum - 1.0) > 1e-6) {
+          ++unnormalised;
+          break;
+        }
+        if (rec.filter().slices() >= 200) rec.reset();  // long runs stay within realistic slice counts
+      }
+      CHECK(unnormalised == 0);
+      CHECK(refused == bad);  // every bad vector refused with a status, none silently used
+      CHECK(accepted > 0);
+      MESSAGE(precision_name << " engine " << static_cast<int>(engine) << ": " << steps << " steps, " << bad
+                                   << " bad vectors refused, " << accepted << " accepted (" << inconsistent
+                                   << " inconsistent)");
+    }
+  }
+}
