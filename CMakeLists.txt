@@ -15,6 +15,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TASKREC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TASKREC_WERROR "Treat warnings as errors" OFF)
+option(TASKREC_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang, e.g. clang++-14; adds ASan and UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(TASKREC_WERROR)
@@ -22,6 +23,15 @@ if(TASKREC_WERROR)
 endif()
 if(TASKREC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(TASKREC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TASKREC_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Every library with libFuzzer's coverage and the sanitizers; the targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -41,3 +51,6 @@ add_subdirectory(tools)
 
 enable_testing()
 add_subdirectory(tests)
+if(TASKREC_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

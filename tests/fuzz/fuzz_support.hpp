@@ -1,0 +1,55 @@
+#pragma once
+// Shared by the libFuzzer targets: each calls the very function its tool calls. Readers that take a path
+// get the input as a file in a folder of this process (the same regular-file checks then run too).
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#ifndef TASKREC_SOURCE_DIR
+#define TASKREC_SOURCE_DIR "."
+#endif
+
+namespace taskrec::fuzz {
+
+// A folder of this process for the target's files, created once.
+inline const std::string& scratch_dir() {
+  static const std::string dir = [] {
+    const auto d = std::filesystem::temp_directory_path() / ("taskrec_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
+// Writes the input to `name` inside scratch_dir() (sub-folders created) and returns the path.
+inline std::string scratch_file(const std::string& name, const std::uint8_t* data, std::size_t size) {
+  const std::filesystem::path p = std::filesystem::path(scratch_dir()) / name;
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
+                                                            static_cast<std::streamsize>(size));
+  return p.string();
+}
+
+inline std::string source(const std::string& rel) { return std::string(TASKREC_SOURCE_DIR) + "/" + rel; }
+
+// A property the parser must keep: a failure is a finding (libFuzzer reports the abort as a crash).
+inline void require(bool ok) {
+  if (!ok) std::abort();
+}
+
+// The input as the file `name`, read by `load(path, out, error)`: a refusal must say why.
+template <typename Out, typename Load>
+int load_file(const std::string& name, const std::uint8_t* data, std::size_t size, Load load) {
+  const std::string path = scratch_file(name, data, size);
+  Out out;
+  std::string error;
+  if (!load(path, out, error)) require(!error.empty());
+  return 0;
+}
+
+}  // namespace taskrec::fuzz

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of tests/fuzz with clang++-14 (ASan + UBSan) in build-fuzz/ and runs each on
+# its committed seed corpus for a budget; fails on any finding (crash, leak, timeout above 1 s, sanitizer
+# report). Prints one row per target: runs, seconds, coverage (cov and ft of -print_final_stats), result.
+#   tools/fuzz.sh [--runs N | --seconds S] [--build DIR] [TARGET...]     (default --seconds 10, every target)
+# Findings are kept in DIR/fuzz-artifacts/TARGET/; new inputs in DIR/fuzz-corpus/TARGET/ (the seeds under
+# tests/fuzz/corpus/ are never written).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+budget=(-max_total_time=10)
+budget_text="10 s"
+build=build-fuzz
+targets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --runs) budget=(-runs="$2"); budget_text="$2 runs"; shift 2 ;;
+    --seconds) budget=(-max_total_time="$2"); budget_text="$2 s"; shift 2 ;;
+    --build) build="$2"; shift 2 ;;
+    -h|--help) sed -n 2,7p "$0"; exit 0 ;;
+    -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
+    *) targets+=("$1"); shift ;;
+  esac
+done
+if ! command -v clang++-14 > /dev/null; then
+  echo "fuzz.sh: clang++-14 is missing (Debian: apt-get install clang-14 libfuzzer-14-dev)" >&2
+  exit 2
+fi
+cmake -S . -B "$build" -DTASKREC_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
+cmake --build "$build" --target taskrec_fuzz -j2
+if [ ${#targets[@]} -eq 0 ]; then
+  for d in tests/fuzz/corpus/*/; do targets+=("$(basename "$d")"); done
+fi
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+failed=0
+printf '%-24s %10s %7s %8s %8s  %s\n' target runs seconds cov ft result
+for t in "${targets[@]}"; do
+  exe="$build/bin/$t"
+  [ -x "$exe" ] || { echo "fuzz.sh: $exe was not built" >&2; exit 2; }
+  rm -rf "$build/fuzz-artifacts/$t"
+  mkdir -p "$build/fuzz-corpus/$t" "$build/fuzz-artifacts/$t"
+  log="$build/fuzz-artifacts/$t/last.log"
+  start=$(date +%s%N)
+  status=0
+  "$exe" "${budget[@]}" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$build/fuzz-artifacts/$t/" "$build/fuzz-corpus/$t" "tests/fuzz/corpus/$t" > "$log" 2>&1 || status=$?
+  ms=$(( ($(date +%s%N) - start) / 1000000 ))
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  result=ok
+  if [ $status -ne 0 ] || ls "$build/fuzz-artifacts/$t/" | grep -qE '^(crash|leak|timeout|oom)-'; then
+    result="FINDING (exit $status; see $log)"
+    failed=1
+  fi
+  printf '%-24s %10s %5d.%01d %8s %8s  %s\n' "$t" "${runs:-?}" $((ms / 1000)) $((ms % 1000 / 100)) "${cov:-?}" "${ft:-?}" "$result"
+done
+echo "fuzz.sh: budget $budget_text per target"
+exit $failed
