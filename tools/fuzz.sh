@@ -42,9 +42,13 @@ for t in "${targets[@]}"; do
   log="$build/fuzz-artifacts/$t/last.log"
   start=$(date +%s%N)
   status=0
-  "$exe" "${budget[@]}" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
+  # The targets' scratch files (their inputs as files) go to a folder removed after the run.
+  scratch="$build/fuzz-tmp/$t"
+  mkdir -p "$scratch"
+  TMPDIR="$(cd "$scratch" && pwd)" "$exe" "${budget[@]}" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$build/fuzz-artifacts/$t/" "$build/fuzz-corpus/$t" "tests/fuzz/corpus/$t" > "$log" 2>&1 || status=$?
   ms=$(( ($(date +%s%N) - start) / 1000000 ))
+  rm -rf "$scratch"
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
