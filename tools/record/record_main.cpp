@@ -13,11 +13,12 @@
 namespace {
 
 const char* kUsage =
-    "usage: taskrec-record --kinect N --out DIR [--frames N] [--config FILE] [--quiet]\n"
+    "usage: taskrec-record --kinect N --out DIR [--frames N] [--config FILE] [--overwrite] [--quiet]\n"
     "  --kinect N     libfreenect's device index of the Kinect to record\n"
     "  --out DIR      the recording folder (fakenect format: INDEX.txt, d-*.pgm, r-*.ppm, skeleton.txt)\n"
     "  --frames N     stop after N cycles (default: until Ctrl-C)\n"
-    "  --config FILE  the runtime configuration (default config/runtime.yaml)\n";
+    "  --config FILE  the runtime configuration (default config/runtime.yaml)\n"
+    "  --overwrite    replace a recording already in DIR (refused without it)\n";
 
 }  // namespace
 
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     const bool takes_value = a == "--kinect" || a == "--out" || a == "--frames" || a == "--config";
-    if (!takes_value && a != "--quiet") {
+    if (!takes_value && a != "--quiet" && a != "--overwrite") {
       std::cerr << "taskrec-record: unknown option `" << a << "`\n" << kUsage;
       return 2;
     }
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
     } else if (a == "--out") {
       args.insert(args.end(), {"--record", argv[++k]});
       have_out = true;
-    } else if (a == "--quiet") {
+    } else if (a == "--quiet" || a == "--overwrite") {
       args.push_back(a);
     } else {
       args.insert(args.end(), {a, argv[++k]});
