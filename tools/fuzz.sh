@@ -4,7 +4,7 @@
 # report). Prints one row per target: runs, seconds, coverage (cov and ft of -print_final_stats), result.
 #   tools/fuzz.sh [--runs N | --seconds S] [--build DIR] [TARGET...]     (default --seconds 10, every target)
 # Findings are kept in DIR/fuzz-artifacts/TARGET/; new inputs in DIR/fuzz-corpus/TARGET/ (the seeds under
-# tests/fuzz/corpus/ are never written).
+# tests/fuzz/corpus/ are never written). Past findings, tests/fuzz/regressions/TARGET/, run first each time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 budget=(-max_total_time=10)
@@ -46,7 +46,8 @@ for t in "${targets[@]}"; do
   scratch="$build/fuzz-tmp/$t"
   mkdir -p "$scratch"
   TMPDIR="$(cd "$scratch" && pwd)" "$exe" "${budget[@]}" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$build/fuzz-artifacts/$t/" "$build/fuzz-corpus/$t" "tests/fuzz/corpus/$t" > "$log" 2>&1 || status=$?
+    -artifact_prefix="$build/fuzz-artifacts/$t/" "$build/fuzz-corpus/$t" "tests/fuzz/corpus/$t" \
+    $( [ -d "tests/fuzz/regressions/$t" ] && echo "tests/fuzz/regressions/$t" ) > "$log" 2>&1 || status=$?
   ms=$(( ($(date +%s%N) - start) / 1000000 ))
   rm -rf "$scratch"
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

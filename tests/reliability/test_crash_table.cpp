@@ -10,6 +10,7 @@
 
 #include "tests/reliability/reliability_support.hpp"
 #include "tools/common/json_reader.hpp"
+#include "tools/perception/point_cloud.hpp"
 
 using namespace taskrec::testing;
 using taskrec::tools::JsonValue;
@@ -206,4 +207,26 @@ TEST_CASE("taskrec-dbn filter and predict: evidence of 1e308 leaves every margin
     const JsonValue prediction = parse_json(p.out.substr(0, p.out.find('\n')));
     for (const auto& [task, v] : prediction.at("task").object) CHECK(v.is_number());
   }
+}
+
+TEST_CASE("fuzz finding: an ascii PCD whose packed rgb is negative (or a value beyond its type) is refused") {
+  // tests/fuzz/regressions/fuzz_pcd/ascii_rgb_negative.pcd, found by fuzz_pcd: `rgb` U 4 = -6711680
+  // was converted to uint32 (undefined).
+  const std::string found = kSource + "/tests/fuzz/regressions/fuzz_pcd/ascii_rgb_negative.pcd";
+  taskrec::tools::PointCloud cloud;
+  std::string error;
+  CHECK_FALSE(taskrec::tools::read_pcd(found, cloud, error));
+  CHECK(error == found + ": line 10: field `rgb` is `-6711680`, beyond what its type U 4 holds");
+  // The same for a float beyond float's range, ascii and binary (an F 8 field read into a float).
+  const std::string big = temp("float_range.pcd");
+  write_bytes(big, pcd("x y z", "4 4 4", "F F F", "1 1 1", "1", "ascii", "0 1e300 1\n"));
+  CHECK_FALSE(taskrec::tools::read_pcd(big, cloud, error));
+  CHECK(error.find("field `y` is `1e300`, beyond what its type F 4 holds") != std::string::npos);
+  std::string record(24, '\0');
+  const double huge = 1e300;
+  std::memcpy(&record[8], &huge, 8);
+  const std::string bin = temp("double_range.pcd");
+  write_bytes(bin, pcd("x y z", "8 8 8", "F F F", "1 1 1", "1", "binary", record));
+  CHECK_FALSE(taskrec::tools::read_pcd(bin, cloud, error));
+  CHECK(error == bin + ": point 0: field `y` is beyond the range of a float");
 }

@@ -261,12 +261,22 @@ bool parse_pcd(const std::string& bytes, const std::string& path, PointCloud& cl
           if (stop == s.c_str() || *stop != '\0')
             return fail(error, path, std::string("line ").append(std::to_string(line_no)).append(": field `")
                                          .append(hal::excerpt(f.name)).append("` is `").append(hal::excerpt(s)).append("`, not a number"));
+          // A value the field's type cannot hold (beyond a float, a packed colour outside 32 bits) is refused:
+          // converting it would be undefined.
+          const bool fits = f.type == 'F' ? !(std::fabs(v) > std::numeric_limits<float>::max()) || std::isinf(v)
+                            : f.type == 'U' ? v >= 0 && v <= 4294967295.0 && v == std::floor(v)
+                                            : v >= -2147483648.0 && v <= 4294967295.0 && v == std::floor(v);
+          if (!fits)
+            return fail(error, path, std::string("line ").append(std::to_string(line_no)).append(": field `")
+                                         .append(hal::excerpt(f.name)).append("` is `").append(hal::excerpt(s))
+                                         .append("`, beyond what its type ").append(1, f.type).append(" ")
+                                         .append(std::to_string(f.size)).append(" holds"));
           if (static_cast<int>(k) == irgb) {
             if (f.type == 'F') {
               const float fv = static_cast<float>(v);
               std::memcpy(&rgb_bits, &fv, 4);
             } else {
-              rgb_bits = static_cast<std::uint32_t>(v);
+              rgb_bits = static_cast<std::uint32_t>(static_cast<std::int64_t>(v));
             }
             set_rgb(cloud, i, rgb_bits);
           }
@@ -309,7 +319,11 @@ bool parse_pcd(const std::string& bytes, const std::string& path, PointCloud& cl
     for (int a = 0; a < 3; ++a) {
       const Field& f = fields[static_cast<std::size_t>(xyz_index[a])];
       const std::uint8_t* p = by_column ? body + points * f.offset + i * f.size : body + i * record + f.offset;
-      cloud.xyz[3 * i + static_cast<std::size_t>(a)] = static_cast<float>(decode(f, p));
+      const double v = decode(f, p);
+      if (std::isfinite(v) && std::fabs(v) > std::numeric_limits<float>::max())
+        return fail(error, path, std::string("point ").append(std::to_string(i)).append(": field `")
+                                     .append(hal::excerpt(f.name)).append("` is beyond the range of a float"));
+      cloud.xyz[3 * i + static_cast<std::size_t>(a)] = static_cast<float>(v);
     }
     if (irgb >= 0) {
       const Field& f = fields[static_cast<std::size_t>(irgb)];
