@@ -27,6 +27,7 @@ option(TASKREC_WERROR "Treat warnings as errors" OFF)
 # build, where Debian's OpenCV cannot be installed beside the host's) the core still builds and is tested:
 # the runtime with the simulator, replay, the DBN, objects and actions, and their tests.
 option(TASKREC_WITH_OPENCV "Build the parts that need OpenCV (live view, plots, image tools)" ON)
+option(TASKREC_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang, e.g. clang++-14; adds ASan and UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(TASKREC_WERROR)
@@ -38,6 +39,14 @@ if(TASKREC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(TASKREC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TASKREC_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Every library with libFuzzer's coverage and the sanitizers; the targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 if(TASKREC_WITH_OPENCV)
@@ -61,3 +70,6 @@ add_subdirectory(tests)
 # Install rules, the CMake package and the Debian package (docs/deploy.md).
 include(cmake/install.cmake)
 include(cmake/package.cmake)
+if(TASKREC_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

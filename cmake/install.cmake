@@ -12,12 +12,13 @@ include(CMakePackageConfigHelpers)
 
 # The libraries another robot project can link: the task DBN alone (model, learning, filtering, prediction,
 # correction), its model-file reader, the gesture recognition and the object perception. None depends on the
-# HAL, the loop or the tools.
-set(TASKREC_EXPORTED_LIBRARIES taskrec_algo taskrec_io taskrec_actions taskrec_objects)
+# loop or the tools; the model-file reader reads files through hal/common's bounded, regular-file reads.
+set(TASKREC_EXPORTED_LIBRARIES taskrec_algo taskrec_io taskrec_actions taskrec_objects taskrec_hal_common)
 set_target_properties(taskrec_algo PROPERTIES EXPORT_NAME dbn)
 set_target_properties(taskrec_io PROPERTIES EXPORT_NAME model_io)
 set_target_properties(taskrec_actions PROPERTIES EXPORT_NAME actions)
 set_target_properties(taskrec_objects PROPERTIES EXPORT_NAME objects)
+set_target_properties(taskrec_hal_common PROPERTIES EXPORT_NAME hal_common)
 foreach(lib ${TASKREC_EXPORTED_LIBRARIES})
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endforeach()
@@ -27,6 +28,8 @@ install(TARGETS ${TASKREC_EXPORTED_LIBRARIES} EXPORT taskrec_targets
 # Headers keep their place under the source root, so `#include "algo/dbn/filter.hpp"` works installed too.
 install(DIRECTORY ${TASKREC_ROOT}/algo/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/taskrec/algo COMPONENT dev
   FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY ${TASKREC_ROOT}/hal/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/taskrec/hal COMPONENT dev
+  FILES_MATCHING PATTERN "*.hpp" PATTERN "fake" EXCLUDE PATTERN "freenect" EXCLUDE PATTERN "replay" EXCLUDE)
 install(FILES ${TASKREC_ROOT}/firmware_like/io/model_config.hpp ${TASKREC_ROOT}/firmware_like/io/yaml_lite.hpp
   ${TASKREC_ROOT}/firmware_like/io/yaml_fields.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/taskrec/firmware_like/io COMPONENT dev)

@@ -7,9 +7,10 @@ add_library(taskrec_hal_common STATIC
   common/event_sinks.cpp
   common/datagram_sink.cpp
   common/raw_file.cpp
+  common/excerpt.cpp
   common/names.cpp
 )
-target_include_directories(taskrec_hal_common PUBLIC ${TASKREC_ROOT})
+target_include_directories(taskrec_hal_common PUBLIC $<BUILD_INTERFACE:${TASKREC_ROOT}>)
 target_compile_options(taskrec_hal_common PRIVATE -fno-exceptions)
 
 # Recordings in fakenect's format: reading (the replay backend) and writing (--record).

@@ -44,6 +44,7 @@ add_subdirectory(actions)
 add_subdirectory(objects)
 if(TASKREC_WITH_OPENCV)
   add_subdirectory(body)
+  add_subdirectory(reliability)
 endif()
 add_subdirectory(scene)
 

@@ -14,6 +14,7 @@ struct AppOptions {
   std::string scenario;
   std::string replay;
   std::string record;
+  bool overwrite = false;  // --overwrite: --record may replace an existing recording
   std::string events;      // "" none, "-" stdout, udp://HOST:PORT or unix:PATH (datagrams), else a file
   bool events_remote = false;  // --events-remote: a udp:// destination off this machine is allowed
   unsigned long long frames = 0;

@@ -7,6 +7,8 @@ target_compile_definitions(taskrec_actions_tests PRIVATE TASKREC_SOURCE_DIR="${T
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_actions_tests)
 
+# The MSRC-12 reader and the train/test tool (they read files through the tools' OpenCV-linked helpers).
+if(TASKREC_WITH_OPENCV)
 add_executable(taskrec_actions_tool_tests test_msrc12.cpp test_sim_gestures.cpp)
 target_link_libraries(taskrec_actions_tool_tests PRIVATE taskrec_test_main taskrec_actions_tooling)
 target_include_directories(taskrec_actions_tool_tests PRIVATE ${TASKREC_ROOT})
@@ -25,6 +27,7 @@ add_test(NAME "taskrec-train-gestures: --sim --spotting --out writes a gesture f
   $<TARGET_FILE:taskrec-train-gestures>)
 add_test(NAME "taskrec-train-gestures: an unknown protocol exits 2"
   COMMAND sh -c "\"$1\" --msrc12 . --protocol both; test $? -eq 2" sh $<TARGET_FILE:taskrec-train-gestures>)
+endif()
 
 # Its own executable: it replaces the global operator new to count allocations.
 add_executable(taskrec_actions_alloc_tests test_actions_alloc.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
