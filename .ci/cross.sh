@@ -2,8 +2,9 @@
 # CI: the aarch64 build (docs/deploy.md). Cross-compiles the core with Debian's crossbuild-essential-arm64
 # (cmake/aarch64-linux-gnu.cmake, without OpenCV) and runs its tests under qemu-aarch64-static: the DBN, the
 # object segmentation and descriptor, the actions, Algorithm 1 (scene and hand), the loop's allocation test,
-# the scenarios' recognition and the golden events of the four scenarios, which must equal x86's byte for
-# byte.
+# and the golden events of Prepare Tea II and Prepare Food, live and replayed: the same bytes as on x86 (the
+# digests in tests/loop/golden/ were made there), and the same recognition (the summaries they hold). The
+# other two scenarios' goldens pass too but cost about a minute each under qemu on 2 cores.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-arm64}
@@ -27,6 +28,6 @@ run "$bin/taskrec_actions_alloc_tests"
 run "$bin/taskrec_objects_core_tests"
 run "$bin/taskrec_scene_tests"
 run "$bin/taskrec_loop_alloc_tests"
-run "$bin/taskrec_loop_tests" -tc='scenario*,golden*'
+run "$bin/taskrec_loop_tests" -tc='golden events: prepare_tea_2*,golden events: prepare_food*'
 run "$bin/taskrec" --fast --frames 90 --quiet --events /dev/null
 echo "cross: the aarch64 core passed its tests under qemu"

@@ -199,7 +199,8 @@ void write_event(JsonWriter& w, long long seq, const ObservationEvent& e) {
 }
 
 const EventSchema kEventSchema[] = {
-    {"step", "type seq t observed task recognized subtask next corrected inconsistent evidence_p log_likelihood"},
+    {"step", "type seq t observed task recognized subtask next corrected inconsistent evidence_p log_likelihood "
+             "surprise deviation unknown"},
     {"skip", "type seq t observed"},
     {"fault", "type seq cycle t_us fault status message"},
     {"frame", "type seq cycle frame t_us device_ts valid_depth mean_depth_mm depth_digest rgb skeleton ?truth"},

@@ -2,6 +2,8 @@
 // status 2 where a tool reads them; and the exit-status rule (2 bad input, 1 an output not written).
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 
 #include "algo/objects/recognizer.hpp"
@@ -113,7 +115,8 @@ TEST_CASE("runtime configuration: `stages: []` is refused") {
   io::RuntimeConfig c;
   std::string error;
   CHECK_FALSE(io::load_runtime_config(copy, c, error));
-  CHECK(error.find(copy + ":15: `stages` lists no stage") != std::string::npos);
+  const std::string line = std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<long>(begin), '\n'));
+  CHECK(error.find(copy + ":" + line + ": `stages` lists no stage") != std::string::npos);
   fs::remove(copy);
 }
 
