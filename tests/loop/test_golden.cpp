@@ -15,7 +15,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "firmware_like/app/taskrec_app.hpp"
@@ -34,9 +33,45 @@ std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
 }
 
 // The stats event with its machine-dependent figures replaced by `_`.
+// (Written out rather than with std::regex: g++ 12 warns inside <regex> under the sanitizers, and CI builds
+// them with -Werror.)
 std::string canonical_stats(const std::string& line) {
-  static const std::regex timing("\"(p50|p99|max|mean|p50_us|p99_us|max_us|share|overruns|wall_s)\":[-0-9.eE+]+");
-  return std::regex_replace(line, timing, "\"$1\":_");
+  static const char* const kTimings[] = {"p50", "p99", "max", "mean", "p50_us", "p99_us", "max_us", "share",
+                                         "overruns", "wall_s"};
+  const auto is_number_char = [](char c) {
+    return (c >= '0' && c <= '9') || c == '-' || c == '.' || c == 'e' || c == 'E' || c == '+';
+  };
+  std::string out;
+  std::size_t k = 0;
+  while (k < line.size()) {
+    bool replaced = false;
+    if (line[k] == '"') {
+      for (const char* name : kTimings) {
+        const std::string key = std::string("\"") + name + "\":";
+        if (line.compare(k, key.size(), key) == 0 && k + key.size() < line.size() &&
+            is_number_char(line[k + key.size()])) {
+          std::size_t e = k + key.size();
+          while (e < line.size() && is_number_char(line[e])) ++e;
+          out += key + "_";
+          k = e;
+          replaced = true;
+          break;
+        }
+      }
+    }
+    if (!replaced) out += line[k++];
+  }
+  return out;
+}
+
+// "N overruns" with N replaced by `_`.
+std::string mask_overruns(const std::string& line) {
+  const std::size_t at = line.find(" overruns");
+  if (at == std::string::npos) return line;
+  std::size_t b = at;
+  while (b > 0 && line[b - 1] >= '0' && line[b - 1] <= '9') --b;
+  if (b == at) return line;
+  return line.substr(0, b) + "_" + line.substr(at);
 }
 
 std::string event_type(const std::string& line) {
@@ -74,11 +109,10 @@ std::string digests(const std::string& run, const std::string& events) {
 // The run's summary without its timings: the frames and faults line (overruns replaced by `_`), the task
 // and the observations lines.
 std::string summary_rows(const std::string& run, const std::string& summary) {
-  static const std::regex overruns("[0-9]+ overruns");
   std::string out;
   for (const auto& line : testing::lines(summary)) {
     if (line.rfind("  frames ", 0) == 0 || line.rfind("  task ", 0) == 0 || line.rfind("  observations:", 0) == 0)
-      out += run + " summary" + std::regex_replace(line, overruns, "_ overruns") + "\n";
+      out += run + " summary" + mask_overruns(line) + "\n";
   }
   return out;
 }
