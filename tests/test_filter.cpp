@@ -342,7 +342,9 @@ TEST_CASE("propagate, weigh, propagate_weighted and propagate_product equal the 
       for (std::size_t i = 0; i < T; ++i) product[s * T + i] = sub[s] * task[i];
     propagate(m, product.data(), out_formed.data());
     propagate_product(m, sub.data(), task.data(), out_product.data(), t_product.data(), s_product.data());
-    for (std::size_t k = 0; k < S * T; ++k) CHECK(out_product[k] == out_formed[k]);
+    // The same sums in another order of fused multiply-adds (the SIMD clones may contract them): equal to
+    // rounding, not bit for bit.
+    for (std::size_t k = 0; k < S * T; ++k) CHECK(out_product[k] == doctest::Approx(out_formed[k]).epsilon(1e-14));
     for (std::size_t s2 = 0; s2 < S; ++s2) {
       double sum = 0.0;
       for (std::size_t j = 0; j < T; ++j) sum += out_formed[s2 * T + j];

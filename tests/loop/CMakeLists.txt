@@ -40,8 +40,8 @@ target_compile_definitions(taskrec_deploy_tests PRIVATE TASKREC_SOURCE_DIR="${TA
 doctest_discover_tests(taskrec_deploy_tests)
 
 # Signals as systemd sends them: SIGHUP is refused with a message and the run goes on; SIGTERM ends it
-# cleanly, with the stats event last and exit status 0. The run is in real time, so the signals find it
-# running.
+# cleanly, with the stats event last and exit status 0. The run is in real time, and the signals are sent
+# once its first frame event is written (the handlers are in place by then).
 add_test(NAME "taskrec binary: SIGHUP is refused with a message, SIGTERM ends the run cleanly with its stats"
-  COMMAND sh -c "f=\"\${TMPDIR:-/tmp}/taskrec_$$_signals\"; \"$1\" --events \"$f.jsonl\" --quiet 2> \"$f.err\" & p=$!; sleep 1; kill -HUP $p; sleep 1; kill -TERM $p; wait $p; r=$?; tail -n 1 \"$f.jsonl\" | grep -q '\"type\":\"stats\"' && grep -q 'SIGHUP ignored' \"$f.err\" && grep -q 'interrupted after' \"$f.err\"; ok=$?; rm -f \"$f.jsonl\" \"$f.err\"; test $r -eq 0 && test $ok -eq 0"
+  COMMAND sh -c "f=\"\${TMPDIR:-/tmp}/taskrec_$$_signals\"; \"$1\" --events \"$f.jsonl\" --quiet 2> \"$f.err\" & p=$!; n=0; while [ $n -lt 300 ] && ! grep -q '\"type\":\"frame\"' \"$f.jsonl\" 2>/dev/null; do sleep 0.1; n=$((n+1)); done; kill -HUP $p; sleep 1; kill -TERM $p; wait $p; r=$?; tail -n 1 \"$f.jsonl\" | grep -q '\"type\":\"stats\"' && grep -q 'SIGHUP ignored' \"$f.err\" && grep -q 'interrupted after' \"$f.err\"; ok=$?; rm -f \"$f.jsonl\" \"$f.err\"; test $r -eq 0 && test $ok -eq 0"
   sh $<TARGET_FILE:taskrec>)
