@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware_like/app/taskrec_app.hpp"
 #include "firmware_like/loop/runtime.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/common/event_sinks.hpp"
@@ -14,6 +15,15 @@
 #include "tests/hal/test_support.hpp"
 
 namespace taskrec::testing {
+
+// The `taskrec` binary's body with these arguments: its exit code, what it printed on stdout and stderr.
+inline int run_app(const std::vector<std::string>& args, std::string& out, std::string& err) {
+  std::ostringstream o, e;
+  const int rc = app::run_taskrec(args, o, e, nullptr);
+  out = o.str();
+  err = e.str();
+  return rc;
+}
 
 inline io::ModelConfig& kitchen_model() {
   static io::ModelConfig model = [] {

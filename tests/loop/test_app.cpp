@@ -12,11 +12,7 @@ using namespace taskrec;
 namespace {
 
 int run(const std::vector<std::string>& args, std::string& out, std::string& err) {
-  std::ostringstream o, e;
-  const int rc = app::run_taskrec(args, o, e, nullptr);
-  out = o.str();
-  err = e.str();
-  return rc;
+  return testing::run_app(args, out, err);
 }
 
 }  // namespace

@@ -51,13 +51,6 @@ std::string strip_stats_timings(const std::string& events) {
   return out;
 }
 
-int run_app(const std::vector<std::string>& args, std::string& out, std::string& err) {
-  std::ostringstream o, e;
-  const int rc = app::run_taskrec(args, o, e, nullptr);
-  out = o.str();
-  err = e.str();
-  return rc;
-}
 
 }  // namespace
 
@@ -111,7 +104,7 @@ TEST_CASE("events over UDP and a Unix socket: the same lines as the file sink, i
   std::string out, err;
   // The first 240 cycles (8 s of stream: gestures, steps, a segmentation) keep the test short.
   const std::string frames = "240";
-  REQUIRE(run_app({"--fast", "--scenario", scenario, "--frames", frames, "--events", file, "--quiet"}, out, err) == 0);
+  REQUIRE(testing::run_app({"--fast", "--scenario", scenario, "--frames", frames, "--events", file, "--quiet"}, out, err) == 0);
   const std::string expected = strip_stats_timings(testing::read_text(file));
   std::remove(file.c_str());
   REQUIRE(!expected.empty());
@@ -130,7 +123,7 @@ TEST_CASE("events over UDP and a Unix socket: the same lines as the file sink, i
         if (line->find("\"type\":\"stats\"") != std::string::npos) break;
       }
     });
-    const int rc = run_app({"--fast", "--scenario", scenario, "--frames", frames, "--events", uri, "--quiet"}, out, err);
+    const int rc = testing::run_app({"--fast", "--scenario", scenario, "--frames", frames, "--events", uri, "--quiet"}, out, err);
     reader.join();
     CHECK(rc == 0);
     CHECK(listener.lost() == 0);
@@ -140,17 +133,17 @@ TEST_CASE("events over UDP and a Unix socket: the same lines as the file sink, i
 
   // Nobody listening: every line is dropped, counted, and the run is not slowed or stopped by it.
   const std::string nobody = "unix:" + testing::temp_path("nobody.sock").string();
-  REQUIRE(run_app({"--fast", "--scenario", scenario, "--frames", frames, "--events", nobody}, out, err) == 0);
+  REQUIRE(testing::run_app({"--fast", "--scenario", scenario, "--frames", frames, "--events", nobody}, out, err) == 0);
   const std::size_t events = testing::lines(expected).size() + 1;
   CHECK(out.find(std::to_string(events) + " events (" + std::to_string(events) + " dropped") != std::string::npos);
 }
 
 TEST_CASE("events to another machine need --events-remote, and --out does not go with datagrams") {
   std::string out, err;
-  CHECK(run_app({"--fast", "--frames", "3", "--events", "udp://192.0.2.7:9000"}, out, err) == 2);
+  CHECK(testing::run_app({"--fast", "--frames", "3", "--events", "udp://192.0.2.7:9000"}, out, err) == 2);
   CHECK(err.find("--events-remote") != std::string::npos);
-  CHECK(run_app({"--fast", "--frames", "3", "--events", "udp://127.0.0.1:0"}, out, err) == 2);
+  CHECK(testing::run_app({"--fast", "--frames", "3", "--events", "udp://127.0.0.1:0"}, out, err) == 2);
   CHECK(err.find("port must be a number in [1, 65535]") != std::string::npos);
-  CHECK(run_app({"--fast", "--frames", "3", "--events", "unix:/tmp/x.sock", "--out", "/tmp/x"}, out, err) == 2);
+  CHECK(testing::run_app({"--fast", "--frames", "3", "--events", "unix:/tmp/x.sock", "--out", "/tmp/x"}, out, err) == 2);
   CHECK(err.find("--out writes the events to a file") != std::string::npos);
 }
