@@ -121,7 +121,7 @@ TEST_CASE("unknown task scoring: each task left out scores a higher p(unknown) t
   CHECK(r.false_unknown_rate == Approx(0.0));
 }
 
-TEST_CASE("switch scoring: A then B joined, B is on top from its first step; single tasks lose nothing") {
+TEST_CASE("switch scoring: A then B joined, B is on top from its first step, and single tasks lose nothing") {
   eval::Fold f = hand_fold();
   corpus::TrainSettings s;
   s.learn.restart_rate = 0.001;

@@ -127,7 +127,7 @@ TEST_CASE("hand: a missed release, seen by the check of the resting hand, is obs
   CHECK_FALSE(held.holding());
 }
 
-TEST_CASE("hand: a check that finds nothing is not repeated before the hand moves; a take drops it") {
+TEST_CASE("hand: a check that finds nothing is not repeated before the hand moves, and a take drops it") {
   hand::HeldObject held;
   scene::ObjectRow cup{};
   cup[1] = 1.0;
