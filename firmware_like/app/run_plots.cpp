@@ -9,19 +9,17 @@
 #include <cstring>
 #include <string>
 
+#include "firmware_like/app/config_search.hpp"
+
 extern char** environ;
 
 namespace taskrec::app {
 
 namespace {
 
-// The folder of the running executable: taskrec-plot is built next to it (build/bin/).
+// The folder of the running executable: taskrec-plot is built and installed next to it (bin/).
 std::string own_folder() {
-  char path[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
-  if (n <= 0) return ".";
-  path[n] = '\0';
-  std::string p(path);
+  const std::string p = executable_path();
   const auto slash = p.rfind('/');
   return slash == std::string::npos ? "." : p.substr(0, slash);
 }
