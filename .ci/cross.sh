@@ -10,7 +10,11 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-arm64}
 cmake -S "$root" -B "$build" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/aarch64-linux-gnu.cmake" > "$build.configure.log" ||
   { cat "$build.configure.log"; exit 1; }
-cmake --build "$build" -j2 > "$build.build.log" || { tail -n 50 "$build.build.log"; exit 1; }
+# Only what runs below: the tools are built and tested on x86, and their cross build would double this step.
+targets=(taskrec taskrec_dbn_tests taskrec_alloc_tests taskrec_actions_tests taskrec_actions_alloc_tests
+         taskrec_objects_core_tests taskrec_scene_tests taskrec_loop_alloc_tests taskrec_loop_tests)
+cmake --build "$build" -j2 --target "${targets[@]}" > "$build.build.log" ||
+  { tail -n 50 "$build.build.log"; exit 1; }
 file "$build/bin/taskrec" | grep -q "ARM aarch64"
 run() {
   local start=$(date +%s)
