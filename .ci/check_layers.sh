@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The layers, checked: algo/ includes nothing from hal/, firmware_like/ or tools/; hal/ nothing from
-# firmware_like/ or tools/; firmware_like/ nothing from tools/. And no file under firmware_like/ or algo/
-# is longer than 500 lines. Usage: .ci/check_layers.sh [ROOT] (default: the repository). Exit 1 on any
+# firmware_like/ or tools/; firmware_like/ nothing from tools/, and nothing from the simulator (hal/fake/)
+# outside app/, the backend selection. The loop library does not link the simulator: no taskrec_hal_fake
+# among the libraries taskrec_loop links, directly or through others (CMake's target_link_libraries in
+# algo/, hal/ and firmware_like/). And no file under firmware_like/ or algo/ is longer than 500 lines. Usage: .ci/check_layers.sh [ROOT] (default: the repository). Exit 1 on any
 # violation, each named with its file and line.
 set -uo pipefail
 root=${1:-"$(dirname "$0")/.."}
@@ -26,6 +28,39 @@ check() {
 check algo hal firmware_like tools
 check hal firmware_like tools
 check firmware_like tools
+
+# firmware_like/ outside app/: nothing from the simulator.
+if [ -d firmware_like ]; then
+  hits=$(grep -rn --include='*.cpp' --include='*.hpp' --include='*.h' "^[[:space:]]*#[[:space:]]*include[[:space:]]*[\"<]hal/fake/" firmware_like | grep -v '^firmware_like/app/' || true)
+  if [ -n "$hits" ]; then
+    echo "layers: firmware_like/ outside app/ may not include from hal/fake/ (the simulator is the app's backend):" >&2
+    echo "$hits" >&2
+    status=1
+  fi
+fi
+
+# The libraries taskrec_loop links, followed through every target_link_libraries of algo/, hal/ and
+# firmware_like/: taskrec_hal_fake may not be among them.
+links=$(find algo hal firmware_like -name CMakeLists.txt -print0 2>/dev/null | xargs -0 -r cat |
+  sed 's/#.*//' | tr '\n' ' ' | grep -o 'target_link_libraries([^)]*)' |
+  sed 's/target_link_libraries(//; s/)//; s/\<\(PUBLIC\|PRIVATE\|INTERFACE\)\>//g' || true)
+reached=" taskrec_loop "
+queue="taskrec_loop"
+while [ -n "$queue" ]; do
+  next=""
+  for t in $queue; do
+    deps=$(printf '%s\n' "$links" | awk -v t="$t" '$1 == t { for (i = 2; i <= NF; ++i) print $i }')
+    for d in $deps; do
+      case "$reached" in *" $d "*) ;; *) reached="$reached$d "; next="$next $d" ;; esac
+    done
+  done
+  queue=$next
+done
+case "$reached" in
+  *" taskrec_hal_fake "*)
+    echo "layers: taskrec_loop links taskrec_hal_fake (the simulator), through:$reached" >&2
+    status=1 ;;
+esac
 
 # Files longer than 500 lines. .ci/long_files_allowed.txt lists the exceptions still to be split, each
 # with its reason.

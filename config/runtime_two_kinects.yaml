@@ -25,8 +25,11 @@ loop:
     - name: check            # the frame's sanity: timestamps, all-zero or out-of-range depth, NaN joints
       divider: 1
       budget_us: 1500
-    - name: skeleton         # the HAL's skeleton source
-      divider: 1
+    - name: depth_skeleton   # the joints found in the depth (algo/body, docs/depth_skeleton.md), for a HAL
+      divider: 1             # without a skeleton source (a Kinect v1): on the person camera's frame, else the
+      budget_us: 3000        # table camera's; the first freenect.background_frames learn the empty scene
+    - name: skeleton         # the HAL skeleton source's joints (or depth_skeleton's): finite, in the table
+      divider: 1             # camera's frame
       budget_us: 200
     - name: gestures         # the eight gesture HMMs and the spotter on the skeleton: `action` events; the
       divider: 1             # point gesture raises the recognition signal

@@ -39,9 +39,10 @@ add_library(taskrec_runtime_config STATIC io/runtime_config.cpp)
 target_link_libraries(taskrec_runtime_config PUBLIC taskrec_io taskrec_hal_common)
 target_compile_options(taskrec_runtime_config PRIVATE -fno-exceptions)
 
-# The simulator's scenarios' reader (start-up code), with the runtime configuration's: for the binary's
-# simulator backend and the tools.
-add_library(taskrec_runtime_io STATIC io/scenario_config.cpp)
+# The simulator's side of the configuration (start-up code): the scenarios' reader and the simulated
+# kitchen's layout from the runtime configuration. Part of the app's backend selection (app/), and used by
+# the tools; the loop does not link it, nor the simulator (.ci/check_layers.sh checks both).
+add_library(taskrec_runtime_io STATIC app/scenario_config.cpp)
 target_link_libraries(taskrec_runtime_io PUBLIC taskrec_runtime_config taskrec_hal_fake)
 target_compile_options(taskrec_runtime_io PRIVATE -fno-exceptions)
 
@@ -53,6 +54,7 @@ add_library(taskrec_loop STATIC
   loop/runtime.cpp
   loop/runtime_stats.cpp
   stages/sensor_stages.cpp
+  stages/depth_skeleton_stage.cpp
   stages/gestures_stage.cpp
   stages/objects_stage.cpp
   stages/track_stage.cpp
@@ -60,7 +62,7 @@ add_library(taskrec_loop STATIC
   stages/task_stage.cpp
 )
 target_link_libraries(taskrec_loop PUBLIC taskrec_runtime_config taskrec_events taskrec_hal_replay taskrec_gestures
-  taskrec_objects taskrec_objects_model_io taskrec_scene)
+  taskrec_objects taskrec_objects_model_io taskrec_scene taskrec_body)
 target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
 
 # The binary and its testable body: HAL selection (the only place that links the backends), configuration,
@@ -73,7 +75,7 @@ add_library(taskrec_app STATIC
   app/run_plots.cpp
 )
 target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay
-  taskrec_hal_freenect taskrec_hal_depth_skeleton taskrec_hal_systemd)
+  taskrec_hal_freenect taskrec_hal_systemd)
 if(TASKREC_WITH_OPENCV)
   target_sources(taskrec_app PRIVATE app/live_view.cpp)
   target_include_directories(taskrec_app PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -42,13 +42,6 @@ add_library(taskrec_hal_freenect STATIC
 target_link_libraries(taskrec_hal_freenect PUBLIC taskrec_hal_common PkgConfig::FREENECT)
 target_compile_options(taskrec_hal_freenect PRIVATE -fno-exceptions)
 
-# The depth-only skeleton as a skeleton source wrapping any camera (for the libfreenect backend).
-add_library(taskrec_hal_depth_skeleton STATIC
-  common/depth_skeleton_source.cpp
-)
-target_link_libraries(taskrec_hal_depth_skeleton PUBLIC taskrec_hal_common taskrec_body)
-target_compile_options(taskrec_hal_depth_skeleton PRIVATE -fno-exceptions)
-
 # The service manager's notifications (READY, WATCHDOG, STOPPING) through libsystemd's sd_notify: well kept,
 # in Debian, and a no-op outside systemd.
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)

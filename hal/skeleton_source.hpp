@@ -1,6 +1,6 @@
 #pragma once
 // A source of upper-body joints: the simulator's ground truth or a recorded skeleton stream. (With a
-// Kinect through libfreenect, which has no skeleton, hal::DepthSkeletonSource finds it in the depth.)
+// Kinect through libfreenect, which has no skeleton, the loop's depth_skeleton stage finds it in the depth.)
 #include "hal/frame.hpp"
 #include "hal/status.hpp"
 

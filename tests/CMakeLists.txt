@@ -7,6 +7,11 @@ set(TASKREC_SHARED_DATA "${TASKREC_ROOT}/../shared/data" CACHE PATH "The shared 
 add_library(taskrec_test_main STATIC test_main.cpp)
 target_link_libraries(taskrec_test_main PUBLIC doctest::doctest)
 
+# Random task models of any size (tests/support): a fixture of the brute-force tests and of taskrec-bench.
+add_library(taskrec_synthetic_model STATIC support/synthetic_model.cpp)
+target_include_directories(taskrec_synthetic_model PUBLIC ${TASKREC_ROOT})
+target_link_libraries(taskrec_synthetic_model PUBLIC taskrec_algo)
+
 # The task DBN: model files, learning, filtering against brute force, prediction, correction.
 add_executable(taskrec_dbn_tests
   test_yaml.cpp
@@ -16,14 +21,14 @@ add_executable(taskrec_dbn_tests
   test_prediction.cpp
   test_correction.cpp
 )
-target_link_libraries(taskrec_dbn_tests PRIVATE taskrec_test_main taskrec_tool_common)
+target_link_libraries(taskrec_dbn_tests PRIVATE taskrec_test_main taskrec_tool_common taskrec_synthetic_model)
 target_compile_definitions(taskrec_dbn_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_dbn_tests)
 
 # Its own executable: it replaces the global operator new to count allocations.
 add_executable(taskrec_alloc_tests test_allocations.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
-target_link_libraries(taskrec_alloc_tests PRIVATE taskrec_test_main taskrec_tool_common)
+target_link_libraries(taskrec_alloc_tests PRIVATE taskrec_test_main taskrec_tool_common taskrec_synthetic_model)
 target_compile_definitions(taskrec_alloc_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 doctest_discover_tests(taskrec_alloc_tests)
 

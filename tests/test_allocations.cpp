@@ -11,7 +11,7 @@
 #include "firmware_like/alloc_counter.hpp"
 #include "firmware_like/events/step_event.hpp"
 #include "firmware_like/io/model_config.hpp"
-#include "tools/common/synthetic_model.hpp"
+#include "tests/support/synthetic_model.hpp"
 
 using namespace taskrec;
 using namespace taskrec::dbn;
@@ -30,10 +30,10 @@ TEST_CASE("recognizer, filter, predictor and step events allocate nothing after 
   const TaskModel& m = cfg.model;
   TaskModel dense = m;
   REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
-  tools::SyntheticSpec spec;
+  testing::SyntheticSpec spec;
   spec.tasks = 16;
   spec.subtasks = 256;
-  const TaskModel big = tools::make_synthetic_model(spec);
+  const TaskModel big = testing::make_synthetic_model(spec);
 
   // Everything the slices use, built before counting.
   RecognizerOptions bk = cfg.recognition;

@@ -10,7 +10,7 @@
 #include "algo/dbn/transition.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "tests/brute_force.hpp"
-#include "tools/common/synthetic_model.hpp"
+#include "tests/support/synthetic_model.hpp"
 
 using namespace taskrec;
 using namespace taskrec::dbn;
@@ -35,9 +35,9 @@ std::vector<Evidence> random_evidence(const TaskModel& m, std::size_t n, std::mt
   return out;
 }
 
-tools::SyntheticSpec small_spec(std::uint64_t seed) {
+testing::SyntheticSpec small_spec(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  tools::SyntheticSpec spec;
+  testing::SyntheticSpec spec;
   spec.tasks = std::uniform_int_distribution<std::size_t>(2, 3)(rng);
   spec.subtasks = std::uniform_int_distribution<std::size_t>(4, 6)(rng);
   spec.successors = std::uniform_int_distribution<std::size_t>(1, 3)(rng);
@@ -90,14 +90,14 @@ TaskModel backoff_model(std::uint64_t seed, Smoothing smoothing = Smoothing::kWi
 // doubles, two of 32 floats), and the paper's.
 std::vector<TaskModel> kernel_models() {
   std::vector<TaskModel> models;
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) models.push_back(tools::make_synthetic_model(small_spec(seed)));
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) models.push_back(testing::make_synthetic_model(small_spec(seed)));
   for (std::size_t tasks : {21, 48, 64}) {
-    tools::SyntheticSpec spec;
+    testing::SyntheticSpec spec;
     spec.tasks = tasks;
     spec.subtasks = 9;
     spec.successors = 3;
     spec.seed = tasks;
-    models.push_back(tools::make_synthetic_model(spec));
+    models.push_back(testing::make_synthetic_model(spec));
   }
   io::ModelConfig paper;
   std::string error;
@@ -142,7 +142,7 @@ TEST_CASE("exact filter equals enumeration of the unrolled network to 1e-12, den
   constexpr std::size_t kSlices = 5;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     CAPTURE(seed);
-    const TaskModel sparse = tools::make_synthetic_model(small_spec(seed));
+    const TaskModel sparse = testing::make_synthetic_model(small_spec(seed));
     TaskModel dense = sparse;
     REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
     std::mt19937_64 rng(seed * 31);
@@ -181,7 +181,7 @@ TEST_CASE("Boyen-Koller: exact in slice 1 and for a single task, its error again
   constexpr std::size_t kSlices = 5;
   double worst_task = 0.0, worst_subtask = 0.0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const TaskModel m = tools::make_synthetic_model(small_spec(seed));
+    const TaskModel m = testing::make_synthetic_model(small_spec(seed));
     std::mt19937_64 rng(seed * 17);
     const auto evidence = random_evidence(m, kSlices, rng);
     TaskFilter exact(m, Engine::kExact), bk(m, Engine::kBoyenKoller);
@@ -205,9 +205,9 @@ TEST_CASE("Boyen-Koller: exact in slice 1 and for a single task, its error again
   CHECK(worst_task > 0.0);  // the approximation is real on models where T and S are correlated
   CHECK(worst_task < 0.5);
 
-  tools::SyntheticSpec one = small_spec(3);
+  testing::SyntheticSpec one = small_spec(3);
   one.tasks = 1;
-  const TaskModel m = tools::make_synthetic_model(one);
+  const TaskModel m = testing::make_synthetic_model(one);
   std::mt19937_64 rng(5);
   const auto evidence = random_evidence(m, 8, rng);
   TaskFilter exact(m, Engine::kExact), bk(m, Engine::kBoyenKoller);
@@ -219,9 +219,9 @@ TEST_CASE("Boyen-Koller: exact in slice 1 and for a single task, its error again
 }
 
 TEST_CASE("filter: evidence no state explains is flagged inconsistent, the belief stays finite") {
-  tools::SyntheticSpec spec = small_spec(2);
+  testing::SyntheticSpec spec = small_spec(2);
   spec.confusion = 0.0;  // an observed label can only come from a subtask that has it
-  TaskModel m = tools::make_synthetic_model(spec);
+  TaskModel m = testing::make_synthetic_model(spec);
   // An object label that no subtask has: give the model one more object, unused.
   m.object_names.push_back("unused");
   m.object_channel.labels = m.objects();
@@ -244,7 +244,7 @@ TEST_CASE("filter: evidence no state explains is flagged inconsistent, the belie
 }
 
 TEST_CASE("filter: malformed evidence is refused and leaves the belief as it was") {
-  const TaskModel m = tools::make_synthetic_model(small_spec(4));
+  const TaskModel m = testing::make_synthetic_model(small_spec(4));
   TaskFilter f(m, Engine::kExact);
   Evidence good;
   good.reset(m.objects(), m.actions());
@@ -269,7 +269,7 @@ TEST_CASE("filter: malformed evidence is refused and leaves the belief as it was
 }
 
 TEST_CASE("storage: dense and sparse give the same tables, and validate() catches a broken row") {
-  const TaskModel sparse = tools::make_synthetic_model(small_spec(9));
+  const TaskModel sparse = testing::make_synthetic_model(small_spec(9));
   TaskModel dense = sparse, back = sparse;
   REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
   back = dense;
@@ -381,12 +381,12 @@ namespace {
 
 // The bench's largest model: |T| = 64, |S| = 2048, 8 listed successors, listed task switches.
 TaskModel largest_synthetic() {
-  tools::SyntheticSpec spec;
+  testing::SyntheticSpec spec;
   spec.tasks = 64;
   spec.subtasks = 2048;
   spec.successors = 8;
   spec.seed = 1000 + 64 * 7 + 2048;
-  return tools::make_synthetic_model(spec);
+  return testing::make_synthetic_model(spec);
 }
 
 // Evidence of the model's own subtasks, every fourth slice soft (the top pair at 0.6, the rest spread).
@@ -532,7 +532,7 @@ TEST_CASE("single precision: the filter agrees with the double filter within 1e-
 }
 
 TEST_CASE("precision: set_precision, preferred_precision, validate and convert_storage keep it consistent") {
-  TaskModel m = tools::make_synthetic_model(small_spec(5));
+  TaskModel m = testing::make_synthetic_model(small_spec(5));
   CHECK(m.precision == Precision::kDouble);
   CHECK(preferred_precision(m) == Precision::kDouble);
   REQUIRE(set_precision(m, Precision::kSingle) == Status::kOk);
@@ -558,10 +558,10 @@ TEST_CASE("precision: set_precision, preferred_precision, validate and convert_s
   const TaskModel big = largest_synthetic();
   CHECK(big.tasks() * big.subtasks() >= capacity::kSinglePrecisionStates);
   CHECK(preferred_precision(big) == Precision::kSingle);
-  tools::SyntheticSpec mid;
+  testing::SyntheticSpec mid;
   mid.tasks = 16;
   mid.subtasks = 256;
-  CHECK(preferred_precision(tools::make_synthetic_model(mid)) == Precision::kDouble);
+  CHECK(preferred_precision(testing::make_synthetic_model(mid)) == Precision::kDouble);
   mid.subtasks = 2048;
-  CHECK(preferred_precision(tools::make_synthetic_model(mid)) == Precision::kSingle);
+  CHECK(preferred_precision(testing::make_synthetic_model(mid)) == Precision::kSingle);
 }

@@ -9,15 +9,15 @@
 #include "algo/dbn/filter.hpp"
 #include "algo/dbn/predictor.hpp"
 #include "tests/brute_force.hpp"
-#include "tools/common/synthetic_model.hpp"
+#include "tests/support/synthetic_model.hpp"
 
 using namespace taskrec;
 using namespace taskrec::dbn;
 
 namespace {
 
-tools::SyntheticSpec spec_of(std::size_t tasks, std::size_t subtasks, std::uint64_t seed) {
-  tools::SyntheticSpec s;
+testing::SyntheticSpec spec_of(std::size_t tasks, std::size_t subtasks, std::uint64_t seed) {
+  testing::SyntheticSpec s;
   s.tasks = tasks;
   s.subtasks = subtasks;
   s.successors = 2;
@@ -66,7 +66,7 @@ TaskModel chain(const double (&rows)[3][3]) {
 
 TEST_CASE("n-step marginals equal enumeration of the unobserved future slices") {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const TaskModel m = tools::make_synthetic_model(spec_of(2 + seed % 2, 5, seed));
+    const TaskModel m = testing::make_synthetic_model(spec_of(2 + seed % 2, 5, seed));
     const auto evidence = hard_evidence(m, 2, seed);
     TaskFilter f(m, Engine::kExact);
     for (const auto& e : evidence) f.update(e);
@@ -101,7 +101,7 @@ TEST_CASE("n-step marginals equal enumeration of the unobserved future slices") 
 TEST_CASE("the most probable remaining sequence is the best path found by enumeration") {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     CAPTURE(seed);
-    TaskModel m = tools::make_synthetic_model(spec_of(2, 5, seed + 10));
+    TaskModel m = testing::make_synthetic_model(spec_of(2, 5, seed + 10));
     if (seed % 2 == 0) REQUIRE(convert_storage(m, Storage::kDense) == Status::kOk);
     const auto evidence = hard_evidence(m, 2, seed);
     TaskFilter f(m, Engine::kExact);
@@ -174,7 +174,7 @@ TEST_CASE("expected steps to completion: a hand-computed chain and brute force")
     CHECK(c.tail == doctest::Approx(std::pow(2.0, -30)));
   }
   SUBCASE("random model: the truncated expectation equals the sum over enumerated paths") {
-    const TaskModel m = tools::make_synthetic_model(spec_of(2, 4, 3));
+    const TaskModel m = testing::make_synthetic_model(spec_of(2, 4, 3));
     TaskFilter f(m, Engine::kExact);
     for (const auto& e : hard_evidence(m, 2, 3)) f.update(e);
     constexpr std::size_t kH = 5;

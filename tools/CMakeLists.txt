@@ -1,11 +1,10 @@
 # tools/: host-side programs. They may allocate and throw; they call algo/ and firmware_like/ for the work.
 # The parts that draw or read images need OpenCV and are built only with TASKREC_WITH_OPENCV (the default).
 
-# The readers of JSON and of the soft-evidence lines, and the synthetic models of the benchmarks and tests.
+# The readers of JSON and of the soft-evidence lines.
 add_library(taskrec_tool_common STATIC
   common/json_reader.cpp
   common/evidence_input.cpp
-  common/synthetic_model.cpp
 )
 target_include_directories(taskrec_tool_common PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_tool_common PUBLIC taskrec_io taskrec_events taskrec_algo)
@@ -56,7 +55,7 @@ target_link_libraries(taskrec-plot PRIVATE taskrec_tooling)
 add_executable(taskrec-bench bench/bench_main.cpp bench/bench_dbn.cpp bench/bench_loop.cpp bench/bench_hmm.cpp
   bench/bench_objects.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
 target_compile_definitions(taskrec-bench PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
-target_link_libraries(taskrec-bench PRIVATE taskrec_tooling taskrec_loop taskrec_hal_fake taskrec_hal_replay
+target_link_libraries(taskrec-bench PRIVATE taskrec_tooling taskrec_synthetic_model taskrec_loop taskrec_hal_fake taskrec_hal_replay
   taskrec_actions taskrec_perception_io taskrec_objects_model_io)
 
 # taskrec-sim-snapshot: pictures of the simulated kitchen (docs/hal.md).
@@ -108,7 +107,7 @@ endif()
 if(TASKREC_WITH_OPENCV)
 add_library(taskrec_body_tooling STATIC body/sim_check.cpp)
 target_include_directories(taskrec_body_tooling PUBLIC ${TASKREC_ROOT})
-target_link_libraries(taskrec_body_tooling PUBLIC taskrec_body taskrec_hal_depth_skeleton taskrec_runtime_io taskrec_hal_fake taskrec_cli taskrec_perception_io)
+target_link_libraries(taskrec_body_tooling PUBLIC taskrec_body taskrec_runtime_io taskrec_hal_fake taskrec_cli taskrec_perception_io)
 add_executable(taskrec-depth-skeleton body/depth_skeleton_main.cpp)
 target_include_directories(taskrec-depth-skeleton PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec-depth-skeleton PRIVATE taskrec_body_tooling ${OpenCV_LIBS})

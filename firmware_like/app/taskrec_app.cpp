@@ -14,12 +14,11 @@
 #include "firmware_like/app/run_plots.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "firmware_like/loop/runtime.hpp"
 #include "algo/capacity.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/common/datagram_sink.hpp"
-#include "hal/common/depth_skeleton_source.hpp"
 #include "hal/common/event_sinks.hpp"
 #include "hal/common/systemd_notifier.hpp"
 #include "hal/fake/sim_kitchen.hpp"
@@ -254,7 +253,6 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   std::unique_ptr<hal::SimKitchen> sim, person_sim;
   std::unique_ptr<hal::ReplayRecording> replay;
   std::unique_ptr<hal::FreenectCamera> kinect, person_kinect;
-  std::unique_ptr<hal::DepthSkeletonSource> body;
   loop::HalSet set;
   std::string source;
   if (o.hal == "sim") {
@@ -264,7 +262,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       err << "taskrec: " << error << "\n";
       return 2;
     }
-    sim = std::make_unique<hal::SimKitchen>(scenario, config.kinect, *clock, config.frame_period_us, config.sim);
+    sim = std::make_unique<hal::SimKitchen>(scenario, config.kinect, *clock, config.frame_period_us, io::sim_layout(config));
     if (sim->open() != hal::HalStatus::kOk) {
       err << "taskrec: " << sim->last_error() << "\n";
       return 2;
@@ -275,7 +273,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     if (config.person_camera.present) {
       // The paper's second Kinect: the same scene rendered from the person camera's pose; the skeleton
       // comes from it, in its frame, and the loop brings it into the table camera's frame.
-      hal::sim::KitchenLayout person = config.sim;
+      hal::sim::KitchenLayout person = io::sim_layout(config);
       person.camera = config.person_camera.position;
       person.camera_yaw_rad = config.person_camera.yaw_rad;
       person.camera_pitch_rad = config.person_camera.pitch_rad;
@@ -310,16 +308,8 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       ps.device_index = config.person_camera.device_index;
       person_kinect = std::make_unique<hal::FreenectCamera>(config.kinect, ps, *clock);
     }
-    if (config.background_frames > 0) {
-      body = std::make_unique<hal::DepthSkeletonSource>(person_kinect ? *person_kinect : *kinect,
-                                                        hal::depth_skeleton_config(config.kinect),
-                                                        config.background_frames);
-    }
-    // The skeleton source wraps the camera it finds the person in.
     hal::RgbdCamera* table = kinect.get();
     hal::RgbdCamera* person_cam = person_kinect.get();
-    if (body && person_cam) person_cam = body.get();
-    if (body && !person_cam) table = body.get();
     for (hal::RgbdCamera* cam : {table, person_cam}) {
       if (cam && cam->open() != hal::HalStatus::kOk) {
         // Not fatal: the loop runs, counts the lost device and tries to reconnect.
@@ -328,10 +318,11 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     set.camera = table;
     set.person_camera = person_cam;
-    if (body) set.skeleton = body.get();
+    // The loop's depth_skeleton stage finds the joints in the depth.
+    set.skeleton_from_depth = config.background_frames > 0;
     source = "Kinect " + std::to_string(fs.device_index);
     if (person_kinect) source += " and person Kinect " + std::to_string(config.person_camera.device_index);
-    if (body) source += ", skeleton from depth (the first " + std::to_string(config.background_frames) +
+    if (set.skeleton_from_depth) source += ", skeleton from depth (the first " + std::to_string(config.background_frames) +
                         " frames learn the empty scene)";
   }
   hal::RecordingWriter recorder;

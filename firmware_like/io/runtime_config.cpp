@@ -92,19 +92,20 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
     for (int i = 0; i < 3; ++i) m.translation[static_cast<std::size_t>(i)] = tr[i];
   }
   if (const YamlNode* sim = root.find("sim")) {
-    double position[3] = {out.sim.camera.x, out.sim.camera.y, out.sim.camera.z};
-    double pitch_deg = out.sim.camera_pitch_rad * 180.0 / kPi, yaw_deg = 0;
+    hal::CameraPose& pose = out.table_camera_pose;
+    double position[3] = {pose.position.x, pose.position.y, pose.position.z};
+    double pitch_deg = pose.pitch_rad * 180.0 / kPi, yaw_deg = 0;
     if (!f.mapping(*sim, "sim", {"camera_position_m", "camera_pitch_deg", "camera_yaw_deg"}) ||
         !f.numbers(sim, "camera_position_m", 3, position) || !f.number(sim, "camera_pitch_deg", -80, 80, pitch_deg) ||
         !f.number(sim, "camera_yaw_deg", -180, 180, yaw_deg)) {
       return false;
     }
-    out.sim.camera_yaw_rad = static_cast<float>(yaw_deg * kPi / 180.0);
-    if (position[1] > out.sim.table_y0 - 0.3) {
+    pose.yaw_rad = static_cast<float>(yaw_deg * kPi / 180.0);
+    if (position[1] > kSimTableNearEdgeY - 0.3) {
       return f.fail(sim->line, "`camera_position_m` must stand at least 0.3 m in front of the table (y < 0.65)");
     }
-    out.sim.camera = {static_cast<float>(position[0]), static_cast<float>(position[1]), static_cast<float>(position[2])};
-    out.sim.camera_pitch_rad = static_cast<float>(pitch_deg * kPi / 180.0);
+    pose.position = {static_cast<float>(position[0]), static_cast<float>(position[1]), static_cast<float>(position[2])};
+    pose.pitch_rad = static_cast<float>(pitch_deg * kPi / 180.0);
   }
   if (const YamlNode* p = root.find("perception")) {
     PerceptionSettings& ps = out.perception;

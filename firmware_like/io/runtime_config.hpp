@@ -8,7 +8,6 @@
 
 #include "hal/common/camera_pose.hpp"
 #include "hal/common/kinect_model.hpp"
-#include "hal/fake/kitchen.hpp"
 
 namespace taskrec::io {
 
@@ -58,7 +57,10 @@ struct RuntimeConfig {
   std::uint32_t frame_event_every = 1;   // a `frame` event every N frames; 0: none
   std::vector<StageSetting> stages;
   hal::KinectModel kinect;
-  hal::sim::KitchenLayout sim;           // the simulated kitchen; its `camera` is the table camera's pose
+  // The table camera's pose in the kitchen frame (the `sim:` section: the simulator renders from it, and a
+  // person camera's pose is in the same frame). The simulated kitchen's layout is the app's
+  // (firmware_like/app/scenario_config.hpp, sim_layout()): the loop links no simulator.
+  hal::CameraPose table_camera_pose{{0.0f, 0.0f, 1.45f}, 0.0f, 0.30f};
   int device_index = 0;                  // libfreenect's device index of the Kinect
   std::uint32_t reconnect_every = 30;    // cycles between reconnection attempts of a lost device
   // Under systemd (Type=notify): the watchdog interval the loop announces with READY=1, in microseconds;
@@ -71,13 +73,16 @@ struct RuntimeConfig {
   PerceptionSettings perception;
   PersonCamera person_camera;
 
-  // The table camera's pose in the kitchen frame (the `sim:` section, which a person camera shares).
-  hal::CameraPose table_camera() const { return {sim.camera, sim.camera_yaw_rad, sim.camera_pitch_rad}; }
+  hal::CameraPose table_camera() const { return table_camera_pose; }
   const StageSetting* stage(const std::string& name) const {
     for (const auto& s : stages) if (s.name == name) return &s;
     return nullptr;
   }
 };
+
+// The simulated table's near edge (y, kitchen frame, metres): the table camera must stand 0.3 m in front of
+// it. The simulator's layout has the same value (checked where both are known, app/scenario_config.cpp).
+inline constexpr float kSimTableNearEdgeY = 0.95f;
 
 bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::string& error);
 

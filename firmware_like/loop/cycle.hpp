@@ -50,8 +50,9 @@ struct CycleData {
   hal::RgbdFrame person_frame;   // grab_person
   bool person_ok = false;
   FrameDigest digest;            // check
-  hal::Skeleton skeleton;        // skeleton
-  bool skeleton_ok = false;
+  hal::Skeleton skeleton;        // depth_skeleton (found in the depth) or skeleton (the HAL's); checked by skeleton
+  bool skeleton_found = false;   // depth_skeleton: joints found in this cycle's depth, for skeleton to check
+  bool skeleton_ok = false;      // skeleton: the joints are there and finite, in the table camera's frame
   hal::GroundTruth truth;        // the simulator's, read by the first stage that needs it
   bool truth_ok = false;
 

@@ -31,6 +31,10 @@ struct HalSet {
   hal::RgbdCamera* person_camera = nullptr;
   // The service manager (systemd): READY after start(), WATCHDOG from the cycles, STOPPING at the end.
   hal::ServiceNotifier* notifier = nullptr;
+  // A backend without a skeleton source (`skeleton` null; a Kinect v1): the loop's depth_skeleton stage finds
+  // the joints in the depth of the person camera's frame, or of the table camera's without one.
+  bool skeleton_from_depth = false;
+  bool has_skeleton() const { return skeleton != nullptr || skeleton_from_depth; }
 };
 
 struct StageContext {

@@ -52,7 +52,12 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
     s.track = std::make_unique<TrackStage>();
     if (!s.track->init(ctx, error)) return false;
   }
-  const bool real = s.gestures && hal_.skeleton && model;
+  if (hal_.skeleton_from_depth && !hal_.skeleton) {
+    s.depth_skeleton = std::make_unique<DepthSkeletonStage>();
+    if (!s.depth_skeleton->init(ctx, error)) return false;
+  }
+  const bool skeleton = hal_.has_skeleton();
+  const bool real = s.gestures && skeleton && model;
   if (model && (hal_.truth || real)) {
     s.dbn.init(ctx, model->model, model->recognition);
     // Truth objects and gestures -> the model's labels; a name the model lacks maps to -1 (its evidence is
@@ -85,15 +90,16 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
     Stage* stage;
     bool enabled;
   };
-  const std::array<Known, 12> known = {{
+  const std::array<Known, 13> known = {{
       {"grab", &s.grab, hal_.camera != nullptr},
       {"grab_person", &s.grab_person, hal_.person_camera != nullptr},
       {"check", &s.check, true},
-      {"skeleton", &s.skeleton, hal_.skeleton != nullptr},
-      {"gestures", s.gestures.get(), s.gestures && hal_.skeleton},
+      {"depth_skeleton", s.depth_skeleton.get(), s.depth_skeleton != nullptr},
+      {"skeleton", &s.skeleton, skeleton},
+      {"gestures", s.gestures.get(), s.gestures && skeleton},
       {"objects", s.objects.get(), s.objects && hal_.camera},
       {"recognize", &s.recognize, s.objects && hal_.camera},
-      {"track", s.track.get(), s.track && hal_.camera && hal_.skeleton},
+      {"track", s.track.get(), s.track && hal_.camera && skeleton},
       {"task", &s.task, real},
       {"oracle_perception", &s.oracle, hal_.truth != nullptr && model != nullptr && !real},
       {"record", &s.record, hal_.recorder != nullptr},
@@ -122,6 +128,11 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
       return false;
     }
     grabs = grabs || (k->stage == &s.grab && k->enabled);
+  }
+  if (s.depth_skeleton && !scheduler_.enabled(s.depth_skeleton.get())) {
+    error = std::string(config_.path).append(": the HAL has no skeleton source and the stage table no `depth_skeleton` "
+                                             "stage to find the joints in the depth");
+    return false;
   }
   if (!grabs && options_.max_cycles == 0) {
     error = std::string(config_.path).append(": the stage table has no `grab` stage with a camera, so no stream can "
@@ -168,7 +179,7 @@ const char* Runtime::last_gesture() const {
 }
 
 const char* Runtime::perception() const {
-  if (stages_->gestures && stages_->dbn.active() && hal_.skeleton) return "real";
+  if (stages_->gestures && stages_->dbn.active() && hal_.has_skeleton()) return "real";
   return stages_->dbn.active() ? "oracle" : "none";
 }
 
@@ -179,7 +190,7 @@ bool Runtime::cycle() {
   c.cycle = cycle_;
   c.time_us = static_cast<std::int64_t>(cycle_) * config_.frame_period_us;
   hal_.clock->wait_until(c.time_us);
-  c.frame_ok = c.skeleton_ok = c.truth_ok = false;
+  c.frame_ok = c.skeleton_found = c.skeleton_ok = c.truth_ok = false;
   const std::size_t allocations_before = options_.allocation_count ? options_.allocation_count() : 0;
   const std::int64_t cycle_start = hal_.perf->now_ns();
   scheduler_.run(c, *hal_.perf);

@@ -2,6 +2,7 @@
 // The runtime's stage components (private to firmware_like/loop/runtime*.cpp).
 #include <memory>
 
+#include "firmware_like/stages/depth_skeleton_stage.hpp"
 #include "firmware_like/stages/gestures_stage.hpp"
 #include "firmware_like/stages/objects_stage.hpp"
 #include "firmware_like/stages/sensor_stages.hpp"
@@ -17,6 +18,7 @@ struct Stages {
   GrabStage grab;
   GrabPersonStage grab_person;
   CheckStage check;
+  std::unique_ptr<DepthSkeletonStage> depth_skeleton;  // null: the HAL has a skeleton source
   SkeletonStage skeleton;
   std::unique_ptr<GesturesStage> gestures;  // null: no gesture models
   std::unique_ptr<ObjectsStage> objects;    // null: no object model

@@ -120,10 +120,17 @@ void SkeletonStage::init(const StageContext& ctx) {
 void SkeletonStage::run(CycleData& c) {
   if (!c.frame_ok) return;
   EventLog& log = *ctx_.log;
-  hal::SkeletonSource& source = *ctx_.hal->skeleton;
-  const hal::HalStatus s = source.read(c.frame.number, c.skeleton);
-  if (s != hal::HalStatus::kOk) {
-    log.fault(Fault::kSkeletonMissing, to_string(s), source.last_error(), c.cycle, c.time_us);
+  if (hal::SkeletonSource* source = ctx_.hal->skeleton) {
+    const hal::HalStatus s = source->read(c.frame.number, c.skeleton);
+    if (s != hal::HalStatus::kOk) {
+      log.fault(Fault::kSkeletonMissing, to_string(s), source->last_error(), c.cycle, c.time_us);
+      return;
+    }
+  } else if (!c.skeleton_found) {
+    // The depth skeleton had no frame to look at (the person camera's grab failed).
+    std::snprintf(log.message(), EventLog::kMessageBytes, "depth skeleton: no frame of the %s camera for frame %llu",
+                  ctx_.hal->person_camera ? "person" : "table", static_cast<unsigned long long>(c.frame.number));
+    log.fault(Fault::kSkeletonMissing, "no_frame", log.message(), c.cycle, c.time_us);
     return;
   }
   for (std::size_t j = 0; j < hal::kJoints; ++j) {

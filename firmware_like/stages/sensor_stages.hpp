@@ -43,6 +43,8 @@ class CheckStage final : public Stage {
   std::int64_t previous_time_us_ = 0;
 };
 
+// skeleton: the HAL skeleton source's joints for the frame, or those depth_skeleton found; NaN or infinite
+// joints are a fault.
 class SkeletonStage final : public Stage {
  public:
   // With a person camera, the joints are brought from its frame into the table camera's.

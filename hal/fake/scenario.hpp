@@ -1,6 +1,6 @@
 #pragma once
 // A scenario: what the simulated person does, gesture by gesture, and which faults the simulator injects.
-// firmware_like/io/scenario_config.hpp reads it from config/scenarios/*.yaml.
+// firmware_like/app/scenario_config.hpp reads it from config/scenarios/*.yaml.
 #include <array>
 #include <cstddef>
 #include <cstdint>

@@ -1,9 +1,9 @@
 # The depth-only skeleton (issue 5): bad input, the simulator's ground truth, the real Skeltrack frames
-# (skipped when ../shared/data is absent), the adaptor, and in their own executable (it replaces the global
-# operator new) the per-frame allocation count and the adaptor in firmware_like's loop.
+# (skipped when ../shared/data is absent), the loop's depth_skeleton stage, and in their own executable (it
+# replaces the global operator new) the per-frame allocation count and the stage in firmware_like's loop.
 add_executable(taskrec_body_tests test_depth_skeleton.cpp test_sim_skeleton.cpp test_skeltrack.cpp
-  test_depth_skeleton_source.cpp)
-target_link_libraries(taskrec_body_tests PRIVATE taskrec_test_main taskrec_body_tooling taskrec_hal_depth_skeleton
+  test_depth_skeleton_stage.cpp)
+target_link_libraries(taskrec_body_tests PRIVATE taskrec_test_main taskrec_body_tooling taskrec_loop
   ${OpenCV_LIBS})
 target_include_directories(taskrec_body_tests PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(taskrec_body_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"

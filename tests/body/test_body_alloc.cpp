@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "algo/body/depth_skeleton.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "firmware_like/alloc_counter.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/fake/sim_kitchen.hpp"
@@ -20,7 +21,7 @@ TEST_CASE("depth skeleton: learn_background and track allocate nothing per frame
   std::vector<std::uint16_t> empty;
   tools::render_empty_kitchen(config, scenario, 3, empty);
   hal::VirtualClock clock;
-  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, config.sim);
+  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, io::sim_layout(config));
   REQUIRE(sim.open() == hal::HalStatus::kOk);
   hal::FrameBuffers b;
   b.allocate();

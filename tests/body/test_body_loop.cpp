@@ -1,5 +1,5 @@
-// The depth-only skeleton in the loop: firmware_like's Runtime with hal::DepthSkeletonSource as both its
-// camera and its skeleton source (as for the libfreenect backend, which has no skeleton), on simulated
+// The depth-only skeleton in the loop: firmware_like's Runtime on a camera without a skeleton source (as the
+// libfreenect backend, which has none), its depth_skeleton stage finding the joints, on simulated
 // frames where the person enters after the background frames. The skeleton stage reports no fault, the
 // last frame's skeleton is tracked near the truth, and nothing allocates after start() (the counting
 // operator new of firmware_like/alloc_counter.cpp).
@@ -7,27 +7,28 @@
 
 #include <cmath>
 
+#include "firmware_like/app/scenario_config.hpp"
 #include "firmware_like/alloc_counter.hpp"
-#include "hal/common/depth_skeleton_source.hpp"
 #include "tests/body/body_support.hpp"
 #include "tests/loop/loop_support.hpp"
 #include "tools/body/sim_check.hpp"
 
 using namespace taskrec;
 
-TEST_CASE("depth skeleton source in the loop: no skeleton faults, tracked joints, no allocation after start") {
-  const io::RuntimeConfig config = testing::oracle_config();
+TEST_CASE("depth skeleton stage in the loop: no skeleton faults, tracked joints, no allocation after start") {
+  io::RuntimeConfig config = testing::oracle_config();
+  config.background_frames = 5;
   const auto scenario = testing::short_scenario();
   std::vector<std::uint16_t> empty;
   tools::render_empty_kitchen(config, scenario, 21, empty);
   hal::VirtualClock clock;
   hal::MonotonicPerfCounter perf;
-  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, config.sim);
+  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, io::sim_layout(config));
   testing::EnterAfter camera(sim, empty, 5);
-  hal::DepthSkeletonSource body(camera, hal::depth_skeleton_config(config.kinect), 5);
-  REQUIRE(body.open() == hal::HalStatus::kOk);
+  REQUIRE(camera.open() == hal::HalStatus::kOk);
   hal::MemoryEventSink sink(8 << 20);
-  loop::HalSet set{&body, &body, nullptr, &clock, &perf, &sink, nullptr};
+  loop::HalSet set{&camera, nullptr, nullptr, &clock, &perf, &sink, nullptr};
+  set.skeleton_from_depth = true;
   loop::Runtime rt;
   loop::RuntimeOptions ro;
   ro.allocation_count = allocation_count;

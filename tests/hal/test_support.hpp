@@ -11,7 +11,7 @@
 
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 
 #ifndef TASKREC_SOURCE_DIR
 #error "TASKREC_SOURCE_DIR must be defined"

@@ -157,7 +157,8 @@ TEST_CASE("a forced overrun is counted exactly once, against the stage that over
 
 TEST_CASE("the stage table comes from the config: dividers, unknown stages refused with file and line") {
   auto config = testing::oracle_config();
-  config.stages[2].divider = 3;  // skeleton every third cycle
+  REQUIRE(config.stages[3].name == "skeleton");
+  config.stages[3].divider = 3;  // skeleton every third cycle
   const auto scenario = testing::short_scenario();
   hal::VirtualClock clock;
   hal::MonotonicPerfCounter perf;
@@ -174,8 +175,8 @@ TEST_CASE("the stage table comes from the config: dividers, unknown stages refus
     rt.start();
     rt.run();
     CHECK(rt.stage(0).timing.count() == 9);
-    CHECK(std::string(rt.stage(2).name) == "skeleton");
-    CHECK(rt.stage(2).timing.count() == 3);
+    CHECK(std::string(rt.stage(3).name) == "skeleton");
+    CHECK(rt.stage(3).timing.count() == 3);
   }
   {
     auto no_grab = config;
@@ -189,6 +190,6 @@ TEST_CASE("the stage table comes from the config: dividers, unknown stages refus
   loop::Runtime rt;
   CHECK_FALSE(rt.init(config, &testing::kitchen_model(), set, ro, error));
   CHECK(error.find("runtime.yaml:") != std::string::npos);
-  CHECK(error.find(": unknown stage `segment_objects` (the loop has: grab, grab_person, check, skeleton, gestures, "
-                   "objects, recognize, track, task, oracle_perception, record, frame_event)") != std::string::npos);
+  CHECK(error.find(": unknown stage `segment_objects` (the loop has: grab, grab_person, check, depth_skeleton, skeleton, "
+                   "gestures, objects, recognize, track, task, oracle_perception, record, frame_event)") != std::string::npos);
 }

@@ -3,7 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "firmware_like/alloc_counter.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "tests/loop/loop_support.hpp"
 
 using namespace taskrec;

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "tests/loop/loop_support.hpp"
 #include "tests/temp_path.hpp"
 #include "tools/common/json_reader.hpp"

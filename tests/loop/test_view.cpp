@@ -10,7 +10,7 @@
 
 #include "firmware_like/app/live_view.hpp"
 #include "firmware_like/app/taskrec_app.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "tests/loop/loop_support.hpp"
 
 using namespace taskrec;

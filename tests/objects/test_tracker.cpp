@@ -12,7 +12,7 @@
 #include "algo/objects/recognizer.hpp"
 #include "algo/objects/segmenter.hpp"
 #include "algo/objects/tracker.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/fake/sim_kitchen.hpp"
 #include "firmware_like/io/objects_model_io.hpp"

@@ -9,7 +9,7 @@
 #include "algo/objects/recognizer.hpp"
 #include "firmware_like/io/objects_model_io.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "hal/replay/replay_recording.hpp"
 #include "tests/reliability/reliability_support.hpp"
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "firmware_like/actions/gesture_stage.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "hal/fake/choreography.hpp"
 
 namespace taskrec::tools {

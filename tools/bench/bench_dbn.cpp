@@ -12,7 +12,7 @@
 #include "firmware_like/alloc_counter.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "tools/bench/bench.hpp"
-#include "tools/common/synthetic_model.hpp"
+#include "tests/support/synthetic_model.hpp"
 
 namespace taskrec::bench {
 
@@ -160,12 +160,12 @@ int run_dbn(const Options& o) {
   }
   for (std::size_t T : {3, 16, 64}) {
     for (std::size_t S : {30, 256, 2048}) {
-      tools::SyntheticSpec spec;
+      testing::SyntheticSpec spec;
       spec.tasks = T;
       spec.subtasks = S;
       spec.successors = 8;
       spec.seed = 1000 + T * 7 + S;
-      const dbn::TaskModel sparse = tools::make_synthetic_model(spec);
+      const dbn::TaskModel sparse = testing::make_synthetic_model(spec);
       for (dbn::Storage storage : {dbn::Storage::kDense, dbn::Storage::kSparse}) {
         dbn::TaskModel m = sparse;
         std::string note;

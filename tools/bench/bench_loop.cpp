@@ -15,7 +15,7 @@
 #include "firmware_like/alloc_counter.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "firmware_like/loop/runtime.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/fake/sim_kitchen.hpp"
@@ -111,7 +111,7 @@ int run_loop(const Options& o) {
   // 1. Render: one frame of the simulated kitchen (scene, sensor model, conversion to mm).
   {
     hal::VirtualClock clock;
-    hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, config.sim);
+    hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, io::sim_layout(config));
     if (sim.open() != hal::HalStatus::kOk) throw std::runtime_error(sim.last_error());
     hal::FrameBuffers buffers;
     buffers.allocate();
@@ -172,7 +172,7 @@ int run_loop(const Options& o) {
   std::filesystem::remove_all(dir);
   {
     hal::VirtualClock clock;
-    hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, config.sim);
+    hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, io::sim_layout(config));
     if (sim.open() != hal::HalStatus::kOk) throw std::runtime_error(sim.last_error());
     hal::RecordingWriter recorder;
     hal::RecordingInfo info;
@@ -180,7 +180,7 @@ int run_loop(const Options& o) {
     if (!recorder.open(dir.string(), info, error)) throw std::runtime_error(error);
     for (int with_record = 0; with_record < 2; ++with_record) {
       hal::VirtualClock c2;
-      hal::SimKitchen s2(scenario, config.kinect, c2, config.frame_period_us, config.sim);
+      hal::SimKitchen s2(scenario, config.kinect, c2, config.frame_period_us, io::sim_layout(config));
       s2.open();
       NullSink sink;
       loop::HalSet set{&s2, &s2, &s2, &c2, &perf, &sink, with_record ? &recorder : nullptr};

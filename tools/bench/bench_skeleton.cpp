@@ -16,7 +16,7 @@
 #include "algo/body/depth_skeleton.hpp"
 #include "firmware_like/alloc_counter.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/fake/sim_kitchen.hpp"
 #include "tools/bench/bench.hpp"
@@ -87,7 +87,7 @@ int run_skeleton(const Options& o) {
   std::vector<std::vector<std::uint16_t>> frames;
   {
     hal::VirtualClock clock;
-    hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, config.sim);
+    hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, io::sim_layout(config));
     if (sim.open() != hal::HalStatus::kOk) {
       std::cerr << "taskrec-bench skeleton: " << sim.last_error() << "\n";
       return 2;

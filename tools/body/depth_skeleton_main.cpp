@@ -20,7 +20,7 @@
 
 #include "algo/body/depth_skeleton.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "hal/common/excerpt.hpp"
 #include "tools/body/sim_check.hpp"
 #include "tools/common/cli_args.hpp"

@@ -4,8 +4,9 @@
 #include <chrono>
 #include <cmath>
 
+#include "firmware_like/app/scenario_config.hpp"
 #include "hal/common/clocks.hpp"
-#include "hal/common/depth_skeleton_source.hpp"
+#include "firmware_like/stages/depth_skeleton_stage.hpp"
 #include "hal/fake/renderer.hpp"
 #include "hal/fake/sim_kitchen.hpp"
 
@@ -15,14 +16,14 @@ void render_empty_kitchen(const io::RuntimeConfig& config, const hal::sim::Scena
                           std::uint64_t noise_frame, std::vector<std::uint16_t>& depth_mm) {
   hal::sim::Renderer renderer;
   const hal::sim::BodySpec body;
-  renderer.init(config.kinect, config.sim, body, scenario);
+  renderer.init(config.kinect, io::sim_layout(config), body, scenario);
   hal::sim::Pose pose;
   // Everybody behind the back wall, where the wall hides them; every object at home.
-  const hal::sim::Vec3 away{0.0f, config.sim.wall_y + 20.0f, 1.0f};
+  const hal::sim::Vec3 away{0.0f, io::sim_layout(config).wall_y + 20.0f, 1.0f};
   pose.right_hand = pose.left_hand = pose.right_elbow = pose.left_elbow = pose.torso = away;
   pose.right_shoulder = pose.left_shoulder = pose.neck = pose.hip = pose.head = away;
   for (std::size_t o = 0; o < hal::sim::kKitchenObjects; ++o) {
-    pose.object_centre[o] = hal::sim::object_home(o, config.sim);
+    pose.object_centre[o] = hal::sim::object_home(o, io::sim_layout(config));
   }
   pose.held = -1;
   hal::FrameBuffers b;
@@ -33,7 +34,7 @@ void render_empty_kitchen(const io::RuntimeConfig& config, const hal::sim::Scena
 }
 
 body::DepthSkeletonConfig skeleton_config(const io::RuntimeConfig& config) {
-  return hal::depth_skeleton_config(config.kinect);
+  return loop::depth_skeleton_config(config.kinect);
 }
 
 namespace {
@@ -56,7 +57,7 @@ bool check_on_scenario(const io::RuntimeConfig& config, const hal::sim::Scenario
                        std::string& error, const FrameObserver& each) {
   out = SimCheck{};
   hal::VirtualClock clock;
-  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, config.sim);
+  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, io::sim_layout(config));
   if (sim.open() != hal::HalStatus::kOk) {
     error = sim.last_error();
     return false;

@@ -11,7 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/common/excerpt.hpp"
 #include "hal/fake/sim_kitchen.hpp"
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   hal::VirtualClock clock;
-  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, config.sim);
+  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us, io::sim_layout(config));
   if (sim.open() != hal::HalStatus::kOk) {
     std::cerr << "taskrec-sim-snapshot: " << sim.last_error() << "\n";
     return 2;

@@ -1,4 +1,4 @@
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +10,18 @@
 #include "hal/fake/kitchen.hpp"
 
 namespace taskrec::io {
+
+static_assert(hal::sim::KitchenLayout{}.table_y0 == kSimTableNearEdgeY,
+              "the configuration's check of the table camera's place and the simulated table disagree");
+
+hal::sim::KitchenLayout sim_layout(const RuntimeConfig& config) {
+  hal::sim::KitchenLayout layout;
+  const hal::CameraPose pose = config.table_camera();
+  layout.camera = pose.position;
+  layout.camera_yaw_rad = pose.yaw_rad;
+  layout.camera_pitch_rad = pose.pitch_rad;
+  return layout;
+}
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "tools/common/synthetic_model.hpp"
+#include "tests/support/synthetic_model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-namespace taskrec::tools {
+namespace taskrec::testing {
 
 dbn::TaskModel make_synthetic_model(const SyntheticSpec& spec) {
   const std::size_t T = spec.tasks, S = spec.subtasks;
@@ -83,4 +83,4 @@ dbn::TaskModel make_synthetic_model(const SyntheticSpec& spec) {
   return m;
 }
 
-}  // namespace taskrec::tools
+}  // namespace taskrec::testing

@@ -1,12 +1,13 @@
 #pragma once
-// Random task models of any size, for the benchmarks and the brute-force tests. Sparse storage with
+// Random task models of any size: a fixture of the brute-force tests and of the benchmarks (taskrec-bench,
+// a tool, takes it from here; the tests take nothing from tools/). Sparse storage with
 // `successors` listed successors per subtask and per task, a background (smoothing) mass on every other
 // transition, a sticky task with a small switching mass and, optionally, listed task switches.
 #include <cstdint>
 
 #include "algo/dbn/task_model.hpp"
 
-namespace taskrec::tools {
+namespace taskrec::testing {
 
 struct SyntheticSpec {
   std::size_t tasks = 3;
@@ -21,4 +22,4 @@ struct SyntheticSpec {
 
 dbn::TaskModel make_synthetic_model(const SyntheticSpec& spec);
 
-}  // namespace taskrec::tools
+}  // namespace taskrec::testing
