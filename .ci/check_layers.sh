@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The layers, checked: algo/ includes nothing from hal/, firmware_like/ or tools/; hal/ nothing from
 # firmware_like/ or tools/; firmware_like/ nothing from tools/, and nothing from the simulator (hal/fake/)
-# outside app/, the backend selection. The loop library does not link the simulator: no taskrec_hal_fake
-# among the libraries taskrec_loop links, directly or through others (CMake's target_link_libraries in
-# algo/, hal/ and firmware_like/). And no file under firmware_like/ or algo/ is longer than 500 lines. Usage: .ci/check_layers.sh [ROOT] (default: the repository). Exit 1 on any
+# outside app/, the backend selection. The loop library does not link the simulator nor the scoring: no
+# taskrec_hal_fake or taskrec_score among the libraries taskrec_loop links, directly or through others
+# (CMake's target_link_libraries in algo/, hal/ and firmware_like/), and the loop's code includes nothing of
+# firmware_like/score/. And no file under firmware_like/ or algo/ is longer than 500 lines. Usage: .ci/check_layers.sh [ROOT] (default: the repository). Exit 1 on any
 # violation, each named with its file and line.
 set -uo pipefail
 root=${1:-"$(dirname "$0")/.."}
@@ -29,15 +30,22 @@ check algo hal firmware_like tools
 check hal firmware_like tools
 check firmware_like tools
 
-# firmware_like/ outside app/: nothing from the simulator.
-if [ -d firmware_like ]; then
-  hits=$(grep -rn --include='*.cpp' --include='*.hpp' --include='*.h' "^[[:space:]]*#[[:space:]]*include[[:space:]]*[\"<]hal/fake/" firmware_like | grep -v '^firmware_like/app/' || true)
+# forbid DIR PATH EXCEPT WHY: no file under DIR (but those matching the grep pattern EXCEPT) includes PATH.
+forbid() {
+  local dir=$1 path=$2 except=$3 why=$4
+  [ -d "$dir" ] || return 0
+  local hits
+  hits=$(grep -rn --include='*.cpp' --include='*.hpp' --include='*.h' "^[[:space:]]*#[[:space:]]*include[[:space:]]*[\"<]$path" "$dir" | grep -v "$except" || true)
   if [ -n "$hits" ]; then
-    echo "layers: firmware_like/ outside app/ may not include from hal/fake/ (the simulator is the app's backend):" >&2
+    echo "layers: $why:" >&2
     echo "$hits" >&2
     status=1
   fi
-fi
+}
+forbid firmware_like hal/fake/ '^firmware_like/app/' \
+  "firmware_like/ outside app/ may not include from hal/fake/ (the simulator is the app's backend)"
+forbid firmware_like firmware_like/score/ '^firmware_like/\(app\|score\)/' \
+  "the loop may not include the scoring (firmware_like/score/): it never compares with the truth"
 
 # The libraries taskrec_loop links, followed through every target_link_libraries of algo/, hal/ and
 # firmware_like/: taskrec_hal_fake may not be among them.
@@ -59,6 +67,11 @@ done
 case "$reached" in
   *" taskrec_hal_fake "*)
     echo "layers: taskrec_loop links taskrec_hal_fake (the simulator), through:$reached" >&2
+    status=1 ;;
+esac
+case "$reached" in
+  *" taskrec_score "*)
+    echo "layers: taskrec_loop links taskrec_score (the scoring against the truth, outside the loop), through:$reached" >&2
     status=1 ;;
 esac
 

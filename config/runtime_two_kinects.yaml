@@ -12,7 +12,9 @@ loop:
                              # [1000, 10000000], default 100000 (three frames)
   frame_event_every: 1       # a `frame` event every N frames; 0 writes none. [0, 100000], default 1
   # The stage table (the scheduler's, docs/loop.md), run in this order every cycle whose number modulo
-  # `divider` is `offset` ([0, divider), default 0: stages of a lower rate spread over the cycles). A run
+  # `divider` is `offset` ([0, divider), default 0: stages of a lower rate spread over the cycles); a row
+  # `after: STAGE` is a continuation, run `offset` (>= 1) cycles after each cycle in which STAGE (listed
+  # above) began work split over cycles, and STAGE waits for its last continuation. A run
   # longer than `budget_us` (microseconds, [1, 10000000]) is an overrun: counted, reported, never skipped
   # (a skipped stage would make replays depend on the machine's speed).
   stages:
@@ -35,9 +37,17 @@ loop:
       divider: 1             # point gesture raises the recognition signal
       budget_us: 500
     - name: objects          # on the first cycle, each point gesture and a resting hand thought to hold
-                             # an object (docs/loop.md): segmentation of the table
-      divider: 1             # camera's frame (points, voxels, plane, clusters) and the clusters' colours,
-      budget_us: 5000        # spread over three cycles: at most 3.9 ms a cycle here (docs/loop.md)
+                             # an object (docs/loop.md): the segmentation of the table camera's frame, over
+      divider: 1             # three cycles: here its first part, depth to points and the voxel grid; at most
+      budget_us: 5000        # 3.9 ms a cycle for the three (docs/loop.md)
+    - name: objects_plane    # the second part, the cycle after `objects` began a segmentation (a
+      after: objects         # continuation: `offset` cycles after it): the table plane and the clusters
+      offset: 1
+      budget_us: 5000
+    - name: objects_person   # the third part, two cycles after: the clusters' colours and which are the
+      after: objects         # person (the segmented frame's joints)
+      offset: 2
+      budget_us: 5000
     - name: recognize        # then, over the next cycles, the descriptor and the SVM of
       divider: 1             # perception.recognize_per_cycle clusters a cycle; the new scene replaces the
       budget_us: 6000        # old one when all are done: the `objects` event

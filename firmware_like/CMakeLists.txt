@@ -50,7 +50,6 @@ target_compile_options(taskrec_runtime_io PRIVATE -fno-exceptions)
 # allocation after start(), no exceptions. It links no HAL backend: the app picks them.
 add_library(taskrec_loop STATIC
   loop/scheduler.cpp
-  loop/scoring.cpp
   loop/runtime.cpp
   loop/runtime_stats.cpp
   stages/sensor_stages.cpp
@@ -65,6 +64,15 @@ target_link_libraries(taskrec_loop PUBLIC taskrec_runtime_config taskrec_events 
   taskrec_objects taskrec_objects_model_io taskrec_scene taskrec_body)
 target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
 
+# Scoring the observations against a ground truth, outside the loop (which only forwards the truth into
+# its events and recordings): taskrec after each cycle, taskrec-score from events.jsonl and a truth.
+add_library(taskrec_score STATIC
+  score/observation_scorer.cpp
+  score/loop_scoring.cpp
+)
+target_link_libraries(taskrec_score PUBLIC taskrec_loop)
+target_compile_options(taskrec_score PRIVATE -fno-exceptions)
+
 # The binary and its testable body: HAL selection (the only place that links the backends), configuration,
 # summary. The live view (OpenCV) is a host-side part of the binary, outside the loop: it draws between
 # cycles. The plots of --out are taskrec-plot's, run as a process after the last cycle, so the runtime
@@ -74,7 +82,7 @@ add_library(taskrec_app STATIC
   app/config_search.cpp
   app/run_plots.cpp
 )
-target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay
+target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_score taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay
   taskrec_hal_freenect taskrec_hal_systemd)
 if(TASKREC_WITH_OPENCV)
   target_sources(taskrec_app PRIVATE app/live_view.cpp)

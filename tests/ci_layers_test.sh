@@ -30,6 +30,10 @@ printf 'target_link_libraries(taskrec_x PRIVATE taskrec_hal_fake)\n' >> "$tmp/ha
 if bash "$script" "$tmp" 2> "$tmp/err"; then echo "the loop linking taskrec_hal_fake through taskrec_x passed" >&2; exit 1; fi
 grep -q 'taskrec_loop links taskrec_hal_fake' "$tmp/err" || { cat "$tmp/err" >&2; exit 1; }
 rm "$tmp/firmware_like/CMakeLists.txt" "$tmp/hal/CMakeLists.txt"
+mkdir -p "$tmp/firmware_like/stages"
+echo '#include "firmware_like/score/observation_scorer.hpp"' > "$tmp/firmware_like/stages/planted.cpp"
+if bash "$script" "$tmp" 2>/dev/null; then echo "a stage including the scoring passed" >&2; exit 1; fi
+rm "$tmp/firmware_like/stages/planted.cpp"
 bash "$script" "$tmp" || { echo "a clean tree fails" >&2; exit 1; }
 seq 501 | sed 's/^/\/\/ line /' > "$tmp/firmware_like/long.cpp"
 if bash "$script" "$tmp" 2>/dev/null; then echo "a 501-line file passed" >&2; exit 1; fi

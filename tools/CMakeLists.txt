@@ -9,6 +9,14 @@ add_library(taskrec_tool_common STATIC
 target_include_directories(taskrec_tool_common PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_tool_common PUBLIC taskrec_io taskrec_events taskrec_algo)
 
+# taskrec-score: a run's observations scored from its events against a scenario's or recording's truth.
+add_library(taskrec_score_events STATIC score/score_events.cpp)
+target_include_directories(taskrec_score_events PUBLIC ${TASKREC_ROOT})
+target_link_libraries(taskrec_score_events PUBLIC taskrec_score taskrec_tool_common)
+add_executable(taskrec-score score/score_main.cpp)
+target_compile_definitions(taskrec-score PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+target_link_libraries(taskrec-score PRIVATE taskrec_score_events taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay)
+
 if(TASKREC_WITH_OPENCV)
 # Every tool checks its command-line numbers and output paths through tools/common/cli_args.hpp.
 add_library(taskrec_cli STATIC common/cli_args.cpp)

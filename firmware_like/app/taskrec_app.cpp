@@ -12,10 +12,11 @@
 #include "firmware_like/app/config_search.hpp"
 #include "firmware_like/app/live_view.hpp"
 #include "firmware_like/app/run_plots.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/app/scenario_config.hpp"
 #include "firmware_like/loop/runtime.hpp"
+#include "firmware_like/score/loop_scoring.hpp"
 #include "algo/capacity.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/common/datagram_sink.hpp"
@@ -166,7 +167,7 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
 }
 
 void summary(std::ostream& s, const AppOptions& o, const std::string& source, const loop::Runtime& rt,
-             std::int64_t period_us, double wall_s) {
+             const score::LoopScoring& scoring, std::int64_t period_us, double wall_s) {
   s << "taskrec: " << o.hal << " " << source << "\n";
   s << "  frames " << rt.frames() << " of " << rt.cycles() << " cycles, " << rt.faults_total() << " faults";
   bool first = true;
@@ -203,13 +204,7 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
   if (std::string(rt.perception()) == "real") {
     s << "  observations: " << ob.observations << " from " << ob.gestures << " spotted gestures, "
       << ob.segmentations << " segmentations, " << ob.corrections << " observed objects corrected by the DBN";
-    if (ob.true_subtasks > 0 || ob.scored > 0) {
-      const std::size_t den = std::max(ob.true_subtasks, ob.scored);
-      s << "; right " << ob.correct << " of " << den << " true subtasks (" << std::setprecision(3)
-        << 100.0 * static_cast<double>(ob.correct) / static_cast<double>(den) << " %; actions " << ob.action_correct
-        << ", objects " << ob.object_correct << "); after the DBN's correction " << ob.corrected_correct << " ("
-        << 100.0 * static_cast<double>(ob.corrected_correct) / static_cast<double>(den) << " %)";
-    }
+    if (scoring.active()) score::write_summary(s, scoring.scores());
     s << "\n";
   }
   s << "  wall " << std::setprecision(3) << wall_s << " s";
@@ -397,6 +392,9 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     err << "taskrec: " << error << "\n";
     return 2;
   }
+  // The observations scored against the truth outside the loop, between its cycles.
+  score::LoopScoring scoring;
+  scoring.init(runtime, set.truth);
   const auto t0 = std::chrono::steady_clock::now();
   runtime.start();
   g_interrupted = 0;
@@ -408,6 +406,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   std::uint64_t progress_at = 0;
   while (more && !g_interrupted) {
     more = runtime.cycle();
+    scoring.after_cycle(runtime);
     if (g_hangup) {
       g_hangup = 0;
       err << "taskrec: SIGHUP ignored: the configuration (" << o.config
@@ -431,10 +430,11 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   if (g_interrupted) err << "taskrec: interrupted after " << runtime.cycles() << " cycles\n";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   runtime.finish(wall);
+  scoring.after_finish(runtime);
   recorder.close();
   std::ostream& report = o.events == "-" ? err : out;
   if (!o.quiet) {
-    summary(report, o, source, runtime, config.frame_period_us, wall);
+    summary(report, o, source, runtime, scoring, config.frame_period_us, wall);
     report << "  config " << o.config << " (" << chosen.source << ")\n";
   }
   if (view.written() > 0 && !o.quiet) {

@@ -184,17 +184,6 @@ void write_event(JsonWriter& w, long long seq, const ObservationEvent& e) {
     w.key("end_frame");
     w.integer(static_cast<long long>(e.end_frame));
   }
-  if (e.has_truth) {
-    w.key("truth");
-    w.begin_object();
-    w.key("action");
-    w.string(e.truth_action);
-    w.key("object");
-    name_or_null(w, e.truth_object);
-    w.end_object();
-    w.key("correct");
-    w.boolean(e.correct);
-  }
   w.end_object();
 }
 
@@ -207,7 +196,7 @@ const EventSchema kEventSchema[] = {
     {"action", "type seq cycle frame gesture start_frame end_frame confidence nbest"},
     {"objects", "type seq cycle frame plane clusters objects"},
     {"tracked", "type seq cycle frame label p position score lost ?truth"},
-    {"observation", "type seq cycle frame perception source action object ?start_frame ?end_frame ?truth ?correct"},
+    {"observation", "type seq cycle frame perception source action object ?start_frame ?end_frame"},
     {"stats", "type seq hal perception cycles frames faults fault_counts overruns allocations_after_start cycle_us "
               "load stages ?task ?observations events events_dropped wall_s"},
 };

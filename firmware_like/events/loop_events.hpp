@@ -82,10 +82,6 @@ struct ObservationEvent {
   MaybeName object = nullptr;
   bool has_frames = false;          // real perception: the frames observed
   std::uint64_t start_frame = 0, end_frame = 0;
-  bool has_truth = false;           // with a ground truth: what the person really did
-  const char* truth_action = "";
-  MaybeName truth_object = nullptr;
-  bool correct = false;
 };
 
 // Each writer clears `w` and writes one whole event.

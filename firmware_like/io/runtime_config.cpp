@@ -62,13 +62,26 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
   for (const YamlNode& item : stages->items) {
     StageSetting s;
     s.line = item.line;
-    if (!f.mapping(item, "stages", {"name", "divider", "offset", "budget_us"}) || !f.text(&item, "name", s.name) ||
-        !f.count(&item, "divider", 1, 100000, s.divider) || !f.count(&item, "offset", 0, 99999, s.offset) ||
+    if (!f.mapping(item, "stages", {"name", "divider", "offset", "after", "budget_us"}) ||
+        !f.text(&item, "name", s.name) || !f.count(&item, "divider", 1, 100000, s.divider) ||
+        !f.count(&item, "offset", 0, 99999, s.offset) || !f.text(&item, "after", s.after) ||
         !f.count(&item, "budget_us", 1, 10000000, s.budget_us)) {
       return false;
     }
     if (s.name.empty()) return f.fail(item.line, "a stage needs a `name`");
-    if (s.offset >= s.divider) return f.fail(item.line, "`offset` must be below `divider`");
+    if (!s.after.empty()) {
+      // A continuation: `offset` cycles after its stage began a sequence of work.
+      const StageSetting* first = out.stage(s.after);
+      if (!first || !first->after.empty()) {
+        return f.fail(item.line, std::string("`after: ").append(s.after).append(
+                                     "` must name a stage listed above that is not itself a continuation"));
+      }
+      if (s.divider != 1 || s.offset == 0) {
+        return f.fail(item.line, "a stage `after` another runs `offset` (at least 1) cycles after it, with no `divider`");
+      }
+    } else if (s.offset >= s.divider) {
+      return f.fail(item.line, "`offset` must be below `divider`");
+    }
     if (out.stage(s.name)) return f.fail(item.line, std::string("stage `").append(s.name).append("` listed twice"));
     out.stages.push_back(s);
   }

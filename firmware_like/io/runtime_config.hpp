@@ -14,7 +14,9 @@ namespace taskrec::io {
 struct StageSetting {
   std::string name;
   std::uint32_t divider = 1;     // the stage runs every `divider` cycles,
-  std::uint32_t offset = 0;      // in those whose number modulo `divider` is `offset`
+  std::uint32_t offset = 0;      // in those whose number modulo `divider` is `offset`; or, with `after`,
+  std::string after;             // `offset` cycles after each cycle in which the stage `after` began a
+                                 // sequence of work split over cycles (its continuation)
   std::uint32_t budget_us = 1000;  // a run longer than this is an overrun
   int line = 0;
 };

@@ -7,6 +7,7 @@
 #include "algo/actions/spotter.hpp"
 #include "algo/hand/hand.hpp"
 #include "algo/scene/scene.hpp"
+#include "algo/static_vector.hpp"
 #include "hal/frame.hpp"
 #include "hal/ground_truth.hpp"
 
@@ -29,14 +30,34 @@ struct TrackedObject {
   long scene_index = -1;   // its row in the scene (put back there when released), -1 none
 };
 
-// What the perception counted, for the `stats` event's `observations` (scoring against a ground truth
-// adds the rest: loop/scoring.hpp).
+// What the perception counted, for the `stats` event's `observations` (scoring against a ground truth is
+// outside the loop: firmware_like/score/).
 struct PerceptionCounts {
   std::size_t observations = 0;   // (action, object) observations given to the DBN
   std::size_t gestures = 0;       // spotted gesture events (every gesture, control ones included)
   std::size_t segmentations = 0;  // runs of segmentation and recognition
   std::size_t corrections = 0;    // observations whose object the DBN's correction changed
   std::size_t inferred = 0;       // of the observations, inferred releases
+};
+
+// One observation the task stage gave the DBN: its frames, its labels (the model's, -1 unknown) and the DBN's
+// corrected labels when it accepted it. Kept for scoring outside the loop (firmware_like/score/), which
+// reads them between cycles; the loop itself never sees the truth they are compared with.
+struct ObservationRecord {
+  std::uint64_t frame = 0;  // the frame the observation was made at
+  std::uint64_t start_frame = 0, end_frame = 0;
+  long action = -1, object = -1;
+  bool accepted = false;
+  long corrected_action = -1, corrected_object = -1;
+};
+
+// The last kKept observation records, numbered from 0 in the order made.
+struct ObservationLog {
+  static constexpr std::size_t kKept = 64;
+  void add(const ObservationRecord& r) { ring.put(count++) = r; }
+  const ObservationRecord* at(std::uint64_t k) const { return ring.at(k); }
+  Ring<ObservationRecord, kKept> ring;
+  std::uint64_t count = 0;
 };
 
 struct CycleData {
@@ -71,6 +92,7 @@ struct CycleData {
   scene::Scene scene;            // recognize: the last complete scene
   TrackedObject tracked;         // task (start, stop), track (position), recognize (renumbering)
   PerceptionCounts counts;
+  ObservationLog observed;       // task: every observation, for scoring outside the loop
 
   bool hand_full() const { return tracked.active || held.holding(); }
 };

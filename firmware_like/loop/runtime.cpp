@@ -48,6 +48,8 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
   if (wants_perception && !ps.objects.empty()) {
     s.objects = std::make_unique<ObjectsStage>();
     if (!s.objects->init(ctx, ps.objects, error)) return false;
+    s.objects_plane.init(*s.objects);
+    s.objects_person.init(*s.objects);
     s.recognize.init(ctx, *s.objects);
     s.track = std::make_unique<TrackStage>();
     if (!s.track->init(ctx, error)) return false;
@@ -70,11 +72,10 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
     for (std::size_t g = 0; g < hal::kGestures; ++g) {
       s.labels.action[g] = io::find_name(model->model.action_names, hal::kGestureNames[g]);
     }
-    s.scorer.init(s.labels.action.data(), s.labels.object.data(), s.labels.objects);
     s.oracle.init(ctx, s.dbn, s.labels);
   }
-  if (s.gestures) s.gestures->connect(hal_.truth ? &s.scorer : nullptr, s.dbn.active());
-  if (real) s.task.init(ctx, *s.gestures, s.dbn, s.track.get(), hal_.truth ? &s.scorer : nullptr);
+  if (s.gestures) s.gestures->connect(s.dbn.active());
+  if (real) s.task.init(ctx, *s.gestures, s.dbn, s.track.get());
   s.grab.init(ctx);
   s.grab_person.init(ctx);
   s.check.init(ctx);
@@ -89,16 +90,20 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
     const char* name;
     Stage* stage;
     bool enabled;
+    const char* after = nullptr;  // a continuation: the stage whose sequence it carries on
   };
-  const std::array<Known, 13> known = {{
+  const bool objects = s.objects && hal_.camera;
+  const std::array<Known, 15> known = {{
       {"grab", &s.grab, hal_.camera != nullptr},
       {"grab_person", &s.grab_person, hal_.person_camera != nullptr},
       {"check", &s.check, true},
       {"depth_skeleton", s.depth_skeleton.get(), s.depth_skeleton != nullptr},
       {"skeleton", &s.skeleton, skeleton},
       {"gestures", s.gestures.get(), s.gestures && skeleton},
-      {"objects", s.objects.get(), s.objects && hal_.camera},
-      {"recognize", &s.recognize, s.objects && hal_.camera},
+      {"objects", s.objects.get(), objects},
+      {"objects_plane", &s.objects_plane, objects, "objects"},
+      {"objects_person", &s.objects_person, objects, "objects"},
+      {"recognize", &s.recognize, objects},
       {"track", s.track.get(), s.track && hal_.camera && skeleton},
       {"task", &s.task, real},
       {"oracle_perception", &s.oracle, hal_.truth != nullptr && model != nullptr && !real},
@@ -110,7 +115,8 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
     return false;
   }
   bool grabs = false;
-  for (const auto& row : config_.stages) {
+  for (std::size_t n = 0; n < config_.stages.size(); ++n) {
+    const io::StageSetting& row = config_.stages[n];
     const Known* k = nullptr;
     for (const auto& candidate : known) {
       if (row.name == candidate.name) k = &candidate;
@@ -122,12 +128,37 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
           row.name).append("` (the loop has: ").append(list).append(")");
       return false;
     }
-    if (!scheduler_.add(k->name, k->stage, row.divider, row.offset, row.budget_us, k->enabled)) {
-      error = std::string(config_.path).append(":").append(std::to_string(row.line)).append(": stage `").append(
-          row.name).append("`: `offset` must be below `divider`");
+    const std::string at = std::string(config_.path).append(":").append(std::to_string(row.line)).append(": stage `")
+                               .append(row.name).append("`: ");
+    if ((k->after ? std::string(k->after) : std::string()) != row.after) {
+      error = at + (k->after ? std::string("must run `after: ").append(k->after).append("`")
+                             : std::string("is not a continuation (no `after`)"));
+      return false;
+    }
+    bool added = false;
+    if (row.after.empty()) {
+      added = scheduler_.add(k->name, k->stage, row.divider, row.offset, row.budget_us, k->enabled);
+    } else {
+      std::size_t first = 0;
+      while (first < n && config_.stages[first].name != row.after) ++first;
+      if (first == n) {
+        error = at + "`after: " + row.after + "` names no stage listed above it";
+        return false;
+      }
+      added = scheduler_.add_after(k->name, k->stage, first, row.offset, row.budget_us, k->enabled);
+    }
+    if (!added) {
+      error = at + (row.after.empty() ? "`offset` must be below `divider`" : "`offset` must be at least 1");
       return false;
     }
     grabs = grabs || (k->stage == &s.grab && k->enabled);
+  }
+  if (objects && scheduler_.enabled(s.objects.get()) &&
+      !(scheduler_.enabled(&s.objects_plane) && scheduler_.enabled(&s.objects_person))) {
+    error = std::string(config_.path).append(": the stage table has `objects` without its continuations "
+                                             "`objects_plane` and `objects_person` (after: objects), so no "
+                                             "segmentation would finish");
+    return false;
   }
   if (s.depth_skeleton && !scheduler_.enabled(s.depth_skeleton.get())) {
     error = std::string(config_.path).append(": the HAL has no skeleton source and the stage table no `depth_skeleton` "
@@ -167,12 +198,7 @@ long long Runtime::allocations_after_start() const {
 const DbnSummary& Runtime::dbn() const { return stages_->dbn.summary(); }
 const dbn::TaskRecognizer* Runtime::recognizer() const { return stages_->dbn.recognizer(); }
 
-ObservationSummary Runtime::observations() const {
-  ObservationSummary s;
-  static_cast<PerceptionCounts&>(s) = data_->counts;
-  static_cast<ObservationScores&>(s) = stages_->scorer.scores();
-  return s;
-}
+const PerceptionCounts& Runtime::observations() const { return data_->counts; }
 
 const char* Runtime::last_gesture() const {
   return data_->last_gesture >= 0 && stages_->gestures ? stages_->gestures->name(data_->last_gesture) : "";

@@ -15,7 +15,6 @@
 #include "firmware_like/loop/faults.hpp"
 #include "firmware_like/loop/hal_set.hpp"
 #include "firmware_like/loop/scheduler.hpp"
-#include "firmware_like/loop/scoring.hpp"
 #include "firmware_like/loop/timing.hpp"
 #include "firmware_like/stages/task_dbn.hpp"
 
@@ -26,10 +25,6 @@ struct RuntimeOptions {
   std::size_t (*allocation_count)() = nullptr;  // the counting operator new, when linked
   std::string hal_name = "sim";
 };
-
-// The observations the perception stages gave the task DBN, and their scores against the ground truth
-// (when the HAL has one).
-struct ObservationSummary : PerceptionCounts, ObservationScores {};
 
 struct Stages;  // the stage components (runtime.cpp)
 
@@ -80,7 +75,10 @@ class Runtime {
   const TrackedObject& tracked() const { return data_->tracked; }
   // The scene object being carried (drawn at the tracker's position, not at its place on the table), or -1.
   long carried_scene() const { return data_->tracked.active ? data_->tracked.scene_index : -1; }
-  ObservationSummary observations() const;
+  // What the perception stages gave the task DBN (scoring them against a truth: firmware_like/score/).
+  const PerceptionCounts& observations() const;
+  // Every observation's record, read between cycles by the scoring outside the loop.
+  const ObservationLog& observed() const { return data_->observed; }
   // The last spotted gesture's name ("" none yet) and the frame it ended at.
   const char* last_gesture() const;
   std::uint64_t last_gesture_frame() const { return data_->last_gesture_frame; }

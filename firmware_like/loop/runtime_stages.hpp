@@ -9,11 +9,10 @@
 #include "firmware_like/stages/task_dbn.hpp"
 #include "firmware_like/stages/task_stage.hpp"
 #include "firmware_like/stages/track_stage.hpp"
-#include "firmware_like/loop/scoring.hpp"
 
 namespace taskrec::loop {
 
-// The stage components and the services they share (the task DBN, the scoring, the truth's labels).
+// The stage components and the services they share (the task DBN, the truth's labels for the oracle).
 struct Stages {
   GrabStage grab;
   GrabPersonStage grab_person;
@@ -22,6 +21,8 @@ struct Stages {
   SkeletonStage skeleton;
   std::unique_ptr<GesturesStage> gestures;  // null: no gesture models
   std::unique_ptr<ObjectsStage> objects;    // null: no object model
+  ObjectsPlaneStage objects_plane;          // the segmentation's continuations
+  ObjectsPersonStage objects_person;
   RecognizeStage recognize;
   std::unique_ptr<TrackStage> track;
   TaskStage task;
@@ -29,7 +30,6 @@ struct Stages {
   RecordStage record;
   FrameEventStage frame_event;
   TaskDbn dbn;
-  ObservationScorer scorer;
   TruthLabels labels;
 };
 

@@ -34,7 +34,7 @@ void write_stage(events::JsonWriter& w, const StageReport& s, double total_ns) {
   w.end_object();
 }
 
-void write_observations(events::JsonWriter& w, const ObservationSummary& obs) {
+void write_observations(events::JsonWriter& w, const PerceptionCounts& obs) {
   const auto count = [&w](const char* key, std::size_t v) {
     w.key(key);
     w.integer(static_cast<long long>(v));
@@ -42,22 +42,6 @@ void write_observations(events::JsonWriter& w, const ObservationSummary& obs) {
   w.key("observations");
   w.begin_object();
   count("observations", obs.observations);
-  count("scored", obs.scored);
-  count("correct", obs.correct);
-  count("action_correct", obs.action_correct);
-  count("object_correct", obs.object_correct);
-  count("corrected_correct", obs.corrected_correct);
-  count("true_subtasks", obs.true_subtasks);
-  // Right observations over the subtasks really performed: a missed or extra one counts against it.
-  const std::size_t denominator = std::max(obs.true_subtasks, obs.scored);
-  const auto share = [&](std::size_t n) {
-    if (denominator > 0) w.number(std::round(static_cast<double>(n) / static_cast<double>(denominator) * 10000) / 10000);
-    else w.null();
-  };
-  w.key("accuracy");
-  share(obs.correct);
-  w.key("corrected_accuracy");
-  share(obs.corrected_correct);
   count("gestures", obs.gestures);
   count("segmentations", obs.segmentations);
   count("corrections", obs.corrections);

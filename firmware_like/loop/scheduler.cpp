@@ -15,13 +15,45 @@ bool Scheduler::add(const char* name, Stage* stage, std::uint32_t divider, std::
   return true;
 }
 
+bool Scheduler::add_after(const char* name, Stage* stage, std::size_t first, std::uint32_t offset,
+                          std::uint32_t budget_us, bool enabled) {
+  if (first >= count_ || rows_[first].first != kNone || offset == 0) return false;
+  if (!add(name, stage, 1, 0, budget_us, enabled && rows_[first].report.enabled)) return false;
+  Row& r = rows_[count_ - 1];
+  r.first = first;
+  r.report.offset = offset;
+  if (offset > rows_[first].last_offset) rows_[first].last_offset = offset;
+  return true;
+}
+
+std::size_t Scheduler::find(const Stage* stage) const {
+  for (std::size_t k = 0; k < count_; ++k) {
+    if (rows_[k].stage == stage) return k;
+  }
+  return count_;
+}
+
+bool Scheduler::due(const Row& r, std::uint64_t cycle) const {
+  if (r.first != kNone) {
+    const Row& f = rows_[r.first];
+    return f.began && cycle == f.began_at + r.report.offset;
+  }
+  // A sequence in progress: its first row waits for the last continuation.
+  if (r.began && cycle <= r.began_at + r.last_offset) return false;
+  return cycle % r.report.divider == r.report.offset;
+}
+
 void Scheduler::run(CycleData& c, const hal::PerfCounter& perf) {
   for (std::size_t k = 0; k < count_; ++k) {
     Row& r = rows_[k];
-    if (!r.report.enabled || c.cycle % r.report.divider != r.report.offset) continue;
+    if (!r.report.enabled || !due(r, c.cycle)) continue;
     const std::int64_t t0 = perf.now_ns();
     r.stage->run(c);
     r.report.timing.add(perf.now_ns() - t0);
+    if (r.last_offset > 0 && r.stage->began()) {
+      r.began = true;
+      r.began_at = c.cycle;
+    }
     if (c.ended) break;
   }
 }

@@ -27,7 +27,6 @@ bool GesturesStage::init(const StageContext& ctx, const std::string& path, std::
 void GesturesStage::run(CycleData& c) {
   if (!c.frame_ok) return;
   read_truth(*ctx_.hal, c);
-  if (c.truth_ok && scorer_) scorer_->record(c.frame.number, c.truth);
   hal::Skeleton sk = c.skeleton;
   if (!c.skeleton_ok) {
     sk.tracked = false;  // a missing skeleton is a missing frame for the HMMs, never an invented one

@@ -10,7 +10,6 @@
 #include "firmware_like/actions/gesture_stage.hpp"
 #include "firmware_like/loop/hal_set.hpp"
 #include "firmware_like/loop/scheduler.hpp"
-#include "firmware_like/loop/scoring.hpp"
 
 namespace taskrec::loop {
 
@@ -18,12 +17,8 @@ class GesturesStage final : public Stage {
  public:
   // Loads the models; `model` (may be null) names the actions. false with `error` naming the file.
   bool init(const StageContext& ctx, const std::string& path, std::string& error);
-  // `scorer`: the truth of each frame is recorded there (null: no scoring); `observe`: spotted gestures
-  // with a model action become `pending` (false without a task DBN).
-  void connect(ObservationScorer* scorer, bool observe) {
-    scorer_ = scorer;
-    observe_ = observe;
-  }
+  // `observe`: spotted gestures with a model action become `pending` (false without a task DBN).
+  void connect(bool observe) { observe_ = observe; }
   void run(CycleData& c) override;
   // The end of the stream: the gestures still held back by the spotter; true while one was reported.
   bool flush(CycleData& c);
@@ -40,7 +35,6 @@ class GesturesStage final : public Stage {
   std::unique_ptr<runtime::GestureStage> gestures_;
   std::vector<long> action_;  // gesture model -> model action, -1 for control gestures
   int point_ = -1;            // the recognition signal
-  ObservationScorer* scorer_ = nullptr;
   bool observe_ = false;
 };
 

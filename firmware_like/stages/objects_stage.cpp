@@ -47,32 +47,33 @@ bool ObjectsStage::init(const StageContext& ctx, const std::string& path, std::s
 
 void ObjectsStage::run(CycleData& c) {
   objects::Segmenter& seg = *segmenter_;
-  if (phase_ == 0) {
-    // A new segmentation waits for the recognition of the last one to finish.
-    if (!c.frame_ok || !c.segment_requested || c.recognizing) return;
-    c.segment_requested = false;
-    ++c.counts.segmentations;
-    const hal::Intrinsics& k = ctx_.config->kinect.rgb;
-    const objects::Intrinsics in{static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx),
-                                 static_cast<float>(k.cy)};
-    objects::depth_to_points(c.frame.depth_mm, hal::kWidth, hal::kHeight, in, 0.001f, points_.data());
-    status_ = seg.voxelize(points_.data(), hal::kPixels);
-    has_rgb_ = c.frame.has_rgb && c.frame.rgb != nullptr;
-    if (has_rgb_) std::copy(c.frame.rgb, c.frame.rgb + 3 * hal::kPixels, rgb_.begin());
-    skeleton_ok_ = c.skeleton_ok;
-    skeleton_ = c.skeleton;
-    frame_ = c.frame.number;
-    c.held.segmentation_started();  // a rest check asked for is answered by this segmentation
-    phase_ = 1;
-    return;
-  }
-  if (phase_ == 1) {
-    if (status_ == Status::kOk || status_ == Status::kCapacityExceeded) status_ = seg.track_plane();
-    if (status_ == Status::kOk || status_ == Status::kCapacityExceeded) status_ = seg.cluster();
-    phase_ = 2;
-    return;
-  }
-  phase_ = 0;
+  began_ = false;
+  // A new segmentation waits for the recognition of the last one to finish.
+  if (!c.frame_ok || !c.segment_requested || c.recognizing) return;
+  c.segment_requested = false;
+  ++c.counts.segmentations;
+  const hal::Intrinsics& k = ctx_.config->kinect.rgb;
+  const objects::Intrinsics in{static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx),
+                               static_cast<float>(k.cy)};
+  objects::depth_to_points(c.frame.depth_mm, hal::kWidth, hal::kHeight, in, 0.001f, points_.data());
+  status_ = seg.voxelize(points_.data(), hal::kPixels);
+  has_rgb_ = c.frame.has_rgb && c.frame.rgb != nullptr;
+  if (has_rgb_) std::copy(c.frame.rgb, c.frame.rgb + 3 * hal::kPixels, rgb_.begin());
+  skeleton_ok_ = c.skeleton_ok;
+  skeleton_ = c.skeleton;
+  frame_ = c.frame.number;
+  c.held.segmentation_started();  // a rest check asked for is answered by this segmentation
+  began_ = true;  // objects_plane and objects_person go on with it in the next two cycles
+}
+
+void ObjectsStage::plane_and_clusters(CycleData&) {
+  objects::Segmenter& seg = *segmenter_;
+  if (status_ == Status::kOk || status_ == Status::kCapacityExceeded) status_ = seg.track_plane();
+  if (status_ == Status::kOk || status_ == Status::kCapacityExceeded) status_ = seg.cluster();
+}
+
+void ObjectsStage::colours_and_person(CycleData& c) {
+  objects::Segmenter& seg = *segmenter_;
   if (status_ != Status::kOk) {
     EventLog& log = *ctx_.log;
     std::snprintf(log.message(), EventLog::kMessageBytes,

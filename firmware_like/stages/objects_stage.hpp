@@ -20,7 +20,13 @@ class ObjectsStage final : public Stage {
  public:
   // Loads the object model (`path`) and the segmentation settings. false with `error` naming the file.
   bool init(const StageContext& ctx, const std::string& path, std::string& error);
+  // The first part, when a segmentation is requested: points and voxels (began() then true).
   void run(CycleData& c) override;
+  bool began() const override { return began_; }
+  // The second part (objects_plane, the cycle after): the table plane and the clusters.
+  void plane_and_clusters(CycleData& c);
+  // The third (objects_person, two cycles after): the clusters' colours and which are the person.
+  void colours_and_person(CycleData& c);
 
  private:
   friend class RecognizeStage;
@@ -29,14 +35,34 @@ class ObjectsStage final : public Stage {
   std::unique_ptr<objects::ObjectRecognizer> recognizer_;
   std::vector<long> svm_to_model_;  // SVM class -> model object
   std::vector<float> points_;       // the frame's organised cloud, 3 per pixel
+  bool began_ = false;
   // The segmented frame, kept for the cycles after the first: its colours, skeleton and number.
-  int phase_ = 0;
   std::vector<std::uint8_t> rgb_;
   bool has_rgb_ = false, skeleton_ok_ = false;
   hal::Skeleton skeleton_{};
   std::uint64_t frame_ = 0;
   Status status_ = Status::kOk;
   std::array<bool, capacity::kMaxClusters> person_{};  // the clusters that are the person
+};
+
+// objects_plane and objects_person: the segmentation's second and third parts, the scheduler's continuations
+// of `objects` (`after: objects`, offset 1 and 2 in the stage table).
+class ObjectsPlaneStage final : public Stage {
+ public:
+  void init(ObjectsStage& objects) { objects_ = &objects; }
+  void run(CycleData& c) override { objects_->plane_and_clusters(c); }
+
+ private:
+  ObjectsStage* objects_ = nullptr;
+};
+
+class ObjectsPersonStage final : public Stage {
+ public:
+  void init(ObjectsStage& objects) { objects_ = &objects; }
+  void run(CycleData& c) override { objects_->colours_and_person(c); }
+
+ private:
+  ObjectsStage* objects_ = nullptr;
 };
 
 class RecognizeStage final : public Stage {
@@ -48,7 +74,6 @@ class RecognizeStage final : public Stage {
   void publish(CycleData& c);
   StageContext ctx_;
   ObjectsStage* objects_ = nullptr;
-  bool wait_ = false;  // the first cycle after the segmentation is skipped (it carried the person test)
   std::size_t next_cluster_ = 0;
   std::unique_ptr<scene::Scene> staged_ = std::make_unique<scene::Scene>();  // the scene being recognised
   std::array<events::ObjectsEventObject, capacity::kMaxClusters> event_objects_{};

@@ -26,13 +26,11 @@ void set_object_evidence(dbn::Evidence& ev, const scene::ObjectRow* row) {
 
 }  // namespace
 
-void TaskStage::init(const StageContext& ctx, const GesturesStage& gestures, TaskDbn& dbn, TrackStage* track,
-                     ObservationScorer* scorer) {
+void TaskStage::init(const StageContext& ctx, const GesturesStage& gestures, TaskDbn& dbn, TrackStage* track) {
   ctx_ = ctx;
   gestures_ = &gestures;
   dbn_ = &dbn;
   track_ = track;
-  scorer_ = scorer;
   take_ = io::find_name(ctx.model->action_names, "take");
   release_ = io::find_name(ctx.model->action_names, "release");
 }
@@ -125,19 +123,11 @@ void TaskStage::observe(CycleData& c, const dbn::Evidence& ev, std::uint64_t sta
   o.has_frames = true;
   o.start_frame = start;
   o.end_frame = end;
-  ObservationScorer::Verdict verdict;
-  if (scorer_ && ctx_.hal->truth) {
-    verdict = scorer_->score(start, end, top_action, top_object);
-    if (verdict.scored) {
-      o.has_truth = true;
-      o.truth_action = hal::kGestureNames[static_cast<std::size_t>(verdict.gesture)];
-      o.truth_object = verdict.object >= 0 ? ctx_.hal->truth->object_name(static_cast<std::size_t>(verdict.object)) : nullptr;
-      o.correct = verdict.correct;
-    }
-  }
   ctx_.log->emit(o);
   const dbn::StepReport& r = dbn_->step(ev, c.cycle, c.time_us, c.frame.number);
-  if (verdict.scored && r.accepted) scorer_->corrected(verdict, r.corrected_action.label, r.corrected_object.label);
+  // What was observed and what the DBN made of it, for scoring against a truth outside the loop.
+  c.observed.add({c.frame.number, start, end, top_action, top_object, r.accepted,
+                  r.accepted ? r.corrected_action.label : -1, r.accepted ? r.corrected_object.label : -1});
   if (r.accepted && r.corrected_object.label >= 0 && r.corrected_object.label != top_object) ++c.counts.corrections;
   if (r.accepted && r.corrected_object.label >= 0) {
     scene::ObjectRow corrected{};

@@ -10,7 +10,6 @@
 #include "algo/dbn/evidence.hpp"
 #include "firmware_like/loop/hal_set.hpp"
 #include "firmware_like/loop/scheduler.hpp"
-#include "firmware_like/loop/scoring.hpp"
 #include "firmware_like/stages/gestures_stage.hpp"
 #include "firmware_like/stages/task_dbn.hpp"
 #include "firmware_like/stages/track_stage.hpp"
@@ -26,14 +25,13 @@ struct TruthLabels {
 
 class TaskStage final : public Stage {
  public:
-  // `track` may be null (no tracker); `scorer` null without a ground truth.
-  void init(const StageContext& ctx, const GesturesStage& gestures, TaskDbn& dbn, TrackStage* track,
-            ObservationScorer* scorer);
+  // `track` may be null (no tracker).
+  void init(const StageContext& ctx, const GesturesStage& gestures, TaskDbn& dbn, TrackStage* track);
   void run(CycleData& c) override;
 
  private:
-  // One observation of frames [start, end]: its event (scored when there is a truth), the DBN's step, the
-  // corrected labels fed back, a release's bookkeeping. `put_down`: where a release put the object, when seen.
+  // One observation of frames [start, end]: its event and its record (CycleData::observed), the DBN's step,
+  // the corrected labels fed back, a release's bookkeeping. `put_down`: where a release put the object, when seen.
   void observe(CycleData& c, const dbn::Evidence& evidence, std::uint64_t start, std::uint64_t end, bool inferred,
                const Vec3* put_down);
   // A release the spotter missed, observed over the frames since the last observation up to `before`.
@@ -46,7 +44,6 @@ class TaskStage final : public Stage {
   const GesturesStage* gestures_ = nullptr;
   TaskDbn* dbn_ = nullptr;
   TrackStage* track_ = nullptr;
-  ObservationScorer* scorer_ = nullptr;
   long take_ = -1, release_ = -1;        // the model's take and release
   std::uint64_t last_observed_end_ = 0;  // the last frame of the last observation
 };

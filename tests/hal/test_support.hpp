@@ -52,7 +52,8 @@ inline io::RuntimeConfig default_config() {
 inline io::RuntimeConfig oracle_config() {
   io::RuntimeConfig c = default_config();
   std::erase_if(c.stages, [](const io::StageSetting& s) {
-    return s.name == "gestures" || s.name == "objects" || s.name == "recognize" || s.name == "track" ||
+    return s.name == "gestures" || s.name == "objects" || s.name == "objects_plane" || s.name == "objects_person" ||
+           s.name == "recognize" || s.name == "track" ||
            s.name == "task";
   });
   return c;

@@ -1,8 +1,8 @@
 # Loop tests: golden recordings, fault injection, stage timing, the binary's body. The allocation test is
 # its own executable because it replaces the global operator new.
 add_executable(taskrec_loop_tests test_loop.cpp test_app.cpp test_two_kinects.cpp test_scenarios.cpp
-  test_golden.cpp test_event_schema.cpp test_scheduler.cpp)
-target_link_libraries(taskrec_loop_tests PRIVATE taskrec_test_main taskrec_app taskrec_tool_common)
+  test_golden.cpp test_event_schema.cpp test_scheduler.cpp test_score_events.cpp)
+target_link_libraries(taskrec_loop_tests PRIVATE taskrec_test_main taskrec_app taskrec_tool_common taskrec_score_events)
 target_include_directories(taskrec_loop_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_loop_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
   TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
@@ -45,3 +45,7 @@ doctest_discover_tests(taskrec_deploy_tests)
 add_test(NAME "taskrec binary: SIGHUP is refused with a message, SIGTERM ends the run cleanly with its stats"
   COMMAND sh -c "f=\"\${TMPDIR:-/tmp}/taskrec_$$_signals\"; \"$1\" --events \"$f.jsonl\" --quiet 2> \"$f.err\" & p=$!; n=0; while [ $n -lt 300 ] && ! grep -q '\"type\":\"frame\"' \"$f.jsonl\" 2>/dev/null; do sleep 0.1; n=$((n+1)); done; kill -HUP $p; sleep 1; kill -TERM $p; wait $p; r=$?; tail -n 1 \"$f.jsonl\" | grep -q '\"type\":\"stats\"' && grep -q 'SIGHUP ignored' \"$f.err\" && grep -q 'interrupted after' \"$f.err\"; ok=$?; rm -f \"$f.jsonl\" \"$f.err\"; test $r -eq 0 && test $ok -eq 0"
   sh $<TARGET_FILE:taskrec>)
+
+add_test(NAME "taskrec-score: a missing events file exits 2 with a message naming it"
+  COMMAND sh -c "\"$1\" --events /nonexistent/events.jsonl --scenario \"$2\" 2> \"$3\"; test $? -eq 2 && grep -q '/nonexistent/events.jsonl: not a regular file' \"$3\""
+  sh $<TARGET_FILE:taskrec-score> ${TASKREC_ROOT}/config/scenarios/prepare_tea_1.yaml ${CMAKE_CURRENT_BINARY_DIR}/score_missing.err)

@@ -191,5 +191,6 @@ TEST_CASE("the stage table comes from the config: dividers, unknown stages refus
   CHECK_FALSE(rt.init(config, &testing::kitchen_model(), set, ro, error));
   CHECK(error.find("runtime.yaml:") != std::string::npos);
   CHECK(error.find(": unknown stage `segment_objects` (the loop has: grab, grab_person, check, depth_skeleton, skeleton, "
-                   "gestures, objects, recognize, track, task, oracle_perception, record, frame_event)") != std::string::npos);
+                   "gestures, objects, objects_plane, objects_person, recognize, track, task, oracle_perception, "
+                   "record, frame_event)") != std::string::npos);
 }

@@ -11,6 +11,7 @@
 #include "tests/loop/loop_support.hpp"
 #include "tests/temp_path.hpp"
 #include "tools/common/json_reader.hpp"
+#include "tools/score/score_events.hpp"
 
 using namespace taskrec;
 
@@ -53,6 +54,7 @@ struct Run {
   testing::LoopRun loop;
   std::vector<tools::JsonValue> steps;
   tools::JsonValue stats;
+  tools::EventScores scores;  // the observations against the scenario's truth (taskrec-score's)
 };
 
 Run run_file(const std::string& path) {
@@ -65,6 +67,11 @@ Run run_file(const std::string& path) {
     if (line.find("\"type\":\"step\"") != std::string::npos) r.steps.push_back(tools::parse_json(line));
   }
   r.stats = tools::parse_json(testing::lines(r.loop.events).back());
+  const io::RuntimeConfig config = testing::default_config();
+  hal::VirtualClock clock;
+  hal::SimKitchen truth(sc, config.kinect, clock, config.frame_period_us, io::sim_layout(config));
+  REQUIRE(truth.open() == hal::HalStatus::kOk);
+  r.scores = tools::score_events(testing::lines(r.loop.events), path, testing::kitchen_model().model, truth);
   return r;
 }
 
@@ -82,7 +89,13 @@ std::string first_recognized(const Run& r, std::size_t& slice) {
   return "";
 }
 
-double observation_accuracy(const Run& r) { return r.stats.at("observations").at("accuracy").number; }
+// Right observations over the larger of the true subtasks and the scored observations (taskrec's summary).
+double accuracy(const Run& r, std::size_t right) {
+  const std::size_t den = std::max(r.scores.scores.true_subtasks, r.scores.scores.scored);
+  return den ? static_cast<double>(right) / static_cast<double>(den) : 0.0;
+}
+double observation_accuracy(const Run& r) { return accuracy(r, r.scores.scores.correct); }
+double corrected_accuracy(const Run& r) { return accuracy(r, r.scores.scores.corrected_correct); }
 
 // `min_accuracy`: the issue's 95 % (the tea scenarios and coffee reach it; docs/loop.md). `same_slice`: the
 // first recognition at the reference's slice, which holds when no observation before it was missed.
@@ -100,8 +113,7 @@ void check_against_reference(const std::string& name, double min_accuracy, bool 
   if (same_slice) CHECK(slice == ref.first_slice);
   CHECK(r.stats.at("task").at("recognized").string == sc.expected_task);
   CHECK(task_index(sc.expected_task) == ref.final);
-  MESSAGE(name << ": observations right " << observation_accuracy(r) << ", after correction "
-               << r.stats.at("observations").at("corrected_accuracy").number);
+  MESSAGE(name << ": observations right " << observation_accuracy(r) << ", after correction " << corrected_accuracy(r));
   CHECK(observation_accuracy(r) >= min_accuracy);
   CHECK(r.loop.allocations_after_start <= 0);
 }
@@ -111,14 +123,12 @@ void check_against_reference(const std::string& name, double min_accuracy, bool 
 void check_inferred_release(const std::string& name) {
   const Run r = run(name);
   std::size_t n = 0;
-  for (const auto& line : testing::lines(r.loop.events)) {
-    if (line.find("\"type\":\"observation\"") == std::string::npos) continue;
-    const tools::JsonValue o = tools::parse_json(line);
-    if (o.at("source").string != "inferred") continue;
+  for (const auto& o : r.scores.observations) {
+    if (o.source != "inferred") continue;
     ++n;
-    CHECK(o.at("action").string == "release");
-    CHECK(o.at("object").string == "sugar_box");
-    CHECK(o.at("correct").boolean);
+    CHECK(o.action == "release");
+    CHECK(o.object == "sugar_box");
+    CHECK(o.verdict.correct);
   }
   CHECK(n == 1);
   CHECK(r.stats.at("observations").at("inferred").number == 1);
@@ -164,11 +174,9 @@ TEST_CASE("a take made with the hand still full observes the missed release firs
   const Run r = run_file(path);
   std::remove(path.c_str());
   std::vector<std::string> seen;
-  for (const auto& line : testing::lines(r.loop.events)) {
-    if (line.find("\"type\":\"observation\"") == std::string::npos) continue;
-    const tools::JsonValue o = tools::parse_json(line);
-    seen.push_back(o.at("source").string + " " + o.at("action").string + " " + o.at("object").string);
-    CHECK(o.at("correct").boolean);
+  for (const auto& o : r.scores.observations) {
+    seen.push_back(o.source + " " + o.action + " " + o.object);
+    CHECK(o.verdict.correct);
   }
   const std::vector<std::string> expected = {"gesture take sugar_box", "inferred release sugar_box", "gesture take cup",
                                              "gesture release cup"};
@@ -203,8 +211,8 @@ TEST_CASE("scenario prepare_food end to end: the knife the sensor cannot see is 
   CHECK(knife_slices >= 3);    // take knife, cut knife, release knife
   CHECK(observed_knife >= 1);  // the held knife's cut (and release)
   MESSAGE("prepare_food: observations right " << observation_accuracy(r) << ", after correction "
-                                              << r.stats.at("observations").at("corrected_accuracy").number);
+                                              << corrected_accuracy(r));
   // The issue's 95 % after the DBN's correction (9 of 9 measured; 7 of 9 before it: the take of the unseen
   // knife is unknown, the board's release is spotted as cut).
-  CHECK(r.stats.at("observations").at("corrected_accuracy").number >= 0.95);
+  CHECK(corrected_accuracy(r) >= 0.95);
 }

@@ -1,7 +1,9 @@
 // The scheduler's table on its own: rows run in order when cycle % divider == offset, each run timed,
-// a run over budget counted as an overrun, a row whose stage ends the stream stops the cycle.
+// a run over budget counted as an overrun, a row whose stage ends the stream stops the cycle, and a
+// sequence's continuations run `offset` cycles after it began.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,7 +35,52 @@ struct Probe final : loop::Stage {
   }
 };
 
+// Begins a sequence in the cycles listed in `begins` (when the scheduler runs it then).
+struct Starter final : loop::Stage {
+  Starter(std::vector<std::string>* l, std::vector<std::uint64_t> b) : log(l), begins(std::move(b)) {}
+  std::vector<std::string>* log;
+  std::vector<std::uint64_t> begins;
+  bool began_ = false;
+  void run(loop::CycleData& c) override {
+    began_ = std::find(begins.begin(), begins.end(), c.cycle) != begins.end();
+    log->push_back((began_ ? "begin@" : "first@") + std::to_string(c.cycle));
+  }
+  bool began() const override { return began_; }
+};
+
 }  // namespace
+
+TEST_CASE("scheduler: a sequence's continuations run offset cycles after it began, and it waits for them") {
+  std::vector<std::string> log;
+  Starter first(&log, {1, 2, 3, 6});  // asks to begin at 1 (taken), 2 and 3 (busy: not run), 6
+  Probe second("second", &log), third("third", &log), other("other", &log);
+  loop::Scheduler s;
+  REQUIRE(s.add("first", &first, 1, 0, 10, true));
+  REQUIRE(s.add_after("second", &second, 0, 1, 10, true));
+  REQUIRE(s.add_after("third", &third, 0, 2, 10, true));
+  REQUIRE(s.add("other", &other, 1, 0, 10, true));
+  CHECK_FALSE(s.add_after("bad", &other, 1, 1, 10, true));  // after a continuation
+  CHECK_FALSE(s.add_after("bad", &other, 0, 0, 10, true));  // offset 0
+  CHECK_FALSE(s.add_after("bad", &other, 9, 1, 10, true));  // no such row
+  SteppingCounter perf;
+  auto data = std::make_unique<loop::CycleData>();
+  for (std::uint64_t k = 0; k < 9; ++k) {
+    data->cycle = k;
+    s.run(*data, perf);
+  }
+  const std::vector<std::string> expected = {
+      "first@0",  "other@0", "begin@1", "other@1",  "second@2", "other@2", "third@3", "other@3", "first@4",
+      "other@4",  "first@5", "other@5", "begin@6",  "other@6",  "second@7", "other@7", "third@8", "other@8"};
+  CHECK(log == expected);
+  CHECK(s.row(0).timing.count() == 5);
+  CHECK(s.row(1).timing.count() == 2);
+  CHECK(s.row(2).timing.count() == 2);
+  // A continuation of a disabled row is disabled.
+  loop::Scheduler d;
+  REQUIRE(d.add("first", &first, 1, 0, 10, false));
+  REQUIRE(d.add_after("second", &second, 0, 1, 10, true));
+  CHECK_FALSE(d.row(1).enabled);
+}
 
 TEST_CASE("scheduler: dividers and offsets pick the cycles, rows keep their order, overruns are counted") {
   std::vector<std::string> log;

@@ -120,6 +120,20 @@ TEST_CASE("runtime configuration: `stages: []` is refused") {
   fs::remove(copy);
 }
 
+TEST_CASE("runtime configuration: a continuation after a stage not above it, or at offset 0, is refused") {
+  const std::string text = read_all(kSource + "/config/runtime.yaml");
+  const std::string copy = temp_path("runtime_after.yaml").string();
+  io::RuntimeConfig c;
+  std::string error;
+  write_bytes(copy, replaced(text, "      after: objects         # continuation", "      after: recognize       # continuation"));
+  CHECK_FALSE(io::load_runtime_config(copy, c, error));
+  CHECK(error.find(": `after: recognize` must name a stage listed above") != std::string::npos);
+  write_bytes(copy, replaced(text, "      offset: 1\n", "      offset: 0\n"));
+  CHECK_FALSE(io::load_runtime_config(copy, c, error));
+  CHECK(error.find("runs `offset` (at least 1) cycles after it") != std::string::npos);
+  fs::remove(copy);
+}
+
 TEST_CASE("tools' numbers are range-checked: --frame -1, --noise nan, --smoothing 9") {
   const ToolRun f = run_tool("taskrec-sim-snapshot", {"--frame", "-1", "--out", temp_path("x.png").string()});
   CHECK(f.status == 2);

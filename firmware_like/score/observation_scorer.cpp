@@ -1,11 +1,17 @@
-#include "firmware_like/loop/scoring.hpp"
+#include "firmware_like/score/observation_scorer.hpp"
 
-namespace taskrec::loop {
+#include "firmware_like/io/model_config.hpp"
 
-void ObservationScorer::init(const long* action_of, const long* object_of, std::size_t objects) {
-  action_of_ = action_of;
-  object_of_ = object_of;
-  objects_ = objects;
+namespace taskrec::score {
+
+void ObservationScorer::init(const dbn::TaskModel& model, const hal::GroundTruthSource& truth) {
+  const std::size_t objects = truth.object_count();
+  objects_ = objects < capacity::kMaxObjects ? objects : capacity::kMaxObjects;
+  for (std::size_t k = 0; k < objects_; ++k) object_of_[k] = io::find_name(model.object_names, truth.object_name(k));
+  for (std::size_t g = 0; g < hal::kGestures; ++g) action_of_[g] = io::find_name(model.action_names, hal::kGestureNames[g]);
+  ring_.clear();
+  last_action_ = last_object_ = -1;
+  scores_ = ObservationScores{};
 }
 
 void ObservationScorer::record(std::uint64_t frame, const hal::GroundTruth& truth) {
@@ -54,4 +60,4 @@ void ObservationScorer::corrected(const Verdict& v, long action, long object) {
   scores_.corrected_correct += action == v.action && object == v.model_object && v.action >= 0 && v.model_object >= 0;
 }
 
-}  // namespace taskrec::loop
+}  // namespace taskrec::score

@@ -1,16 +1,20 @@
 #pragma once
-// Scoring the observations against the simulator's ground truth (when the HAL has one): the truth of recent
-// frames, and per observation the true gesture of the frames it spans. An observation is right when the
-// true gesture with the observed action overlaps it and its object is the observed one.
+// Scoring the observations against the simulator's ground truth, outside the loop (the loop only forwards
+// the truth into its events and recordings): the truth of recent frames, and per observation the true
+// gesture of the frames it spans. An observation is right when the true gesture with the observed action
+// overlaps it and its object is the observed one. Fed by taskrec after each cycle (score/loop_scoring.hpp)
+// and by taskrec-score from events.jsonl (tools/score/).
 #include <array>
 #include <cstddef>
 #include <cstdint>
 
+#include "algo/capacity.hpp"
+#include "algo/dbn/task_model.hpp"
 #include "algo/static_vector.hpp"
 #include "hal/frame.hpp"
 #include "hal/ground_truth.hpp"
 
-namespace taskrec::loop {
+namespace taskrec::score {
 
 struct ObservationScores {
   std::size_t scored = 0;         // observations with a ground truth to compare with
@@ -24,9 +28,8 @@ class ObservationScorer {
  public:
   // Frames of truth kept: longer than any gesture and its report delay.
   static constexpr std::size_t kTruthFrames = 512;
-  // `action_of` maps a hal::Gesture to the model's action (-1 none); `object_of` a truth object index to
-  // the model's object (-1 none), for `objects` of them.
-  void init(const long* action_of, const long* object_of, std::size_t objects);
+  // The truth's gestures and objects as the model's labels, by name (-1 for a name the model lacks).
+  void init(const dbn::TaskModel& model, const hal::GroundTruthSource& truth);
   // The frame's truth.
   void record(std::uint64_t frame, const hal::GroundTruth& truth);
   struct Verdict {
@@ -46,11 +49,11 @@ class ObservationScorer {
     int gesture = -1, object = -1;
   };
   Ring<Row, kTruthFrames> ring_;
-  const long* action_of_ = nullptr;
-  const long* object_of_ = nullptr;
+  std::array<long, hal::kGestures> action_of_{};
+  std::array<long, capacity::kMaxObjects> object_of_{};
   std::size_t objects_ = 0;
   int last_action_ = -1, last_object_ = -1;
   ObservationScores scores_;
 };
 
-}  // namespace taskrec::loop
+}  // namespace taskrec::score
