@@ -12,14 +12,14 @@
 #include "firmware_like/app/config_search.hpp"
 #include "firmware_like/app/live_view.hpp"
 #include "firmware_like/app/run_plots.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
 #include "firmware_like/loop/runtime.hpp"
+#include "firmware_like/score/loop_scoring.hpp"
 #include "algo/capacity.hpp"
 #include "hal/common/clocks.hpp"
 #include "hal/common/datagram_sink.hpp"
-#include "hal/common/depth_skeleton_source.hpp"
 #include "hal/common/event_sinks.hpp"
 #include "hal/common/systemd_notifier.hpp"
 #include "hal/fake/sim_kitchen.hpp"
@@ -167,7 +167,7 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
 }
 
 void summary(std::ostream& s, const AppOptions& o, const std::string& source, const loop::Runtime& rt,
-             std::int64_t period_us, double wall_s) {
+             const score::LoopScoring& scoring, std::int64_t period_us, double wall_s) {
   s << "taskrec: " << o.hal << " " << source << "\n";
   s << "  frames " << rt.frames() << " of " << rt.cycles() << " cycles, " << rt.faults_total() << " faults";
   bool first = true;
@@ -204,13 +204,7 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
   if (std::string(rt.perception()) == "real") {
     s << "  observations: " << ob.observations << " from " << ob.gestures << " spotted gestures, "
       << ob.segmentations << " segmentations, " << ob.corrections << " observed objects corrected by the DBN";
-    if (ob.true_subtasks > 0 || ob.scored > 0) {
-      const std::size_t den = std::max(ob.true_subtasks, ob.scored);
-      s << "; right " << ob.correct << " of " << den << " true subtasks (" << std::setprecision(3)
-        << 100.0 * static_cast<double>(ob.correct) / static_cast<double>(den) << " %; actions " << ob.action_correct
-        << ", objects " << ob.object_correct << "); after the DBN's correction " << ob.corrected_correct << " ("
-        << 100.0 * static_cast<double>(ob.corrected_correct) / static_cast<double>(den) << " %)";
-    }
+    if (scoring.active()) score::write_summary(s, scoring.scores());
     s << "\n";
   }
   s << "  wall " << std::setprecision(3) << wall_s << " s";
@@ -254,7 +248,6 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   std::unique_ptr<hal::SimKitchen> sim, person_sim;
   std::unique_ptr<hal::ReplayRecording> replay;
   std::unique_ptr<hal::FreenectCamera> kinect, person_kinect;
-  std::unique_ptr<hal::DepthSkeletonSource> body;
   loop::HalSet set;
   std::string source;
   if (o.hal == "sim") {
@@ -264,7 +257,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       err << "taskrec: " << error << "\n";
       return 2;
     }
-    sim = std::make_unique<hal::SimKitchen>(scenario, config.kinect, *clock, config.frame_period_us, config.sim);
+    sim = std::make_unique<hal::SimKitchen>(scenario, config.kinect, *clock, config.frame_period_us, io::sim_layout(config));
     if (sim->open() != hal::HalStatus::kOk) {
       err << "taskrec: " << sim->last_error() << "\n";
       return 2;
@@ -275,7 +268,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     if (config.person_camera.present) {
       // The paper's second Kinect: the same scene rendered from the person camera's pose; the skeleton
       // comes from it, in its frame, and the loop brings it into the table camera's frame.
-      hal::sim::KitchenLayout person = config.sim;
+      hal::sim::KitchenLayout person = io::sim_layout(config);
       person.camera = config.person_camera.position;
       person.camera_yaw_rad = config.person_camera.yaw_rad;
       person.camera_pitch_rad = config.person_camera.pitch_rad;
@@ -310,16 +303,8 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       ps.device_index = config.person_camera.device_index;
       person_kinect = std::make_unique<hal::FreenectCamera>(config.kinect, ps, *clock);
     }
-    if (config.background_frames > 0) {
-      body = std::make_unique<hal::DepthSkeletonSource>(person_kinect ? *person_kinect : *kinect,
-                                                        hal::depth_skeleton_config(config.kinect),
-                                                        config.background_frames);
-    }
-    // The skeleton source wraps the camera it finds the person in.
     hal::RgbdCamera* table = kinect.get();
     hal::RgbdCamera* person_cam = person_kinect.get();
-    if (body && person_cam) person_cam = body.get();
-    if (body && !person_cam) table = body.get();
     for (hal::RgbdCamera* cam : {table, person_cam}) {
       if (cam && cam->open() != hal::HalStatus::kOk) {
         // Not fatal: the loop runs, counts the lost device and tries to reconnect.
@@ -328,10 +313,11 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     set.camera = table;
     set.person_camera = person_cam;
-    if (body) set.skeleton = body.get();
+    // The loop's depth_skeleton stage finds the joints in the depth.
+    set.skeleton_from_depth = config.background_frames > 0;
     source = "Kinect " + std::to_string(fs.device_index);
     if (person_kinect) source += " and person Kinect " + std::to_string(config.person_camera.device_index);
-    if (body) source += ", skeleton from depth (the first " + std::to_string(config.background_frames) +
+    if (set.skeleton_from_depth) source += ", skeleton from depth (the first " + std::to_string(config.background_frames) +
                         " frames learn the empty scene)";
   }
   hal::RecordingWriter recorder;
@@ -406,6 +392,9 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     err << "taskrec: " << error << "\n";
     return 2;
   }
+  // The observations scored against the truth outside the loop, between its cycles.
+  score::LoopScoring scoring;
+  scoring.init(runtime, set.truth);
   const auto t0 = std::chrono::steady_clock::now();
   runtime.start();
   g_interrupted = 0;
@@ -417,6 +406,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   std::uint64_t progress_at = 0;
   while (more && !g_interrupted) {
     more = runtime.cycle();
+    scoring.after_cycle(runtime);
     if (g_hangup) {
       g_hangup = 0;
       err << "taskrec: SIGHUP ignored: the configuration (" << o.config
@@ -440,10 +430,11 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   if (g_interrupted) err << "taskrec: interrupted after " << runtime.cycles() << " cycles\n";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   runtime.finish(wall);
+  scoring.after_finish(runtime);
   recorder.close();
   std::ostream& report = o.events == "-" ? err : out;
   if (!o.quiet) {
-    summary(report, o, source, runtime, config.frame_period_us, wall);
+    summary(report, o, source, runtime, scoring, config.frame_period_us, wall);
     report << "  config " << o.config << " (" << chosen.source << ")\n";
   }
   if (view.written() > 0 && !o.quiet) {

@@ -2,24 +2,27 @@
 // The runtime's stage components (private to firmware_like/loop/runtime*.cpp).
 #include <memory>
 
+#include "firmware_like/stages/depth_skeleton_stage.hpp"
 #include "firmware_like/stages/gestures_stage.hpp"
 #include "firmware_like/stages/objects_stage.hpp"
 #include "firmware_like/stages/sensor_stages.hpp"
 #include "firmware_like/stages/task_dbn.hpp"
 #include "firmware_like/stages/task_stage.hpp"
 #include "firmware_like/stages/track_stage.hpp"
-#include "firmware_like/loop/scoring.hpp"
 
 namespace taskrec::loop {
 
-// The stage components and the services they share (the task DBN, the scoring, the truth's labels).
+// The stage components and the services they share (the task DBN, the truth's labels for the oracle).
 struct Stages {
   GrabStage grab;
   GrabPersonStage grab_person;
   CheckStage check;
+  std::unique_ptr<DepthSkeletonStage> depth_skeleton;  // null: the HAL has a skeleton source
   SkeletonStage skeleton;
   std::unique_ptr<GesturesStage> gestures;  // null: no gesture models
   std::unique_ptr<ObjectsStage> objects;    // null: no object model
+  ObjectsPlaneStage objects_plane;          // the segmentation's continuations
+  ObjectsPersonStage objects_person;
   RecognizeStage recognize;
   std::unique_ptr<TrackStage> track;
   TaskStage task;
@@ -27,7 +30,6 @@ struct Stages {
   RecordStage record;
   FrameEventStage frame_event;
   TaskDbn dbn;
-  ObservationScorer scorer;
   TruthLabels labels;
 };
 

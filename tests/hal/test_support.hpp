@@ -11,7 +11,7 @@
 
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 
 #ifndef TASKREC_SOURCE_DIR
 #error "TASKREC_SOURCE_DIR must be defined"
@@ -52,7 +52,8 @@ inline io::RuntimeConfig default_config() {
 inline io::RuntimeConfig oracle_config() {
   io::RuntimeConfig c = default_config();
   std::erase_if(c.stages, [](const io::StageSetting& s) {
-    return s.name == "gestures" || s.name == "objects" || s.name == "recognize" || s.name == "track" ||
+    return s.name == "gestures" || s.name == "objects" || s.name == "objects_plane" || s.name == "objects_person" ||
+           s.name == "recognize" || s.name == "track" ||
            s.name == "task";
   });
   return c;

@@ -9,7 +9,7 @@
 #include "algo/objects/recognizer.hpp"
 #include "firmware_like/io/objects_model_io.hpp"
 #include "firmware_like/io/runtime_config.hpp"
-#include "firmware_like/io/scenario_config.hpp"
+#include "firmware_like/app/scenario_config.hpp"
 #include "hal/replay/replay_recording.hpp"
 #include "tests/reliability/reliability_support.hpp"
 
@@ -117,6 +117,20 @@ TEST_CASE("runtime configuration: `stages: []` is refused") {
   CHECK_FALSE(io::load_runtime_config(copy, c, error));
   const std::string line = std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<long>(begin), '\n'));
   CHECK(error.find(copy + ":" + line + ": `stages` lists no stage") != std::string::npos);
+  fs::remove(copy);
+}
+
+TEST_CASE("runtime configuration: a continuation after a stage not above it, or at offset 0, is refused") {
+  const std::string text = read_all(kSource + "/config/runtime.yaml");
+  const std::string copy = temp_path("runtime_after.yaml").string();
+  io::RuntimeConfig c;
+  std::string error;
+  write_bytes(copy, replaced(text, "      after: objects         # continuation", "      after: recognize       # continuation"));
+  CHECK_FALSE(io::load_runtime_config(copy, c, error));
+  CHECK(error.find(": `after: recognize` must name a stage listed above") != std::string::npos);
+  write_bytes(copy, replaced(text, "      offset: 1\n", "      offset: 0\n"));
+  CHECK_FALSE(io::load_runtime_config(copy, c, error));
+  CHECK(error.find("runs `offset` (at least 1) cycles after it") != std::string::npos);
   fs::remove(copy);
 }
 
