@@ -27,18 +27,12 @@ check algo hal firmware_like tools
 check hal firmware_like tools
 check firmware_like tools
 
-# Files longer than 500 lines. .ci/long_files_allowed.txt lists the exceptions still to be split, each
-# with its reason.
-allowed=".ci/long_files_allowed.txt"
+# Files longer than 500 lines: none, without exceptions.
 for dir in firmware_like algo; do
   [ -d "$dir" ] || continue
   while IFS= read -r -d '' f; do
     n=$(wc -l < "$f")
     if [ "$n" -gt 500 ]; then
-      if [ -f "$allowed" ] && grep -q "^$f " "$allowed"; then
-        echo "layers: $f has $n lines (allowed for now: $(grep "^$f " "$allowed" | cut -d' ' -f2-))" >&2
-        continue
-      fi
       echo "layers: $f has $n lines, more than 500" >&2
       status=1
     fi

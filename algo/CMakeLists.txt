@@ -4,6 +4,7 @@ add_library(taskrec_algo STATIC
   dbn/task_model.cpp
   dbn/learn.cpp
   dbn/transition.cpp
+  dbn/transition_max.cpp
   dbn/filter.cpp
   dbn/predictor.cpp
   dbn/correction.cpp
@@ -30,6 +31,7 @@ target_compile_options(taskrec_actions PRIVATE -fno-exceptions)
 add_library(taskrec_objects STATIC
   objects/depth_to_points.cpp
   objects/segmenter.cpp
+  objects/segmenter_organized.cpp
   objects/plane_fit.cpp
   objects/descriptor.cpp
   objects/svm.cpp

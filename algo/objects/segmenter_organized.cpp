@@ -1,0 +1,317 @@
+// The segmenter's organised path: the band mask and voxelize_above() with its image adjacency.
+#include "algo/objects/segmenter.hpp"
+#include "algo/objects/segmenter_kernels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace taskrec::objects {
+
+namespace {
+
+using segmenter_kernels::in_range;
+using segmenter_kernels::RunSum;
+#if defined(__SSE2__)
+using segmenter_kernels::load4_xyz;
+
+// The band and crop tests of four points (Plane::distance's operations in its order): bit j for point j;
+// `fin` gets the bits of the finite ones.
+inline unsigned band_bits4(const float* q, const float* lo, const float* hi, const float* band, unsigned& fin) {
+  __m128 x, y, z;
+  load4_xyz(q, x, y, z);
+  fin = static_cast<unsigned>(_mm_movemask_ps(_mm_and_ps(_mm_cmpord_ps(x, y), _mm_cmpord_ps(z, z))));
+  const __m128 h = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(band[0])), _mm_mul_ps(y, _mm_set1_ps(band[1]))),
+                                         _mm_mul_ps(z, _mm_set1_ps(band[2]))),
+                              _mm_set1_ps(band[3]));
+  __m128 in = _mm_and_ps(_mm_cmpgt_ps(h, _mm_set1_ps(band[4])), _mm_cmple_ps(h, _mm_set1_ps(band[5])));
+  in = _mm_and_ps(in, _mm_and_ps(_mm_cmpge_ps(x, _mm_set1_ps(lo[0])), _mm_cmple_ps(x, _mm_set1_ps(hi[0]))));
+  in = _mm_and_ps(in, _mm_and_ps(_mm_cmpge_ps(y, _mm_set1_ps(lo[1])), _mm_cmple_ps(y, _mm_set1_ps(hi[1]))));
+  in = _mm_and_ps(in, _mm_and_ps(_mm_cmpge_ps(z, _mm_set1_ps(lo[2])), _mm_cmple_ps(z, _mm_set1_ps(hi[2]))));
+  return static_cast<unsigned>(_mm_movemask_ps(in));
+}
+#endif
+
+#if defined(TASKREC_VOXEL_AVX2)
+using segmenter_kernels::load8_xyz;
+
+// band_mask() eight points at a time with AVX2: the points' x, y, z transposed as in keys_avx2, then the
+// crop and band tests; bit j of mask[k] is point 8k + j. Returns how many points it did, a multiple of 8.
+__attribute__((target("avx2"))) std::size_t band_mask_avx2(const float* p, std::size_t count, const float* lo,
+                                                           const float* hi, const float* band, const float* base,
+                                                           float inv_voxel, std::uint8_t* mask, std::uint64_t* keys,
+                                                           std::uint32_t& finite, std::uint32_t& kept) {
+  const __m256 b0 = _mm256_set1_ps(base[0]), b1 = _mm256_set1_ps(base[1]), b2 = _mm256_set1_ps(base[2]);
+  const __m256 inv = _mm256_set1_ps(inv_voxel), zero = _mm256_setzero_ps();
+  const __m256 lo0 = _mm256_set1_ps(lo[0]), lo1 = _mm256_set1_ps(lo[1]), lo2 = _mm256_set1_ps(lo[2]);
+  const __m256 hi0 = _mm256_set1_ps(hi[0]), hi1 = _mm256_set1_ps(hi[1]), hi2 = _mm256_set1_ps(hi[2]);
+  const __m256 pa = _mm256_set1_ps(band[0]), pb = _mm256_set1_ps(band[1]), pc = _mm256_set1_ps(band[2]);
+  const __m256 pd = _mm256_set1_ps(band[3]), h_lo = _mm256_set1_ps(band[4]), h_hi = _mm256_set1_ps(band[5]);
+  std::size_t i = 0;
+  for (; i + 8 <= count; i += 8) {
+    __m256 x, y, z;
+    load8_xyz(p + 3 * i, x, y, z);
+    const __m256 fin = _mm256_and_ps(_mm256_cmp_ps(x, y, _CMP_ORD_Q), _mm256_cmp_ps(z, z, _CMP_ORD_Q));
+    // Plane::distance's operations in its order, so the same test as the scalar path.
+    const __m256 h = _mm256_add_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, pa), _mm256_mul_ps(y, pb)), _mm256_mul_ps(z, pc)), pd);
+    __m256 in = _mm256_and_ps(_mm256_cmp_ps(h, h_lo, _CMP_GT_OQ), _mm256_cmp_ps(h, h_hi, _CMP_LE_OQ));
+    in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(x, lo0, _CMP_GE_OQ), _mm256_cmp_ps(x, hi0, _CMP_LE_OQ)));
+    in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(y, lo1, _CMP_GE_OQ), _mm256_cmp_ps(y, hi1, _CMP_LE_OQ)));
+    in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(z, lo2, _CMP_GE_OQ), _mm256_cmp_ps(z, hi2, _CMP_LE_OQ)));
+    const int bits = _mm256_movemask_ps(in);
+    finite += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(fin))));
+    kept += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(bits)));
+    mask[i / 8] = static_cast<std::uint8_t>(bits);
+    if (bits == 0) continue;  // most of a frame: the table, the floor, holes
+    // The keys as keys_avx2 computes them (only those of the points kept are read).
+    const __m256i ix = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(x, inv), b0), zero));
+    const __m256i iy = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(y, inv), b1), zero));
+    const __m256i iz = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(z, inv), b2), zero));
+    const __m256i high = _mm256_or_si256(_mm256_slli_epi32(ix, 2 * kVoxelAxisBits - 32), _mm256_srli_epi32(iy, 32 - kVoxelAxisBits));
+    const __m256i low = _mm256_or_si256(_mm256_slli_epi32(iy, kVoxelAxisBits), iz);
+    const __m256i k0145 = _mm256_unpacklo_epi32(low, high), k2367 = _mm256_unpackhi_epi32(low, high);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + i), _mm256_permute2x128_si256(k0145, k2367, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + i + 4), _mm256_permute2x128_si256(k0145, k2367, 0x31));
+  }
+  return i;
+}
+#endif
+
+}  // namespace
+
+std::uint32_t Segmenter::band_mask(const float* p, std::size_t count, const float* band, std::uint8_t* mask,
+                                   std::uint64_t* keys, std::uint32_t& finite) const {
+  const float* lo = config_.crop_min;
+  const float* hi = config_.crop_max;
+  std::uint32_t kept = 0;
+  std::size_t i = 0;
+#if defined(TASKREC_VOXEL_AVX2)
+  if (avx2_) i = band_mask_avx2(p, count, lo, hi, band, base_, inv_voxel_, mask, keys, finite, kept);
+#endif
+  const auto key_of = [&](const float* q) {
+    std::uint32_t c[3];
+    for (int a = 0; a < 3; ++a) {  // voxel_of()'s arithmetic: the same voxel as the other paths
+      const float t = q[a] * inv_voxel_ - base_[a];
+      c[a] = t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
+    }
+    return voxel_key(c[0], c[1], c[2]);
+  };
+#if defined(__SSE2__)
+  for (; i + 8 <= count; i += 8) {  // four points at a time, the keys of the kept ones one by one
+    unsigned fin_lo = 0, fin_hi = 0;
+    const unsigned bits = band_bits4(p + 3 * i, lo, hi, band, fin_lo) | band_bits4(p + 3 * i + 12, lo, hi, band, fin_hi) << 4;
+    finite += static_cast<std::uint32_t>(__builtin_popcount(fin_lo | fin_hi << 4));
+    kept += static_cast<std::uint32_t>(__builtin_popcount(bits));
+    mask[i / 8] = static_cast<std::uint8_t>(bits);
+    for (unsigned b = bits; b; b &= b - 1) {
+      const std::size_t j = static_cast<std::size_t>(__builtin_ctz(b));
+      keys[i + j] = key_of(p + 3 * (i + j));
+    }
+  }
+#endif
+  for (; i < count; i += 8) {  // eight points (the last byte: those that remain) at a time
+    unsigned bits = 0;
+    for (std::size_t j = 0; j < 8 && i + j < count; ++j) {
+      const float* q = p + 3 * (i + j);
+      if (!(q[0] == q[0] && q[1] == q[1] && q[2] == q[2])) continue;
+      ++finite;
+      const float h = band[0] * q[0] + band[1] * q[1] + band[2] * q[2] + band[3];
+      if (!(h > band[4] && h <= band[5])) continue;
+      if (!(in_range(q[0], lo[0], hi[0]) && in_range(q[1], lo[1], hi[1]) && in_range(q[2], lo[2], hi[2]))) continue;
+      bits |= 1u << j;
+      ++kept;
+      keys[i + j] = key_of(q);
+    }
+    mask[i / 8] = static_cast<std::uint8_t>(bits);
+  }
+  return kept;
+}
+
+Status Segmenter::segment_organized(const float* xyz, std::size_t width, std::size_t height, bool track) {
+  const Status p = organized_plane(xyz, width, height, track);
+  if (p == Status::kInvalidArgument) return p;
+  const Status v = voxelize_above(xyz, width, height);
+  const Status c = cluster();
+  if (p != Status::kOk) return p;
+  return v != Status::kOk ? v : c;
+}
+
+Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_t height) {
+  edge_count_ = 0;
+  edges_valid_ = false;
+  if (config_status_ != Status::kOk) return config_status_;
+  if (!plane_.found) return Status::kOk;  // no table, no objects on it: nothing to voxelize
+  if (xyz == nullptr && width * height > 0) return Status::kInvalidArgument;
+  // The band: a point farther than the plane distance minus the margin above the plane (and not beyond
+  // the highest object plus the margin) can lie in a voxel whose centroid is above the plane distance.
+  const float band[6] = {plane_.a, plane_.b, plane_.c, plane_.d, config_.plane_distance_m - band_margin_,
+                         config_.max_height_m + band_margin_};
+  // Image adjacency: each row as its runs of consecutive pixels in one voxel; a run and the run before it
+  // in the row (when they touch), and a run and each run of the row above that overlaps it in columns,
+  // are pairs of voxels of neighbouring pixels (4-connectivity), listed as edges for cluster().
+  const bool adjacency = height > 1 && width <= capacity::kMaxImageWidth;
+  PixelRun* above = row_runs_.data();
+  PixelRun* here = above + capacity::kMaxImageWidth;
+  std::size_t above_count = 0, here_count = 0;
+  bool edges_full = !adjacency;
+  // The pairs listed lately, in a small direct-mapped table: along a boundary between two voxels the same
+  // pair comes back pixel after pixel and row after row (depth noise moves the boundary to and fro), and
+  // listing it once is enough. A pair missing from the table is listed again: only a repeat.
+  constexpr int kRecentBits = 8;
+  std::uint64_t recent[1u << kRecentBits];  // all ones: no pair (voxel indices are below kNoVoxel)
+  const auto edge = [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint64_t pair = a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
+    std::uint64_t& slot = recent[(pair * 0x9E3779B97F4A7C15ull) >> (64 - kRecentBits)];
+    if (slot == pair) return;
+    slot = pair;
+    if (edge_count_ == capacity::kMaxImageEdges) {
+      edges_full = true;
+      return;
+    }
+    edges_[edge_count_++] = Edge{a, b};
+  };
+
+  // The frame's voxels go into the small hash (a few thousand voxels above a table fit its 512 KB, most
+  // lookups hit the cache), or, when they do not fit, into the large one in a second pass.
+  const SegmentationCounts entry = counts_;
+  std::uint32_t n = 0;
+  constexpr std::uint64_t kNoRun = kNoKey - 1;  // no run yet, or the last point was dropped
+  std::uint64_t run_key = kNoRun;
+  std::uint32_t run = kNoVoxel;
+  RunSum sum;
+  std::uint32_t members = 0;
+  std::uint8_t* mask = band_mask_.data();
+  std::uint64_t* key = chunk_key_.data();
+  const float* const end = xyz + 3 * width * height;
+  const auto pass = [&](VoxelHash& hash, bool last) {
+    hash.clear();
+    active_ = &hash;
+    counts_ = entry;
+    n = 0;
+    run_key = kNoRun;
+    run = kNoVoxel;
+    members = 0;
+    edge_count_ = 0;
+    edges_full = !adjacency;
+    std::memset(recent, 0xff, sizeof recent);
+    above_count = here_count = 0;
+    // The run being extended: its voxel and its first and last pixel.
+    std::uint32_t run_voxel = kNoVoxel;
+    std::size_t run_first = 0, run_last = 0;
+    const auto close_run = [&] {
+      if (run_voxel == kNoVoxel) return;
+      if (here_count > 0 && here[here_count - 1].last + 1 == run_first) edge(here[here_count - 1].voxel, run_voxel);
+      here[here_count++] = PixelRun{static_cast<std::uint32_t>(run_first), static_cast<std::uint32_t>(run_last), run_voxel};
+      run_voxel = kNoVoxel;
+    };
+    for (std::size_t v = 0; v < height; ++v) {
+      const float* row = xyz + 3 * v * width;
+      for (std::size_t u0 = 0; u0 < width; u0 += capacity::kVoxelChunk) {
+        // One bit per pixel of the chunk, eight pixels a byte: finite, inside the crop and the band.
+        const std::size_t len = std::min(capacity::kVoxelChunk, width - u0);
+        const std::uint32_t in_band = band_mask(row + 3 * u0, len, band, mask, key, counts_.input_points);
+        counts_.cropped_points += in_band;
+        for (std::size_t g = 0; in_band > 0 && g < (len + 7) / 8; ++g) {
+          for (unsigned bits = mask[g]; bits; bits &= bits - 1) {
+            const std::size_t u = u0 + 8 * g + static_cast<std::size_t>(__builtin_ctz(bits));
+            const float* q = row + 3 * u;
+            const std::uint64_t k = key[u - u0];
+            if (k != run_key) {
+              if (run_key != kNoRun) {
+                sum.store(&sum_[4 * run]);
+                members_[run] = members;
+              }
+              bool inserted = false;
+              const std::uint32_t id = n < capacity::kMaxVoxels ? hash.find_or_insert(k, n, inserted) : hash.find(k);
+              if (id == VoxelHash::kMissing) {
+                if (!last) return false;  // the small hash is full: again with the large one
+                ++counts_.dropped_points;  // the grid is full: the point is dropped
+                run_key = kNoRun;
+                if (adjacency) close_run();
+                continue;
+              }
+              if (inserted) {
+                sum.zero();
+                members = 0;
+                key_[id] = k;
+                ++n;
+              } else {
+                sum.load(&sum_[4 * id]);
+                members = members_[id];
+              }
+              run_key = k;
+              run = id;
+            }
+            sum.add(q, end);
+            ++members;
+            if (!adjacency) continue;
+            if (run == run_voxel && u == run_last + 1) {
+              run_last = u;
+            } else {
+              close_run();
+              run_voxel = run, run_first = run_last = u;
+            }
+          }
+        }
+      }
+      if (!adjacency) continue;
+      close_run();
+      // The runs of the two rows, both in column order: every pair that overlaps.
+      for (std::size_t a = 0, b = 0; a < above_count && b < here_count;) {
+        const PixelRun& x = above[a];
+        const PixelRun& y = here[b];
+        if (x.first <= y.last && y.first <= x.last && x.voxel != y.voxel) edge(x.voxel, y.voxel);
+        if (x.last < y.last) ++a;
+        else ++b;
+      }
+      std::swap(above, here);
+      above_count = here_count;
+      here_count = 0;
+    }
+    return true;
+  };
+  if (!pass(small_voxels_, false)) pass(voxels_, true);
+  if (run_key != kNoRun) {
+    sum.store(&sum_[4 * run]);
+    members_[run] = members;
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const float inv = 1.0f / static_cast<float>(members_[i]);
+    for (int a = 0; a < 3; ++a) centroid_[3 * i + a] = sum_[4 * i + a] * inv;
+  }
+  counts_.downsampled_points = n;
+  counts_.image_edges = static_cast<std::uint32_t>(edge_count_);
+  edges_valid_ = !edges_full;
+  if (!edges_valid_) edge_count_ = 0;
+  return counts_.dropped_points ? Status::kCapacityExceeded : Status::kOk;
+}
+
+std::uint32_t Segmenter::mask_above(const float* xyz, std::size_t count, float min_height, std::uint8_t* mask,
+                                    std::uint64_t* keys) const {
+  const float band[6] = {plane_.a, plane_.b, plane_.c, plane_.d, min_height, std::numeric_limits<float>::infinity()};
+  std::uint32_t finite = 0;
+  return band_mask(xyz, std::min(count, capacity::kVoxelChunk), band, mask, keys, finite);
+}
+
+void Segmenter::join_image_neighbours() {
+  const float tol2 = config_.tolerance_m * config_.tolerance_m;
+  for (std::size_t e = 0; e < edge_count_; ++e) {
+    const std::uint32_t a = object_of_[edges_[e].a], b = object_of_[edges_[e].b];
+    if (a == kNoVoxel || b == kNoVoxel) continue;  // on the plane or too high
+    const float* p = &centroid_[3 * edges_[e].a];
+    const float* q = &centroid_[3 * edges_[e].b];
+    const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+    if (dx * dx + dy * dy + dz * dz > tol2) continue;
+    const std::uint32_t ra = find_root(a), rb = find_root(b);
+    if (ra == rb) continue;
+    if (ra < rb) {  // the smaller index is the root
+      parent_[rb] = ra;
+    } else {
+      parent_[ra] = rb;
+    }
+  }
+}
+
+}  // namespace taskrec::objects
