@@ -56,7 +56,10 @@ void ObjectsStage::run(CycleData& c) {
     const objects::Intrinsics in{static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx),
                                  static_cast<float>(k.cy)};
     objects::depth_to_points(c.frame.depth_mm, hal::kWidth, hal::kHeight, in, 0.001f, points_.data());
-    status_ = seg.voxelize(points_.data(), hal::kPixels);
+    // A Kinect frame (the device, the simulator, a replay) is an organised image: the plane from a grid
+    // of its pixels, followed from the last segmentation while it still fits (Algorithm 1's segment_table
+    // on the first cycle only), then only the points above it voxelized, clustered by image adjacency.
+    status_ = seg.organized_plane(points_.data(), hal::kWidth, hal::kHeight, /*track=*/true);
     has_rgb_ = c.frame.has_rgb && c.frame.rgb != nullptr;
     if (has_rgb_) std::copy(c.frame.rgb, c.frame.rgb + 3 * hal::kPixels, rgb_.begin());
     skeleton_ok_ = c.skeleton_ok;
@@ -67,7 +70,7 @@ void ObjectsStage::run(CycleData& c) {
     return;
   }
   if (phase_ == 1) {
-    if (status_ == Status::kOk || status_ == Status::kCapacityExceeded) status_ = seg.track_plane();
+    if (status_ == Status::kOk || status_ == Status::kCapacityExceeded) status_ = seg.voxelize_above(points_.data(), hal::kWidth, hal::kHeight);
     if (status_ == Status::kOk || status_ == Status::kCapacityExceeded) status_ = seg.cluster();
     phase_ = 2;
     return;
