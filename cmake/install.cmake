@@ -42,7 +42,7 @@ install(FILES ${CMAKE_BINARY_DIR}/taskrecConfig.cmake ${CMAKE_BINARY_DIR}/taskre
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/taskrec COMPONENT dev)
 
 # The programs a user runs.
-set(TASKREC_INSTALLED_PROGRAMS taskrec taskrec-dbn taskrec-plot taskrec-record taskrec-listen taskrec-perceive
+set(TASKREC_INSTALLED_PROGRAMS taskrec taskrec-view taskrec-dbn taskrec-plot taskrec-record taskrec-listen taskrec-perceive
   taskrec-train-objects taskrec-train-gestures taskrec-depth-skeleton taskrec-sim-snapshot taskrec-bench)
 foreach(program ${TASKREC_INSTALLED_PROGRAMS})
   if(NOT TARGET ${program})

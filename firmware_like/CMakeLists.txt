@@ -64,26 +64,37 @@ target_link_libraries(taskrec_loop PUBLIC taskrec_runtime_config taskrec_events 
 target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
 
 # The binary and its testable body: HAL selection (the only place that links the backends), configuration,
-# summary. The live view (OpenCV) is a host-side part of the binary, outside the loop: it draws between
-# cycles. The plots of --out are taskrec-plot's, run as a process after the last cycle, so the runtime
-# binary links nothing of tools/.
-add_library(taskrec_app STATIC
-  app/taskrec_app.cpp
-  app/config_search.cpp
-  app/run_plots.cpp
-)
-target_link_libraries(taskrec_app PUBLIC taskrec_loop taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay
+# summary. The plots of --out are taskrec-plot's, run as a process after the last cycle, so the runtime
+# binary links nothing of tools/. The live view (--view, --snapshot) draws with OpenCV between cycles,
+# outside the loop; Debian's OpenCV image codecs bring GDAL and its dependencies (about 50 MB of resident
+# libraries, docs/benchmarks.md), so the robot's binary, taskrec, is built without it (the live view's
+# options are refused with a message) and taskrec-view is the same program with it. taskrec_app_core is the
+# body without a live view, taskrec_app the body with OpenCV's (the tests' and taskrec-record's); the three
+# sources are compiled for each.
+set(TASKREC_APP_SOURCES app/taskrec_app.cpp app/config_search.cpp app/run_plots.cpp)
+set(TASKREC_APP_LIBS taskrec_loop taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay
   taskrec_hal_freenect taskrec_hal_depth_skeleton taskrec_hal_systemd)
+add_library(taskrec_app_core STATIC ${TASKREC_APP_SOURCES} app/live_view_disabled.cpp)
+target_link_libraries(taskrec_app_core PUBLIC ${TASKREC_APP_LIBS})
+target_compile_definitions(taskrec_app_core PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+target_compile_options(taskrec_app_core PRIVATE -fno-exceptions)
 if(TASKREC_WITH_OPENCV)
-  target_sources(taskrec_app PRIVATE app/live_view.cpp)
+  add_library(taskrec_app STATIC ${TASKREC_APP_SOURCES} app/live_view.cpp)
+  target_link_libraries(taskrec_app PUBLIC ${TASKREC_APP_LIBS})
   target_include_directories(taskrec_app PUBLIC ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(taskrec_app PUBLIC ${OpenCV_LIBS})
+  target_link_libraries(taskrec_app PUBLIC opencv_core opencv_imgproc opencv_imgcodecs opencv_highgui)
+  target_compile_definitions(taskrec_app PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+  target_compile_options(taskrec_app PRIVATE -fno-exceptions)
   add_dependencies(taskrec_app taskrec-plot)
+  add_dependencies(taskrec_app_core taskrec-plot)
 else()
-  target_sources(taskrec_app PRIVATE app/live_view_disabled.cpp)
+  add_library(taskrec_app INTERFACE)
+  target_link_libraries(taskrec_app INTERFACE taskrec_app_core)
 endif()
-target_compile_definitions(taskrec_app PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
-target_compile_options(taskrec_app PRIVATE -fno-exceptions)
 
 add_executable(taskrec taskrec_main.cpp alloc_counter.cpp)
-target_link_libraries(taskrec PRIVATE taskrec_app)
+target_link_libraries(taskrec PRIVATE taskrec_app_core)
+if(TASKREC_WITH_OPENCV)
+  add_executable(taskrec-view taskrec_main.cpp alloc_counter.cpp)
+  target_link_libraries(taskrec-view PRIVATE taskrec_app)
+endif()

@@ -30,7 +30,7 @@ doctest_discover_tests(taskrec_alloc_tests)
 # The DBN tool, the paper's experiments and the plots (OpenCV).
 if(TASKREC_WITH_OPENCV)
   add_executable(taskrec_tests test_backoff.cpp test_paper.cpp test_dbn_cli.cpp test_json.cpp test_plot.cpp)
-  target_link_libraries(taskrec_tests PRIVATE taskrec_test_main taskrec_tooling)
+  target_link_libraries(taskrec_tests PRIVATE taskrec_test_main taskrec_tooling ${OpenCV_LIBS})
   target_compile_definitions(taskrec_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"
     TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
   doctest_discover_tests(taskrec_tests)

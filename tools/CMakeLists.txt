@@ -14,7 +14,15 @@ if(TASKREC_WITH_OPENCV)
 # Every tool checks its command-line numbers and output paths through tools/common/cli_args.hpp.
 add_library(taskrec_cli STATIC common/cli_args.cpp)
 target_include_directories(taskrec_cli PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec_cli PUBLIC taskrec_hal_common ${OpenCV_LIBS})
+target_link_libraries(taskrec_cli PUBLIC taskrec_hal_common)
+# check_image_output(): asks OpenCV's image codecs, so only the tools that write images with them link it.
+add_library(taskrec_image_cli STATIC common/image_output.cpp)
+target_link_libraries(taskrec_image_cli PUBLIC taskrec_cli ${OpenCV_LIBS})
+
+# The plots are drawn with opencv_core and opencv_imgproc and written with libpng (common/png_write.cpp),
+# so that taskrec-dbn and taskrec-plot do not load OpenCV's image codecs (on Debian they bring GDAL:
+# about 40 MB more resident, docs/benchmarks.md). libpng is what those codecs use for PNG themselves.
+find_package(PNG REQUIRED)
 
 add_library(taskrec_tooling STATIC
   common/plot.cpp
@@ -31,9 +39,10 @@ add_library(taskrec_tooling STATIC
   eval/metrics.cpp
   eval/models.cpp
   plot/events_plot.cpp
+  common/png_write.cpp
 )
 target_include_directories(taskrec_tooling PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec_tooling PUBLIC taskrec_tool_common taskrec_cli ${OpenCV_LIBS})
+target_link_libraries(taskrec_tooling PUBLIC taskrec_tool_common taskrec_cli opencv_core opencv_imgproc PNG::PNG)
 # zlib reads the datasets' groundTruth.tar.gz in-process (tools/corpus/targz.cpp): no temporary directory and
 # no external `tar`. It is on every Debian machine that has OpenCV (libopencv depends on zlib1g).
 find_package(ZLIB REQUIRED)
@@ -62,7 +71,7 @@ target_link_libraries(taskrec-bench PRIVATE taskrec_tooling taskrec_loop taskrec
 # taskrec-sim-snapshot: pictures of the simulated kitchen (docs/hal.md).
 add_executable(taskrec-sim-snapshot sim/snapshot_main.cpp)
 target_include_directories(taskrec-sim-snapshot PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec-sim-snapshot PRIVATE taskrec_runtime_io taskrec_hal_fake taskrec_cli ${OpenCV_LIBS})
+target_link_libraries(taskrec-sim-snapshot PRIVATE taskrec_runtime_io taskrec_hal_fake taskrec_image_cli ${OpenCV_LIBS})
 target_compile_definitions(taskrec-sim-snapshot PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 endif()
 
@@ -111,7 +120,7 @@ target_include_directories(taskrec_body_tooling PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_body_tooling PUBLIC taskrec_body taskrec_hal_depth_skeleton taskrec_runtime_io taskrec_hal_fake taskrec_cli taskrec_perception_io)
 add_executable(taskrec-depth-skeleton body/depth_skeleton_main.cpp)
 target_include_directories(taskrec-depth-skeleton PRIVATE ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec-depth-skeleton PRIVATE taskrec_body_tooling ${OpenCV_LIBS})
+target_link_libraries(taskrec-depth-skeleton PRIVATE taskrec_body_tooling taskrec_image_cli ${OpenCV_LIBS})
 target_compile_definitions(taskrec-depth-skeleton PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 # taskrec-bench skeleton (tools/bench/bench_skeleton.cpp) measures the depth skeleton.
 target_sources(taskrec-bench PRIVATE bench/bench_skeleton.cpp)

@@ -6,9 +6,9 @@
 
 namespace taskrec::objects {
 
-ObjectRecognizer::ObjectRecognizer()
-    : colour_sum_(3 * capacity::kMaxVoxels),
-      colour_count_(capacity::kMaxVoxels),
+ObjectRecognizer::ObjectRecognizer(std::size_t max_voxels)
+    : colour_sum_(3 * max_voxels),
+      colour_count_(max_voxels),
       points_(3 * capacity::kMaxObjectVoxels),
       rgb_(3 * capacity::kMaxObjectVoxels),
       mask_(capacity::kVoxelChunk / 8),
@@ -26,9 +26,15 @@ Status ObjectRecognizer::configure(const ObjectModel& model) {
 }
 
 Status ObjectRecognizer::gather(const float* xyz, const std::uint8_t* rgb, std::size_t count, const Segmenter& seg) {
+  const std::size_t n = seg.counts().downsampled_points;
+  if (n > colour_count_.size()) {  // a segmenter with more voxels than this recogniser was sized for
+    segmenter_ = nullptr;
+    clusters_ = 0;
+    begin_[0] = 0;
+    return Status::kCapacityExceeded;
+  }
   segmenter_ = &seg;
   clusters_ = seg.cluster_count();
-  const std::size_t n = seg.counts().downsampled_points;
   // Counting sort of the clusters' points.
   std::size_t size[capacity::kMaxClusters] = {};
   for (std::size_t i = 0; i < n; ++i) {
@@ -97,6 +103,10 @@ Status ObjectRecognizer::classify(const float* descriptor, ClassProbability* bes
 }
 
 void ObjectRecognizer::centre(std::size_t k, int label, float out[3]) const {
+  if (segmenter_ == nullptr || k >= clusters_) {
+    out[0] = out[1] = out[2] = 0;
+    return;
+  }
   const Cluster& c = segmenter_->cluster_at(k);
   for (int a = 0; a < 3; ++a) out[a] = c.centroid[a];
   if (label < 0 || static_cast<std::size_t>(label) >= model_.classes) return;

@@ -38,7 +38,9 @@ struct ObjectModel {
 
 class ObjectRecognizer {
  public:
-  ObjectRecognizer();
+  // `max_voxels`: the most voxels of the segmenters it gathers from (their SegmenterConfig::max_voxels);
+  // gather() refuses a segmentation with more (kCapacityExceeded).
+  explicit ObjectRecognizer(std::size_t max_voxels = capacity::kMaxVoxels);
   // Checks and copies the model (descriptor settings, SVM arrays). kInvalidArgument / kCapacityExceeded:
   // refused; describe() still works, classify() fails.
   Status configure(const ObjectModel& model);

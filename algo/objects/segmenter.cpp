@@ -76,6 +76,7 @@ Status Segmenter::validate(const SegmenterConfig& c) {
   if (c.refine_iterations > 10) return Status::kInvalidArgument;
   if (!(c.keep_fraction >= 0.0f && c.keep_fraction <= 1.0f)) return Status::kInvalidArgument;
   if (!(c.max_height_m > c.plane_distance_m)) return Status::kInvalidArgument;
+  if (c.max_voxels < 64 || c.max_voxels > capacity::kMaxVoxels) return Status::kInvalidArgument;
   const float inv = 1.0f / c.voxel_m;
   for (int a = 0; a < 3; ++a) {
     if (!(c.crop_max[a] > c.crop_min[a])) return Status::kInvalidArgument;
@@ -87,21 +88,39 @@ Status Segmenter::validate(const SegmenterConfig& c) {
   return Status::kOk;
 }
 
+namespace {
+
+// The hash's slots for `voxels`: twice as many, a power of two (at most half full), as kVoxelHashSlots is
+// for kMaxVoxels.
+std::size_t hash_slots(std::size_t voxels) {
+  std::size_t slots = 64;
+  while (slots < 2 * voxels) slots *= 2;
+  return slots;
+}
+
+// The voxel capacity the buffers are sized for: the configured one when the settings are valid.
+std::uint32_t voxel_capacity(const SegmenterConfig& c) {
+  return Segmenter::validate(c) == Status::kOk ? c.max_voxels : 64u;
+}
+
+}  // namespace
+
 Segmenter::Segmenter(const SegmenterConfig& config)
     : config_(config),
       config_status_(validate(config)),
-      voxels_(capacity::kVoxelHashSlots, VoxelHash::Layout::kBlocks),
+      voxels_(hash_slots(voxel_capacity(config)), VoxelHash::Layout::kBlocks),
       small_voxels_(capacity::kSmallVoxelHashSlots, VoxelHash::Layout::kBlocks),
-      sum_(4 * capacity::kMaxVoxels),
-      members_(capacity::kMaxVoxels),
-      key_(capacity::kMaxVoxels),
-      centroid_(3 * capacity::kMaxVoxels),
+      max_voxels_(voxel_capacity(config)),
+      sum_(4 * std::size_t{max_voxels_}),
+      members_(max_voxels_),
+      key_(max_voxels_),
+      centroid_(3 * std::size_t{max_voxels_}),
       score_xyz_(3 * capacity::kRansacScoringPoints),
       sample_(3 * capacity::kMaxPlaneSamples),
       band_mask_(capacity::kVoxelChunk / 8),
       row_runs_(2 * capacity::kMaxImageWidth),
       edges_(capacity::kMaxImageEdges),
-      object_of_(capacity::kMaxVoxels),
+      object_of_(max_voxels_),
       object_point_(capacity::kMaxObjectVoxels),
       sorted_(capacity::kMaxObjectVoxels + 1),
       parent_(capacity::kMaxObjectVoxels),
@@ -109,7 +128,7 @@ Segmenter::Segmenter(const SegmenterConfig& config)
       component_size_(capacity::kMaxObjectVoxels),
       component_sum_(3 * capacity::kMaxObjectVoxels),
       component_cluster_(capacity::kMaxObjectVoxels),
-      point_cluster_(capacity::kMaxVoxels, -1),
+      point_cluster_(max_voxels_, -1),
       chunk_key_(capacity::kVoxelChunk) {
   if (config_status_ != Status::kOk) return;
   inv_voxel_ = 1.0f / config_.voxel_m;
@@ -266,7 +285,7 @@ Status Segmenter::voxelize(const float* xyz, std::size_t count) {
           members_[run] = members;
         }
         bool inserted = false;
-        const std::uint32_t v = n < capacity::kMaxVoxels ? voxels_.find_or_insert(k, n, inserted) : voxels_.find(k);
+        const std::uint32_t v = n < max_voxels_ ? voxels_.find_or_insert(k, n, inserted) : voxels_.find(k);
         if (v == VoxelHash::kMissing) {  // the grid is full: the point is dropped
           ++counts_.dropped_points;
           run_key = kNoRun;

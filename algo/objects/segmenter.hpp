@@ -30,6 +30,10 @@ struct SegmenterConfig {
   float keep_fraction = 0.9f;  // track_plane() keeps the plane while this share of its inliers remains; [0, 1]
   std::uint64_t seed = 0x7461736b72656321ull;  // RANSAC generator seed: the same frame gives the same plane
   float max_height_m = 3.0f;       // points farther above the plane are not objects, m; > plane distance
+  // Voxels one frame may hold, [64, kMaxVoxels]: the buffers are sized for it at construction. The default
+  // holds any Kinect frame; a user that voxelizes only part of a frame (the organised path's band above a
+  // table, in a workspace crop) can size it smaller and save memory. Beyond it points are dropped, counted.
+  std::uint32_t max_voxels = static_cast<std::uint32_t>(capacity::kMaxVoxels);
   // The workspace crop in the camera frame, m: points outside are ignored. The default keeps everything a
   // Kinect sees (0.3 to 5 m ahead, +-4 m aside).
   float crop_min[3] = {-4.0f, -4.0f, 0.3f};
@@ -55,7 +59,7 @@ struct Cluster {
 struct SegmentationCounts {
   std::uint32_t input_points = 0;      // finite points given
   std::uint32_t cropped_points = 0;    // finite points inside the crop (voxelize_above: and the band)
-  std::uint32_t dropped_points = 0;    // points whose voxel did not fit in kMaxVoxels
+  std::uint32_t dropped_points = 0;    // points whose voxel did not fit in max_voxels
   std::uint32_t downsampled_points = 0;
   std::uint32_t object_voxels = 0;     // voxels above the plane, clustered
   std::uint32_t dropped_object_voxels = 0;  // above the plane, beyond kMaxObjectVoxels
@@ -164,10 +168,11 @@ class Segmenter {
   VoxelHash voxels_;
   VoxelHash small_voxels_;  // voxelize_above(): the frame's voxels when they fit
   const VoxelHash* active_ = &voxels_;  // the hash of this frame's voxels, for voxel_of()
-  std::vector<float> sum_;              // 4 per voxel (x, y, z and an unused lane), kMaxVoxels
+  std::uint32_t max_voxels_ = 0;        // the buffers' size: config_.max_voxels (64 for invalid settings)
+  std::vector<float> sum_;              // 4 per voxel (x, y, z and an unused lane), max_voxels
   std::vector<std::uint32_t> members_;  // points per voxel
   std::vector<std::uint64_t> key_;      // coordinates per voxel
-  std::vector<float> centroid_;         // 3 * kMaxVoxels
+  std::vector<float> centroid_;         // 3 * max_voxels
 
   Plane plane_;
   Plane previous_plane_;  // the last plane found, for track_plane()
@@ -209,7 +214,7 @@ class Segmenter {
   std::vector<std::uint32_t> component_size_;
   std::vector<double> component_sum_;         // 3 per component
   std::vector<std::int32_t> component_cluster_;  // component -> kept cluster, -1 for dropped
-  std::vector<std::int32_t> point_cluster_;   // kMaxVoxels
+  std::vector<std::int32_t> point_cluster_;   // max_voxels
   std::vector<std::uint64_t> chunk_key_;  // voxelize(): the keys of a chunk's points, kVoxelChunk
   NeighbourColumn columns_[capacity::kMaxNeighbourColumns];
   std::size_t column_count_ = 0;

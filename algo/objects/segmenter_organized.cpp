@@ -224,7 +224,7 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
                 members_[run] = members;
               }
               bool inserted = false;
-              const std::uint32_t id = n < capacity::kMaxVoxels ? hash.find_or_insert(k, n, inserted) : hash.find(k);
+              const std::uint32_t id = n < max_voxels_ ? hash.find_or_insert(k, n, inserted) : hash.find(k);
               if (id == VoxelHash::kMissing) {
                 if (!last) return false;  // the small hash is full: again with the large one
                 ++counts_.dropped_points;  // the grid is full: the point is dropped

@@ -16,11 +16,6 @@ bool ObjectsStage::init(const StageContext& ctx, const std::string& path, std::s
   const io::PerceptionSettings& ps = ctx.config->perception;
   auto om = std::make_unique<objects::ObjectModel>();
   if (!io::load_objects_model(path, *om, error)) return false;
-  recognizer_ = std::make_unique<objects::ObjectRecognizer>();
-  if (recognizer_->configure(*om) != Status::kOk) {
-    error = path + ": the object model does not fit the recogniser (capacity or dimensions)";
-    return false;
-  }
   svm_to_model_.assign(om->classes, -1);
   for (std::size_t c = 0; c < om->classes; ++c) {
     if (ctx.model) svm_to_model_[c] = io::find_name(ctx.model->object_names, om->names[c]);
@@ -35,11 +30,21 @@ bool ObjectsStage::init(const StageContext& ctx, const std::string& path, std::s
     sc.crop_max[a] = ps.workspace_max[a];
   }
   sc.max_height_m = 0.6f;  // taller than the tallest kitchen object (the 27 cm boiler), lower than a person
+  // The organised path voxelizes only the band above the table inside the workspace crop: the objects, the
+  // table's edge and an arm reaching in, a few thousand voxels at 1 cm (5,759 on PCL's cluttered milk
+  // frame, without a crop). 2^16 is more than ten times that; the buffers then take about 5 MB instead of
+  // 22 MB for the whole-frame bound. A frame with more is a counted perception fault, not a crash.
+  sc.max_voxels = 1u << 16;
   if (objects::Segmenter::validate(sc) != Status::kOk) {
     error = ctx.config->path + ": perception: the segmentation settings are out of range (voxel, tolerance)";
     return false;
   }
   segmenter_ = std::make_unique<objects::Segmenter>(sc);
+  recognizer_ = std::make_unique<objects::ObjectRecognizer>(sc.max_voxels);
+  if (recognizer_->configure(*om) != Status::kOk) {
+    error = path + ": the object model does not fit the recogniser (capacity or dimensions)";
+    return false;
+  }
   points_.assign(3 * hal::kPixels, std::numeric_limits<float>::quiet_NaN());
   rgb_.assign(3 * hal::kPixels, 0);
   return true;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "algo/objects/depth_to_points.hpp"
+#include "algo/objects/recognizer.hpp"
 #include "algo/objects/segmenter.hpp"
 #include "tests/objects/synthetic_scene.hpp"
 
@@ -179,6 +180,33 @@ TEST_CASE("more voxels than kMaxVoxels: the rest are dropped and counted, nothin
   CHECK(seg.segment(s.xyz.data(), s.size()) == Status::kCapacityExceeded);
   CHECK(seg.counts().downsampled_points == capacity::kMaxVoxels);
   CHECK(seg.counts().dropped_points == s.size() - capacity::kMaxVoxels);
+}
+
+TEST_CASE("a segmenter sized for fewer voxels drops and counts the rest, and a recogniser sized so refuses more") {
+  Scene s;  // a 10 x 10 x 10 lattice at 1 cm, one point per voxel: 1,000 voxels
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 10; ++k) s.add(Eigen::Vector3d(0.005 + 0.01 * i, 0.005 + 0.01 * j, 1.005 + 0.01 * k));
+  SegmenterConfig c;
+  c.max_voxels = 256;
+  Segmenter small(c);
+  CHECK(small.voxelize(s.xyz.data(), s.size()) == Status::kCapacityExceeded);
+  CHECK(small.counts().downsampled_points == 256);
+  CHECK(small.counts().dropped_points == 1000 - 256);
+  Segmenter whole(SegmenterConfig{});
+  CHECK(whole.voxelize(s.xyz.data(), s.size()) == Status::kOk);
+  CHECK(whole.counts().downsampled_points == 1000);
+  ObjectRecognizer sized(256);
+  CHECK(sized.gather(s.xyz.data(), nullptr, s.size(), whole) == Status::kCapacityExceeded);
+  float centre[3] = {1, 1, 1};
+  sized.centre(0, 0, centre);  // no clusters after the refusal
+  CHECK(centre[0] == 0.0f);
+  ObjectRecognizer enough(1000);
+  CHECK(enough.gather(s.xyz.data(), nullptr, s.size(), whole) == Status::kOk);
+  c.max_voxels = 63;
+  CHECK(Segmenter::validate(c) == Status::kInvalidArgument);
+  c.max_voxels = static_cast<std::uint32_t>(capacity::kMaxVoxels + 1);
+  CHECK(Segmenter::validate(c) == Status::kInvalidArgument);
 }
 
 TEST_CASE("settings out of range are refused") {

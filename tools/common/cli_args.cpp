@@ -1,11 +1,8 @@
 #include "tools/common/cli_args.hpp"
 
-#include <sys/stat.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <opencv2/imgcodecs.hpp>
 
 #include "hal/common/excerpt.hpp"
 
@@ -57,22 +54,6 @@ double real_option(std::string_view option, std::string_view text, double lo, do
   double v = 0;
   if (!parse_real(text, lo, hi, v)) throw option_error(option, text, what);
   return v;
-}
-
-bool check_image_output(const std::string& path, std::string& error) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
-    error = hal::excerpt(path, 256) + ": is a directory, not an image file to write";
-    return false;
-  }
-  const std::size_t dot = path.find_last_of('.');
-  const std::size_t slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash) || dot + 1 == path.size() ||
-      !cv::haveImageWriter(path)) {
-    error = hal::excerpt(path, 256) + ": not an image file name OpenCV can write (use .png, .jpg, .bmp, .tif, ...)";
-    return false;
-  }
-  return true;
 }
 
 }  // namespace taskrec::tools

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace taskrec::tools {
@@ -194,17 +193,6 @@ cv::Mat draw(const Heatmap& c, int cw, int ch) {
   }
   centred(img, c.x_label, {left + cw * static_cast<int>(c.columns.size()) / 2, height - 25}, 0.5);
   return img;
-}
-
-bool write_png(const std::string& path, const cv::Mat& image, std::string& error) {
-  try {
-    if (cv::imwrite(path, image)) return true;
-  } catch (const cv::Exception& e) {
-    error = path + ": " + e.what();
-    return false;
-  }
-  error = path + ": cannot write the image";
-  return false;
 }
 
 }  // namespace taskrec::tools
