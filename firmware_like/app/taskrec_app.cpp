@@ -37,7 +37,8 @@ const char* usage() {
   return "usage: taskrec [--hal sim|kinect|replay] [--config FILE] [--scenario FILE] [--replay DIR]\n"
          "               [--record DIR] [--frames N] [--fast] [--events FILE|-|udp://H:P|unix:PATH]\n"
          "               [--events-remote] [--out DIR] [--view]\n"
-         "               [--snapshot DIR] [--snapshot-every N] [--device N] [--progress] [--quiet] [--help]\n"
+         "               [--snapshot DIR] [--snapshot-every N] [--device N] [--progress] [--quiet]\n"
+         "               [--budget-report] [--help]\n"
          "  --hal sim       the simulated kitchen (default), playing --scenario (default: the config's)\n"
          "  --hal kinect    a Kinect v1 through libfreenect (freenect.device_index in the config)\n"
          "  --hal replay    a recording in fakenect's format (--replay DIR; implied by --replay)\n"
@@ -57,6 +58,8 @@ const char* usage() {
          "  --device N      --hal kinect: libfreenect's device index N (default: freenect.device_index)\n"
          "  --progress      frames, faults and recorded frames on stderr once a second of stream\n"
          "  --quiet         no summary\n"
+         "  --budget-report the summary also gives each stage's p99 as a share of the frame period, and the\n"
+         "                  cycle without the camera's grab (with the simulator: without its rendering)\n"
          "Ctrl-C or SIGTERM ends the run cleanly: the recording is closed and the summary printed. SIGHUP is\n"
          "refused (the configuration is read once, at start-up): restart the run to apply a change.\n"
          "With no arguments: the default simulated scenario, in real time, with a summary.\n"
@@ -141,6 +144,8 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
       o.fast = true;
     } else if (a == "--quiet") {
       o.quiet = true;
+    } else if (a == "--budget-report") {
+      o.budget_report = true;
     } else {
       err << "taskrec: unknown option `" << a << "`\n" << usage();
       return false;
@@ -212,6 +217,28 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
         << 100.0 * static_cast<double>(ob.corrected_correct) / static_cast<double>(den) << " %)";
     }
     s << "\n";
+  }
+  if (o.budget_report) {
+    // Each stage's p99 and the cycle's, as shares of the period: how much headroom a slower computer has.
+    const double period = static_cast<double>(period_us);
+    const auto share = [&](std::int64_t us) { return 100.0 * static_cast<double>(us) / period; };
+    s << std::fixed << std::setprecision(1);
+    s << "  budget (p99, share of the " << period_us << " us period):";
+    const char* separator = " ";
+    for (std::size_t k = 0; k < rt.stage_count(); ++k) {
+      const loop::StageReport& r = rt.stage(k);
+      if (!r.enabled || r.timing.count() == 0) continue;
+      const std::int64_t p99 = r.timing.percentile(0.99);
+      s << separator << r.name << " " << p99 << " us " << share(p99) << " %";
+      separator = ", ";
+    }
+    s << "\n";
+    const auto& w = rt.cycle_without_camera_timing();
+    const std::int64_t w99 = w.percentile(0.99);
+    s << "  cycle without the camera's grab" << (o.hal == "sim" ? " (the simulator's rendering)" : "") << ": p50 "
+      << w.percentile(0.5) << " us, p99 " << w99 << " us (" << share(w99) << " %), max " << std::setprecision(0)
+      << w.max_us() << " us, " << w.overruns() << " over the period\n";
+    s.unsetf(std::ios::fixed);
   }
   s << "  wall " << std::setprecision(3) << wall_s << " s";
   if (wall_s > 0) s << " (" << std::setprecision(4) << static_cast<double>(rt.cycles()) / wall_s << " cycles/s)";

@@ -20,6 +20,7 @@ struct AppOptions {
   unsigned long long frames = 0;
   bool fast = false;
   bool quiet = false;      // no summary
+  bool budget_report = false;  // --budget-report: each stage's p99 as a share of the period in the summary
   std::string out;         // --out DIR: events.jsonl (unless --events) and the plots there
   bool view = false;       // --view: the live window
   std::string snapshot;    // --snapshot DIR: the view as PNG files

@@ -24,6 +24,7 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
   stages_ = std::make_unique<Stages>();
   if (!build(model, error)) return false;
   cycle_timing_.allocate(static_cast<std::uint32_t>(config.frame_period_us));
+  cycle_without_camera_timing_.allocate(static_cast<std::uint32_t>(config.frame_period_us));
   buffers_.allocate();
   data_->frame = buffers_.view();
   if (hal_.person_camera) {
@@ -122,6 +123,7 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
       return false;
     }
     grabs = grabs || (k->stage == &s.grab && k->enabled);
+    if (k->stage == &s.grab || k->stage == &s.grab_person) camera_rows_[camera_row_count_++] = scheduler_.size() - 1;
   }
   if (!grabs && options_.max_cycles == 0) {
     error = std::string(config_.path).append(": the stage table has no `grab` stage with a camera, so no stream can "
@@ -187,6 +189,9 @@ bool Runtime::cycle() {
   const std::int64_t spent = hal_.perf->now_ns() - cycle_start;
   if (!c.ended) {
     cycle_timing_.add(spent);
+    std::int64_t camera_ns = 0;
+    for (std::size_t k = 0; k < camera_row_count_; ++k) camera_ns += scheduler_.row(camera_rows_[k]).last_ns;
+    cycle_without_camera_timing_.add(spent - camera_ns);
     const std::int64_t permille = spent / config_.frame_period_us;  // ns / us = thousandths of the period
     if (permille > load_max_permille_) load_max_permille_ = permille;
   }

@@ -4,6 +4,7 @@
 // clock, then the scheduler runs the table (loop/scheduler.hpp) over the cycle's data (loop/cycle.hpp).
 // Faults are counted and reported as events; nothing allocates after start() (tests/loop proves it with the
 // counting operator new). The stages are in firmware_like/stages/; docs/loop.md draws them.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -60,6 +61,9 @@ class Runtime {
   // Heap allocations inside cycle() since start(); -1 when not counted.
   long long allocations_after_start() const;
   const TimingStats& cycle_timing() const { return cycle_timing_; }
+  // The cycle without its camera rows (`grab`, `grab_person`): with the simulator, what the loop itself
+  // takes, its camera's rendering left out (the render stands in for a Kinect's USB transfer).
+  const TimingStats& cycle_without_camera_timing() const { return cycle_without_camera_timing_; }
   std::size_t stage_count() const { return scheduler_.size(); }
   const StageReport& stage(std::size_t k) const { return scheduler_.row(k); }
   const DbnSummary& dbn() const;
@@ -101,6 +105,9 @@ class Runtime {
   std::unique_ptr<CycleData> data_;
   hal::FrameBuffers buffers_, person_buffers_;
   TimingStats cycle_timing_;
+  TimingStats cycle_without_camera_timing_;
+  std::array<std::size_t, capacity::kMaxStages> camera_rows_{};  // the scheduler's rows of the cameras
+  std::size_t camera_row_count_ = 0;
   std::int64_t load_max_permille_ = 0;
   std::uint64_t cycle_ = 0;
   std::uint64_t watchdog_every_ = 0;  // cycles between WATCHDOG=1 kicks; 0: no service watchdog

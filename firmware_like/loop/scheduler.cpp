@@ -18,10 +18,15 @@ bool Scheduler::add(const char* name, Stage* stage, std::uint32_t divider, std::
 void Scheduler::run(CycleData& c, const hal::PerfCounter& perf) {
   for (std::size_t k = 0; k < count_; ++k) {
     Row& r = rows_[k];
+    r.report.last_ns = 0;
+  }
+  for (std::size_t k = 0; k < count_; ++k) {
+    Row& r = rows_[k];
     if (!r.report.enabled || c.cycle % r.report.divider != r.report.offset) continue;
     const std::int64_t t0 = perf.now_ns();
     r.stage->run(c);
-    r.report.timing.add(perf.now_ns() - t0);
+    r.report.last_ns = perf.now_ns() - t0;
+    r.report.timing.add(r.report.last_ns);
     if (c.ended) break;
   }
 }

@@ -32,6 +32,7 @@ struct StageReport {
   std::uint32_t offset = 0;
   bool enabled = false;
   TimingStats timing;
+  std::int64_t last_ns = 0;  // the time of its run in the last cycle, 0 when it was not due
 };
 
 class Scheduler {

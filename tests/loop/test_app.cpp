@@ -67,6 +67,27 @@ TEST_CASE("taskrec: a bad config or scenario names its file and line") {
   CHECK(err.find(dir / "s.yaml" + ":2: take while holding cup") != std::string::npos);
 }
 
+TEST_CASE("taskrec --budget-report: each stage's p99 share of the period, and the cycle without the camera") {
+  std::string out, err;
+  REQUIRE_MESSAGE(run({"--fast", "--frames", "40", "--budget-report"}, out, err) == 0, err);
+  const std::size_t budget = out.find("  budget (p99, share of the 33333 us period): grab ");
+  REQUIRE(budget != std::string::npos);
+  CHECK(out.find(", objects ", budget) != std::string::npos);
+  const std::size_t without = out.find("  cycle without the camera's grab (the simulator's rendering): p50 ");
+  REQUIRE(without != std::string::npos);
+  // Its p99 is the cycle's less the grab's time in each cycle: at most the whole cycle's p99.
+  const auto number_after = [&](const std::string& key, std::size_t from) {
+    const std::size_t at = out.find(key, from);
+    REQUIRE(at != std::string::npos);
+    return std::stoll(out.substr(at + key.size()));
+  };
+  const long long cycle_p99 = number_after(", p99 ", out.find("  cycle p50 "));
+  const long long without_p99 = number_after(", p99 ", without);
+  CHECK(without_p99 <= cycle_p99);
+  REQUIRE(run({"--fast", "--frames", "40"}, out, err) == 0);
+  CHECK(out.find("budget (p99") == std::string::npos);
+}
+
 TEST_CASE("taskrec: a simulated run writes its events, the last being stats, and a summary") {
   testing::TempDir dir("app-run");
   std::ofstream(dir / "s.yaml") << "name: s\nseed: 3\nscript: [start 10, point 10, take cup 20, release cup 20, "
