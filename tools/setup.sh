@@ -5,7 +5,7 @@
 #                                libraries through multiarch (cmake/aarch64-linux-gnu.cmake)
 set -euo pipefail
 # clang-14 and libfuzzer-14-dev build the fuzz targets of .ci/run (tools/fuzz.sh); the g++ build needs neither.
-packages=(cmake g++ make pkg-config libeigen3-dev libfreenect-dev libfreenect-bin libopencv-dev doctest-dev zlib1g-dev
+packages=(cmake g++ make pkg-config libeigen3-dev libfreenect-dev libfreenect-bin libopencv-dev libpng-dev doctest-dev zlib1g-dev
   libsystemd-dev clang-14 libfuzzer-14-dev)
 cross=""
 while [ $# -gt 0 ]; do

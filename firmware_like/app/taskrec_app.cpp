@@ -222,8 +222,7 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
     // Each stage's p99 and the cycle's, as shares of the period: how much headroom a slower computer has.
     const double period = static_cast<double>(period_us);
     const auto share = [&](std::int64_t us) { return 100.0 * static_cast<double>(us) / period; };
-    s << std::fixed << std::setprecision(1);
-    s << "  budget (p99, share of the " << period_us << " us period):";
+    s << std::fixed << std::setprecision(1) << "  budget (p99, share of the " << period_us << " us period):";
     const char* separator = " ";
     for (std::size_t k = 0; k < rt.stage_count(); ++k) {
       const loop::StageReport& r = rt.stage(k);
@@ -232,10 +231,9 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
       s << separator << r.name << " " << p99 << " us " << share(p99) << " %";
       separator = ", ";
     }
-    s << "\n";
     const auto& w = rt.cycle_without_camera_timing();
     const std::int64_t w99 = w.percentile(0.99);
-    s << "  cycle without the camera's grab" << (o.hal == "sim" ? " (the simulator's rendering)" : "") << ": p50 "
+    s << "\n  cycle without the camera's grab" << (o.hal == "sim" ? " (the simulator's rendering)" : "") << ": p50 "
       << w.percentile(0.5) << " us, p99 " << w99 << " us (" << share(w99) << " %), max " << std::setprecision(0)
       << w.max_us() << " us, " << w.overruns() << " over the period\n";
     s.unsetf(std::ios::fixed);

@@ -230,3 +230,20 @@ TEST_CASE("fuzz finding: an ascii PCD whose packed rgb is negative (or a value b
   CHECK_FALSE(taskrec::tools::read_pcd(bin, cloud, error));
   CHECK(error == bin + ": point 0: field `y` is beyond the range of a float");
 }
+
+TEST_CASE("the robot's binary taskrec links no OpenCV: --view and --snapshot are refused naming taskrec-view") {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--fast", "--frames", "3", "--view"},
+                                               std::vector<std::string>{"--fast", "--frames", "3", "--snapshot",
+                                                                        temp_path("snap").string()}}) {
+    const ToolRun r = run_tool("taskrec", args);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("taskrec-view") != std::string::npos);
+  }
+  // The libraries it loads: none of OpenCV's (their image codecs bring GDAL, docs/benchmarks.md).
+  const std::string listing = temp_path("ldd").string();
+  if (std::system(("ldd '" + bin("taskrec") + "' > '" + listing + "' 2>&1").c_str()) == 0) {
+    const std::string libraries = read_all(listing);
+    CHECK(libraries.find("libopencv") == std::string::npos);
+    CHECK(libraries.find("libgdal") == std::string::npos);
+  }
+}
