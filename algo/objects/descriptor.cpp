@@ -404,18 +404,18 @@ Status Descriptor::describe_voxels(const Lookup& find, bool colour, float* out) 
     const std::size_t lo = k / 10, hi = k - 1 - k / 10;
     std::nth_element(radii, radii + lo, radii + k);
     const float r_min = radii[lo];
-    // The hi-th smallest lies after the lo-th: only that part is searched (the same order statistic).
-    if (hi > lo) std::nth_element(radii + lo + 1, radii + hi, radii + k);
-    const float r_max = radii[hi];
     SurfaceType t = SurfaceType::kPlane;
     if (r_min < config_.edge_radius_m) {
       t = SurfaceType::kEdge;
     } else if (r_min > config_.plane_radius_m) {
       t = SurfaceType::kPlane;
-    } else if (r_max < config_.sphere_ratio * r_min) {
-      t = SurfaceType::kSphere;
     } else {
-      t = SurfaceType::kCylinder;
+      // r_max, the hi-th smallest radius, is below the bound exactly when more than hi radii are: a
+      // count instead of a second selection, the same decision.
+      const float bound = config_.sphere_ratio * r_min;
+      std::size_t below = 0;
+      for (std::size_t i = 0; i < k; ++i) below += radii[i] < bound;
+      t = below > hi ? SurfaceType::kSphere : SurfaceType::kCylinder;
     }
     type_[v] = static_cast<std::uint8_t>(t);
   }
