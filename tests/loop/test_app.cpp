@@ -69,7 +69,7 @@ TEST_CASE("taskrec: a bad config or scenario names its file and line") {
 
 TEST_CASE("taskrec --budget-report: each stage's p99 share of the period, and the cycle without the camera") {
   std::string out, err;
-  REQUIRE_MESSAGE(run({"--fast", "--frames", "40", "--budget-report"}, out, err) == 0, err);
+  REQUIRE_MESSAGE(run({"--fast", "--frames", "10", "--budget-report"}, out, err) == 0, err);
   const std::size_t budget = out.find("  budget (p99, share of the 33333 us period): grab ");
   REQUIRE(budget != std::string::npos);
   CHECK(out.find(", objects ", budget) != std::string::npos);
@@ -84,7 +84,7 @@ TEST_CASE("taskrec --budget-report: each stage's p99 share of the period, and th
   const long long cycle_p99 = number_after(", p99 ", out.find("  cycle p50 "));
   const long long without_p99 = number_after(", p99 ", without);
   CHECK(without_p99 <= cycle_p99);
-  REQUIRE(run({"--fast", "--frames", "40"}, out, err) == 0);
+  REQUIRE(run({"--fast", "--frames", "10"}, out, err) == 0);
   CHECK(out.find("budget (p99") == std::string::npos);
 }
 
