@@ -40,8 +40,8 @@ loop:
                              # an object (docs/loop.md): the segmentation of the table camera's frame, over
       divider: 1             # three cycles: here its first part, depth to points and the voxel grid; at most
       budget_us: 5000        # 3.9 ms a cycle for the three (docs/loop.md)
-    - name: objects_plane    # the second part, the cycle after `objects` began a segmentation (a
-      after: objects         # continuation: `offset` cycles after it): the table plane and the clusters
+    - name: objects_clusters # the second part, the cycle after `objects` began a segmentation (a
+      after: objects         # continuation: `offset` cycles after it): the voxels above the plane, the clusters
       offset: 1
       budget_us: 5000
     - name: objects_person   # the third part, two cycles after: the clusters' colours and which are the

@@ -24,6 +24,7 @@ bool Runtime::init(const io::RuntimeConfig& config, const io::ModelConfig* model
   stages_ = std::make_unique<Stages>();
   if (!build(model, error)) return false;
   cycle_timing_.allocate(static_cast<std::uint32_t>(config.frame_period_us));
+  cycle_without_camera_timing_.allocate(static_cast<std::uint32_t>(config.frame_period_us));
   buffers_.allocate();
   data_->frame = buffers_.view();
   if (hal_.person_camera) {
@@ -48,7 +49,7 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
   if (wants_perception && !ps.objects.empty()) {
     s.objects = std::make_unique<ObjectsStage>();
     if (!s.objects->init(ctx, ps.objects, error)) return false;
-    s.objects_plane.init(*s.objects);
+    s.objects_clusters.init(*s.objects);
     s.objects_person.init(*s.objects);
     s.recognize.init(ctx, *s.objects);
     s.track = std::make_unique<TrackStage>();
@@ -101,7 +102,7 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
       {"skeleton", &s.skeleton, skeleton},
       {"gestures", s.gestures.get(), s.gestures && skeleton},
       {"objects", s.objects.get(), objects},
-      {"objects_plane", &s.objects_plane, objects, "objects"},
+      {"objects_clusters", &s.objects_clusters, objects, "objects"},
       {"objects_person", &s.objects_person, objects, "objects"},
       {"recognize", &s.recognize, objects},
       {"track", s.track.get(), s.track && hal_.camera && skeleton},
@@ -152,11 +153,12 @@ bool Runtime::build(const io::ModelConfig* model, std::string& error) {
       return false;
     }
     grabs = grabs || (k->stage == &s.grab && k->enabled);
+    if (k->stage == &s.grab || k->stage == &s.grab_person) camera_rows_[camera_row_count_++] = scheduler_.size() - 1;
   }
   if (objects && scheduler_.enabled(s.objects.get()) &&
-      !(scheduler_.enabled(&s.objects_plane) && scheduler_.enabled(&s.objects_person))) {
+      !(scheduler_.enabled(&s.objects_clusters) && scheduler_.enabled(&s.objects_person))) {
     error = std::string(config_.path).append(": the stage table has `objects` without its continuations "
-                                             "`objects_plane` and `objects_person` (after: objects), so no "
+                                             "`objects_clusters` and `objects_person` (after: objects), so no "
                                              "segmentation would finish");
     return false;
   }
@@ -224,6 +226,9 @@ bool Runtime::cycle() {
   const std::int64_t spent = hal_.perf->now_ns() - cycle_start;
   if (!c.ended) {
     cycle_timing_.add(spent);
+    std::int64_t camera_ns = 0;
+    for (std::size_t k = 0; k < camera_row_count_; ++k) camera_ns += scheduler_.row(camera_rows_[k]).last_ns;
+    cycle_without_camera_timing_.add(spent - camera_ns);
     const std::int64_t permille = spent / config_.frame_period_us;  // ns / us = thousandths of the period
     if (permille > load_max_permille_) load_max_permille_ = permille;
   }

@@ -21,7 +21,7 @@ struct Stages {
   SkeletonStage skeleton;
   std::unique_ptr<GesturesStage> gestures;  // null: no gesture models
   std::unique_ptr<ObjectsStage> objects;    // null: no object model
-  ObjectsPlaneStage objects_plane;          // the segmentation's continuations
+  ObjectsClustersStage objects_clusters;          // the segmentation's continuations
   ObjectsPersonStage objects_person;
   RecognizeStage recognize;
   std::unique_ptr<TrackStage> track;

@@ -46,10 +46,15 @@ bool Scheduler::due(const Row& r, std::uint64_t cycle) const {
 void Scheduler::run(CycleData& c, const hal::PerfCounter& perf) {
   for (std::size_t k = 0; k < count_; ++k) {
     Row& r = rows_[k];
+    r.report.last_ns = 0;
+  }
+  for (std::size_t k = 0; k < count_; ++k) {
+    Row& r = rows_[k];
     if (!r.report.enabled || !due(r, c.cycle)) continue;
     const std::int64_t t0 = perf.now_ns();
     r.stage->run(c);
-    r.report.timing.add(perf.now_ns() - t0);
+    r.report.last_ns = perf.now_ns() - t0;
+    r.report.timing.add(r.report.last_ns);
     if (r.last_offset > 0 && r.stage->began()) {
       r.began = true;
       r.began_at = c.cycle;

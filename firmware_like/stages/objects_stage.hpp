@@ -23,8 +23,8 @@ class ObjectsStage final : public Stage {
   // The first part, when a segmentation is requested: points and voxels (began() then true).
   void run(CycleData& c) override;
   bool began() const override { return began_; }
-  // The second part (objects_plane, the cycle after): the table plane and the clusters.
-  void plane_and_clusters(CycleData& c);
+  // The second part (objects_clusters, the cycle after): the voxels above the table plane and the clusters.
+  void voxels_and_clusters(CycleData& c);
   // The third (objects_person, two cycles after): the clusters' colours and which are the person.
   void colours_and_person(CycleData& c);
 
@@ -45,12 +45,12 @@ class ObjectsStage final : public Stage {
   std::array<bool, capacity::kMaxClusters> person_{};  // the clusters that are the person
 };
 
-// objects_plane and objects_person: the segmentation's second and third parts, the scheduler's continuations
+// objects_clusters and objects_person: the segmentation's second and third parts, the scheduler's continuations
 // of `objects` (`after: objects`, offset 1 and 2 in the stage table).
-class ObjectsPlaneStage final : public Stage {
+class ObjectsClustersStage final : public Stage {
  public:
   void init(ObjectsStage& objects) { objects_ = &objects; }
-  void run(CycleData& c) override { objects_->plane_and_clusters(c); }
+  void run(CycleData& c) override { objects_->voxels_and_clusters(c); }
 
  private:
   ObjectsStage* objects_ = nullptr;
