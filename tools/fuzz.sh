@@ -2,25 +2,31 @@
 # Builds the libFuzzer targets of tests/fuzz with clang++-14 (ASan + UBSan) in build-fuzz/ and runs each on
 # its committed seed corpus for a budget; fails on any finding (crash, leak, timeout above 1 s, sanitizer
 # report). Prints one row per target: runs, seconds, coverage (cov and ft of -print_final_stats), result.
-#   tools/fuzz.sh [--runs N | --seconds S] [--build DIR] [TARGET...]     (default --seconds 10, every target)
+#   tools/fuzz.sh [--runs N] [--seconds S] [--build DIR] [TARGET...]     (default --seconds 10, every target)
+# With both --runs and --seconds a target stops at whichever comes first.
 # Findings are kept in DIR/fuzz-artifacts/TARGET/; new inputs in DIR/fuzz-corpus/TARGET/ (the seeds under
 # tests/fuzz/corpus/ are never written). Past findings, tests/fuzz/regressions/TARGET/, run first each time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-budget=(-max_total_time=10)
-budget_text="10 s"
+runs=""
+seconds=""
 build=build-fuzz
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --runs) budget=(-runs="$2"); budget_text="$2 runs"; shift 2 ;;
-    --seconds) budget=(-max_total_time="$2"); budget_text="$2 s"; shift 2 ;;
+    --runs) runs="$2"; shift 2 ;;
+    --seconds) seconds="$2"; shift 2 ;;
     --build) build="$2"; shift 2 ;;
-    -h|--help) sed -n 2,7p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
+[ -z "$runs" ] && [ -z "$seconds" ] && seconds=10
+budget=()
+budget_text=""
+[ -n "$runs" ] && budget+=(-runs="$runs") && budget_text="$runs runs"
+[ -n "$seconds" ] && budget+=(-max_total_time="$seconds") && budget_text="${budget_text:+$budget_text or }$seconds s"
 if ! command -v clang++-14 > /dev/null; then
   echo "fuzz.sh: clang++-14 is missing (Debian: apt-get install clang-14 libfuzzer-14-dev)" >&2
   exit 2

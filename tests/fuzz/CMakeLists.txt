@@ -6,7 +6,7 @@ set(TASKREC_FUZZ_TARGETS
   fuzz_yaml_runtime fuzz_yaml_task_model fuzz_yaml_scenario fuzz_yaml_gestures fuzz_yaml_objects_svm
   fuzz_replay_index fuzz_replay_taskrec fuzz_replay_skeleton fuzz_replay_truth fuzz_fakenect_frames
   fuzz_pcd fuzz_lzf fuzz_depth_image fuzz_corpus_csv fuzz_targz fuzz_import_breakfast fuzz_import_egtea
-  fuzz_evidence fuzz_msrc12_csv fuzz_msrc12_tagstream)
+  fuzz_import_50salads fuzz_import_epic fuzz_evidence fuzz_msrc12_csv fuzz_msrc12_tagstream)
 set(fuzz_libs_fuzz_yaml_runtime taskrec_runtime_io)
 set(fuzz_libs_fuzz_yaml_task_model taskrec_io)
 set(fuzz_libs_fuzz_yaml_scenario taskrec_runtime_io)
@@ -19,7 +19,8 @@ set(fuzz_libs_fuzz_fakenect_frames taskrec_hal_replay)
 set(fuzz_libs_fuzz_pcd taskrec_perception_io)
 set(fuzz_libs_fuzz_lzf taskrec_perception_io)
 set(fuzz_libs_fuzz_depth_image taskrec_perception_io)
-foreach(t fuzz_corpus_csv fuzz_targz fuzz_import_breakfast fuzz_import_egtea fuzz_evidence)
+foreach(t fuzz_corpus_csv fuzz_targz fuzz_import_breakfast fuzz_import_egtea fuzz_import_50salads fuzz_import_epic
+        fuzz_evidence)
   set(fuzz_libs_${t} taskrec_tooling)
 endforeach()
 set(fuzz_libs_fuzz_msrc12_csv taskrec_actions_tooling)

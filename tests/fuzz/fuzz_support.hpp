@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #ifndef TASKREC_SOURCE_DIR
 #define TASKREC_SOURCE_DIR "."
@@ -33,6 +35,24 @@ inline std::string scratch_file(const std::string& name, const std::uint8_t* dat
   std::ofstream(p, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
                                                             static_cast<std::streamsize>(size));
   return p.string();
+}
+
+inline std::string scratch_file(const std::string& name, std::string_view text) {
+  return scratch_file(name, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
+}
+
+// The input cut at each line `%%` into at most `max_parts` parts (the last keeps the rest): one input
+// holds the several files a reader needs.
+inline std::vector<std::string_view> split_parts(std::string_view in, std::size_t max_parts) {
+  std::vector<std::string_view> parts;
+  while (parts.size() + 1 < max_parts) {
+    const std::size_t at = in.find("\n%%\n");
+    if (at == std::string_view::npos) break;
+    parts.push_back(in.substr(0, at + 1));
+    in.remove_prefix(at + 4);
+  }
+  parts.push_back(in);
+  return parts;
 }
 
 inline std::string source(const std::string& rel) { return std::string(TASKREC_SOURCE_DIR) + "/" + rel; }
