@@ -58,7 +58,7 @@ inline constexpr std::size_t kMaxStages = 16;
 // to the last bin and still set `max` exactly.
 inline constexpr std::size_t kTimingHistogramBins = 50000;
 // Distinct fault kinds the loop counts (firmware_like/faults.hpp lists them).
-inline constexpr std::size_t kMaxFaultKinds = 16;
+inline constexpr std::size_t kMaxFaultKinds = 24;
 // Bytes of one fault or HAL error message: a path (up to 256 bytes) and a sentence.
 inline constexpr std::size_t kMaxMessageBytes = 512;
 // Bytes of a path the HAL opens (recording folder plus file name).

@@ -10,6 +10,11 @@ loop:
   frame_period_us: 33333     # one cycle per Kinect frame: 30 Hz. [1000, 1000000], default 33333
   watchdog_us: 100000        # a device that delivered nothing for this long is reported stalled.
                              # [1000, 10000000], default 100000 (three frames)
+  time_jump_us: 10000000     # a frame this far ahead of the clock (a recording's time jumps), or a clock this
+                             # far past the cycle's slot (the process was stopped): one `time_jump` fault and
+                             # the cycle clock resynchronises, instead of pacing the gap cycle by cycle.
+                             # Shorter gaps are paced (missing frames). [1000000, 86400000000], longer than
+                             # watchdog_us, default 10000000 (10 s)
   frame_event_every: 1       # a `frame` event every N frames; 0 writes none. [0, 100000], default 1
   # The stage table (the scheduler's, docs/loop.md), run in this order every cycle whose number modulo
   # `divider` is `offset` ([0, divider), default 0: stages of a lower rate spread over the cycles). A run

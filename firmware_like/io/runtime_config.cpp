@@ -48,11 +48,16 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
 
   const YamlNode* loop = root.find("loop");
   if (!loop) return f.fail(root.line, "missing section `loop`");
-  if (!f.mapping(*loop, "loop", {"frame_period_us", "watchdog_us", "frame_event_every", "stages"}) ||
+  if (!f.mapping(*loop, "loop", {"frame_period_us", "watchdog_us", "time_jump_us", "frame_event_every", "stages"}) ||
       !f.count(loop, "frame_period_us", 1000, 1000000, out.frame_period_us) ||
       !f.count(loop, "watchdog_us", 1000, 10000000, out.watchdog_us) ||
+      !f.count(loop, "time_jump_us", 1000000, 86400000000LL, out.time_jump_us) ||
       !f.count(loop, "frame_event_every", 0, 100000, out.frame_event_every)) {
     return false;
+  }
+  if (out.time_jump_us <= out.watchdog_us) {
+    const YamlNode* j = loop->find("time_jump_us");
+    return f.fail(j ? j->line : loop->line, "`time_jump_us` must be longer than `watchdog_us`");
   }
   const YamlNode* stages = loop->find("stages");
   if (!stages) return f.fail(loop->line, "missing `loop.stages` (the stage table)");

@@ -55,6 +55,9 @@ struct RuntimeConfig {
   std::string path;
   std::int64_t frame_period_us = 33333;  // the Kinect's 30 Hz
   std::int64_t watchdog_us = 100000;     // a device silent this long is reported stalled
+  // A frame this far ahead of the clock, or a clock this far past the cycle's slot, is a time jump: one
+  // fault, and the cycle clock resynchronises (shorter gaps are paced, each cycle a missing frame).
+  std::int64_t time_jump_us = 10000000;
   std::uint32_t frame_event_every = 1;   // a `frame` event every N frames; 0: none
   std::vector<StageSetting> stages;
   hal::KinectModel kinect;

@@ -9,6 +9,7 @@
 #include "algo/scene/scene.hpp"
 #include "hal/frame.hpp"
 #include "hal/ground_truth.hpp"
+#include "hal/status.hpp"
 
 namespace taskrec::loop {
 
@@ -42,20 +43,25 @@ struct PerceptionCounts {
 struct CycleData {
   // --- this cycle (reset by the loop before the first stage) ---
   std::uint64_t cycle = 0;
-  std::int64_t time_us = 0;      // the cycle's slot on the HAL clock
+  std::int64_t time_us = 0;      // the cycle's slot on the HAL clock (moved by grab on a time jump)
+  bool time_jumped = false;      // grab: the frame's time jumped ahead and the cycle clock followed it
   bool ended = false;            // grab: the stream ended (the loop stops after this stage)
   hal::RgbdFrame frame;          // grab
   bool frame_ok = false;
+  hal::HalStatus grab_status = hal::HalStatus::kOk;      // grab: the camera's status (record keeps its faults)
   std::uint64_t frames = 0;      // grab: frames so far
   hal::RgbdFrame person_frame;   // grab_person
   bool person_ok = false;
   FrameDigest digest;            // check
   hal::Skeleton skeleton;        // skeleton
   bool skeleton_ok = false;
+  hal::HalStatus skeleton_status = hal::HalStatus::kOk;  // skeleton: the source's; kCorrupt for non-finite joints
+  std::uint8_t bad_joint = 0;    // skeleton: the first non-finite joint when skeleton_status is kCorrupt
   hal::GroundTruth truth;        // the simulator's, read by the first stage that needs it
   bool truth_ok = false;
 
   // --- carried between cycles ---
+  std::int64_t clock_offset_us = 0;  // the cycle clock's shift from cycle * period after time jumps
   hand::History hand_history;    // gestures (the hand), track (the tracked object's position)
   hand::HandNow hand;            // gestures
   hand::RestDetector rest;       // gestures

@@ -26,6 +26,8 @@ enum class Fault : std::uint8_t {
   kEventLost,          // an event the sink refused or that did not fit its buffer
   kEvidenceRejected,   // the task DBN refused an observation (unknown label, inconsistent)
   kPerception,         // segmentation dropped points or voxels beyond capacity (counted, result still used)
+  kTimeJump,           // the stream's time and the loop's cycle clock parted by more than the watchdog: the
+                       // loop resynchronised its cycle clock to the stream's instead of pacing the gap
   kCount
 };
 static_assert(static_cast<std::size_t>(Fault::kCount) <= capacity::kMaxFaultKinds);
@@ -34,7 +36,7 @@ inline constexpr const char* kFaultNames[] = {
     "frame_missing", "frame_gap",        "stalled",          "device_lost",    "corrupt_file",
     "missing_file",  "frozen_timestamp", "time_not_increasing", "zero_depth", "depth_out_of_range",
     "skeleton_missing", "skeleton_invalid", "record_failed", "event_lost",     "evidence_rejected",
-    "perception"};
+    "perception",    "time_jump"};
 static_assert(sizeof kFaultNames / sizeof kFaultNames[0] == static_cast<std::size_t>(Fault::kCount));
 
 }  // namespace taskrec::loop

@@ -1,6 +1,7 @@
 #include "firmware_like/loop/runtime.hpp"
 
 #include <array>
+#include <cstdio>
 
 #include "firmware_like/loop/runtime_stages.hpp"
 
@@ -177,9 +178,27 @@ bool Runtime::cycle() {
   if (c.ended) return false;
   if (options_.max_cycles && cycle_ >= options_.max_cycles) return false;
   c.cycle = cycle_;
-  c.time_us = static_cast<std::int64_t>(cycle_) * config_.frame_period_us;
+  c.time_jumped = false;
+  const std::int64_t period = config_.frame_period_us;
+  c.time_us = static_cast<std::int64_t>(cycle_) * period + c.clock_offset_us;
+  // A clock already past the cycle's slot by more than time_jump_us (the process was stopped, or a cycle
+  // took that long): one fault, and the cycle clock moves to the clock's slot instead of running the missed
+  // cycles back to back.
+  const std::int64_t late = hal_.clock->now_us() - c.time_us;
+  if (late > config_.time_jump_us) {
+    const std::int64_t skip = late / period * period;
+    c.clock_offset_us += skip;
+    c.time_us += skip;
+    std::snprintf(log_.message(), EventLog::kMessageBytes,
+                  "cycle %llu: the clock is %lld us past the cycle's slot (time_jump_us %lld): the cycle clock "
+                  "resynchronises, %lld cycles skipped",
+                  static_cast<unsigned long long>(cycle_), static_cast<long long>(late),
+                  static_cast<long long>(config_.time_jump_us), static_cast<long long>(skip / period));
+    log_.fault(Fault::kTimeJump, "ok", log_.message(), cycle_, c.time_us);
+  }
   hal_.clock->wait_until(c.time_us);
   c.frame_ok = c.skeleton_ok = c.truth_ok = false;
+  c.grab_status = c.skeleton_status = hal::HalStatus::kOk;
   const std::size_t allocations_before = options_.allocation_count ? options_.allocation_count() : 0;
   const std::int64_t cycle_start = hal_.perf->now_ns();
   scheduler_.run(c, *hal_.perf);

@@ -5,6 +5,11 @@
 
 namespace taskrec::loop {
 
+void invalid_joint_message(const CycleData& c, char* out, std::size_t n) {
+  std::snprintf(out, n, "frame %llu: joint %s is not finite", static_cast<unsigned long long>(c.frame.number),
+                hal::kJointNames[c.bad_joint]);
+}
+
 void read_truth(const HalSet& hal, CycleData& c) {
   if (hal.truth && !c.truth_ok) c.truth_ok = hal.truth->truth(c.frame.number, c.truth) == hal::HalStatus::kOk;
 }
@@ -13,15 +18,33 @@ void GrabStage::run(CycleData& c) {
   hal::RgbdCamera& camera = *ctx_.hal->camera;
   EventLog& log = *ctx_.log;
   const hal::HalStatus s = camera.grab(c.frame);
+  c.grab_status = s;
   const std::int64_t now = ctx_.hal->clock->now_us();
   const auto fault = [&](Fault f) { log.fault(f, to_string(s), camera.last_error(), c.cycle, c.time_us); };
   switch (s) {
-    case hal::HalStatus::kOk:
+    case hal::HalStatus::kOk: {
       c.frame_ok = true;
       ++c.frames;
-      last_frame_clock_us_ = now;
       stall_reported_at_us_ = -1;
+      // A frame far ahead of the cycle's slot (a recording's time jumps; a device's frame after the process
+      // was stopped): one fault, and the cycle clock follows the stream from this frame on, rather than
+      // waiting cycle by cycle for the stream to come back within reach, or running the missed cycles.
+      const std::int64_t ahead = c.frame.time_us - c.time_us;
+      if (ahead > ctx_.config->time_jump_us) {
+        std::snprintf(log.message(), EventLog::kMessageBytes,
+                      "frame %llu: its time %lld us is %lld us ahead of the cycle's slot (time_jump_us %lld): the "
+                      "cycle clock resynchronises to it",
+                      static_cast<unsigned long long>(c.frame.number), static_cast<long long>(c.frame.time_us),
+                      static_cast<long long>(ahead), static_cast<long long>(ctx_.config->time_jump_us));
+        log.fault(Fault::kTimeJump, "ok", log.message(), c.cycle, c.time_us);
+        c.clock_offset_us += c.frame.time_us - c.time_us;
+        c.time_us = c.frame.time_us;
+        c.time_jumped = true;
+        ctx_.hal->clock->resync(c.time_us);
+      }
+      last_frame_clock_us_ = ctx_.hal->clock->now_us();
       return;
+    }
     case hal::HalStatus::kEndOfStream:
       c.ended = true;
       return;
@@ -76,7 +99,7 @@ void CheckStage::run(CycleData& c) {
       std::snprintf(m, n, "frame %llu: time %lld us is not after the previous frame's %lld us", frame,
                     static_cast<long long>(f.time_us), static_cast<long long>(previous_time_us_));
       log.fault(Fault::kTimeNotIncreasing, "corrupt", m, c.cycle, c.time_us);
-    } else if (previous_cycle_ + 1 == c.cycle && 2 * (f.time_us - previous_time_us_) > 3 * period) {
+    } else if (!c.time_jumped && previous_cycle_ + 1 == c.cycle && 2 * (f.time_us - previous_time_us_) > 3 * period) {
       const long long missing = (f.time_us - previous_time_us_ + period / 2) / period - 1;
       std::snprintf(m, n, "frame %llu: %lld us after the previous frame, about %lld frames lost", frame,
                     static_cast<long long>(f.time_us - previous_time_us_), missing);
@@ -122,15 +145,19 @@ void SkeletonStage::run(CycleData& c) {
   EventLog& log = *ctx_.log;
   hal::SkeletonSource& source = *ctx_.hal->skeleton;
   const hal::HalStatus s = source.read(c.frame.number, c.skeleton);
+  c.skeleton_status = s;
+  // kCorrupt: a source that found the joints malformed (a replay of a live skeleton_invalid says so).
   if (s != hal::HalStatus::kOk) {
-    log.fault(Fault::kSkeletonMissing, to_string(s), source.last_error(), c.cycle, c.time_us);
+    log.fault(s == hal::HalStatus::kCorrupt ? Fault::kSkeletonInvalid : Fault::kSkeletonMissing, to_string(s),
+              source.last_error(), c.cycle, c.time_us);
     return;
   }
   for (std::size_t j = 0; j < hal::kJoints; ++j) {
     const auto& p = c.skeleton.joints[j];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(p.confidence)) {
-      std::snprintf(log.message(), EventLog::kMessageBytes, "frame %llu: joint %s is not finite",
-                    static_cast<unsigned long long>(c.frame.number), hal::kJointNames[j]);
+      c.skeleton_status = hal::HalStatus::kCorrupt;
+      c.bad_joint = static_cast<std::uint8_t>(j);
+      invalid_joint_message(c, log.message(), EventLog::kMessageBytes);
       log.fault(Fault::kSkeletonInvalid, "corrupt", log.message(), c.cycle, c.time_us);
       c.skeleton.tracked = false;
       return;
@@ -148,9 +175,21 @@ void SkeletonStage::run(CycleData& c) {
 }
 
 void RecordStage::run(CycleData& c) {
-  if (!c.frame_ok) return;
   hal::RecordingWriter& recorder = *ctx_.hal->recorder;
-  const hal::HalStatus s = recorder.write(c.frame, c.skeleton_ok ? &c.skeleton : nullptr, c.truth_ok ? &c.truth : nullptr);
+  // The stream's faults go into the recording too, so that its replay reports what happened live.
+  hal::HalStatus s = hal::HalStatus::kOk;
+  if (!c.frame_ok) {
+    if (c.grab_status != hal::HalStatus::kOk && c.grab_status != hal::HalStatus::kEndOfStream)
+      s = recorder.write_camera_fault(c.time_us, c.grab_status, ctx_.hal->camera->last_error());
+  } else {
+    s = recorder.write(c.frame, c.skeleton_ok ? &c.skeleton : nullptr, c.truth_ok ? &c.truth : nullptr);
+    if (s == hal::HalStatus::kOk && c.skeleton_status != hal::HalStatus::kOk) {
+      char* m = message_;
+      if (c.skeleton_status == hal::HalStatus::kCorrupt) invalid_joint_message(c, m, sizeof message_);
+      else std::snprintf(m, sizeof message_, "%s", ctx_.hal->skeleton->last_error());
+      s = recorder.write_skeleton_fault(c.frame.number, c.skeleton_status, m);
+    }
+  }
   if (s != hal::HalStatus::kOk) ctx_.log->fault(Fault::kRecordFailed, to_string(s), recorder.last_error(), c.cycle, c.time_us);
 }
 

@@ -55,7 +55,7 @@ class SkeletonStage final : public Stage {
   hal::RigidTransform table_from_person_;
 };
 
-// record: --record DIR, the frame, skeleton and truth in fakenect's format.
+// record: --record DIR, the frame, skeleton and truth in fakenect's format, and the stream's faults.
 class RecordStage final : public Stage {
  public:
   void init(const StageContext& ctx) { ctx_ = ctx; }
@@ -63,6 +63,7 @@ class RecordStage final : public Stage {
 
  private:
   StageContext ctx_;
+  char message_[EventLog::kMessageBytes] = {};
 };
 
 // frame_event: a `frame` event every `loop.frame_event_every` frames.
@@ -74,6 +75,9 @@ class FrameEventStage final : public Stage {
  private:
   StageContext ctx_;
 };
+
+// The message of a skeleton whose joint `c.bad_joint` is not finite (live, and as recorded for a replay).
+void invalid_joint_message(const CycleData& c, char* out, std::size_t n);
 
 // The simulator's truth of the cycle's frame, read once by the first stage that needs it.
 void read_truth(const HalSet& hal, CycleData& c);

@@ -36,6 +36,11 @@ void PacedVirtualClock::wait_until(std::int64_t t_us) {
   }
 }
 
+void PacedVirtualClock::resync(std::int64_t t_us) {
+  origin_ns_ -= (t_us - now_) * 1000;
+  now_ = t_us;
+}
+
 std::int64_t MonotonicPerfCounter::now_ns() const { return monotonic_ns(); }
 
 }  // namespace taskrec::hal

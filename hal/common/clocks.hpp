@@ -14,6 +14,7 @@ class VirtualClock final : public Clock {
   void wait_until(std::int64_t t_us) override {
     if (t_us > now_) now_ = t_us;
   }
+  void resync(std::int64_t t_us) override { now_ = t_us; }
 
  private:
   std::int64_t now_ = 0;
@@ -38,6 +39,8 @@ class PacedVirtualClock final : public Clock {
   PacedVirtualClock();
   std::int64_t now_us() const override { return now_; }
   void wait_until(std::int64_t t_us) override;
+  // Moves the virtual time and the real-time origin together: the pacing goes on from here.
+  void resync(std::int64_t t_us) override;
 
  private:
   std::int64_t now_ = 0;

@@ -16,7 +16,7 @@ namespace taskrec::hal {
 RecordingWriter::~RecordingWriter() { close(); }
 
 void RecordingWriter::close() {
-  for (int* fd : {&index_fd_, &skeleton_fd_, &truth_fd_}) {
+  for (int* fd : {&index_fd_, &skeleton_fd_, &truth_fd_, &faults_fd_}) {
     if (*fd >= 0) ::close(*fd);
     *fd = -1;
   }
@@ -26,6 +26,7 @@ bool RecordingWriter::open(const std::string& dir, const RecordingInfo& info, st
   close();
   dir_ = dir;
   frames_ = 0;
+  refused_existing_ = false;
   if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
     error = std::string("cannot create the recording folder ").append(dir).append(": ").append(std::strerror(errno));
     return false;
@@ -34,6 +35,7 @@ bool RecordingWriter::open(const std::string& dir, const RecordingInfo& info, st
   struct stat st {};
   if (::stat(old_index.c_str(), &st) == 0) {
     if (!info.overwrite) {
+      refused_existing_ = true;
       error = std::string(dir).append(": holds a recording already (INDEX.txt); --overwrite replaces it");
       return false;
     }
@@ -61,7 +63,8 @@ bool RecordingWriter::open(const std::string& dir, const RecordingInfo& info, st
     if (fd < 0) error = std::string("cannot create ").append(path).append(": ").append(std::strerror(errno));
     return fd >= 0;
   };
-  if (!create("INDEX.txt", index_fd_) || !create("skeleton.txt", skeleton_fd_) || !create("truth.txt", truth_fd_))
+  if (!create("INDEX.txt", index_fd_) || !create("skeleton.txt", skeleton_fd_) || !create("truth.txt", truth_fd_) ||
+      !create("faults.txt", faults_fd_))
     return false;
   std::string meta = "# taskrec recording: fakenect's format plus skeleton.txt and truth.txt (docs/hal.md)\n";
   meta.append("source ").append(info.source).append("\n");
@@ -84,8 +87,11 @@ bool RecordingWriter::open(const std::string& dir, const RecordingInfo& info, st
   const char* truth_header = "# frame gesture gesture_object in_hand subtask_action subtask_object slice_end "
                              "(objects: indices into `objects` of taskrec.txt, -1 none; subtask_action: gesture "
                              "index, -1 none)\n";
+  const char* faults_header = "# camera time_us status message | skeleton frame status message (the live "
+                              "faults of the stream, which a replay reports again)\n";
   if (!append_all(skeleton_fd_, header, std::strlen(header)) ||
-      !append_all(truth_fd_, truth_header, std::strlen(truth_header))) {
+      !append_all(truth_fd_, truth_header, std::strlen(truth_header)) ||
+      !append_all(faults_fd_, faults_header, std::strlen(faults_header))) {
     error = std::string("cannot write to ").append(dir);
     return false;
   }
@@ -97,6 +103,30 @@ bool RecordingWriter::line(int fd, const char* text, std::size_t n) {
   if (append_all(fd, text, n)) return true;
   std::snprintf(error_, sizeof error_, "cannot write to the recording %s: %s", dir_.c_str(), std::strerror(errno));
   return false;
+}
+
+HalStatus RecordingWriter::fault_line(const char* stream, long long key, HalStatus status, const char* message) {
+  if (faults_fd_ < 0) {
+    std::snprintf(error_, sizeof error_, "recording: a fault written before a successful open()");
+    return HalStatus::kInvalidArgument;
+  }
+  char text[640];
+  int n = std::snprintf(text, sizeof text - 1, "%s %lld %s ", stream, key, to_string(status));
+  // The message on one line: a line break or another control byte would end or break the record.
+  for (const char* m = message; *m && n < static_cast<int>(sizeof text) - 2; ++m) {
+    const auto b = static_cast<unsigned char>(*m);
+    text[n++] = b < 0x20 || b == 0x7f ? ' ' : *m;
+  }
+  text[n++] = '\n';
+  return line(faults_fd_, text, static_cast<std::size_t>(n)) ? HalStatus::kOk : HalStatus::kCorrupt;
+}
+
+HalStatus RecordingWriter::write_camera_fault(std::int64_t time_us, HalStatus status, const char* message) {
+  return fault_line("camera", static_cast<long long>(time_us), status, message);
+}
+
+HalStatus RecordingWriter::write_skeleton_fault(std::uint64_t frame, HalStatus status, const char* message) {
+  return fault_line("skeleton", static_cast<long long>(frame), status, message);
 }
 
 HalStatus RecordingWriter::write(const RgbdFrame& frame, const Skeleton* skeleton, const GroundTruth* truth) {

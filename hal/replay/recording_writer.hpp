@@ -33,16 +33,25 @@ class RecordingWriter {
   bool open(const std::string& dir, const RecordingInfo& info, std::string& error);
   // One frame: its depth and colour files and INDEX.txt lines; the skeleton and truth lines when given.
   HalStatus write(const RgbdFrame& frame, const Skeleton* skeleton, const GroundTruth* truth);
+  // A fault of the stream, in faults.txt, so that a replay reports it as it was live: the camera's at the
+  // cycle's time `time_us` (no frame that cycle: a drop, a vanished device), the skeleton's at frame
+  // `frame` (none, or kCorrupt: joints that were not finite). `message` is the live message (one line).
+  HalStatus write_camera_fault(std::int64_t time_us, HalStatus status, const char* message);
+  HalStatus write_skeleton_fault(std::uint64_t frame, HalStatus status, const char* message);
   void close();
   const char* last_error() const { return error_; }
   std::size_t frames_written() const { return frames_; }
+  // After a failed open(): true when it refused a folder that holds a recording (not an output error).
+  bool refused_existing() const { return refused_existing_; }
 
  private:
   bool line(int fd, const char* text, std::size_t n);
   std::string dir_;
-  int index_fd_ = -1, skeleton_fd_ = -1, truth_fd_ = -1;
+  HalStatus fault_line(const char* stream, long long key, HalStatus status, const char* message);
+  int index_fd_ = -1, skeleton_fd_ = -1, truth_fd_ = -1, faults_fd_ = -1;
   std::vector<std::uint8_t> depth_file_;
   std::size_t frames_ = 0;
+  bool refused_existing_ = false;
   char path_[1024] = {};
   char error_[512] = {};
 };

@@ -15,8 +15,9 @@
 
 namespace taskrec::hal {
 
-ReplayRecording::ReplayRecording(std::string dir, const KinectModel& model, const Clock* clock)
-    : dir_(std::move(dir)), model_(model), clock_(clock) {
+ReplayRecording::ReplayRecording(std::string dir, const KinectModel& model, const Clock* clock,
+                                 std::int64_t max_gap_us)
+    : dir_(std::move(dir)), model_(model), clock_(clock), max_gap_us_(max_gap_us) {
   table_.build(model_);
 }
 
@@ -28,6 +29,18 @@ bool read_text(const std::string& path, std::string& text, bool& exists, std::st
   const HalStatus s = read_whole_file(path, kMaxTextFileBytes, text, what);
   exists = s != HalStatus::kMissingFile;
   return s == HalStatus::kOk;
+}
+
+// The first entry of a list sorted by key whose key is in [lo, hi], or nullptr.
+template <typename T>
+const T* find_key(const std::vector<T>& list, long long lo, long long hi) {
+  std::size_t a = 0, b = list.size();
+  while (a < b) {
+    const std::size_t mid = (a + b) / 2;
+    if (list[mid].key < lo) a = mid + 1;
+    else b = mid;
+  }
+  return a < list.size() && list[a].key <= hi ? &list[a] : nullptr;
 }
 
 }  // namespace
@@ -213,15 +226,76 @@ bool ReplayRecording::load_truth(std::string& what) {
   return true;
 }
 
+bool ReplayRecording::load_faults(std::string& what) {
+  const std::string path = dir_ + "/faults.txt";
+  std::string text;
+  bool exists = false;
+  if (!read_text(path, text, exists, what)) return !exists;  // absent: none recorded (older recordings, a Kinect's)
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::string where = std::string(path).append(":").append(std::to_string(number)).append(": ");
+    std::istringstream ls(line);
+    std::string stream, key, status;
+    ls >> stream >> key >> status;
+    if (stream != "camera" && stream != "skeleton") {
+      what = where + "`" + excerpt(stream) + "` is not a stream (camera or skeleton)";
+      return false;
+    }
+    char* end = nullptr;
+    const long long k = std::strtoll(key.c_str(), &end, 10);
+    if (key.empty() || *end != '\0' || (stream == "skeleton" && k < 0)) {
+      what = where + "`" + excerpt(key) + "` is not a " + (stream == "camera" ? "time in us" : "frame number");
+      return false;
+    }
+    RecordedFault f;
+    f.key = k;
+    bool known = false;
+    for (const HalStatus s : {HalStatus::kNoFrame, HalStatus::kDeviceLost, HalStatus::kCorrupt, HalStatus::kMissingFile,
+                              HalStatus::kInvalidArgument}) {
+      if (status == to_string(s)) {
+        f.status = s;
+        known = true;
+      }
+    }
+    if (!known) {
+      what = where + "status `" + excerpt(status) + "` is not a fault's (no_frame, device_lost, corrupt, missing_file, "
+             "invalid_argument)";
+      return false;
+    }
+    std::getline(ls >> std::ws, f.message);
+    auto& list = stream == "camera" ? camera_faults_ : skeleton_faults_;
+    if (!list.empty() && list.back().key >= k) {
+      what = where + "not after the line before (" + stream + " faults are in time order, one per " +
+             (stream == "camera" ? "cycle)" : "frame)");
+      return false;
+    }
+    if (list.size() >= capacity::kMaxRecordedFrames) {
+      what = where + "more faults than kMaxRecordedFrames";
+      return false;
+    }
+    list.push_back(std::move(f));
+  }
+  return true;
+}
+
+HalStatus ReplayRecording::recorded(const RecordedFault& f) {
+  std::snprintf(error_, sizeof error_, "%s", f.message.c_str());
+  return fail(f.status);
+}
+
 HalStatus ReplayRecording::open() {
   depth_.clear();
   rgb_.clear();
   skeleton_.clear();
   truth_.clear();
+  camera_faults_.clear();
+  skeleton_faults_.clear();
   objects_.clear();
   next_ = 0;
   std::string what;
-  if (!load_meta(what) || !load_index(what) || !load_skeleton(what) || !load_truth(what)) {
+  if (!load_meta(what) || !load_index(what) || !load_skeleton(what) || !load_truth(what) || !load_faults(what)) {
     std::snprintf(error_, sizeof error_, "%s", what.c_str());
     return fail(what.find("cannot open") != std::string::npos ? HalStatus::kMissingFile : HalStatus::kCorrupt);
   }
@@ -241,7 +315,11 @@ HalStatus ReplayRecording::grab(RgbdFrame& frame) {
   }
   const Entry& d = depth_[next_];
   const std::int64_t t_us = std::llround((d.time_s - depth_[0].time_s) * 1e6);
-  if (clock_ && t_us > clock_->now_us() + period_us_ / 2) {
+  const bool jump = clock_ && max_gap_us_ > 0 && t_us - clock_->now_us() > max_gap_us_;
+  if (clock_ && !jump && t_us > clock_->now_us() + period_us_ / 2) {
+    // The live fault of this cycle when the recording has it (a vanished device stays device_lost).
+    if (const RecordedFault* f = find_key(camera_faults_, clock_->now_us() - period_us_ / 2, clock_->now_us() + period_us_ / 2))
+      return recorded(*f);
     std::snprintf(error_, sizeof error_, "replay %s: no frame recorded at %lld us (the next is at %lld us)",
                   dir_.c_str(), static_cast<long long>(clock_->now_us()), static_cast<long long>(t_us));
     return fail(HalStatus::kNoFrame);
@@ -301,6 +379,8 @@ HalStatus ReplayRecording::read(std::uint64_t frame, Skeleton& out) {
     out = *s;
     return HalStatus::kOk;
   }
+  const auto key = static_cast<long long>(frame);
+  if (const RecordedFault* f = find_key(skeleton_faults_, key, key)) return recorded(*f);
   std::snprintf(error_, sizeof error_, "%s/skeleton.txt: no skeleton for frame %llu", dir_.c_str(),
                 static_cast<unsigned long long>(frame));
   return HalStatus::kNoFrame;

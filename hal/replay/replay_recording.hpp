@@ -17,8 +17,10 @@ namespace taskrec::hal {
 class ReplayRecording final : public RgbdCamera, public SkeletonSource, public GroundTruthSource {
  public:
   // `clock` paces the replay: a frame is handed out once the clock has reached its recorded time (so frames
-  // missing from the recording are missing again); nullptr hands out one frame per grab().
-  ReplayRecording(std::string dir, const KinectModel& model, const Clock* clock);
+  // missing from the recording are missing again); nullptr hands out one frame per grab(). A frame more
+  // than `max_gap_us` ahead of the clock (a time jump in the recording) is handed out at once: the loop
+  // resynchronises its clock to it (the same bound, its `time_jump_us`) rather than pacing the gap. 0: no bound.
+  ReplayRecording(std::string dir, const KinectModel& model, const Clock* clock, std::int64_t max_gap_us = 0);
 
   HalStatus open() override;
   HalStatus grab(RgbdFrame& frame) override;
@@ -45,20 +47,30 @@ class ReplayRecording final : public RgbdCamera, public SkeletonSource, public G
     std::uint32_t timestamp = 0;
     int rgb = -1;  // for a depth entry: its colour entry
   };
+  // A live fault that faults.txt recorded: the camera's at a cycle time, the skeleton's at a frame.
+  struct RecordedFault {
+    long long key = 0;  // time_us (camera) or frame (skeleton)
+    HalStatus status = HalStatus::kNoFrame;
+    std::string message;
+  };
   HalStatus fail(HalStatus s) { last_ = s; return s; }
+  HalStatus recorded(const RecordedFault& f);
   bool load_index(std::string& what);
   bool load_meta(std::string& what);
   bool load_skeleton(std::string& what);
   bool load_truth(std::string& what);
+  bool load_faults(std::string& what);
 
   std::string dir_;
   KinectModel model_;
   DisparityTable table_;
   const Clock* clock_;
+  std::int64_t max_gap_us_;
   std::vector<Entry> depth_, rgb_;
   std::vector<std::uint8_t> file_;
   std::vector<Skeleton> skeleton_;
   std::vector<GroundTruth> truth_;
+  std::vector<RecordedFault> camera_faults_, skeleton_faults_;  // sorted by key
   std::vector<std::string> objects_;
   std::string source_ = "kinect";
   bool registered_ = false;

@@ -1,7 +1,7 @@
 # Loop tests: golden recordings, fault injection, stage timing, the binary's body. The allocation test is
 # its own executable because it replaces the global operator new.
 add_executable(taskrec_loop_tests test_loop.cpp test_app.cpp test_two_kinects.cpp test_scenarios.cpp
-  test_golden.cpp test_event_schema.cpp test_scheduler.cpp)
+  test_golden.cpp test_event_schema.cpp test_scheduler.cpp test_stream_faults.cpp)
 target_link_libraries(taskrec_loop_tests PRIVATE taskrec_test_main taskrec_app taskrec_tool_common)
 target_include_directories(taskrec_loop_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_loop_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}"

@@ -86,7 +86,7 @@ inline LoopRun run_replay(const std::string& dir, std::size_t (*allocations)() =
                           const io::RuntimeConfig& config = oracle_config()) {
   hal::VirtualClock clock;
   hal::MonotonicPerfCounter perf;
-  hal::ReplayRecording replay(dir, config.kinect, &clock);
+  hal::ReplayRecording replay(dir, config.kinect, &clock, config.time_jump_us);
   REQUIRE_MESSAGE(replay.open() == hal::HalStatus::kOk, replay.last_error());
   hal::MemoryEventSink sink(8 << 20);
   loop::HalSet set{&replay, replay.has_skeleton() ? &replay : nullptr, replay.has_truth() ? &replay : nullptr,

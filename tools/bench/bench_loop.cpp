@@ -205,7 +205,7 @@ int run_loop(const Options& o) {
   // 4. Replay of that recording through the loop, --fast.
   {
     hal::VirtualClock clock;
-    hal::ReplayRecording replay(dir.string(), config.kinect, &clock);
+    hal::ReplayRecording replay(dir.string(), config.kinect, &clock, config.time_jump_us);
     if (replay.open() != hal::HalStatus::kOk) throw std::runtime_error(replay.last_error());
     NullSink sink;
     loop::HalSet set{&replay, &replay, &replay, &clock, &perf, &sink, nullptr};
