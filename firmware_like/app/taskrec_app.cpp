@@ -289,7 +289,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     source = "scenario " + scenario.name + " (" + path + ")";
   } else if (o.hal == "replay") {
-    replay = std::make_unique<hal::ReplayRecording>(o.replay, config.kinect, clock.get());
+    replay = std::make_unique<hal::ReplayRecording>(o.replay, config.kinect, clock.get(), config.time_jump_us);
     if (replay->open() != hal::HalStatus::kOk) {
       err << "taskrec: " << replay->last_error() << "\n";
       return 2;
@@ -346,7 +346,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     if (!recorder.open(o.record, info, error)) {
       err << "taskrec: " << error << "\n";
-      return 2;
+      return recorder.refused_existing() ? 2 : 1;  // refused without --overwrite; or it cannot be written
     }
     set.recorder = &recorder;
   }
@@ -360,7 +360,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     std::filesystem::create_directories(o.out, ec);
     if (ec) {
       err << "taskrec: --out " << o.out << ": cannot create the folder: " << ec.message() << "\n";
-      return 2;
+      return 1;
     }
     if (o.events.empty()) o.events = (std::filesystem::path(o.out) / "events.jsonl").string();
   }
@@ -381,7 +381,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   } else if (!o.events.empty()) {
     if (!file_sink.open(o.events, error)) {
       err << "taskrec: " << error << "\n";
-      return 2;
+      return 1;  // an output that cannot be written
     }
     set.sink = &file_sink;
   } else {
@@ -462,6 +462,11 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       for (const auto& p : plots) report << " " << p;
       report << "\n";
     }
+  }
+  if (const std::uint64_t lost = runtime.fault_count(loop::Fault::kRecordFailed); lost > 0) {
+    err << "taskrec: --record " << o.record << ": " << lost << " writes failed (" << runtime.frames()
+        << " frames grabbed), the recording is incomplete; the last error: " << recorder.last_error() << "\n";
+    return 1;
   }
   if (runtime.fault_count(loop::Fault::kEventLost) > 0 && !o.events.empty()) {
     err << "taskrec: " << runtime.fault_count(loop::Fault::kEventLost) << " events could not be written to "

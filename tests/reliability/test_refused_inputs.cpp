@@ -210,3 +210,41 @@ TEST_CASE("taskrec --record into an existing recording is refused unless --overw
   CHECK(depth_frames() == listed);  // the old recording's other frames are gone
   fs::remove_all(dir);
 }
+
+TEST_CASE("exit status: an output that cannot be written is 1 for taskrec and taskrec-dbn import, train, eval --plots") {
+  const std::string blocker = temp_path("out_blocker").string();
+  write_bytes(blocker, "a file where a folder should be");
+  const ToolRun events = run_tool("taskrec", {"--fast", "--frames", "3", "--quiet", "--events", blocker + "/e.jsonl"});
+  CHECK(events.status == 1);
+  CHECK(lines(events.err) == 1);
+  const ToolRun out = run_tool("taskrec", {"--fast", "--frames", "3", "--quiet", "--out", blocker + "/run"});
+  CHECK(out.status == 1);
+  const ToolRun record = run_tool("taskrec", {"--fast", "--frames", "3", "--quiet", "--record", blocker + "/rec"});
+  CHECK(record.status == 1);
+  CHECK(record.err.find(blocker + "/rec") != std::string::npos);
+  // A small corpus, then each of its outputs under the file.
+  const std::string csv = temp_path("exit_corpus.csv").string();
+  write_bytes(csv, "sequence,task,group,action,object\n"
+                   "s1,tea,g1,take,cup\ns1,tea,g1,pour,kettle\ns2,tea,g2,take,cup\ns2,tea,g2,pour,kettle\n"
+                   "s3,coffee,g1,take,mug\ns3,coffee,g1,pour,pot\ns4,coffee,g2,take,mug\ns4,coffee,g2,pour,pot\n");
+  const ToolRun train = run_tool("taskrec-dbn", {"train", "--corpus", csv, "--out", blocker + "/m.yaml"});
+  INFO(train.err);
+  CHECK(train.status == 1);
+  // (after its report of what it chose) one line naming the output
+  CHECK(train.err.find("taskrec-dbn train: " + blocker + "/m.yaml: cannot open for writing\n") != std::string::npos);
+  const ToolRun bad = run_tool("taskrec-dbn", {"train", "--corpus", blocker + "/none.csv", "--out", temp_path("m.yaml").string()});
+  CHECK(bad.status == 2);
+  const std::string eg = temp_path("exit_eg").string();
+  fs::create_directories(eg);
+  write_bytes(eg + "/action_labels.csv", "1; P01-R01-PastaSalad-1-2; P01-R01-PastaSalad; 100; 200; Cut tomato; Cut; tomato\n");
+  const ToolRun import = run_tool("taskrec-dbn", {"import", "egtea", eg, "--out", blocker + "/c.csv"});
+  INFO(import.err);
+  CHECK(import.status == 1);
+  const ToolRun plots = run_tool("taskrec-dbn", {"eval", "--corpus", csv, "--folds", "2", "--plots", blocker + "/p"});
+  INFO(plots.err);
+  CHECK(plots.status == 1);
+  CHECK(plots.err.find(blocker + "/p") != std::string::npos);
+  fs::remove_all(eg);
+  fs::remove(csv);
+  fs::remove(blocker);
+}

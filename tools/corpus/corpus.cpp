@@ -177,10 +177,10 @@ void write_corpus_file(const std::string& path, const Corpus& c) {
   std::ostringstream os;
   write_corpus(os, c);
   std::ofstream out(path);
-  if (!out) throw CorpusError(path + ": cannot open for writing");
+  if (!out) throw OutputError(path + ": cannot open for writing");
   out << os.str();
   out.flush();
-  if (!out) throw CorpusError(path + ": cannot write");
+  if (!out) throw OutputError(path + ": cannot write");
 }
 
 }  // namespace taskrec::corpus

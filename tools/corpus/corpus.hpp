@@ -23,6 +23,10 @@ namespace taskrec::corpus {
 struct CorpusError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// An output that cannot be written (exit status 1, where bad input is 2).
+struct OutputError : CorpusError {
+  using CorpusError::CorpusError;
+};
 
 struct Step {
   std::string action;

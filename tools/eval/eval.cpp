@@ -411,7 +411,7 @@ void write_table(std::ostream& out, const EvalResult& r) {
 std::vector<std::string> write_plots(const std::string& dir, const EvalResult& r, const std::string& title) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw CorpusError(dir + ": cannot create directory: " + ec.message());
+  if (ec) throw corpus::OutputError(dir + ": cannot create directory: " + ec.message());
   std::vector<std::string> written;
   std::string error;
   {
@@ -437,7 +437,7 @@ std::vector<std::string> write_plots(const std::string& dir, const EvalResult& r
     chart.x_max = static_cast<double>(last);
     chart.x_tick = last > 100 ? 20 : last > 40 ? 10 : last > 12 ? 2 : 1;
     const std::string p = (fs::path(dir) / "task_accuracy_vs_steps.png").string();
-    if (!tools::write_png(p, tools::draw(chart), error)) throw CorpusError(error);
+    if (!tools::write_png(p, tools::draw(chart), error)) throw corpus::OutputError(error);
     written.push_back(p);
   }
   if (!r.noise.empty()) {
@@ -462,7 +462,7 @@ std::vector<std::string> write_plots(const std::string& dir, const EvalResult& r
       chart.series.push_back(std::move(next));
     }
     const std::string p = (fs::path(dir) / "noise.png").string();
-    if (!tools::write_png(p, tools::draw(chart), error)) throw CorpusError(error);
+    if (!tools::write_png(p, tools::draw(chart), error)) throw corpus::OutputError(error);
     written.push_back(p);
   }
   return written;

@@ -32,6 +32,7 @@ const char* kCorpusUsage =
 namespace {
 
 constexpr int kUsageError = 2;
+constexpr int kOutputFailed = 1;
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -134,10 +135,10 @@ corpus::TrainSettings settings(const Options& o) {
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream f(path);
-  if (!f) throw corpus::CorpusError(path + ": cannot open for writing");
+  if (!f) throw corpus::OutputError(path + ": cannot open for writing");
   f << text;
   f.flush();
-  if (!f) throw corpus::CorpusError(path + ": cannot write");
+  if (!f) throw corpus::OutputError(path + ": cannot write");
 }
 
 int run_import(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -277,6 +278,9 @@ int corpus_main(const std::vector<std::string>& args, std::ostream& out, std::os
   } catch (const UsageError& e) {
     err << "taskrec-dbn " << cmd << ": " << e.what() << "\nusage:\n" << kCorpusUsage;
     return kUsageError;
+  } catch (const corpus::OutputError& e) {
+    err << "taskrec-dbn " << cmd << ": " << e.what() << "\n";
+    return kOutputFailed;
   } catch (const corpus::CorpusError& e) {
     err << "taskrec-dbn " << cmd << ": " << e.what() << "\n";
     return kUsageError;
