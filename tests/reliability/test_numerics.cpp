@@ -102,3 +102,79 @@ TEST_CASE("DBN numerics: adversarial evidence leaves the belief finite and norma
     }
   }
 }
+
+TEST_CASE("DBN numerics: labels no task explains (zero likelihood under every task) are flagged inconsistent, the belief stays normalised") {
+  io::ModelConfig cfg;
+  std::string error;
+  REQUIRE_MESSAGE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", cfg, error), error);
+  // Exact channels: an observed (action, object) pair that no subtask has then has likelihood 0 under
+  // every subtask of every task, so p(e_t | e_1..t-1) = 0 exactly.
+  dbn::TaskModel base = cfg.model;
+  base.object_channel.confusion = 0.0;
+  base.object_channel.matrix.clear();
+  base.action_channel.confusion = 0.0;
+  base.action_channel.matrix.clear();
+  std::vector<std::pair<std::size_t, std::size_t>> explained, unexplained;
+  for (std::size_t a = 1; a < base.actions(); ++a) {
+    for (std::size_t o = 1; o < base.objects(); ++o) {
+      bool any = false;
+      for (std::size_t s = 0; s < base.subtasks(); ++s) any = any || (base.subtask_action[s] == a && base.subtask_object[s] == o);
+      (any ? explained : unexplained).emplace_back(a, o);
+    }
+  }
+  REQUIRE(!explained.empty());
+  REQUIRE(!unexplained.empty());
+  const char* env = std::getenv("TASKREC_NUMERICS_STEPS");
+  const long steps = env ? std::atol(env) : 4000;
+  for (dbn::Precision precision : {dbn::Precision::kDouble, dbn::Precision::kSingle}) {
+    dbn::TaskModel m = base;
+    REQUIRE(dbn::set_precision(m, precision) == Status::kOk);
+    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+      const std::string precision_name = to_string(precision);
+      CAPTURE(precision_name);
+      CAPTURE(static_cast<int>(engine));
+      dbn::RecognizerOptions options = cfg.recognition;
+      options.engine = engine;
+      dbn::TaskRecognizer rec(m, options);
+      std::mt19937_64 rng(15);
+      long sent = 0, flagged = 0, unnormalised = 0, explained_flagged = 0;
+      dbn::Evidence e;
+      for (long step = 0; step < steps; ++step) {
+        // Every other step a pair no task explains, else one a task does (so the belief has somewhere to be).
+        const bool bad = step % 2 == 1;
+        const auto& list = bad ? unexplained : explained;
+        const auto [a, o] = list[std::uniform_int_distribution<std::size_t>(0, list.size() - 1)(rng)];
+        e.reset(m.objects(), m.actions());
+        e.action[a] = 1.0;
+        e.object[o] = 1.0;
+        const std::size_t before = rec.filter().inconsistent_count();
+        const dbn::StepReport r = rec.observe(e);
+        if (!r.accepted) continue;  // the segmentation rule: the same observation as the step before
+        const bool counted = rec.filter().inconsistent_count() == before + 1;
+        if (bad) {
+          ++sent;
+          flagged += r.update.inconsistent && counted && r.update.evidence_probability == 0.0;
+        } else {
+          explained_flagged += r.update.inconsistent;
+        }
+        double sum = 0;
+        bool finite = true;
+        for (double p : rec.filter().task_belief()) {
+          finite = finite && std::isfinite(p) && p >= 0;
+          sum += p;
+        }
+        if (!finite || std::fabs(sum - 1.0) > 1e-6) {
+          ++unnormalised;
+          break;
+        }
+        if (rec.filter().slices() >= 200) rec.reset();
+      }
+      CHECK(unnormalised == 0);
+      CHECK(sent > 0);
+      CHECK(flagged == sent);  // each reported: inconsistent, counted, its probability 0 before the floor
+      MESSAGE(precision_name << " engine " << static_cast<int>(engine) << ": " << steps << " steps, " << sent
+                             << " unexplained observations, all flagged inconsistent; " << explained_flagged
+                             << " explained ones flagged after an unexplained one");
+    }
+  }
+}
