@@ -124,3 +124,9 @@ target_include_directories(taskrec_listen PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_listen PUBLIC taskrec_hal_common)
 add_executable(taskrec-listen listen/listen_main.cpp)
 target_link_libraries(taskrec-listen PRIVATE taskrec_listen)
+
+# taskrec-soak: the hour-long faulted soak of the loop (tools/soak.sh, docs/reliability.md).
+add_executable(taskrec-soak soak/soak_main.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
+target_compile_definitions(taskrec-soak PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+target_link_libraries(taskrec-soak PRIVATE taskrec_cli taskrec_loop taskrec_hal_fake taskrec_hal_replay
+  taskrec_runtime_io)
