@@ -115,6 +115,17 @@ sim:
   camera_position_m: [0.0, 0.0, 1.45]   # metres; y below 0.65 (in front of the table). Default [0, 0, 1.45]
   camera_pitch_deg: 17.19               # degrees down from horizontal, [-80, 80]. Default 17.19 (0.30 rad)
 
+# The real-time mode (or --realtime): before the loop starts, the binary locks its memory
+# (mlockall(MCL_CURRENT | MCL_FUTURE)), touches `stack_prefault_kib` of stack, runs under SCHED_FIFO at
+# `priority` and, if `cpu` >= 0, on that CPU only. A missing permission (CAP_IPC_LOCK / RLIMIT_MEMLOCK,
+# CAP_SYS_NICE / RLIMIT_RTPRIO) is one line naming it, and the run goes on without it, unless `required`.
+realtime:
+  enabled: 0                 # 0 or 1 (--realtime sets it), default 0
+  priority: 50               # SCHED_FIFO priority, [1, 99], default 50
+  cpu: -1                    # pin to this CPU, [-1, 1023]; -1 = no affinity (default)
+  stack_prefault_kib: 512    # stack touched before the loop, [0, 8192], default 512
+  required: 0                # 1: a missing permission ends the run (exit 2); default 0 (warn, go on)
+
 # The real Kinect through libfreenect (--hal kinect): the table camera (and the only one without person_camera).
 freenect:
   device_index: 0            # libfreenect's index of the device, [0, 15], default 0

@@ -69,6 +69,7 @@ target_compile_options(taskrec_loop PRIVATE -fno-exceptions)
 # binary links nothing of tools/.
 add_library(taskrec_app STATIC
   app/taskrec_app.cpp
+  app/realtime.cpp
   app/config_search.cpp
   app/run_plots.cpp
 )

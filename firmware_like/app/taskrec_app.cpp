@@ -11,6 +11,7 @@
 
 #include "firmware_like/app/config_search.hpp"
 #include "firmware_like/app/live_view.hpp"
+#include "firmware_like/app/realtime.hpp"
 #include "firmware_like/app/run_plots.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
@@ -37,7 +38,8 @@ const char* usage() {
   return "usage: taskrec [--hal sim|kinect|replay] [--config FILE] [--scenario FILE] [--replay DIR]\n"
          "               [--record DIR] [--frames N] [--fast] [--events FILE|-|udp://H:P|unix:PATH]\n"
          "               [--events-remote] [--out DIR] [--view]\n"
-         "               [--snapshot DIR] [--snapshot-every N] [--device N] [--progress] [--quiet] [--help]\n"
+         "               [--snapshot DIR] [--snapshot-every N] [--device N] [--realtime] [--progress] [--quiet]\n"
+         "               [--help]\n"
          "  --hal sim       the simulated kitchen (default), playing --scenario (default: the config's)\n"
          "  --hal kinect    a Kinect v1 through libfreenect (freenect.device_index in the config)\n"
          "  --hal replay    a recording in fakenect's format (--replay DIR; implied by --replay)\n"
@@ -55,6 +57,7 @@ const char* usage() {
          "  --view          a live window: colour, depth, clusters, tracked object, skeleton, task bars\n"
          "  --snapshot DIR  the same picture as DIR/view_FRAME.png every --snapshot-every frames (default 30)\n"
          "  --device N      --hal kinect: libfreenect's device index N (default: freenect.device_index)\n"
+         "  --realtime      lock memory, prefault the stack, SCHED_FIFO, optional CPU (the config's `realtime:`)\n"
          "  --progress      frames, faults and recorded frames on stderr once a second of stream\n"
          "  --quiet         no summary\n"
          "Ctrl-C or SIGTERM ends the run cleanly: the recording is closed and the summary printed. SIGHUP is\n"
@@ -139,6 +142,8 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
       o.view = true;
     } else if (a == "--fast") {
       o.fast = true;
+    } else if (a == "--realtime") {
+      o.realtime = true;
     } else if (a == "--quiet") {
       o.quiet = true;
     } else {
@@ -406,6 +411,17 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     err << "taskrec: " << error << "\n";
     return 2;
   }
+  // The real-time mode, after every buffer is allocated (so MCL_CURRENT locks them) and before the loop.
+  std::string realtime_applied;
+  if (o.realtime || config.realtime.enabled) {
+    const RealtimeResult rt = apply_realtime(config.realtime);
+    err << rt.report;
+    if (!rt.ok && config.realtime.required) {
+      err << "taskrec: realtime: " << o.config << " sets `realtime.required`: not starting without it\n";
+      return 2;
+    }
+    realtime_applied = rt.applied;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   runtime.start();
   g_interrupted = 0;
@@ -445,6 +461,15 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   if (!o.quiet) {
     summary(report, o, source, runtime, config.frame_period_us, wall);
     report << "  config " << o.config << " (" << chosen.source << ")\n";
+    if (!realtime_applied.empty()) report << "  realtime: " << realtime_applied << "\n";
+    const hal::WakeStats* wake = nullptr;
+    if (const auto* c = dynamic_cast<const hal::PacedVirtualClock*>(clock.get())) wake = &c->wake_stats();
+    if (const auto* c = dynamic_cast<const hal::MonotonicClock*>(clock.get())) wake = &c->wake_stats();
+    if (wake && wake->count() > 0) {
+      report << "  wake-up lateness p50 " << wake->percentile_us(0.5) << " us, p99 " << wake->percentile_us(0.99)
+             << " us, p99.9 " << wake->percentile_us(0.999) << " us, max " << wake->max_us() << " us over "
+             << wake->count() << " waits\n";
+    }
   }
   if (view.written() > 0 && !o.quiet) {
     report << "  view: " << view.written() << " snapshots in " << o.snapshot << " (last " << view.last_path() << ")\n";

@@ -19,6 +19,7 @@ struct AppOptions {
   bool events_remote = false;  // --events-remote: a udp:// destination off this machine is allowed
   unsigned long long frames = 0;
   bool fast = false;
+  bool realtime = false;   // --realtime: the config's `realtime:` section, enabled (firmware_like/app/realtime.hpp)
   bool quiet = false;      // no summary
   std::string out;         // --out DIR: events.jsonl (unless --events) and the plots there
   bool view = false;       // --view: the live window

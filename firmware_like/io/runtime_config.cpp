@@ -38,7 +38,7 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
   out.path = path;
   const std::string base = folder_of(path);
   if (!f.mapping(root, "runtime config", {"loop", "kinect", "freenect", "sim", "model", "scenario", "perception",
-                                           "person_camera", "service"})) {
+                                           "person_camera", "service", "realtime"})) {
     return false;
   }
   std::string model = "kitchen.yaml", scenario = "scenarios/prepare_tea_2.yaml";
@@ -170,6 +170,18 @@ bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::strin
         !f.count(fr, "background_frames", 0, 1000, out.background_frames)) {
       return false;
     }
+  }
+  if (const YamlNode* rt = root.find("realtime")) {
+    RuntimeConfig::Realtime& r = out.realtime;
+    int enabled = r.enabled, required = r.required;
+    if (!f.mapping(*rt, "realtime", {"enabled", "priority", "cpu", "stack_prefault_kib", "required"}) ||
+        !f.count(rt, "enabled", 0, 1, enabled) || !f.count(rt, "priority", 1, 99, r.priority) ||
+        !f.count(rt, "cpu", -1, 1023, r.cpu) || !f.count(rt, "stack_prefault_kib", 0, 8192, r.stack_prefault_kib) ||
+        !f.count(rt, "required", 0, 1, required)) {
+      return false;
+    }
+    r.enabled = enabled != 0;
+    r.required = required != 0;
   }
   if (const YamlNode* sv = root.find("service")) {
     double watchdog_s = 0;

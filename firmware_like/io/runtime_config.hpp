@@ -73,6 +73,15 @@ struct RuntimeConfig {
   std::string scenario;                  // the default scenario of --hal sim
   PerceptionSettings perception;
   PersonCamera person_camera;
+  // The `realtime:` section (or --realtime): what the binary asks of the OS before the loop starts
+  // (firmware_like/app/realtime.hpp); the loop itself knows nothing of it.
+  struct Realtime {
+    bool enabled = false;
+    int priority = 50;                    // SCHED_FIFO priority, [1, 99]
+    int cpu = -1;                         // the CPU the process is pinned to; -1: none
+    std::uint32_t stack_prefault_kib = 512;  // stack touched (and so locked) before the loop starts
+    bool required = false;                // a missing permission ends the run (exit 2) instead of a warning
+  } realtime;
 
   // The table camera's pose in the kitchen frame (the `sim:` section, which a person camera shares).
   hal::CameraPose table_camera() const { return {sim.camera, sim.camera_yaw_rad, sim.camera_pitch_rad}; }

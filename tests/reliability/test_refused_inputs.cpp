@@ -1,6 +1,8 @@
 // Inputs that were accepted silently, each now refused with one line naming the file (and line) and exit
 // status 2 where a tool reads them; and the exit-status rule (2 bad input, 1 an output not written).
 #include <doctest/doctest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 
@@ -247,4 +249,65 @@ TEST_CASE("exit status: an output that cannot be written is 1 for taskrec and ta
   fs::remove_all(eg);
   fs::remove(csv);
   fs::remove(blocker);
+}
+
+namespace {
+
+// The command prefix that runs a tool without CAP_SYS_NICE and CAP_IPC_LOCK, with no RLIMIT_RTPRIO and a
+// small RLIMIT_MEMLOCK: capsh when root (whose capabilities would grant both), the tool itself otherwise.
+// "" when neither can take the permissions away.
+std::string without_realtime_permissions() {
+  if (::geteuid() != 0) return "bash -c 'ulimit -r 0; ulimit -l 64; exec \"$0\" \"$@\"' ";
+  if (std::system("command -v capsh > /dev/null 2>&1") != 0) return "";
+  return "capsh --drop=cap_sys_nice,cap_ipc_lock -- -c 'ulimit -r 0; ulimit -l 64; exec \"$0\" \"$@\"' ";
+}
+
+}  // namespace
+
+TEST_CASE("taskrec --realtime without the permissions: one line for each, naming it; `required` makes it fatal") {
+  const std::string prefix = without_realtime_permissions();
+  if (prefix.empty()) {
+    MESSAGE("skipped: root without capsh cannot drop the permissions the real-time mode needs");
+    return;
+  }
+  const std::string base = temp_path("realtime").string();
+  const auto run = [&](const std::vector<std::string>& args) {
+    std::string cmd = "timeout 60 " + prefix + "'" + bin("taskrec") + "'";
+    for (const auto& a : args) cmd += " '" + a + "'";
+    cmd += " > '" + base + ".out' 2> '" + base + ".err' < /dev/null";
+    const int raw = std::system(cmd.c_str());
+    ToolRun r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.err = read_all(base + ".err");
+    return r;
+  };
+  const ToolRun warned = run({"--fast", "--frames", "5", "--quiet", "--realtime", "--events", "/dev/null"});
+  INFO(warned.err);
+  CHECK(warned.status == 0);
+  CHECK(lines(warned.err) == 2);
+  CHECK(warned.err.find("taskrec: realtime: mlockall(MCL_CURRENT | MCL_FUTURE) failed") != std::string::npos);
+  CHECK(warned.err.find("needs CAP_IPC_LOCK") != std::string::npos);
+  CHECK(warned.err.find("taskrec: realtime: sched_setscheduler(SCHED_FIFO) failed") != std::string::npos);
+  CHECK(warned.err.find("needs CAP_SYS_NICE") != std::string::npos);
+  // The same with `realtime.required: 1`: exit 2, after those lines, one saying why it does not start.
+  std::string yaml = read_all(std::string(TASKREC_SOURCE_DIR) + "/config/runtime.yaml");
+  const std::string config_dir = std::string(TASKREC_SOURCE_DIR) + "/config/";
+  for (const char* k : {"model: kitchen.yaml", "scenario: scenarios/prepare_tea_2.yaml", "gestures: gestures.yaml",
+                        "objects: objects_svm.yaml"}) {
+    const std::string key = k;
+    const auto at = yaml.find(key);
+    REQUIRE(at != std::string::npos);
+    const std::size_t colon = key.find(' ') + 1;
+    yaml.replace(at + colon, key.size() - colon, config_dir + key.substr(colon));
+  }
+  const auto at = yaml.find("  required: 0");
+  REQUIRE(at != std::string::npos);
+  yaml.replace(at, 13, "  required: 1");
+  const std::string config = base + ".yaml";
+  write_bytes(config, yaml);
+  const ToolRun refused = run({"--config", config, "--fast", "--frames", "5", "--quiet", "--realtime", "--events", "/dev/null"});
+  INFO(refused.err);
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("sets `realtime.required`: not starting without it") != std::string::npos);
+  for (const char* ext : {".out", ".err", ".yaml"}) fs::remove(base + ext);
 }
