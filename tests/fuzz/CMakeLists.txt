@@ -4,7 +4,7 @@
 # seed corpora are in corpus/<target>/.
 set(TASKREC_FUZZ_TARGETS
   fuzz_yaml_runtime fuzz_yaml_task_model fuzz_yaml_scenario fuzz_yaml_gestures fuzz_yaml_objects_svm
-  fuzz_replay_index fuzz_replay_taskrec fuzz_replay_skeleton fuzz_replay_truth fuzz_fakenect_frames
+  fuzz_replay_index fuzz_replay_taskrec fuzz_replay_skeleton fuzz_replay_truth fuzz_replay_faults fuzz_fakenect_frames
   fuzz_pcd fuzz_lzf fuzz_depth_image fuzz_corpus_csv fuzz_targz fuzz_import_breakfast fuzz_import_egtea
   fuzz_import_50salads fuzz_import_epic fuzz_evidence fuzz_msrc12_csv fuzz_msrc12_tagstream)
 set(fuzz_libs_fuzz_yaml_runtime taskrec_runtime_io)
@@ -12,7 +12,7 @@ set(fuzz_libs_fuzz_yaml_task_model taskrec_io)
 set(fuzz_libs_fuzz_yaml_scenario taskrec_runtime_io)
 set(fuzz_libs_fuzz_yaml_gestures taskrec_gestures)
 set(fuzz_libs_fuzz_yaml_objects_svm taskrec_objects_model_io)
-foreach(t fuzz_replay_index fuzz_replay_taskrec fuzz_replay_skeleton fuzz_replay_truth)
+foreach(t fuzz_replay_index fuzz_replay_taskrec fuzz_replay_skeleton fuzz_replay_truth fuzz_replay_faults)
   set(fuzz_libs_${t} taskrec_hal_replay taskrec_runtime_io)
 endforeach()
 set(fuzz_libs_fuzz_fakenect_frames taskrec_hal_replay)

@@ -23,6 +23,7 @@ inline int replay_one(const std::string& file, const std::uint8_t* data, std::si
   scratch_file("rec/taskrec.txt", file == "taskrec.txt" ? data : text(meta), file == "taskrec.txt" ? size : meta.size());
   scratch_file("rec/skeleton.txt", file == "skeleton.txt" ? data : nullptr, file == "skeleton.txt" ? size : 0);
   scratch_file("rec/truth.txt", file == "truth.txt" ? data : nullptr, file == "truth.txt" ? size : 0);
+  scratch_file("rec/faults.txt", file == "faults.txt" ? data : nullptr, file == "faults.txt" ? size : 0);
   // One reader for every input (its disparity table is built once); open() starts afresh each time.
   static hal::ReplayRecording replay(scratch_dir() + "/rec", config.kinect, nullptr);
   const hal::HalStatus s = replay.open();
