@@ -56,9 +56,10 @@ for t in "${targets[@]}"; do
     $( [ -d "tests/fuzz/regressions/$t" ] && echo "tests/fuzz/regressions/$t" ) > "$log" 2>&1 || status=$?
   ms=$(( ($(date +%s%N) - start) / 1000000 ))
   rm -rf "$scratch"
-  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
-  ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
+  # (|| true: a target that failed before printing any figure still gets its row, and the others run.)
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1 || true)
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2 || true)
+  ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2 || true)
   result=ok
   if [ $status -ne 0 ] || ls "$build/fuzz-artifacts/$t/" | grep -qE '^(crash|leak|timeout|oom)-'; then
     result="FINDING (exit $status; see $log)"

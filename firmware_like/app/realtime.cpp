@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "hal/common/clocks.hpp"
+
 namespace taskrec::app {
 
 namespace {
@@ -46,6 +48,16 @@ RealtimeResult apply_realtime(const io::RuntimeConfig::Realtime& s) {
     else note(r, "sched_setaffinity", "a CPU this process may run on (see taskset -p)", errno);
   }
   return r;
+}
+
+void report_wake_lateness(std::ostream& out, const hal::Clock& clock) {
+  const hal::WakeStats* wake = nullptr;
+  if (const auto* c = dynamic_cast<const hal::PacedVirtualClock*>(&clock)) wake = &c->wake_stats();
+  if (const auto* c = dynamic_cast<const hal::MonotonicClock*>(&clock)) wake = &c->wake_stats();
+  if (!wake || wake->count() == 0) return;
+  out << "  wake-up lateness p50 " << wake->percentile_us(0.5) << " us, p99 " << wake->percentile_us(0.99)
+      << " us, p99.9 " << wake->percentile_us(0.999) << " us, max " << wake->max_us() << " us over " << wake->count()
+      << " waits\n";
 }
 
 }  // namespace taskrec::app

@@ -462,14 +462,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     summary(report, o, source, runtime, config.frame_period_us, wall);
     report << "  config " << o.config << " (" << chosen.source << ")\n";
     if (!realtime_applied.empty()) report << "  realtime: " << realtime_applied << "\n";
-    const hal::WakeStats* wake = nullptr;
-    if (const auto* c = dynamic_cast<const hal::PacedVirtualClock*>(clock.get())) wake = &c->wake_stats();
-    if (const auto* c = dynamic_cast<const hal::MonotonicClock*>(clock.get())) wake = &c->wake_stats();
-    if (wake && wake->count() > 0) {
-      report << "  wake-up lateness p50 " << wake->percentile_us(0.5) << " us, p99 " << wake->percentile_us(0.99)
-             << " us, p99.9 " << wake->percentile_us(0.999) << " us, max " << wake->max_us() << " us over "
-             << wake->count() << " waits\n";
-    }
+    report_wake_lateness(report, *clock);
   }
   if (view.written() > 0 && !o.quiet) {
     report << "  view: " << view.written() << " snapshots in " << o.snapshot << " (last " << view.last_path() << ")\n";

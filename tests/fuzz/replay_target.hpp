@@ -32,3 +32,10 @@ inline int replay_one(const std::string& file, const std::uint8_t* data, std::si
 }
 
 }  // namespace taskrec::fuzz
+
+// The reader's start-up (the configuration, the disparity table, the frame buffer) before the first input,
+// so that libFuzzer's per-input timeout measures the parsing and not the start-up.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  taskrec::fuzz::replay_one("none", nullptr, 0);
+  return 0;
+}
