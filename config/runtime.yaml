@@ -8,6 +8,11 @@ loop:
   frame_period_us: 33333     # one cycle per Kinect frame: 30 Hz. [1000, 1000000], default 33333
   watchdog_us: 100000        # a device that delivered nothing for this long is reported stalled.
                              # [1000, 10000000], default 100000 (three frames)
+  time_jump_us: 10000000     # a frame this far ahead of the clock (a recording's time jumps), or a clock this
+                             # far past the cycle's slot (the process was stopped): one `time_jump` fault and
+                             # the cycle clock resynchronises, instead of pacing the gap cycle by cycle.
+                             # Shorter gaps are paced (missing frames). [1000000, 86400000000], longer than
+                             # watchdog_us, default 10000000 (10 s)
   frame_event_every: 1       # a `frame` event every N frames; 0 writes none. [0, 100000], default 1
   # The stage table (the scheduler's, docs/loop.md), run in this order every cycle whose number modulo
   # `divider` is `offset` ([0, divider), default 0: stages of a lower rate spread over the cycles); a row
@@ -117,6 +122,17 @@ kinect:
 sim:
   camera_position_m: [0.0, 0.0, 1.45]   # metres; y below 0.65 (in front of the table). Default [0, 0, 1.45]
   camera_pitch_deg: 17.19               # degrees down from horizontal, [-80, 80]. Default 17.19 (0.30 rad)
+
+# The real-time mode (or --realtime): before the loop starts, the binary locks its memory
+# (mlockall(MCL_CURRENT | MCL_FUTURE)), touches `stack_prefault_kib` of stack, runs under SCHED_FIFO at
+# `priority` and, if `cpu` >= 0, on that CPU only. A missing permission (CAP_IPC_LOCK / RLIMIT_MEMLOCK,
+# CAP_SYS_NICE / RLIMIT_RTPRIO) is one line naming it, and the run goes on without it, unless `required`.
+realtime:
+  enabled: 0                 # 0 or 1 (--realtime sets it), default 0
+  priority: 50               # SCHED_FIFO priority, [1, 99], default 50
+  cpu: -1                    # pin to this CPU, [-1, 1023]; -1 = no affinity (default)
+  stack_prefault_kib: 512    # stack touched before the loop, [0, 8192], default 512
+  required: 0                # 1: a missing permission ends the run (exit 2); default 0 (warn, go on)
 
 # The real Kinect through libfreenect (--hal kinect): the table camera (and the only one without person_camera).
 freenect:

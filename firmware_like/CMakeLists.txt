@@ -79,9 +79,9 @@ target_compile_options(taskrec_score PRIVATE -fno-exceptions)
 # outside the loop; Debian's OpenCV image codecs bring GDAL and its dependencies (about 50 MB of resident
 # libraries, docs/benchmarks.md), so the robot's binary, taskrec, is built without it (the live view's
 # options are refused with a message) and taskrec-view is the same program with it. taskrec_app_core is the
-# body without a live view, taskrec_app the body with OpenCV's (the tests' and taskrec-record's); the three
+# body without a live view, taskrec_app the body with OpenCV's (the tests' and taskrec-record's); the
 # sources are compiled for each.
-set(TASKREC_APP_SOURCES app/taskrec_app.cpp app/config_search.cpp app/run_plots.cpp)
+set(TASKREC_APP_SOURCES app/taskrec_app.cpp app/summary.cpp app/realtime.cpp app/config_search.cpp app/run_plots.cpp)
 set(TASKREC_APP_LIBS taskrec_loop taskrec_score taskrec_runtime_io taskrec_hal_fake taskrec_hal_replay
   taskrec_hal_freenect taskrec_hal_systemd)
 add_library(taskrec_app_core STATIC ${TASKREC_APP_SOURCES} app/live_view_disabled.cpp)

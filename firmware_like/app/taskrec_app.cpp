@@ -11,8 +11,10 @@
 
 #include "firmware_like/app/config_search.hpp"
 #include "firmware_like/app/live_view.hpp"
+#include "firmware_like/app/realtime.hpp"
 #include "firmware_like/app/run_plots.hpp"
 #include "firmware_like/app/scenario_config.hpp"
+#include "firmware_like/app/summary.hpp"
 #include "firmware_like/io/model_config.hpp"
 #include "firmware_like/io/runtime_config.hpp"
 #include "firmware_like/loop/runtime.hpp"
@@ -37,8 +39,8 @@ const char* usage() {
   return "usage: taskrec [--hal sim|kinect|replay] [--config FILE] [--scenario FILE] [--replay DIR]\n"
          "               [--record DIR] [--frames N] [--fast] [--events FILE|-|udp://H:P|unix:PATH]\n"
          "               [--events-remote] [--out DIR] [--view]\n"
-         "               [--snapshot DIR] [--snapshot-every N] [--device N] [--progress] [--quiet]\n"
-         "               [--budget-report] [--help]\n"
+         "               [--snapshot DIR] [--snapshot-every N] [--device N] [--realtime] [--progress]\n"
+         "               [--quiet] [--budget-report] [--help]\n"
          "  --hal sim       the simulated kitchen (default), playing --scenario (default: the config's)\n"
          "  --hal kinect    a Kinect v1 through libfreenect (freenect.device_index in the config)\n"
          "  --hal replay    a recording in fakenect's format (--replay DIR; implied by --replay)\n"
@@ -56,6 +58,7 @@ const char* usage() {
          "  --view          a live window: colour, depth, clusters, tracked object, skeleton, task bars\n"
          "  --snapshot DIR  the same picture as DIR/view_FRAME.png every --snapshot-every frames (default 30)\n"
          "  --device N      --hal kinect: libfreenect's device index N (default: freenect.device_index)\n"
+         "  --realtime      lock memory, prefault the stack, SCHED_FIFO, optional CPU (the config's `realtime:`)\n"
          "  --progress      frames, faults and recorded frames on stderr once a second of stream\n"
          "  --quiet         no summary\n"
          "  --budget-report the summary also gives each stage's p99 as a share of the frame period, and the\n"
@@ -142,6 +145,8 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
       o.view = true;
     } else if (a == "--fast") {
       o.fast = true;
+    } else if (a == "--realtime") {
+      o.realtime = true;
     } else if (a == "--quiet") {
       o.quiet = true;
     } else if (a == "--budget-report") {
@@ -169,72 +174,6 @@ bool parse(const std::vector<std::string>& args, AppOptions& o, std::ostream& er
     return false;
   }
   return true;
-}
-
-void summary(std::ostream& s, const AppOptions& o, const std::string& source, const loop::Runtime& rt,
-             const score::LoopScoring& scoring, std::int64_t period_us, double wall_s) {
-  s << "taskrec: " << o.hal << " " << source << "\n";
-  s << "  frames " << rt.frames() << " of " << rt.cycles() << " cycles, " << rt.faults_total() << " faults";
-  bool first = true;
-  for (std::size_t k = 0; k < static_cast<std::size_t>(loop::Fault::kCount); ++k) {
-    const auto n = rt.fault_count(static_cast<loop::Fault>(k));
-    if (!n) continue;
-    s << (first ? " (" : ", ") << loop::kFaultNames[k] << " " << n;
-    first = false;
-  }
-  s << (first ? "" : ")") << ", " << rt.overruns_total() << " overruns, " << rt.events_written() << " events";
-  if (rt.events_dropped() > 0) s << " (" << rt.events_dropped() << " dropped: the receiver could not take them)";
-  s << "\n";
-  const auto& c = rt.cycle_timing();
-  s << "  cycle p50 " << c.percentile(0.5) << " us, p99 " << c.percentile(0.99) << " us, max " << std::fixed
-    << std::setprecision(0) << c.max_us() << " us of a " << period_us << " us period; allocations after start: ";
-  if (rt.allocations_after_start() >= 0) s << rt.allocations_after_start() << "\n";
-  else s << "not counted\n";
-  s.unsetf(std::ios::fixed);
-  const auto& d = rt.dbn();
-  if (d.active && rt.model()) {
-    const auto& tasks = rt.model()->task_names;
-    if (std::string(rt.perception()) == "real") s << "  task (recognised gestures and objects): ";
-    else s << "  task (ORACLE perception: the simulator's true action and object, not recognised ones): ";
-    if (d.first_recognized >= 0) {
-      s << tasks[static_cast<std::size_t>(d.first_recognized)] << " recognised at slice " << d.first_slice;
-    } else {
-      s << "none recognised";
-    }
-    if (d.top >= 0) s << "; at the end " << tasks[static_cast<std::size_t>(d.top)] << " p=" << std::setprecision(3)
-                      << d.p_top;
-    s << " after " << d.slices << " slices\n";
-  }
-  const auto& ob = rt.observations();
-  if (std::string(rt.perception()) == "real") {
-    s << "  observations: " << ob.observations << " from " << ob.gestures << " spotted gestures, "
-      << ob.segmentations << " segmentations, " << ob.corrections << " observed objects corrected by the DBN";
-    if (scoring.active()) score::write_summary(s, scoring.scores());
-    s << "\n";
-  }
-  if (o.budget_report) {
-    // Each stage's p99 and the cycle's, as shares of the period: how much headroom a slower computer has.
-    const double period = static_cast<double>(period_us);
-    const auto share = [&](std::int64_t us) { return 100.0 * static_cast<double>(us) / period; };
-    s << std::fixed << std::setprecision(1) << "  budget (p99, share of the " << period_us << " us period):";
-    const char* separator = " ";
-    for (std::size_t k = 0; k < rt.stage_count(); ++k) {
-      const loop::StageReport& r = rt.stage(k);
-      if (!r.enabled || r.timing.count() == 0) continue;
-      const std::int64_t p99 = r.timing.percentile(0.99);
-      s << separator << r.name << " " << p99 << " us " << share(p99) << " %";
-      separator = ", ";
-    }
-    const auto& w = rt.cycle_without_camera_timing();
-    const std::int64_t w99 = w.percentile(0.99);
-    s << "\n  cycle without the camera's grab" << (o.hal == "sim" ? " (the simulator's rendering)" : "") << ": p50 "
-      << w.percentile(0.5) << " us, p99 " << w99 << " us (" << share(w99) << " %), max " << std::setprecision(0)
-      << w.max_us() << " us, " << w.overruns() << " over the period\n";
-    s.unsetf(std::ios::fixed);
-  }
-  s << "  wall " << std::setprecision(3) << wall_s << " s";
-  if (wall_s > 0) s << " (" << std::setprecision(4) << static_cast<double>(rt.cycles()) / wall_s << " cycles/s)";
-  s << "\n";
 }
 
 }  // namespace
@@ -307,7 +246,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     source = "scenario " + scenario.name + " (" + path + ")";
   } else if (o.hal == "replay") {
-    replay = std::make_unique<hal::ReplayRecording>(o.replay, config.kinect, clock.get());
+    replay = std::make_unique<hal::ReplayRecording>(o.replay, config.kinect, clock.get(), config.time_jump_us);
     if (replay->open() != hal::HalStatus::kOk) {
       err << "taskrec: " << replay->last_error() << "\n";
       return 2;
@@ -357,7 +296,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     if (!recorder.open(o.record, info, error)) {
       err << "taskrec: " << error << "\n";
-      return 2;
+      return recorder.refused_existing() ? 2 : 1;  // refused without --overwrite; or it cannot be written
     }
     set.recorder = &recorder;
   }
@@ -371,7 +310,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     std::filesystem::create_directories(o.out, ec);
     if (ec) {
       err << "taskrec: --out " << o.out << ": cannot create the folder: " << ec.message() << "\n";
-      return 2;
+      return 1;
     }
     if (o.events.empty()) o.events = (std::filesystem::path(o.out) / "events.jsonl").string();
   }
@@ -392,7 +331,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   } else if (!o.events.empty()) {
     if (!file_sink.open(o.events, error)) {
       err << "taskrec: " << error << "\n";
-      return 2;
+      return 1;  // an output that cannot be written
     }
     set.sink = &file_sink;
   } else {
@@ -420,6 +359,17 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   // The observations scored against the truth outside the loop, between its cycles.
   score::LoopScoring scoring;
   scoring.init(runtime, set.truth);
+  // The real-time mode, after every buffer is allocated (so MCL_CURRENT locks them) and before the loop.
+  std::string realtime_applied;
+  if (o.realtime || config.realtime.enabled) {
+    const RealtimeResult rt = apply_realtime(config.realtime);
+    err << rt.report;
+    if (!rt.ok && config.realtime.required) {
+      err << "taskrec: realtime: " << o.config << " sets `realtime.required`: not starting without it\n";
+      return 2;
+    }
+    realtime_applied = rt.applied;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   runtime.start();
   g_interrupted = 0;
@@ -461,6 +411,8 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   if (!o.quiet) {
     summary(report, o, source, runtime, scoring, config.frame_period_us, wall);
     report << "  config " << o.config << " (" << chosen.source << ")\n";
+    if (!realtime_applied.empty()) report << "  realtime: " << realtime_applied << "\n";
+    report_wake_lateness(report, *clock);
   }
   if (view.written() > 0 && !o.quiet) {
     report << "  view: " << view.written() << " snapshots in " << o.snapshot << " (last " << view.last_path() << ")\n";
@@ -478,6 +430,11 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       for (const auto& p : plots) report << " " << p;
       report << "\n";
     }
+  }
+  if (const std::uint64_t lost = runtime.fault_count(loop::Fault::kRecordFailed); lost > 0) {
+    err << "taskrec: --record " << o.record << ": " << lost << " writes failed (" << runtime.frames()
+        << " frames grabbed), the recording is incomplete; the last error: " << recorder.last_error() << "\n";
+    return 1;
   }
   if (runtime.fault_count(loop::Fault::kEventLost) > 0 && !o.events.empty()) {
     err << "taskrec: " << runtime.fault_count(loop::Fault::kEventLost) << " events could not be written to "

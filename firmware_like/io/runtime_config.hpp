@@ -56,6 +56,9 @@ struct RuntimeConfig {
   std::string path;
   std::int64_t frame_period_us = 33333;  // the Kinect's 30 Hz
   std::int64_t watchdog_us = 100000;     // a device silent this long is reported stalled
+  // A frame this far ahead of the clock, or a clock this far past the cycle's slot, is a time jump: one
+  // fault, and the cycle clock resynchronises (shorter gaps are paced, each cycle a missing frame).
+  std::int64_t time_jump_us = 10000000;
   std::uint32_t frame_event_every = 1;   // a `frame` event every N frames; 0: none
   std::vector<StageSetting> stages;
   hal::KinectModel kinect;
@@ -74,6 +77,15 @@ struct RuntimeConfig {
   std::string scenario;                  // the default scenario of --hal sim
   PerceptionSettings perception;
   PersonCamera person_camera;
+  // The `realtime:` section (or --realtime): what the binary asks of the OS before the loop starts
+  // (firmware_like/app/realtime.hpp); the loop itself knows nothing of it.
+  struct Realtime {
+    bool enabled = false;
+    int priority = 50;                    // SCHED_FIFO priority, [1, 99]
+    int cpu = -1;                         // the CPU the process is pinned to; -1: none
+    std::uint32_t stack_prefault_kib = 512;  // stack touched (and so locked) before the loop starts
+    bool required = false;                // a missing permission ends the run (exit 2) instead of a warning
+  } realtime;
 
   hal::CameraPose table_camera() const { return table_camera_pose; }
   const StageSetting* stage(const std::string& name) const {

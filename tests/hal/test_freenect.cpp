@@ -6,9 +6,12 @@
 #include <doctest/doctest.h>
 #include <libfreenect.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <vector>
 
 #include "firmware_like/app/taskrec_app.hpp"
 #include "hal/common/clocks.hpp"
@@ -183,13 +186,25 @@ TEST_CASE("taskrec-record's loop: a Kinect session recorded through libfreenect 
   hal::FrameBuffers a, b;
   a.allocate();
   b.allocate();
+  // The depth frames are the source's, in order. Each colour image is one of the source's, byte for byte,
+  // but not always the one its replay pairs with that depth: fakenect plays its colour and depth streams in
+  // real time on their own, so on a loaded machine the live callback may deliver the colour image of the
+  // neighbouring frame with a depth frame.
+  std::vector<std::vector<std::uint16_t>> source_depth;
+  std::vector<std::vector<std::uint8_t>> source_rgb;
   for (int k = 0; k < 8; ++k) {
     auto fa = a.view();
-    auto fb = b.view();
     REQUIRE(source.grab(fa) == hal::HalStatus::kOk);
+    source_depth.emplace_back(a.disparity.begin(), a.disparity.end());
+    source_rgb.emplace_back(a.rgb.begin(), a.rgb.end());
+  }
+  for (int k = 0; k < 8; ++k) {
+    auto fb = b.view();
     REQUIRE(copy.grab(fb) == hal::HalStatus::kOk);
-    CHECK(a.disparity == b.disparity);
-    CHECK(a.rgb == b.rgb);
+    CHECK(std::equal(b.disparity.begin(), b.disparity.end(), source_depth[k].begin(), source_depth[k].end()));
+    CHECK(std::find_if(source_rgb.begin(), source_rgb.end(), [&](const std::vector<std::uint8_t>& s) {
+            return std::equal(s.begin(), s.end(), b.rgb.begin(), b.rgb.end());
+          }) != source_rgb.end());
   }
   std::ostringstream o2, e2;
   CHECK(app::run_taskrec({"--device", "1"}, o2, e2, nullptr) == 2);

@@ -1,6 +1,8 @@
 // Inputs that were accepted silently, each now refused with one line naming the file (and line) and exit
 // status 2 where a tool reads them; and the exit-status rule (2 bad input, 1 an output not written).
 #include <doctest/doctest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 
@@ -223,4 +225,103 @@ TEST_CASE("taskrec --record into an existing recording is refused unless --overw
   CHECK(listed < first);
   CHECK(depth_frames() == listed);  // the old recording's other frames are gone
   fs::remove_all(dir);
+}
+
+TEST_CASE("exit status: an output that cannot be written is 1 for taskrec and taskrec-dbn import, train, eval --plots") {
+  const std::string blocker = temp_path("out_blocker").string();
+  write_bytes(blocker, "a file where a folder should be");
+  const ToolRun events = run_tool("taskrec", {"--fast", "--frames", "3", "--quiet", "--events", blocker + "/e.jsonl"});
+  CHECK(events.status == 1);
+  CHECK(lines(events.err) == 1);
+  const ToolRun out = run_tool("taskrec", {"--fast", "--frames", "3", "--quiet", "--out", blocker + "/run"});
+  CHECK(out.status == 1);
+  const ToolRun record = run_tool("taskrec", {"--fast", "--frames", "3", "--quiet", "--record", blocker + "/rec"});
+  CHECK(record.status == 1);
+  CHECK(record.err.find(blocker + "/rec") != std::string::npos);
+  // A small corpus, then each of its outputs under the file.
+  const std::string csv = temp_path("exit_corpus.csv").string();
+  write_bytes(csv, "sequence,task,group,action,object\n"
+                   "s1,tea,g1,take,cup\ns1,tea,g1,pour,kettle\ns2,tea,g2,take,cup\ns2,tea,g2,pour,kettle\n"
+                   "s3,coffee,g1,take,mug\ns3,coffee,g1,pour,pot\ns4,coffee,g2,take,mug\ns4,coffee,g2,pour,pot\n");
+  const ToolRun train = run_tool("taskrec-dbn", {"train", "--corpus", csv, "--out", blocker + "/m.yaml"});
+  INFO(train.err);
+  CHECK(train.status == 1);
+  // (after its report of what it chose) one line naming the output
+  CHECK(train.err.find("taskrec-dbn train: " + blocker + "/m.yaml: cannot open for writing\n") != std::string::npos);
+  const ToolRun bad = run_tool("taskrec-dbn", {"train", "--corpus", blocker + "/none.csv", "--out", temp_path("m.yaml").string()});
+  CHECK(bad.status == 2);
+  const std::string eg = temp_path("exit_eg").string();
+  fs::create_directories(eg);
+  write_bytes(eg + "/action_labels.csv", "1; P01-R01-PastaSalad-1-2; P01-R01-PastaSalad; 100; 200; Cut tomato; Cut; tomato\n");
+  const ToolRun import = run_tool("taskrec-dbn", {"import", "egtea", eg, "--out", blocker + "/c.csv"});
+  INFO(import.err);
+  CHECK(import.status == 1);
+  const ToolRun plots = run_tool("taskrec-dbn", {"eval", "--corpus", csv, "--folds", "2", "--plots", blocker + "/p"});
+  INFO(plots.err);
+  CHECK(plots.status == 1);
+  CHECK(plots.err.find(blocker + "/p") != std::string::npos);
+  fs::remove_all(eg);
+  fs::remove(csv);
+  fs::remove(blocker);
+}
+
+namespace {
+
+// The command prefix that runs a tool without CAP_SYS_NICE and CAP_IPC_LOCK, with no RLIMIT_RTPRIO and a
+// small RLIMIT_MEMLOCK: capsh when root (whose capabilities would grant both), the tool itself otherwise.
+// "" when neither can take the permissions away.
+std::string without_realtime_permissions() {
+  if (::geteuid() != 0) return "bash -c 'ulimit -r 0; ulimit -l 64; exec \"$0\" \"$@\"' ";
+  if (std::system("command -v capsh > /dev/null 2>&1") != 0) return "";
+  return "capsh --drop=cap_sys_nice,cap_ipc_lock -- -c 'ulimit -r 0; ulimit -l 64; exec \"$0\" \"$@\"' ";
+}
+
+}  // namespace
+
+TEST_CASE("taskrec --realtime without the permissions: one line for each, naming it; `required` makes it fatal") {
+  const std::string prefix = without_realtime_permissions();
+  if (prefix.empty()) {
+    MESSAGE("skipped: root without capsh cannot drop the permissions the real-time mode needs");
+    return;
+  }
+  const std::string base = temp_path("realtime").string();
+  const auto run = [&](const std::vector<std::string>& args) {
+    std::string cmd = "timeout 60 " + prefix + "'" + bin("taskrec") + "'";
+    for (const auto& a : args) cmd += " '" + a + "'";
+    cmd += " > '" + base + ".out' 2> '" + base + ".err' < /dev/null";
+    const int raw = std::system(cmd.c_str());
+    ToolRun r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.err = read_all(base + ".err");
+    return r;
+  };
+  const ToolRun warned = run({"--fast", "--frames", "5", "--quiet", "--realtime", "--events", "/dev/null"});
+  INFO(warned.err);
+  CHECK(warned.status == 0);
+  CHECK(lines(warned.err) == 2);
+  CHECK(warned.err.find("taskrec: realtime: mlockall(MCL_CURRENT | MCL_FUTURE) failed") != std::string::npos);
+  CHECK(warned.err.find("needs CAP_IPC_LOCK") != std::string::npos);
+  CHECK(warned.err.find("taskrec: realtime: sched_setscheduler(SCHED_FIFO) failed") != std::string::npos);
+  CHECK(warned.err.find("needs CAP_SYS_NICE") != std::string::npos);
+  // The same with `realtime.required: 1`: exit 2, after those lines, one saying why it does not start.
+  std::string yaml = read_all(std::string(TASKREC_SOURCE_DIR) + "/config/runtime.yaml");
+  const std::string config_dir = std::string(TASKREC_SOURCE_DIR) + "/config/";
+  for (const char* k : {"model: kitchen.yaml", "scenario: scenarios/prepare_tea_2.yaml", "gestures: gestures.yaml",
+                        "objects: objects_svm.yaml"}) {
+    const std::string key = k;
+    const auto at = yaml.find(key);
+    REQUIRE(at != std::string::npos);
+    const std::size_t colon = key.find(' ') + 1;
+    yaml.replace(at + colon, key.size() - colon, config_dir + key.substr(colon));
+  }
+  const auto at = yaml.find("  required: 0");
+  REQUIRE(at != std::string::npos);
+  yaml.replace(at, 13, "  required: 1");
+  const std::string config = base + ".yaml";
+  write_bytes(config, yaml);
+  const ToolRun refused = run({"--config", config, "--fast", "--frames", "5", "--quiet", "--realtime", "--events", "/dev/null"});
+  INFO(refused.err);
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("sets `realtime.required`: not starting without it") != std::string::npos);
+  for (const char* ext : {".out", ".err", ".yaml"}) fs::remove(base + ext);
 }
