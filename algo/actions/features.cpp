@@ -8,12 +8,6 @@ namespace {
 
 constexpr std::size_t idx(BodyJoint j) { return static_cast<std::size_t>(j); }
 
-Point3 sub(const Point3& a, const Point3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-double dot(const Point3& a, const Point3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double norm(const Point3& a) { return std::sqrt(dot(a, a)); }
-Point3 cross(const Point3& a, const Point3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
 
 bool usable(const BodyPose& p) {
   for (std::size_t j = 0; j < kBodyJoints; ++j) {
@@ -40,10 +34,10 @@ constexpr double kMinBodyScale = 1e-6;
 double body_scale(const BodyPose& pose) {
   if (!usable(pose)) return 0.0;
   const Point3& t = pose.joint[idx(BodyJoint::kTorso)];
-  const double rf = norm(sub(pose.joint[idx(BodyJoint::kRightHand)], pose.joint[idx(BodyJoint::kRightElbow)]));
-  const double lf = norm(sub(pose.joint[idx(BodyJoint::kLeftHand)], pose.joint[idx(BodyJoint::kLeftElbow)]));
-  const double ru = norm(sub(pose.joint[idx(BodyJoint::kRightElbow)], t));
-  const double lu = norm(sub(pose.joint[idx(BodyJoint::kLeftElbow)], t));
+  const double rf = norm(pose.joint[idx(BodyJoint::kRightHand)] - pose.joint[idx(BodyJoint::kRightElbow)]);
+  const double lf = norm(pose.joint[idx(BodyJoint::kLeftHand)] - pose.joint[idx(BodyJoint::kLeftElbow)]);
+  const double ru = norm(pose.joint[idx(BodyJoint::kRightElbow)] - t);
+  const double lu = norm(pose.joint[idx(BodyJoint::kLeftElbow)] - t);
   return 0.25 * (rf + lf + ru + lu);
 }
 
@@ -73,13 +67,13 @@ MotionFeatures motion_features(const BodyPose& previous, const BodyPose& current
     const Point3& p0 = previous.joint[idx(kParts[k].joint)];
     const Point3& p1 = current.joint[idx(kParts[k].joint)];
     // Relative to the torso: the motion of the part, not of the whole body.
-    const Point3 d = sub(sub(p1, t1), sub(p0, t0));
+    const Point3 d = (p1 - t1) - (p0 - t0);
     f.value[2 * k] = norm(d) / scale;
-    const Point3 b0 = sub(p0, previous.joint[idx(kParts[k].bone_from)]);
-    const Point3 b1 = sub(p1, current.joint[idx(kParts[k].bone_from)]);
+    const Point3 b0 = p0 - previous.joint[idx(kParts[k].bone_from)];
+    const Point3 b1 = p1 - current.joint[idx(kParts[k].bone_from)];
     f.value[2 * k + 1] = rotation_angle(b0, b1);
   }
-  f.value[8] = norm(sub(t1, t0)) / scale;
+  f.value[8] = norm(t1 - t0) / scale;
   // Posture invariants of the current frame: how far each hand is from the torso, how bent each elbow is,
   // how far apart the hands are.
   const Point3& rh = current.joint[idx(BodyJoint::kRightHand)];
@@ -87,15 +81,15 @@ MotionFeatures motion_features(const BodyPose& previous, const BodyPose& current
   const Point3& re = current.joint[idx(BodyJoint::kRightElbow)];
   const Point3& le = current.joint[idx(BodyJoint::kLeftElbow)];
   const double s1 = body_scale(current);
-  f.value[9] = norm(sub(rh, t1)) / s1;
-  f.value[10] = norm(sub(lh, t1)) / s1;
-  f.value[11] = rotation_angle(sub(re, t1), sub(rh, re));
-  f.value[12] = rotation_angle(sub(le, t1), sub(lh, le));
-  f.value[13] = norm(sub(rh, lh)) / s1;
+  f.value[9] = norm(rh - t1) / s1;
+  f.value[10] = norm(lh - t1) / s1;
+  f.value[11] = rotation_angle(re - t1, rh - re);
+  f.value[12] = rotation_angle(le - t1, lh - le);
+  f.value[13] = norm(rh - lh) / s1;
   // Where each hand is relative to the other arm: the angle at the torso between the hand and the other
   // upper arm (a hand held in front of the body vs hanging at its side, a hand raised vs lowered).
-  f.value[14] = rotation_angle(sub(rh, t1), sub(le, t1));
-  f.value[15] = rotation_angle(sub(lh, t1), sub(re, t1));
+  f.value[14] = rotation_angle(rh - t1, le - t1);
+  f.value[15] = rotation_angle(lh - t1, re - t1);
   f.status = FeatureStatus::kOk;
   return f;
 }

@@ -20,6 +20,7 @@
 #include <cstdint>
 
 #include "algo/capacity.hpp"
+#include "algo/geometry/vec3.hpp"
 
 namespace taskrec::actions {
 
@@ -27,9 +28,8 @@ namespace taskrec::actions {
 enum class BodyJoint : std::uint8_t { kRightHand = 0, kLeftHand, kRightElbow, kLeftElbow, kTorso };
 inline constexpr std::size_t kBodyJoints = capacity::kSkeletonJoints;
 
-struct Point3 {
-  double x = 0, y = 0, z = 0;
-};
+// A joint position in double: the gesture features and their smoother compute in double.
+using Point3 = Vec3d;
 
 // One skeleton: positions in metres in any right-handed frame; a joint with `tracked[j] == false` is
 // missing (not seen, NaN, or zero from the sensor).

@@ -102,23 +102,22 @@ Status ObjectRecognizer::classify(const float* descriptor, ClassProbability* bes
   return svm_.classify(descriptor, prob_, best, n);
 }
 
-void ObjectRecognizer::centre(std::size_t k, int label, float out[3]) const {
-  if (segmenter_ == nullptr || k >= clusters_) {
-    out[0] = out[1] = out[2] = 0;
-    return;
-  }
+Vec3 ObjectRecognizer::centre(std::size_t k, int label) const {
+  Vec3 out;
+  if (segmenter_ == nullptr || k >= clusters_) return out;
   const Cluster& c = segmenter_->cluster_at(k);
   for (int a = 0; a < 3; ++a) out[a] = c.centroid[a];
-  if (label < 0 || static_cast<std::size_t>(label) >= model_.classes) return;
+  if (label < 0 || static_cast<std::size_t>(label) >= model_.classes) return out;
   const Plane& pl = segmenter_->plane();
-  const float n[3] = {pl.a, pl.b, pl.c};
+  const Vec3 n{pl.a, pl.b, pl.c};
   const float along = n[0] * c.centroid[0] + n[1] * c.centroid[1] + n[2] * c.centroid[2];
-  float h[3] = {c.centroid[0] - along * n[0], c.centroid[1] - along * n[1], c.centroid[2] - along * n[2]};
+  Vec3 h{c.centroid[0] - along * n[0], c.centroid[1] - along * n[1], c.centroid[2] - along * n[2]};
   const float len = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
   if (len > 0)
-    for (float& v : h) v /= len;
+    for (int a = 0; a < 3; ++a) h[a] /= len;
   for (int a = 0; a < 3; ++a)
     out[a] += model_.centre_forward[label] * h[a] + model_.centre_up[label] * n[a];
+  return out;
 }
 
 }  // namespace taskrec::objects

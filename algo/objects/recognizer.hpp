@@ -12,7 +12,7 @@
 //           for k < segmenter.cluster_count():
 //             rec.describe(k, descriptor);                           // kDescriptorLength floats
 //             rec.classify(descriptor, nbest, 3);                    // (label, p), most probable first
-//             rec.centre(k, nbest[0].label, centre);                 // the object's centre estimate
+//             centre = rec.centre(k, nbest[0].label);                // the object's centre estimate
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -59,7 +59,7 @@ class ObjectRecognizer {
   Status classify(const float* descriptor, ClassProbability* best, std::size_t n);
   const float* probabilities() const { return prob_; }
   // The object's centre for cluster k as class `label` (-1: the centroid of the visible points).
-  void centre(std::size_t k, int label, float out[3]) const;
+  Vec3 centre(std::size_t k, int label) const;
 
   // Cluster k's downsampled points (3 floats each) and their count, after gather().
   const float* cluster_points(std::size_t k) const { return &points_[3 * begin_[k]]; }

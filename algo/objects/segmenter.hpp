@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "algo/capacity.hpp"
+#include "algo/geometry/vec3.hpp"
 #include "algo/objects/voxel_hash.hpp"
 #include "algo/status.hpp"
 
@@ -47,13 +48,14 @@ struct Plane {
   bool found = false;
   std::uint32_t inliers = 0;  // downsampled points within the plane distance
   float distance(const float* p) const { return a * p[0] + b * p[1] + c * p[2] + d; }
+  float distance(Vec3 p) const { return a * p.x + b * p.y + c * p.z + d; }
 };
 
 struct Cluster {
   std::uint32_t points = 0;  // downsampled points (voxels)
-  float centroid[3] = {0, 0, 0};
-  float min[3] = {0, 0, 0};  // axis-aligned bounds of the downsampled points
-  float max[3] = {0, 0, 0};
+  Vec3 centroid;
+  Vec3 min;  // axis-aligned bounds of the downsampled points
+  Vec3 max;
 };
 
 struct SegmentationCounts {

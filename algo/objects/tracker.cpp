@@ -11,9 +11,9 @@ constexpr int kSide = static_cast<int>(capacity::kTrackerGridSide);
 
 // The rotation (row-major 3x3) taking unit vector a to unit vector b: I + [v]x + [v]x^2 / (1 + c), v = a x b,
 // c = a . b; the identity when they (nearly) oppose, which a grip never swings to.
-void rotation_between(const float* a, const float* b, float* r) {
-  const float v[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  const float c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+void rotation_between(Vec3 a, Vec3 b, float* r) {
+  const Vec3 v = cross(a, b);
+  const float c = dot(a, b);
   for (int i = 0; i < 9; ++i) r[i] = (i % 4 == 0) ? 1.0f : 0.0f;
   if (c < -0.99f) return;
   const float k = 1.0f / (1.0f + c);
@@ -58,7 +58,7 @@ double Tracker::normal() {  // Box-Muller, both values used
   return r * std::cos(2 * 3.141592653589793 * u2);
 }
 
-Status Tracker::init(const float centre[3], const float* points, std::size_t count, const float* hand) {
+Status Tracker::init(Vec3 centre, const float* points, std::size_t count, const Vec3* hand) {
   initialised_ = false;
   if (config_status_ != Status::kOk || count == 0) return Status::kInvalidArgument;
   state_ = config_.seed;
@@ -81,15 +81,14 @@ Status Tracker::init(const float centre[3], const float* points, std::size_t cou
     weight_[k] = 1.0f / static_cast<float>(config_.particles);
   }
   has_hand_ = hand != nullptr;
-  if (hand) std::memcpy(hand_, hand, sizeof hand_);
+  if (hand) hand_ = *hand;
   grip_ = -1;
   if (hand && config_.grip_sigma_m > 0) {
-    grip_ = std::sqrt((centre[0] - hand[0]) * (centre[0] - hand[0]) + (centre[1] - hand[1]) * (centre[1] - hand[1]) +
-                      (centre[2] - hand[2]) * (centre[2] - hand[2]));
+    grip_ = distance(centre, *hand);
     if (grip_ < 1e-3f) grip_ = -1;  // the hand at the centre: no direction to swing
-    for (int a = 0; a < 3; ++a) grip_dir_[a] = grip_ > 0 ? (centre[a] - hand[a]) / grip_ : 0.0f;
+    for (int a = 0; a < 3; ++a) grip_dir_[a] = grip_ > 0 ? (centre[a] - (*hand)[a]) / grip_ : 0.0f;
   }
-  std::memcpy(estimate_, centre, sizeof estimate_);
+  estimate_ = centre;
   initialised_ = true;
   return Status::kOk;
 }
@@ -115,16 +114,16 @@ float Tracker::score(const float* x, const float* r) const {
   return static_cast<float>(hits) / static_cast<float>(2 * template_count_);
 }
 
-Status Tracker::step(const float* points, std::size_t count, const float* hand, TrackEstimate& out) {
+Status Tracker::step(const float* points, std::size_t count, const Vec3* hand, TrackEstimate& out) {
   if (!initialised_) return Status::kInvalidArgument;
   const std::size_t n = config_.particles;
   // Predict.
-  float d[3] = {0, 0, 0};
+  Vec3 d;
   const bool use_hand = hand != nullptr && has_hand_;
   if (use_hand)
-    for (int a = 0; a < 3; ++a) d[a] = hand[a] - hand_[a];
+    for (int a = 0; a < 3; ++a) d[a] = (*hand)[a] - hand_[a];
   has_hand_ = hand != nullptr;
-  if (hand) std::memcpy(hand_, hand, sizeof hand_);
+  if (hand) hand_ = *hand;
   double mean[3] = {0, 0, 0};
   for (std::size_t k = 0; k < n; ++k) {
     for (int a = 0; a < 3; ++a) {
@@ -163,12 +162,12 @@ Status Tracker::step(const float* points, std::size_t count, const float* hand, 
     float lw = 0;
     float s = 0;
     if (grip) {
-      const float dx = pos_[k][0] - hand[0], dy = pos_[k][1] - hand[1], dz = pos_[k][2] - hand[2];
+      const float dx = pos_[k][0] - hand->x, dy = pos_[k][1] - hand->y, dz = pos_[k][2] - hand->z;
       const float len = std::sqrt(dx * dx + dy * dy + dz * dz);
       const float e = len - grip_;
       lw -= e * e * inv_two_sigma2;
       float r[9];
-      const float dir[3] = {dx / len, dy / len, dz / len};
+      const Vec3 dir{dx / len, dy / len, dz / len};
       rotation_between(grip_dir_, dir, r);
       s = score(pos_[k], r);
     } else {

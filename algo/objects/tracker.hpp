@@ -19,6 +19,7 @@
 #include <cstdint>
 
 #include "algo/capacity.hpp"
+#include "algo/geometry/vec3.hpp"
 #include "algo/status.hpp"
 
 namespace taskrec::objects {
@@ -36,8 +37,8 @@ struct TrackerConfig {
 };
 
 struct TrackEstimate {
-  float position[3] = {0, 0, 0};  // the object's centre, m
-  float velocity[3] = {0, 0, 0};  // m per frame
+  Vec3 position;                  // the object's centre, m
+  Vec3 velocity;                  // m per frame
   float score = 0;                // the best particle's template score, [0, 1]
   bool lost = false;              // score below lost_score: the position is only the prediction
 };
@@ -50,10 +51,10 @@ class Tracker {
   // Starts on an object: its centre and its points (3 floats each, e.g. ObjectRecognizer::cluster_points),
   // and the hand's position (nullptr: not known). Call it when the hand grasps the object: the distance
   // between hand and centre then is the grip's. kInvalidArgument: bad configuration or no point.
-  Status init(const float centre[3], const float* points, std::size_t count, const float* hand);
+  Status init(Vec3 centre, const float* points, std::size_t count, const Vec3* hand);
   // One frame: `points` are this frame's points (any cloud: the segmenter's downsampled points; those
   // outside the grid around the prediction are skipped), `hand` the hand's position or nullptr.
-  Status step(const float* points, std::size_t count, const float* hand, TrackEstimate& out);
+  Status step(const float* points, std::size_t count, const Vec3* hand, TrackEstimate& out);
 
   bool initialised() const { return initialised_; }
   std::size_t template_size() const { return template_count_; }
@@ -77,14 +78,14 @@ class Tracker {
   float weight_[capacity::kMaxParticles] = {};
   float template_[capacity::kMaxTemplatePoints][3] = {};
   std::size_t template_count_ = 0;
-  float hand_[3] = {0, 0, 0};
+  Vec3 hand_;
   bool has_hand_ = false;
   float grip_ = -1;  // centre-to-hand distance at init, m; < 0: none
-  float grip_dir_[3] = {0, 0, 0};  // hand-to-centre direction at init
-  float estimate_[3] = {0, 0, 0};
+  Vec3 grip_dir_;  // hand-to-centre direction at init
+  Vec3 estimate_;
   // Occupancy: 2 on a voxel holding a point, 1 next to one, 0 elsewhere; origin_ is its corner, m.
   std::uint8_t grid_[capacity::kTrackerGridSide * capacity::kTrackerGridSide * capacity::kTrackerGridSide] = {};
-  float origin_[3] = {0, 0, 0};
+  Vec3 origin_;
 };
 
 }  // namespace taskrec::objects

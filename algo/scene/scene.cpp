@@ -5,7 +5,7 @@
 
 namespace taskrec::scene {
 
-bool segment_hits_box(Vec3 a, Vec3 b, const float* lo, const float* hi, float margin) {
+bool segment_hits_box(Vec3 a, Vec3 b, Vec3 lo, Vec3 hi, float margin) {
   // Slabs: the part of the segment's parameter range inside each axis' slab, intersected.
   float t0 = 0, t1 = 1;
   for (int k = 0; k < 3; ++k) {
@@ -47,8 +47,7 @@ bool is_person(const objects::Cluster& cl, const float* pts, std::size_t n, cons
   // height, so a person leaning over the table's edge puts the belly into the table's clusters.
   const JointSample& t = sk[Joint::kTorso];
   if (!body && t.seen() && plane.found) {
-    const float top[3] = {t.x, t.y, t.z};
-    const float h = plane.distance(top);
+    const float h = plane.distance(t.position());
     const float side = h >= 0 ? 1.0f : -1.0f;  // u: the normal turned away from the torso, to the plane
     const Vec3 u{-side * plane.a, -side * plane.b, -side * plane.c};
     const float length = std::min(std::fabs(h), kTrunkDrop);

@@ -55,7 +55,7 @@ bool is_person(const objects::Cluster& cluster, const float* points, std::size_t
                const Skeleton& skeleton);
 
 // Whether the segment from `a` to `b` passes through the box [lo - margin, hi + margin].
-bool segment_hits_box(Vec3 a, Vec3 b, const float* lo, const float* hi, float margin);
+bool segment_hits_box(Vec3 a, Vec3 b, Vec3 lo, Vec3 hi, float margin);
 // The distance from `p` to the segment from `a` along the unit vector `u` for `length` metres.
 float segment_distance(Vec3 p, Vec3 a, Vec3 u, float length);
 

@@ -26,9 +26,9 @@ void label(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.5,
   cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
 }
 
-bool project(const hal::Intrinsics& k, const float* p, cv::Point& out) {
-  if (!(p[2] > 0.05f) || !std::isfinite(p[0]) || !std::isfinite(p[1])) return false;
-  out = {static_cast<int>(std::lround(k.fx * p[0] / p[2] + k.cx)), static_cast<int>(std::lround(k.fy * p[1] / p[2] + k.cy))};
+bool project(const hal::Intrinsics& k, Vec3 p, cv::Point& out) {
+  if (!(p.z > 0.05f) || !std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  out = {static_cast<int>(std::lround(k.fx * p.x / p.z + k.cx)), static_cast<int>(std::lround(k.fy * p.y / p.z + k.cy))};
   return true;
 }
 
@@ -87,9 +87,8 @@ void LiveView::draw(const loop::Runtime& rt, cv::Mat& out) const {
     if (static_cast<long>(c) == rt.carried_scene()) continue;  // it is in the hand: drawn as the tracked object
     const scene::SceneObject& o = rt.scene_object(c);
     cv::Point a, b, centre;
-    const float mid[3] = {o.centroid.x, o.centroid.y, o.centroid.z};
-    if (!project(k, mid, centre)) continue;
-    const float lo[3] = {o.min.x, o.min.y, o.centroid.z}, hi[3] = {o.max.x, o.max.y, o.centroid.z};
+    if (!project(k, o.centroid, centre)) continue;
+    const Vec3 lo{o.min.x, o.min.y, o.centroid.z}, hi{o.max.x, o.max.y, o.centroid.z};
     if (project(k, lo, a) && project(k, hi, b)) cv::rectangle(colour, a, b, kGreen, 1);
     std::snprintf(buf, sizeof buf, "%s %.2f", object_name(rt, o.label).c_str(), static_cast<double>(o.p));
     label(colour, buf, {centre.x - 30, std::min(a.y, b.y) - 4}, 0.45, kGreen);
@@ -97,8 +96,7 @@ void LiveView::draw(const loop::Runtime& rt, cv::Mat& out) const {
   // The tracked object.
   const loop::TrackedObject& t = rt.tracked();
   cv::Point tp;
-  const float tracked_at[3] = {t.position.x, t.position.y, t.position.z};
-  if (t.active && project(k, tracked_at, tp)) {
+  if (t.active && project(k, t.position, tp)) {
     cv::circle(colour, tp, 14, kOrange, 2, cv::LINE_AA);
     std::snprintf(buf, sizeof buf, "held: %s %.2f", object_name(rt, t.label).c_str(), static_cast<double>(t.p));
     label(colour, buf, {tp.x + 16, tp.y + 4}, 0.5, kOrange);
@@ -109,8 +107,7 @@ void LiveView::draw(const loop::Runtime& rt, cv::Mat& out) const {
     cv::Point j[hal::kJoints];
     bool ok[hal::kJoints];
     for (std::size_t n = 0; n < hal::kJoints; ++n) {
-      const float p[3] = {s.joints[n].x, s.joints[n].y, s.joints[n].z};
-      ok[n] = s.joints[n].confidence > 0 && project(k, p, j[n]);
+      ok[n] = s.joints[n].confidence > 0 && project(k, s.joints[n].position(), j[n]);
     }
     const auto bone = [&](hal::Joint a, hal::Joint b) {
       const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);

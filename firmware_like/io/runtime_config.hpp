@@ -31,8 +31,8 @@ struct PerceptionSettings {
   std::uint32_t min_cluster_points = 30;  // smaller clusters are dropped, downsampled points
   // The workspace crop in the table camera's frame (x right, y down, z forward), m: points outside are
   // not segmented.
-  float workspace_min[3] = {-0.9f, -1.0f, 0.5f};
-  float workspace_max[3] = {0.9f, 1.0f, 1.9f};
+  Vec3 workspace_min{-0.9f, -1.0f, 0.5f};
+  Vec3 workspace_max{0.9f, 1.0f, 1.9f};
   std::uint32_t recognize_per_cycle = 3;  // clusters described and classified per cycle
   std::uint32_t particles = 256;   // the tracker's particles
   float grasp_radius_m = 0.12f;    // an object whose centre is this near the hand's reach is the one taken, m

@@ -142,11 +142,9 @@ void RecognizeStage::run(CycleData& c) {
     scene::TableObject* t = staged.emplace_back();
     if (!t) break;  // cannot happen: the scene holds as many objects as the segmenter clusters
     scene::SceneObject& o = t->object;
-    float centre[3];
-    rec.centre(k, best[0].label, centre);
-    o.centroid = Vec3::from(centre);
-    o.min = Vec3::from(cl.min);
-    o.max = Vec3::from(cl.max);
+    o.centroid = rec.centre(k, best[0].label);
+    o.min = cl.min;
+    o.max = cl.max;
     o.points = cl.points;
     t->p.fill(0.0);
     const float* prob = rec.probabilities();
@@ -171,7 +169,7 @@ void RecognizeStage::publish(CycleData& c) {
   // Object permanence: the objects the person hides are still there.
   scene::PersonBoxes person;
   for (std::size_t k = 0; k < seg.cluster_count(); ++k) {
-    if (objects_->person_[k]) person.push_back({Vec3::from(seg.cluster_at(k).min), Vec3::from(seg.cluster_at(k).max)});
+    if (objects_->person_[k]) person.push_back({seg.cluster_at(k).min, seg.cluster_at(k).max});
   }
   bool fits = true;
   scene::keep_hidden(c.scene, c.tracked.scene_index, person, staged, fits);

@@ -36,9 +36,7 @@ void TrackStage::start(CycleData& c, std::size_t n, Vec3 shift) {
     abs[3 * i + 1] = p.y;
     abs[3 * i + 2] = p.z;
   }
-  const float c3[3] = {centre.x, centre.y, centre.z};
-  const float hand[3] = {c.hand.p.x, c.hand.p.y, c.hand.p.z};
-  if (tracker_->init(c3, abs, t.shape.size(), c.hand.ok ? hand : nullptr) != Status::kOk) return;
+  if (tracker_->init(centre, abs, t.shape.size(), c.hand.ok ? &c.hand.p : nullptr) != Status::kOk) return;
   TrackedObject& o = c.tracked;
   o.active = true;
   o.position = centre;
@@ -101,15 +99,14 @@ void TrackStage::run(CycleData& c) {
   if (!c.frame_ok || !c.tracked.active) return;
   const std::size_t n = gather(c);
   objects::TrackEstimate e;
-  const float hand[3] = {c.hand.p.x, c.hand.p.y, c.hand.p.z};
-  if (tracker_->step(points_.data(), n, c.hand.ok ? hand : nullptr, e) != Status::kOk) {
+  if (tracker_->step(points_.data(), n, c.hand.ok ? &c.hand.p : nullptr, e) != Status::kOk) {
     stop(c);
     return;
   }
-  c.tracked.position = Vec3::from(e.position);
+  c.tracked.position = e.position;
   if (hand::HandSample* row = c.hand_history.at(c.frame.number)) {
     row->object_ok = !e.lost;
-    row->object = Vec3::from(e.position);
+    row->object = e.position;
   }
   lost_frames_ = e.lost ? lost_frames_ + 1 : 0;
   events::TrackedEvent t;
@@ -118,7 +115,7 @@ void TrackStage::run(CycleData& c) {
   t.label = c.tracked.label >= 0 && ctx_.model ? ctx_.model->object_names[static_cast<std::size_t>(c.tracked.label)].c_str()
                                                : nullptr;
   t.p = c.tracked.p;
-  t.position = Vec3::from(e.position);
+  t.position = e.position;
   t.score = e.score;
   t.lost = e.lost;
   if (c.truth_ok && c.truth.in_hand >= 0) t.truth = ctx_.hal->truth->object_name(static_cast<std::size_t>(c.truth.in_hand));

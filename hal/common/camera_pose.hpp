@@ -25,10 +25,10 @@ inline void camera_axes(float yaw, float pitch, Vec3& x, Vec3& y, Vec3& z) {
 // p_to = R p_from + t.
 struct RigidTransform {
   float r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  float t[3] = {0, 0, 0};
+  Vec3 t;
   Vec3 apply(Vec3 p) const {
-    return {r[0] * p.x + r[1] * p.y + r[2] * p.z + t[0], r[3] * p.x + r[4] * p.y + r[5] * p.z + t[1],
-            r[6] * p.x + r[7] * p.y + r[8] * p.z + t[2]};
+    return {r[0] * p.x + r[1] * p.y + r[2] * p.z + t.x, r[3] * p.x + r[4] * p.y + r[5] * p.z + t.y,
+            r[6] * p.x + r[7] * p.y + r[8] * p.z + t.z};
   }
 };
 

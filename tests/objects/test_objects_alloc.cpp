@@ -88,10 +88,9 @@ TEST_CASE("recognition and tracking allocate nothing per frame after configure")
       REQUIRE(rec->describe(k, descriptor) == Status::kOk);
       REQUIRE(rec->classify(descriptor, best, 3) == Status::kOk);
     }
-    float centre[3];
-    rec->centre(0, best[0].label, centre);
-    if (frame == 0) REQUIRE(tracker->init(centre, rec->cluster_points(0), rec->cluster_size(0), centre) == Status::kOk);
-    REQUIRE(tracker->step(seg.downsampled(), seg.counts().downsampled_points, centre, est) == Status::kOk);
+    const Vec3 centre = rec->centre(0, best[0].label);
+    if (frame == 0) REQUIRE(tracker->init(centre, rec->cluster_points(0), rec->cluster_size(0), &centre) == Status::kOk);
+    REQUIRE(tracker->step(seg.downsampled(), seg.counts().downsampled_points, &centre, est) == Status::kOk);
   }
   CHECK(allocation_count() - before == 0);
 }

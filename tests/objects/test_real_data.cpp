@@ -42,7 +42,7 @@ const float kPclCentroids[][3] = {{0.905626974f, -0.698962406f, 1.79700337f},
 const float kPclGrabberCentroids[][3] = {
     {0.438f, -0.401f, 1.242f}, {-0.091f, -0.017f, 0.825f}, {0.191f, 0.012f, 0.904f}, {-0.045f, -0.588f, 1.485f}};
 
-double distance(const float* a, const float* b) {
+double distance(const float* a, Vec3 b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
 

@@ -198,9 +198,8 @@ TEST_CASE("a segmenter sized for fewer voxels drops and counts the rest, and a r
   CHECK(whole.counts().downsampled_points == 1000);
   ObjectRecognizer sized(256);
   CHECK(sized.gather(s.xyz.data(), nullptr, s.size(), whole) == Status::kCapacityExceeded);
-  float centre[3] = {1, 1, 1};
-  sized.centre(0, 0, centre);  // no clusters after the refusal
-  CHECK(centre[0] == 0.0f);
+  const Vec3 centre = sized.centre(0, 0);  // no clusters after the refusal
+  CHECK(centre.x == 0.0f);
   ObjectRecognizer enough(1000);
   CHECK(enough.gather(s.xyz.data(), nullptr, s.size(), whole) == Status::kOk);
   c.max_voxels = 63;

@@ -32,7 +32,7 @@ TEST_CASE("tracker: a template moved by a known step is found there, with and wi
           box.push_back(static_cast<float>(0.2 + y));
           box.push_back(static_cast<float>(1.2 + z));
         }
-  const float centre[3] = {0.1f, 0.2f, 1.2f};
+  const Vec3 centre{0.1f, 0.2f, 1.2f};
   REQUIRE(tracker->init(centre, box.data(), box.size() / 3, nullptr) == Status::kOk);
   CHECK(tracker->template_size() <= capacity::kMaxTemplatePoints);
   // Move 1.5 cm per frame along x for 10 frames: a constant velocity the filter has to pick up.
@@ -51,13 +51,13 @@ TEST_CASE("tracker: a template moved by a known step is found there, with and wi
     CHECK(std::fabs(est.position[2] - 1.2f) < 0.01f);
   }
   // A jump of 8 cm that the hand made too: the hand's displacement carries the particles.
-  REQUIRE(tracker->init(centre, box.data(), box.size() / 3, centre) == Status::kOk);
+  REQUIRE(tracker->init(centre, box.data(), box.size() / 3, &centre) == Status::kOk);
   for (std::size_t i = 0; i < box.size(); i += 3) moved[i] = box[i], moved[i + 1] = box[i + 1] - 0.08f, moved[i + 2] = box[i + 2];
-  const float hand[3] = {0.1f, 0.12f, 1.2f};
-  REQUIRE(tracker->step(moved.data(), moved.size() / 3, hand, est) == Status::kOk);
+  const Vec3 hand{0.1f, 0.12f, 1.2f};
+  REQUIRE(tracker->step(moved.data(), moved.size() / 3, &hand, est) == Status::kOk);
   CHECK(std::fabs(est.position[1] - 0.12f) < 0.01f);
   // Nothing in view: lost, and the estimate stays near the prediction.
-  REQUIRE(tracker->step(moved.data(), 0, hand, est) == Status::kOk);
+  REQUIRE(tracker->step(moved.data(), 0, &hand, est) == Status::kOk);
   CHECK(est.lost);
 }
 
@@ -92,7 +92,7 @@ TEST_CASE("tracker: the object in hand stays within 3 cm of its true centre thro
   // centre and points.
   struct Seen {
     int label;
-    float centre[3];
+    Vec3 centre;
     std::vector<float> points;
   };
   std::vector<Seen> seen;
@@ -120,13 +120,13 @@ TEST_CASE("tracker: the object in hand stays within 3 cm of its true centre thro
         objects::ClassProbability best[1];
         if (rec->describe(k, d) != Status::kOk || rec->classify(d, best, 1) != Status::kOk) continue;
         Seen s{best[0].label, {}, std::vector<float>(rec->cluster_points(k), rec->cluster_points(k) + 3 * rec->cluster_size(k))};
-        rec->centre(k, best[0].label, s.centre);
+        s.centre = rec->centre(k, best[0].label);
         seen.push_back(std::move(s));
       }
     }
     was_pointing = pointing;
     const auto& h = skeleton[hal::Joint::kRightHand];
-    const float hand[3] = {h.x, h.y, h.z};
+    const Vec3 hand = h.position();
     if (truth.in_hand >= 0 && held < 0) {
       // The grasp: track the recognised object nearest the hand, from the recognition's template.
       std::size_t nearest = 0;
@@ -138,7 +138,7 @@ TEST_CASE("tracker: the object in hand stays within 3 cm of its true centre thro
       REQUIRE(!seen.empty());
       const std::string taken = sim.object_name(static_cast<std::size_t>(truth.in_hand));
       CHECK_MESSAGE(std::string(model.names[seen[nearest].label]) == taken, "the object taken is recognised: " << taken);
-      REQUIRE(tracker->init(seen[nearest].centre, seen[nearest].points.data(), seen[nearest].points.size() / 3, hand) ==
+      REQUIRE(tracker->init(seen[nearest].centre, seen[nearest].points.data(), seen[nearest].points.size() / 3, &hand) ==
               Status::kOk);
       tracking = true;
       ++takes;
@@ -151,7 +151,7 @@ TEST_CASE("tracker: the object in hand stays within 3 cm of its true centre thro
     held = truth.in_hand;
     if (!tracking) continue;
     objects::TrackEstimate est;
-    REQUIRE(tracker->step(seg->downsampled(), seg->counts().downsampled_points, hand, est) == Status::kOk);
+    REQUIRE(tracker->step(seg->downsampled(), seg->counts().downsampled_points, &hand, est) == Status::kOk);
     hal::sim::Pose pose;
     hal::GroundTruth unused;
     sim.choreography().at(f, pose, unused);

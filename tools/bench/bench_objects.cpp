@@ -278,14 +278,13 @@ void recognition_and_tracking(const Options& o, const std::string& name, const t
   rec->gather(cloud.xyz.data(), rgb, cloud.size(), *seg);
   const std::vector<double> t_classify = time_frames(o.seconds / 4, [&] { rec->classify(descriptor, best, 3); });
   auto tracker = std::make_unique<objects::Tracker>();
-  float centre[3];
-  rec->centre(0, -1, centre);
-  tracker->init(centre, rec->cluster_points(0), rec->cluster_size(0), centre);
+  const Vec3 centre = rec->centre(0, -1);
+  tracker->init(centre, rec->cluster_points(0), rec->cluster_size(0), &centre);
   objects::TrackEstimate est;
   allocations = frames = 0;
   const std::vector<double> t_track = time_frames(o.seconds, [&] {
     const std::size_t before = allocation_count();
-    tracker->step(seg->downsampled(), seg->counts().downsampled_points, centre, est);
+    tracker->step(seg->downsampled(), seg->counts().downsampled_points, &centre, est);
     allocations += allocation_count() - before;
     ++frames;
   });

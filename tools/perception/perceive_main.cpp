@@ -220,7 +220,7 @@ int main(int argc, char** argv) {
     w.integer(c.points);
     w.key("centroid");
     w.begin_array();
-    for (float x : c.centroid) w.number(x);
+    for (int a = 0; a < 3; ++a) w.number(c.centroid[a]);
     w.end_array();
     w.key("label");
     if (recognizer && best[k].label >= 0) {

@@ -131,7 +131,7 @@ ObjectView ViewGenerator::render(int k, std::uint64_t& rng) {
   int best = -1;
   float best_d = 0.12f;
   for (std::size_t j = 0; j < m.segmenter.cluster_count(); ++j) {
-    const float* q = m.segmenter.cluster_at(j).centroid;
+    const Vec3 q = m.segmenter.cluster_at(j).centroid;
     const float d = std::sqrt((q[0] - c.x) * (q[0] - c.x) + (q[1] - c.y) * (q[1] - c.y) + (q[2] - c.z) * (q[2] - c.z));
     if (d < best_d) best_d = d, best = static_cast<int>(j);
   }
@@ -141,7 +141,7 @@ ObjectView ViewGenerator::render(int k, std::uint64_t& rng) {
   view.points = m.segmenter.cluster_at(static_cast<std::size_t>(best)).points;
   // The centre offsets, in the frame ObjectRecognizer::centre() uses.
   const objects::Plane& pl = m.segmenter.plane();
-  const float* q = m.segmenter.cluster_at(static_cast<std::size_t>(best)).centroid;
+  const Vec3 q = m.segmenter.cluster_at(static_cast<std::size_t>(best)).centroid;
   const float n[3] = {pl.a, pl.b, pl.c};
   const float along = n[0] * q[0] + n[1] * q[1] + n[2] * q[2];
   float h[3] = {q[0] - along * n[0], q[1] - along * n[1], q[2] - along * n[2]};
