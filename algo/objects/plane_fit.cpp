@@ -103,8 +103,8 @@ Status Segmenter::organized_plane(const float* xyz, std::size_t width, std::size
   // kMaxPlaneSamples, starting half a step in (the grid's cells are sampled at their centres).
   std::size_t s = 1;
   while (((width + s - 1) / s) * ((height + s - 1) / s) > capacity::kMaxPlaneSamples) ++s;
-  const float* lo = config_.crop_min;
-  const float* hi = config_.crop_max;
+  const Vec3 lo = config_.crop_min;
+  const Vec3 hi = config_.crop_max;
   float* out = sample_.data();
   std::uint32_t n = 0;
   for (std::size_t v = s / 2; v < height; v += s)
@@ -160,22 +160,20 @@ Status Segmenter::fit_plane_to(const float* points, std::uint32_t n) {
     if (it >= kMinRansacIterations && static_cast<double>(it) >= needed) break;
     const std::uint32_t i0 = rng.below(n), i1 = rng.below(n), i2 = rng.below(n);
     if (i0 == i1 || i1 == i2 || i0 == i2) continue;
-    const float* p0 = &points[3 * i0];
-    const float* p1 = &points[3 * i1];
-    const float* p2 = &points[3 * i2];
-    const float u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-    const float v[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-    float h[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-    const float norm = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
-    if (!(norm > 1e-9f)) continue;  // collinear sample
-    for (float& x : h) x /= norm;
-    const float d = -(h[0] * p0[0] + h[1] * p0[1] + h[2] * p0[2]);
-    const float h0 = h[0], h1 = h[1], h2 = h[2];
+    const Vec3 p0 = Vec3::from(&points[3 * i0]);
+    const Vec3 p1 = Vec3::from(&points[3 * i1]);
+    const Vec3 p2 = Vec3::from(&points[3 * i2]);
+    Vec3 h = cross(p1 - p0, p2 - p0);
+    const float len = norm(h);
+    if (!(len > 1e-9f)) continue;  // collinear sample
+    for (int a = 0; a < 3; ++a) h[a] /= len;
+    const float d = -dot(h, p0);
+    const float h0 = h.x, h1 = h.y, h2 = h.z;
     std::uint32_t score = 0;
     for (std::uint32_t k = 0; k < scored; ++k) score += std::abs(h0 * sx[k] + h1 * sy[k] + h2 * sz[k] + d) <= band;
     if (score > best_score) {
       best_score = score;
-      best[0] = h[0], best[1] = h[1], best[2] = h[2], best[3] = d;
+      best[0] = h.x, best[1] = h.y, best[2] = h.z, best[3] = d;
       const double w = static_cast<double>(score) / scored;
       const double miss = 1.0 - w * w * w;
       needed = miss <= 0.0 ? 0.0 : miss >= 1.0 ? needed : std::log(0.01) / std::log(miss);

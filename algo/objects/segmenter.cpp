@@ -24,7 +24,7 @@ using segmenter_kernels::load8_xyz;
 // same float operations per point as the SSE2 and scalar paths, so the same keys. Returns how many points
 // it did, a multiple of 8.
 __attribute__((target("avx2"))) std::size_t keys_avx2(const float* p, std::size_t count, std::uint64_t* keys,
-                                                      const float* lo, const float* hi, const float* base, float inv_voxel,
+                                                      Vec3 lo, Vec3 hi, Vec3 base, float inv_voxel,
                                                       std::uint32_t& finite, std::uint32_t& cropped) {
   const __m256 lo0 = _mm256_set1_ps(lo[0]), lo1 = _mm256_set1_ps(lo[1]), lo2 = _mm256_set1_ps(lo[2]);
   const __m256 hi0 = _mm256_set1_ps(hi[0]), hi1 = _mm256_set1_ps(hi[1]), hi2 = _mm256_set1_ps(hi[2]);
@@ -181,8 +181,8 @@ Status Segmenter::segment(const float* xyz, std::size_t count) {
 // voxel_of()'s: t = p * inv_voxel - base rounded to float, and the index max(t, 0) truncated.
 void Segmenter::chunk_keys(const float* p, std::size_t count, std::uint64_t* keys, std::uint32_t& finite,
                            std::uint32_t& cropped) const {
-  const float* lo = config_.crop_min;
-  const float* hi = config_.crop_max;
+  const Vec3 lo = config_.crop_min;
+  const Vec3 hi = config_.crop_max;
   std::size_t i = 0;
 #if defined(TASKREC_VOXEL_AVX2)
   if (avx2_) i = keys_avx2(p, count, keys, lo, hi, base_, inv_voxel_, finite, cropped);
@@ -320,8 +320,8 @@ Status Segmenter::voxelize(const float* xyz, std::size_t count) {
 }
 
 std::int32_t Segmenter::voxel_of(const float* p) const {
-  const float* lo = config_.crop_min;
-  const float* hi = config_.crop_max;
+  const Vec3 lo = config_.crop_min;
+  const Vec3 hi = config_.crop_max;
   if (!(in_range(p[0], lo[0], hi[0]) && in_range(p[1], lo[1], hi[1]) && in_range(p[2], lo[2], hi[2]))) return -1;
   std::uint32_t c[3];
   for (int a = 0; a < 3; ++a) {  // the same arithmetic as voxelize(), so the same point gives the same voxel
@@ -359,7 +359,7 @@ void Segmenter::join_sorted_neighbours(std::uint32_t m) {
   for (std::uint32_t t = 0; t < m; ++t) {
     const std::int64_t key = sorted_[t].key;
     const std::uint32_t j = sorted_[t].index;
-    const float* a = sorted_[t].centroid;
+    const Vec3& a = sorted_[t].centroid;
     std::uint32_t rj = find_root(j);  // kept up to date through this voxel's own unions
     for (std::size_t c = 0; c < column_count_; ++c) {
       const std::int64_t first = key + columns_[c].first, last = key + columns_[c].last;
@@ -367,7 +367,7 @@ void Segmenter::join_sorted_neighbours(std::uint32_t m) {
       while (sorted_[q].key < first) ++q;  // the sentinel after the last voxel stops both loops
       cursor[c] = q;
       for (; sorted_[q].key <= last; ++q) {
-        const float* b = sorted_[q].centroid;
+        const Vec3& b = sorted_[q].centroid;
         const float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
         if (dx * dx + dy * dy + dz * dz > tol2) continue;
         const std::uint32_t rk = find_root(sorted_[q].index);

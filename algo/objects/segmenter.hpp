@@ -37,8 +37,8 @@ struct SegmenterConfig {
   std::uint32_t max_voxels = static_cast<std::uint32_t>(capacity::kMaxVoxels);
   // The workspace crop in the camera frame, m: points outside are ignored. The default keeps everything a
   // Kinect sees (0.3 to 5 m ahead, +-4 m aside).
-  float crop_min[3] = {-4.0f, -4.0f, 0.3f};
-  float crop_max[3] = {4.0f, 4.0f, 5.0f};
+  Vec3 crop_min{-4.0f, -4.0f, 0.3f};
+  Vec3 crop_max{4.0f, 4.0f, 5.0f};
 };
 
 // ax + by + cz + d = 0 with (a, b, c) of unit length, oriented so that the camera (the origin) is on the
@@ -155,7 +155,7 @@ class Segmenter {
   SegmenterConfig config_;
   Status config_status_;
   float inv_voxel_ = 100.0f;
-  float base_[3] = {0, 0, 0};  // floor(crop_min / voxel) per axis: voxel indices count from there
+  Vec3 base_;  // floor(crop_min / voxel) per axis: voxel indices count from there
   bool avx2_ = false;          // the CPU has AVX2: voxelize() computes keys eight points at a time
   // voxelize_above(): how far below the plane distance (in voxels, and in metres) a point is still
   // voxelized. A voxel's points lie within its diagonal of one another, so with the full diagonal
@@ -202,7 +202,7 @@ class Segmenter {
   struct SortedVoxel {
     std::int64_t key;      // the voxel's key
     std::uint32_t index;   // its object voxel
-    float centroid[3];     // its downsampled point
+    Vec3 centroid;         // its downsampled point
   };
   // The forward neighbours of a voxel in one column (dx, dy): keys from its own plus `first` to its own
   // plus `last`.

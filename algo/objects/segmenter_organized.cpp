@@ -18,7 +18,7 @@ using segmenter_kernels::load4_xyz;
 
 // The band and crop tests of four points (Plane::distance's operations in its order): bit j for point j;
 // `fin` gets the bits of the finite ones.
-inline unsigned band_bits4(const float* q, const float* lo, const float* hi, const float* band, unsigned& fin) {
+inline unsigned band_bits4(const float* q, Vec3 lo, Vec3 hi, const float* band, unsigned& fin) {
   __m128 x, y, z;
   load4_xyz(q, x, y, z);
   fin = static_cast<unsigned>(_mm_movemask_ps(_mm_and_ps(_mm_cmpord_ps(x, y), _mm_cmpord_ps(z, z))));
@@ -38,8 +38,8 @@ using segmenter_kernels::load8_xyz;
 
 // band_mask() eight points at a time with AVX2: the points' x, y, z transposed as in keys_avx2, then the
 // crop and band tests; bit j of mask[k] is point 8k + j. Returns how many points it did, a multiple of 8.
-__attribute__((target("avx2"))) std::size_t band_mask_avx2(const float* p, std::size_t count, const float* lo,
-                                                           const float* hi, const float* band, const float* base,
+__attribute__((target("avx2"))) std::size_t band_mask_avx2(const float* p, std::size_t count, Vec3 lo,
+                                                           Vec3 hi, const float* band, Vec3 base,
                                                            float inv_voxel, std::uint8_t* mask, std::uint64_t* keys,
                                                            std::uint32_t& finite, std::uint32_t& kept) {
   const __m256 b0 = _mm256_set1_ps(base[0]), b1 = _mm256_set1_ps(base[1]), b2 = _mm256_set1_ps(base[2]);
@@ -83,8 +83,8 @@ __attribute__((target("avx2"))) std::size_t band_mask_avx2(const float* p, std::
 
 std::uint32_t Segmenter::band_mask(const float* p, std::size_t count, const float* band, std::uint8_t* mask,
                                    std::uint64_t* keys, std::uint32_t& finite) const {
-  const float* lo = config_.crop_min;
-  const float* hi = config_.crop_max;
+  const Vec3 lo = config_.crop_min;
+  const Vec3 hi = config_.crop_max;
   std::uint32_t kept = 0;
   std::size_t i = 0;
 #if defined(TASKREC_VOXEL_AVX2)

@@ -25,10 +25,8 @@ bool ObjectsStage::init(const StageContext& ctx, const std::string& path, std::s
   sc.plane_distance_m = ps.plane_distance_m;
   sc.tolerance_m = ps.tolerance_m;
   sc.min_cluster_points = ps.min_cluster_points;
-  for (int a = 0; a < 3; ++a) {
-    sc.crop_min[a] = ps.workspace_min[a];
-    sc.crop_max[a] = ps.workspace_max[a];
-  }
+  sc.crop_min = ps.workspace_min;
+  sc.crop_max = ps.workspace_max;
   sc.max_height_m = 0.6f;  // taller than the tallest kitchen object (the 27 cm boiler), lower than a person
   // The organised path voxelizes only the band above the table inside the workspace crop: the objects, the
   // table's edge and an arm reaching in, a few thousand voxels at 1 cm (5,759 on PCL's cluttered milk
