@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "algo/geometry/vec3.hpp"
+
 namespace taskrec::objects {
 
 namespace {
@@ -179,9 +181,9 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
   const Eigen::Vector3f o = origin.cast<float>();
   const float inv = 1.0f / config_.voxel_m;
   // A point's voxel in the canonical frame: floor(local / voxel) per axis; false when out of range.
-  const auto cell_of = [&](const float* raw, float p[3], std::int32_t f[3]) {
+  const auto cell_of = [&](const float* raw, Vec3& p, std::int32_t f[3]) {
     const Eigen::Vector3f local = to_local * (Eigen::Vector3f(raw[0], raw[1], raw[2]) - o);
-    p[0] = local.x(), p[1] = local.y(), p[2] = local.z();
+    p = {local.x(), local.y(), local.z()};
     bool inside = true;
     for (int a = 0; a < 3; ++a) {
       const float c = std::floor(p[a] * inv);
@@ -202,12 +204,12 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
     for (std::size_t i = 0; i < count; ++i) {
       const float* raw = xyz + 3 * i;
       if (!(raw[0] == raw[0] && raw[1] == raw[1] && raw[2] == raw[2])) continue;
-      float p[3];
+      Vec3 p;
       std::int32_t f[3];
       if (cell_of(raw, p, f)) visit(i, p, f);
     }
   };
-  each_point([&](std::size_t, const float*, const std::int32_t* f) {
+  each_point([&](std::size_t, const Vec3&, const std::int32_t* f) {
     for (int a = 0; a < 3; ++a) {
       lo[a] = any ? std::min(lo[a], f[a]) : f[a];
       hi[a] = any ? std::max(hi[a], f[a]) : f[a];
@@ -239,7 +241,7 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
   }
   bool dropped = false;
   std::uint32_t n = 0;
-  each_point([&](std::size_t i, const float* p, const std::int32_t* f) {
+  each_point([&](std::size_t i, const Vec3& p, const std::int32_t* f) {
     std::uint32_t v = VoxelHash::kMissing;
     bool inserted = false;
     if (dense) {
