@@ -234,7 +234,7 @@ bool DepthSkeleton::find_person() {
 // image border, in metres at each node's depth; the torso is the mean of the nodes within torso_plateau of
 // the largest distance. The head and the arms are narrower than the trunk; a trunk cut by the table or by the
 // image's bottom edge keeps its centre a half width above the cut.
-void DepthSkeleton::find_torso(float t[3]) {
+void DepthSkeleton::find_torso(Vec3& t) {
   float* d = geo_multi_.data();  // free until find_extrema()
   const float edge2 = config_.max_edge_m * config_.max_edge_m;
   const int gw = static_cast<int>(gw_), gh = static_cast<int>(gh_);
@@ -292,7 +292,7 @@ void DepthSkeleton::find_torso(float t[3]) {
   t[0] = static_cast<float>(sx * inv), t[1] = static_cast<float>(sy * inv), t[2] = static_cast<float>(sz * inv);
 }
 
-std::uint32_t DepthSkeleton::nearest_node(const float p[3]) const {
+std::uint32_t DepthSkeleton::nearest_node(const Vec3& p) const {
   std::uint32_t best = queue_[0];
   float bd = kInf;
   for (std::size_t k = 0; k < person_count_; ++k) {
@@ -394,7 +394,7 @@ void DepthSkeleton::dijkstra(std::uint32_t source, float* dist, std::int32_t* pr
   }
 }
 
-float DepthSkeleton::elbow_on_path(std::uint32_t hand_node, const float hand[3], float out[3]) const {
+float DepthSkeleton::elbow_on_path(std::uint32_t hand_node, const Vec3& hand, Vec3& out) const {
   const float f2 = config_.forearm_m * config_.forearm_m;
   std::int32_t n = static_cast<std::int32_t>(hand_node);
   std::int32_t farthest = n;
@@ -415,7 +415,7 @@ float DepthSkeleton::elbow_on_path(std::uint32_t hand_node, const float hand[3],
   return 0.5f;
 }
 
-void DepthSkeleton::behind(float p[3], float depth_m) const {
+void DepthSkeleton::behind(Vec3& p, float depth_m) const {
   const float r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
   if (r <= 0) return;
   const float s = (r + depth_m) / r;

@@ -170,24 +170,24 @@ class DepthSkeleton {
  private:
   void build_nodes(const std::uint16_t* depth_mm);
   bool find_person();
-  void find_torso(float t[3]);
-  std::uint32_t nearest_node(const float p[3]) const;
+  void find_torso(Vec3& t);
+  std::uint32_t nearest_node(const Vec3& p) const;
   void dijkstra(std::uint32_t source, float* dist, std::int32_t* pred);
   void find_extrema(std::uint32_t torso_node);
-  void hand_centre(std::uint32_t node, float out[3], bool inside) const;
+  void hand_centre(std::uint32_t node, Vec3& out, bool inside) const;
   bool arm_chain(std::uint32_t tip, std::uint32_t& hand, std::uint32_t& elbow);
   float learned_reach(std::size_t side);
   void remember_reach(std::size_t side, float geodesic_m);
   bool joined(std::uint32_t n, std::uint32_t m, float d2) const;
-  float elbow_on_path(std::uint32_t hand_node, const float hand[3], float out[3]) const;
-  void behind(float p[3], float depth_m) const;
+  float elbow_on_path(std::uint32_t hand_node, const Vec3& hand, Vec3& out) const;
+  void behind(Vec3& p, float depth_m) const;
   std::uint32_t root_of(std::uint32_t node) const;
-  void classify_roots(const float torso[3]);
-  void assign_and_smooth(const float hand[2][3], const float root_x[2], const bool found[2], const float elbow[2][3],
-                         const float elbow_conf[2], const std::uint32_t tip[2], const bool trackable[2], const bool across[2], const float torso[3],
+  void classify_roots(const Vec3& torso);
+  void assign_and_smooth(const Vec3 hand[2], const float root_x[2], const bool found[2], const Vec3 elbow[2],
+                         const float elbow_conf[2], const std::uint32_t tip[2], const bool trackable[2], const bool across[2], const Vec3& torso,
                          Skeleton& out);
-  bool track_hand(std::size_t side, const float predicted[3], const float other_hand[3], std::uint32_t other_tip,
-                  float hand[3], float elbow[3], float& elbow_conf, std::uint32_t& tip) const;
+  bool track_hand(std::size_t side, const Vec3& predicted, const Vec3* other_hand, std::uint32_t other_tip,
+                  Vec3& hand, Vec3& elbow, float& elbow_conf, std::uint32_t& tip) const;
   void heap_push_or_decrease(std::uint32_t node, const float* dist);
   std::uint32_t heap_pop(const float* dist);
 
@@ -228,7 +228,7 @@ class DepthSkeleton {
   // left/right assignment while this is below kHandMemoryFrames.
   std::array<std::uint32_t, 2> unseen_{};
   // Each hand's last velocity (right, left), metres per frame, for the prediction (see track_gate_m).
-  std::array<std::array<float, 3>, 2> velocity_{};
+  std::array<Vec3, 2> velocity_{};
   // Frames each hand has been kept at its last estimate, hidden behind the other arm across the body.
   std::array<std::uint32_t, 2> hidden_{};
   // Each arm's recent reaches (ring buffers) and a scratch copy for the percentile.

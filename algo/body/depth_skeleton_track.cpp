@@ -46,7 +46,7 @@ void DepthSkeleton::find_extrema(std::uint32_t torso_node) {
 // The mean of the nodes near `node`: the hand's end (`inside` false: the nodes within the window that are
 // geodesically nearer the torso, a tip's hand) or its middle (`inside` true: the window's nodes on either side
 // along the path, the chain's hand).
-void DepthSkeleton::hand_centre(std::uint32_t node, float out[3], bool inside) const {
+void DepthSkeleton::hand_centre(std::uint32_t node, Vec3& out, bool inside) const {
   const float* e = &xyz_[3 * node];
   const float w2 = config_.hand_window_m * config_.hand_window_m;
   const float g1 = geo_torso_[node] + (inside ? config_.hand_window_m : 0.0f);
@@ -68,7 +68,7 @@ void DepthSkeleton::hand_centre(std::uint32_t node, float out[3], bool inside) c
 // Every person node's root class: where its path to the torso comes within root_geodesic_m of it, that node
 // relative to the torso: beside it (image left or right), above (the head) or below (the lower body). Each
 // node is walked once: a path is followed up to a node already classified or to its root.
-void DepthSkeleton::classify_roots(const float torso[3]) {
+void DepthSkeleton::classify_roots(const Vec3& torso) {
   for (std::size_t k = 0; k < person_count_; ++k) root_class_[queue_[k]] = kRootUnknown;
   for (std::size_t k = 0; k < person_count_; ++k) {
     std::size_t len = 0;
@@ -127,7 +127,7 @@ bool DepthSkeleton::arm_chain(std::uint32_t tip, std::uint32_t& hand, std::uint3
 
 namespace {
 
-void smooth(JointEstimate& out, const JointEstimate& prev, bool have_prev, const float m[3], float a, float jump) {
+void smooth(JointEstimate& out, const JointEstimate& prev, bool have_prev, const Vec3& m, float a, float jump) {
   const float dx = m[0] - prev.x, dy = m[1] - prev.y, dz = m[2] - prev.z;
   if (have_prev && dx * dx + dy * dy + dz * dz < jump * jump) {
     out.x = prev.x + a * dx, out.y = prev.y + a * dy, out.z = prev.z + a * dz;
@@ -136,7 +136,7 @@ void smooth(JointEstimate& out, const JointEstimate& prev, bool have_prev, const
   }
 }
 
-float distance_to(const float m[3], const JointEstimate& j) {
+float distance_to(const Vec3& m, const JointEstimate& j) {
   const float dx = m[0] - j.x, dy = m[1] - j.y, dz = m[2] - j.z;
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
@@ -146,8 +146,8 @@ float distance_to(const float m[3], const JointEstimate& j) {
 // The geodesic extremum whose hand is nearest `predicted` (see track_gate_m), other than the other hand's
 // (`other_tip`, or within kOtherHandM of `other_hand`, which may be null) and the head: true with its hand,
 // elbow and node when it is within track_gate_m of the prediction.
-bool DepthSkeleton::track_hand(std::size_t /*side*/, const float predicted[3], const float other_hand[3],
-                               std::uint32_t other_tip, float hand[3], float elbow[3], float& elbow_conf,
+bool DepthSkeleton::track_hand(std::size_t /*side*/, const Vec3& predicted, const Vec3* other_hand,
+                               std::uint32_t other_tip, Vec3& hand, Vec3& elbow, float& elbow_conf,
                                std::uint32_t& tip) const {
   constexpr float kOtherHandM = 0.08f;
   float best = config_.track_gate_m;
@@ -156,11 +156,11 @@ bool DepthSkeleton::track_hand(std::size_t /*side*/, const float predicted[3], c
     const Extremum& x = extrema_[k];
     const std::uint32_t node = extremum_node_[k];
     if (x.role == Extremum::kHead || x.geodesic_m < config_.min_hand_geodesic_m || node == other_tip) continue;
-    float c[3], e[3];
+    Vec3 c, e;
     hand_centre(node, c, false);
     const float conf = elbow_on_path(node, c, e);
     behind(c, config_.hand_depth_m);
-    if (other_hand != nullptr && dist2(c, other_hand) < kOtherHandM * kOtherHandM) continue;
+    if (other_hand != nullptr && dist2(c, *other_hand) < kOtherHandM * kOtherHandM) continue;
     const float d = std::sqrt(dist2(c, predicted));
     if (d >= best) continue;
     best = d;
@@ -173,10 +173,10 @@ bool DepthSkeleton::track_hand(std::size_t /*side*/, const float predicted[3], c
   return found;
 }
 
-void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float root_x[2], const bool found[2],
-                                      const float elbow_in[2][3], const float elbow_conf_in[2],
+void DepthSkeleton::assign_and_smooth(const Vec3 hand_in[2], const float root_x[2], const bool found[2],
+                                      const Vec3 elbow_in[2], const float elbow_conf_in[2],
                                       const std::uint32_t tip_in[2], const bool trackable_in[2],
-                                      const bool across_in[2], const float torso[3],
+                                      const bool across_in[2], const Vec3& torso,
                                       Skeleton& out) {
   const auto& hand = hand_in;
   // slot[k]: which measurement (0, 1) goes to side k (0 right, 1 left); -1 none.
@@ -201,7 +201,7 @@ void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float roo
     }
     slot[1] = 1 - slot[0];
   } else if (measured == 1) {
-    const float* m = hand[0];
+    const Vec3& m = hand[0];
     const float side_x = sign * (root_x[0] - torso[0]);  // < 0: the right side
     int side;
     if (std::fabs(side_x) >= kSideMargin || !(known[0] || known[1])) {
@@ -218,7 +218,8 @@ void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float roo
   // Each side's measurement, then the tracking: a hand measured more than twice track_gate_m from its
   // prediction (or not at all) takes the extremum nearest the prediction when one is within track_gate_m.
   // Hands placed on an object's path (the reach, the arm chain) are left as they are.
-  float mh[2][3] = {}, me[2][3] = {}, mc[2] = {0, 0};
+  Vec3 mh[2] = {}, me[2] = {};
+  float mc[2] = {0, 0};
   std::uint32_t mt[2] = {0, 0};
   bool have[2] = {false, false}, trackable[2] = {false, false}, across[2] = {false, false};
   for (int side = 0; side < 2; ++side) {
@@ -236,13 +237,14 @@ void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float roo
       const auto s = static_cast<std::size_t>(side);
       if (!known[s] || unseen_[s] != 0 || (have[side] && !trackable[side])) continue;
       const JointEstimate& pj = previous_.joints[side == 0 ? kRightHand : kLeftHand];
-      const float predicted[3] = {pj.x + velocity_[s][0], pj.y + velocity_[s][1], pj.z + velocity_[s][2]};
+      const Vec3 predicted{pj.x + velocity_[s][0], pj.y + velocity_[s][1], pj.z + velocity_[s][2]};
       const float dev = have[side] ? std::sqrt(dist2(mh[side], predicted)) : kInf;
       if (dev <= 2.0f * config_.track_gate_m) continue;
       const int o = 1 - side;
-      float h[3], e[3], c = 0;
+      Vec3 h, e;
+      float c = 0;
       std::uint32_t t = 0;
-      if (track_hand(s, predicted, have[o] ? mh[o] : nullptr, have[o] ? mt[o] : 0xffffffffu, h, e, c, t)) {
+      if (track_hand(s, predicted, have[o] ? &mh[o] : nullptr, have[o] ? mt[o] : 0xffffffffu, h, e, c, t)) {
         for (int a = 0; a < 3; ++a) mh[side][a] = h[a], me[side][a] = e[a];
         mc[side] = c;
         mt[side] = t;
@@ -263,7 +265,7 @@ void DepthSkeleton::assign_and_smooth(const float hand_in[2][3], const float roo
     }
     const JointEstimate& pj = previous_.joints[side == 0 ? kRightHand : kLeftHand];
     const JointEstimate& pe = previous_.joints[side == 0 ? kRightElbow : kLeftElbow];
-    const float last[3] = {pj.x, pj.y, pj.z};
+    const Vec3 last{pj.x, pj.y, pj.z};
     if (have[side] && std::sqrt(dist2(mh[side], last)) <= config_.track_gate_m) continue;
     mh[side][0] = pj.x, mh[side][1] = pj.y, mh[side][2] = pj.z;
     me[side][0] = pe.x, me[side][1] = pe.y, me[side][2] = pe.z;
@@ -332,7 +334,7 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
     previous_.tracked = false;
     return BodyStatus::kNoPerson;
   }
-  float torso[3];
+  Vec3 torso;
   find_torso(torso);
   const std::uint32_t torso_node = nearest_node(torso);
   find_extrema(torso_node);
@@ -417,7 +419,8 @@ BodyStatus DepthSkeleton::track(const std::uint16_t* depth_mm, std::size_t width
       hands[1] = -1;  // two on one side and nothing on the other: the second is a shoulder, no hand
     }
   }
-  float hand[2][3] = {}, elbow[2][3] = {}, elbow_conf[2] = {0, 0}, root_x[2] = {0, 0};
+  Vec3 hand[2] = {}, elbow[2] = {};
+  float elbow_conf[2] = {0, 0}, root_x[2] = {0, 0};
   bool found[2] = {false, false};
   std::uint32_t used_tip[2] = {0xffffffffu, 0xffffffffu};
   int sides[2] = {-1, -1};
