@@ -25,10 +25,8 @@ bool ObjectsStage::init(const StageContext& ctx, const std::string& path, std::s
   sc.plane_distance_m = ps.plane_distance_m;
   sc.tolerance_m = ps.tolerance_m;
   sc.min_cluster_points = ps.min_cluster_points;
-  for (int a = 0; a < 3; ++a) {
-    sc.crop_min[a] = ps.workspace_min[a];
-    sc.crop_max[a] = ps.workspace_max[a];
-  }
+  sc.crop_min = ps.workspace_min;
+  sc.crop_max = ps.workspace_max;
   sc.max_height_m = 0.6f;  // taller than the tallest kitchen object (the 27 cm boiler), lower than a person
   // The organised path voxelizes only the band above the table inside the workspace crop: the objects, the
   // table's edge and an arm reaching in, a few thousand voxels at 1 cm (5,759 on PCL's cluttered milk
@@ -142,11 +140,9 @@ void RecognizeStage::run(CycleData& c) {
     scene::TableObject* t = staged.emplace_back();
     if (!t) break;  // cannot happen: the scene holds as many objects as the segmenter clusters
     scene::SceneObject& o = t->object;
-    float centre[3];
-    rec.centre(k, best[0].label, centre);
-    o.centroid = Vec3::from(centre);
-    o.min = Vec3::from(cl.min);
-    o.max = Vec3::from(cl.max);
+    o.centroid = rec.centre(k, best[0].label);
+    o.min = cl.min;
+    o.max = cl.max;
     o.points = cl.points;
     t->p.fill(0.0);
     const float* prob = rec.probabilities();
@@ -171,7 +167,7 @@ void RecognizeStage::publish(CycleData& c) {
   // Object permanence: the objects the person hides are still there.
   scene::PersonBoxes person;
   for (std::size_t k = 0; k < seg.cluster_count(); ++k) {
-    if (objects_->person_[k]) person.push_back({Vec3::from(seg.cluster_at(k).min), Vec3::from(seg.cluster_at(k).max)});
+    if (objects_->person_[k]) person.push_back({seg.cluster_at(k).min, seg.cluster_at(k).max});
   }
   bool fits = true;
   scene::keep_hidden(c.scene, c.tracked.scene_index, person, staged, fits);
