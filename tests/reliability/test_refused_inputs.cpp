@@ -278,7 +278,7 @@ std::string without_realtime_permissions() {
 
 }  // namespace
 
-TEST_CASE("taskrec --realtime without the permissions: one line for each, naming it; `required` makes it fatal") {
+TEST_CASE("taskrec --realtime without the permissions: one line for each, naming it, and `required` makes it fatal") {
   const std::string prefix = without_realtime_permissions();
   if (prefix.empty()) {
     MESSAGE("skipped: root without capsh cannot drop the permissions the real-time mode needs");
