@@ -198,7 +198,7 @@ const EventSchema kEventSchema[] = {
     {"tracked", "type seq cycle frame label p position score lost ?truth"},
     {"observation", "type seq cycle frame perception source action object ?start_frame ?end_frame"},
     {"stats", "type seq hal perception cycles frames faults fault_counts overruns allocations_after_start cycle_us "
-              "load stages ?task ?observations events events_dropped wall_s"},
+              "load stages ?task events events_dropped wall_s"},
 };
 const std::size_t kEventSchemaCount = sizeof kEventSchema / sizeof kEventSchema[0];
 

@@ -31,15 +31,6 @@ struct TrackedObject {
   long scene_index = -1;   // its row in the scene (put back there when released), -1 none
 };
 
-// What the perception counted, for the `stats` event's `observations` (scoring against a ground truth is
-// outside the loop: firmware_like/score/).
-struct PerceptionCounts {
-  std::size_t observations = 0;   // (action, object) observations given to the DBN
-  std::size_t gestures = 0;       // spotted gesture events (every gesture, control ones included)
-  std::size_t segmentations = 0;  // runs of segmentation and recognition
-  std::size_t corrections = 0;    // observations whose object the DBN's correction changed
-  std::size_t inferred = 0;       // of the observations, inferred releases
-};
 
 // One observation the task stage gave the DBN: its frames, its labels (the model's, -1 unknown) and the DBN's
 // corrected labels when it accepted it. Kept for scoring outside the loop (firmware_like/score/), which
@@ -97,7 +88,6 @@ struct CycleData {
   bool segmented = false;        // objects -> recognize: it was finished this cycle (recognised from the next)
   scene::Scene scene;            // recognize: the last complete scene
   TrackedObject tracked;         // task (start, stop), track (position), recognize (renumbering)
-  PerceptionCounts counts;
   ObservationLog observed;       // task: every observation, for scoring outside the loop
 
   bool hand_full() const { return tracked.active || held.holding(); }

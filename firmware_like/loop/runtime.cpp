@@ -201,7 +201,16 @@ long long Runtime::allocations_after_start() const {
 const DbnSummary& Runtime::dbn() const { return stages_->dbn.summary(); }
 const dbn::TaskRecognizer* Runtime::recognizer() const { return stages_->dbn.recognizer(); }
 
-const PerceptionCounts& Runtime::observations() const { return data_->counts; }
+PerceptionCounts Runtime::observations() const {
+  const Stages& s = *stages_;
+  PerceptionCounts n;
+  if (s.gestures) n.gestures = s.gestures->spotted();
+  if (s.objects) n.segmentations = s.objects->segmentations();
+  n.observations = s.task.observations();
+  n.corrections = s.task.corrections();
+  n.inferred = s.task.inferred();
+  return n;
+}
 
 const char* Runtime::last_gesture() const {
   return data_->last_gesture >= 0 && stages_->gestures ? stages_->gestures->name(data_->last_gesture) : "";

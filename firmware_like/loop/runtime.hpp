@@ -29,6 +29,16 @@ struct RuntimeOptions {
 
 struct Stages;  // the stage components (runtime.cpp)
 
+// What the perception counted: the summary's figures (scoring against a ground truth is outside the loop:
+// firmware_like/score/). Each stage reports its own in the `stats` event's row.
+struct PerceptionCounts {
+  std::size_t observations = 0;   // (action, object) observations given to the DBN (task)
+  std::size_t gestures = 0;       // spotted gesture events, control ones included (gestures)
+  std::size_t segmentations = 0;  // segmentations begun (objects)
+  std::size_t corrections = 0;    // observations whose object the DBN's correction changed (task)
+  std::size_t inferred = 0;       // of the observations, inferred releases (task)
+};
+
 class Runtime {
  public:
   Runtime();
@@ -80,7 +90,8 @@ class Runtime {
   // The scene object being carried (drawn at the tracker's position, not at its place on the table), or -1.
   long carried_scene() const { return data_->tracked.active ? data_->tracked.scene_index : -1; }
   // What the perception stages gave the task DBN (scoring them against a truth: firmware_like/score/).
-  const PerceptionCounts& observations() const;
+  // The perception's counts, gathered from the stages that own them (gestures, objects, task).
+  PerceptionCounts observations() const;
   // Every observation's record, read between cycles by the scoring outside the loop.
   const ObservationLog& observed() const { return data_->observed; }
   // The last spotted gesture's name ("" none yet) and the frame it ended at.

@@ -1,5 +1,5 @@
-// The `stats` event, the last of a run: the loop's counts and timings, the stages' table, the task DBN's
-// summary and the observations' counts.
+// The `stats` event, the last of a run: the loop's counts and timings, the stages' table (each row the
+// scheduler's timing and the stage's own report()) and the task DBN's summary.
 #include <algorithm>
 #include <cmath>
 
@@ -10,7 +10,7 @@ namespace taskrec::loop {
 
 namespace {
 
-void write_stage(events::JsonWriter& w, const StageReport& s, double total_ns) {
+void write_stage(events::JsonWriter& w, const StageReport& s, const Stage* stage, double total_ns) {
   w.key(s.name);
   w.begin_object();
   w.key("enabled");
@@ -31,21 +31,7 @@ void write_stage(events::JsonWriter& w, const StageReport& s, double total_ns) {
   w.number(std::round(s.timing.max_us() * 10) / 10);
   w.key("share");
   w.number(total_ns > 0 ? std::round(static_cast<double>(s.timing.sum_ns()) / total_ns * 1000) / 1000 : 0.0);
-  w.end_object();
-}
-
-void write_observations(events::JsonWriter& w, const PerceptionCounts& obs) {
-  const auto count = [&w](const char* key, std::size_t v) {
-    w.key(key);
-    w.integer(static_cast<long long>(v));
-  };
-  w.key("observations");
-  w.begin_object();
-  count("observations", obs.observations);
-  count("gestures", obs.gestures);
-  count("segmentations", obs.segmentations);
-  count("corrections", obs.corrections);
-  count("inferred", obs.inferred);
+  if (stage) stage->report(w);
   w.end_object();
 }
 
@@ -99,7 +85,7 @@ void Runtime::write_stats(double wall_s) {
   w.key("stages");
   w.begin_object();
   const double total = static_cast<double>(cycle_timing_.sum_ns());
-  for (std::size_t k = 0; k < scheduler_.size(); ++k) write_stage(w, scheduler_.row(k), total);
+  for (std::size_t k = 0; k < scheduler_.size(); ++k) write_stage(w, scheduler_.row(k), scheduler_.stage(k), total);
   w.end_object();
   const DbnSummary& d = dbn();
   if (d.active) {
@@ -119,7 +105,6 @@ void Runtime::write_stats(double wall_s) {
     w.integer(static_cast<long long>(d.first_slice));
     w.end_object();
   }
-  if (stages_->gestures || stages_->objects) write_observations(w, observations());
   w.key("events");
   w.integer(log_.seq() + 1);
   // Lines a datagram sink dropped because its receiver could not take them (docs/deploy.md).

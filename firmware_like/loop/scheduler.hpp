@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "algo/capacity.hpp"
+#include "firmware_like/events/json_writer.hpp"
 #include "firmware_like/loop/cycle.hpp"
 #include "firmware_like/loop/timing.hpp"
 #include "hal/clock.hpp"
@@ -20,13 +21,14 @@
 namespace taskrec::loop {
 
 // A stage: owns its state; its own init() (each needs different parts of the HAL and the configuration);
-// run() once per due cycle, reading and writing the cycle's data. What the `stats` event reports of the
-// stages is the scheduler's timing of each row, CycleData's counts and the task DBN's summary
-// (loop/runtime_stats.cpp).
+// run() once per due cycle, reading and writing the cycle's data; report() writes its own counts into its
+// row of the `stats` event's `stages`, after the scheduler's timing of that row (loop/runtime_stats.cpp).
 class Stage {
  public:
   virtual ~Stage() = default;
   virtual void run(CycleData& cycle) = 0;
+  // The stage's own fields of its `stats` row (keys and values; the row's object is open). None by default.
+  virtual void report(events::JsonWriter& w) const { (void)w; }
   // True when the last run began work that the stage's continuation rows carry on in later cycles.
   virtual bool began() const { return false; }
 };
@@ -55,6 +57,7 @@ class Scheduler {
   void run(CycleData& cycle, const hal::PerfCounter& perf);
   std::size_t size() const { return count_; }
   const StageReport& row(std::size_t k) const { return rows_[k].report; }
+  const Stage* stage(std::size_t k) const { return rows_[k].stage; }
   // Whether the table has an enabled row bound to `stage`.
   bool enabled(const Stage* stage) const;
   std::uint64_t overruns() const;

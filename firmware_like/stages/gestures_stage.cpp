@@ -53,7 +53,7 @@ bool GesturesStage::flush(CycleData& c) {
 }
 
 void GesturesStage::on_gesture(CycleData& c, const actions::GestureEvent& e) {
-  ++c.counts.gestures;
+  ++spotted_;
   c.last_gesture = e.gesture;
   c.last_gesture_frame = e.end_frame;
   events::ActionEvent a;

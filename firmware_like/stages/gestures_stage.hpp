@@ -27,6 +27,12 @@ class GesturesStage final : public Stage {
     return g >= 0 && static_cast<std::size_t>(g) < action_.size() ? action_[static_cast<std::size_t>(g)] : -1;
   }
   const char* name(int g) const { return gestures_->name(g); }
+  // Gesture events spotted so far, control ones included.
+  std::size_t spotted() const { return spotted_; }
+  void report(events::JsonWriter& w) const override {
+    w.key("spotted");
+    w.integer(static_cast<long long>(spotted_));
+  }
 
  private:
   void on_gesture(CycleData& c, const actions::GestureEvent& e);
@@ -36,6 +42,7 @@ class GesturesStage final : public Stage {
   std::vector<long> action_;  // gesture model -> model action, -1 for control gestures
   int point_ = -1;            // the recognition signal
   bool observe_ = false;
+  std::size_t spotted_ = 0;
 };
 
 }  // namespace taskrec::loop

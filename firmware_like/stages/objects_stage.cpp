@@ -54,7 +54,7 @@ void ObjectsStage::run(CycleData& c) {
   // A new segmentation waits for the recognition of the last one to finish.
   if (!c.frame_ok || !c.segment_requested || c.recognizing) return;
   c.segment_requested = false;
-  ++c.counts.segmentations;
+  ++segmentations_;
   const hal::Intrinsics& k = ctx_.config->kinect.rgb;
   const objects::Intrinsics in{static_cast<float>(k.fx), static_cast<float>(k.fy), static_cast<float>(k.cx),
                                static_cast<float>(k.cy)};

@@ -23,6 +23,12 @@ class ObjectsStage final : public Stage {
   // The first part, when a segmentation is requested: points and voxels (began() then true).
   void run(CycleData& c) override;
   bool began() const override { return began_; }
+  // Segmentations begun so far.
+  std::size_t segmentations() const { return segmentations_; }
+  void report(events::JsonWriter& w) const override {
+    w.key("segmentations");
+    w.integer(static_cast<long long>(segmentations_));
+  }
   // The second part (objects_clusters, the cycle after): the voxels above the table plane and the clusters.
   void voxels_and_clusters(CycleData& c);
   // The third (objects_person, two cycles after): the clusters' colours and which are the person.
@@ -36,6 +42,7 @@ class ObjectsStage final : public Stage {
   std::vector<long> svm_to_model_;  // SVM class -> model object
   std::vector<float> points_;       // the frame's organised cloud, 3 per pixel
   bool began_ = false;
+  std::size_t segmentations_ = 0;
   // The segmented frame, kept for the cycles after the first: its colours, skeleton and number.
   std::vector<std::uint8_t> rgb_;
   bool has_rgb_ = false, skeleton_ok_ = false;

@@ -106,11 +106,20 @@ void TaskStage::infer_release(CycleData& c, std::uint64_t before, const Vec3* pu
   observe(c, evidence, from, std::max(from, before > 0 ? before - 1 : 0), true, put_down);
 }
 
+void TaskStage::report(events::JsonWriter& w) const {
+  w.key("observations");
+  w.integer(static_cast<long long>(observations_));
+  w.key("corrections");
+  w.integer(static_cast<long long>(corrections_));
+  w.key("inferred");
+  w.integer(static_cast<long long>(inferred_));
+}
+
 void TaskStage::observe(CycleData& c, const dbn::Evidence& ev, std::uint64_t start, std::uint64_t end, bool inferred,
                         const Vec3* put_down) {
   const dbn::TaskModel& m = *ctx_.model;
-  ++c.counts.observations;
-  c.counts.inferred += inferred;
+  ++observations_;
+  inferred_ += inferred;
   last_observed_end_ = std::max(last_observed_end_, end);
   const long top_action = ev.top_action(), top_object = ev.top_object();
   events::ObservationEvent o;
@@ -128,7 +137,7 @@ void TaskStage::observe(CycleData& c, const dbn::Evidence& ev, std::uint64_t sta
   // What was observed and what the DBN made of it, for scoring against a truth outside the loop.
   c.observed.add({c.frame.number, start, end, top_action, top_object, r.accepted,
                   r.accepted ? r.corrected_action.label : -1, r.accepted ? r.corrected_object.label : -1});
-  if (r.accepted && r.corrected_object.label >= 0 && r.corrected_object.label != top_object) ++c.counts.corrections;
+  if (r.accepted && r.corrected_object.label >= 0 && r.corrected_object.label != top_object) ++corrections_;
   if (r.accepted && r.corrected_object.label >= 0) {
     scene::ObjectRow corrected{};
     const auto& co = dbn_->recognizer()->corrected_objects();

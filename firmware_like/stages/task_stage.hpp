@@ -28,6 +28,12 @@ class TaskStage final : public Stage {
   // `track` may be null (no tracker).
   void init(const StageContext& ctx, const GesturesStage& gestures, TaskDbn& dbn, TrackStage* track);
   void run(CycleData& c) override;
+  // Observations given to the DBN so far; of them, inferred releases, and those whose object the DBN's
+  // correction changed.
+  std::size_t observations() const { return observations_; }
+  std::size_t inferred() const { return inferred_; }
+  std::size_t corrections() const { return corrections_; }
+  void report(events::JsonWriter& w) const override;
 
  private:
   // One observation of frames [start, end]: its event and its record (CycleData::observed), the DBN's step,
@@ -46,6 +52,7 @@ class TaskStage final : public Stage {
   TrackStage* track_ = nullptr;
   long take_ = -1, release_ = -1;        // the model's take and release
   std::uint64_t last_observed_end_ = 0;  // the last frame of the last observation
+  std::size_t observations_ = 0, inferred_ = 0, corrections_ = 0;
 };
 
 class OracleStage final : public Stage {

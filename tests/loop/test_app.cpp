@@ -105,7 +105,7 @@ TEST_CASE("taskrec: a simulated run writes its events, the last being stats, and
   for (const char* key : {"\"type\":\"stats\"", "\"frames\":110", "\"faults\":0", "\"overruns\":",
                           "\"allocations_after_start\":null", "\"cycle_us\":{\"p50\":", "\"p99\":", "\"max\":",
                           "\"stages\":{\"grab\":", "\"wall_s\":", "\"perception\":\"real\"",
-                          "\"observations\":{\"observations\":"}) {
+                          "\"spotted\":", "\"segmentations\":", "\"observations\":", "\"inferred\":"}) {
     CHECK_MESSAGE(last.find(key) != std::string::npos, key);
   }
   // The recording replays through the binary with the same events.

@@ -116,6 +116,15 @@ void check_against_reference(const std::string& name, double min_accuracy, bool 
   MESSAGE(name << ": observations right " << observation_accuracy(r) << ", after correction " << corrected_accuracy(r));
   CHECK(observation_accuracy(r) >= min_accuracy);
   CHECK(r.loop.allocations_after_start <= 0);
+  // Each stage's own counts in its stats row (Stage::report()) against the events it wrote.
+  std::size_t actions = 0, observations = 0;
+  for (const std::string& line : testing::lines(r.loop.events)) {
+    actions += line.rfind("{\"type\":\"action\"", 0) == 0;
+    observations += line.rfind("{\"type\":\"observation\"", 0) == 0;
+  }
+  CHECK(r.stats.at("stages").at("gestures").at("spotted").number == static_cast<double>(actions));
+  CHECK(r.stats.at("stages").at("task").at("observations").number == static_cast<double>(observations));
+  CHECK(r.stats.at("stages").at("objects").at("segmentations").number > 0);
 }
 
 // The sugar box's release, which the spotter misses (nearly no motion), is inferred once and rightly: the
@@ -131,7 +140,7 @@ void check_inferred_release(const std::string& name) {
     CHECK(o.verdict.correct);
   }
   CHECK(n == 1);
-  CHECK(r.stats.at("observations").at("inferred").number == 1);
+  CHECK(r.stats.at("stages").at("task").at("inferred").number == 1);
 }
 
 }  // namespace

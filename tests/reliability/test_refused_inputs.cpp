@@ -298,9 +298,15 @@ TEST_CASE("taskrec --realtime without the permissions: one line for each, naming
   const ToolRun warned = run({"--fast", "--frames", "5", "--quiet", "--realtime", "--events", "/dev/null"});
   INFO(warned.err);
   CHECK(warned.status == 0);
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer intercepts mlockall() and returns success without locking (its shadow memory could not
+  // be locked), so under it only the scheduling permission is missing.
+  CHECK(lines(warned.err) == 1);
+#else
   CHECK(lines(warned.err) == 2);
   CHECK(warned.err.find("taskrec: realtime: mlockall(MCL_CURRENT | MCL_FUTURE) failed") != std::string::npos);
   CHECK(warned.err.find("needs CAP_IPC_LOCK") != std::string::npos);
+#endif
   CHECK(warned.err.find("taskrec: realtime: sched_setscheduler(SCHED_FIFO) failed") != std::string::npos);
   CHECK(warned.err.find("needs CAP_SYS_NICE") != std::string::npos);
   // The same with `realtime.required: 1`: exit 2, after those lines, one saying why it does not start.
