@@ -42,7 +42,7 @@ if(TASKREC_WITH_OPENCV)
   add_subdirectory(corpus)
 endif()
 
-# The HAL and loop tests (issue 3), each folder with its own executables.
+# The HAL and loop tests, each folder with its own executables.
 add_subdirectory(hal)
 add_subdirectory(loop)
 add_subdirectory(actions)

@@ -60,12 +60,12 @@ add_executable(taskrec-dbn dbn/main.cpp)
 target_link_libraries(taskrec-dbn PRIVATE taskrec_tooling)
 endif()
 
-# taskrec-record: a hardware session recorded through the runtime's own loop (issue 6).
+# taskrec-record: a hardware session recorded through the runtime's own loop.
 add_executable(taskrec-record record/record_main.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
 target_link_libraries(taskrec-record PRIVATE taskrec_app)
 
 if(TASKREC_WITH_OPENCV)
-# taskrec-plot: a run's events as PNG plots (issue 6).
+# taskrec-plot: a run's events as PNG plots.
 add_executable(taskrec-plot plot/plot_main.cpp)
 target_link_libraries(taskrec-plot PRIVATE taskrec_tooling)
 
@@ -83,7 +83,7 @@ target_compile_definitions(taskrec-sim-snapshot PRIVATE TASKREC_SOURCE_DIR="${TA
 endif()
 
 if(TASKREC_WITH_OPENCV)
-# Gesture recognition (issue 5): the MSRC-12 reader, the train/test protocols and taskrec-train-gestures.
+# Gesture recognition: the MSRC-12 reader, the train/test protocols and taskrec-train-gestures.
 add_library(taskrec_actions_tooling STATIC actions/msrc12.cpp actions/gesture_eval.cpp actions/sim_users.cpp
   actions/sim_gesture_eval.cpp actions/scenario_spotting.cpp)
 target_include_directories(taskrec_actions_tooling PUBLIC ${TASKREC_ROOT})
@@ -94,7 +94,7 @@ target_link_libraries(taskrec-train-gestures PRIVATE taskrec_actions_tooling tas
 endif()
 
 if(TASKREC_WITH_OPENCV)
-# Objects (issue 4): readers of real frames (PCD, depth images) and taskrec-perceive.
+# Objects: readers of real frames (PCD, depth images) and taskrec-perceive.
 add_library(taskrec_perception_io STATIC perception/lzf.cpp perception/pcd_reader.cpp perception/depth_image.cpp)
 target_include_directories(taskrec_perception_io PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_perception_io PUBLIC taskrec_objects taskrec_cli ${OpenCV_LIBS})
@@ -119,7 +119,7 @@ if(PCL_FOUND)
   target_link_libraries(taskrec-pcl-reference PRIVATE PkgConfig::PCL)
 endif()
 
-# The depth-only skeleton (issue 5): the check against the simulator's ground truth and
+# The depth-only skeleton: the check against the simulator's ground truth and
 # taskrec-depth-skeleton (real depth images, pictures for docs/depth_skeleton.md).
 if(TASKREC_WITH_OPENCV)
 add_library(taskrec_body_tooling STATIC body/sim_check.cpp)

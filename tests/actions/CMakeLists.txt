@@ -1,4 +1,4 @@
-# Actions tests (issue 5): invariant features, the HMMs against brute force, training, the recogniser, the
+# Actions tests: invariant features, the HMMs against brute force, training, the recogniser, the
 # MSRC-12 reader and the train/test tool on the real data (skipped when the data are absent).
 add_executable(taskrec_actions_tests test_features.cpp test_hmm.cpp test_recognizer.cpp test_spotter.cpp)
 target_link_libraries(taskrec_actions_tests PRIVATE taskrec_test_main taskrec_actions)

@@ -54,14 +54,14 @@ TEST_CASE("held-out simulated users: segmented accuracy, threshold rates, calibr
   tools::SimEvalOptions o;  // 8 users, 5 train, 10 repetitions, the tool's defaults
   const tools::SimEvalResult r = tools::evaluate_sim(o);
   CHECK(r.segmented.total == 3 * o.repetitions * hal::kGestures);
-  // Issue 5's targets, 95 % and F1 0.9 (measured 98.8 % and 0.953 for this seed; over seven seeds 95.8 %
-  // and pooled F1 0.920, seed 12 alone at 94.2 % and 0.864: docs/actions.md).
-  CHECK(r.segmented.rate() >= 0.95);  // 98.8 % measured (95.8 % over seven seeds), issue 5's target
+  // The targets, 95 % segmented accuracy and spotting F1 0.9, for this seed (the figures over several
+  // seeds are in docs/actions.md).
+  CHECK(r.segmented.rate() >= 0.95);
   CHECK(r.gestures_pass.rate() >= 0.9);
   CHECK(r.non_gestures_rejected.rate() >= 0.9);
   CHECK(r.gestures_pass.rate() > r.gestures_pass_raw.rate());  // the bias lets real gestures through
   CHECK(r.ece < r.ece_exact);                                   // the temperature calibrates
-  CHECK(r.spotting.f1() >= 0.9);  // 0.953 measured for seed 2026, 0.86-0.95 over seven seeds, issue 5's target
+  CHECK(r.spotting.f1() >= 0.9);
   // The network's per-frame posterior agrees with the truth more often than the window's.
   CHECK(r.network_frames.rate() > r.window_frames.rate());
   CHECK(std::fabs(r.spotting.mean_start_offset()) < 10);

@@ -1,4 +1,4 @@
-# The depth-only skeleton (issue 5): bad input, the simulator's ground truth, the real Skeltrack frames
+# The depth-only skeleton: bad input, the simulator's ground truth, the real Skeltrack frames
 # (skipped when ../shared/data is absent), the loop's depth_skeleton stage, and in their own executable (it
 # replaces the global operator new) the per-frame allocation count and the stage in firmware_like's loop.
 add_executable(taskrec_body_tests test_depth_skeleton.cpp test_sim_skeleton.cpp test_skeltrack.cpp

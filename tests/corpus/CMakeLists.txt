@@ -1,4 +1,4 @@
-# Tests of the corpus tools (issue 7): the CSV corpus, the importers, training from a corpus, the metrics
+# Tests of the corpus tools: the CSV corpus, the importers, training from a corpus, the metrics
 # and the baselines, `taskrec-dbn import/train/eval`. Tests that need ../shared/data skip when it is absent.
 add_executable(taskrec_corpus_tests
   test_corpus.cpp

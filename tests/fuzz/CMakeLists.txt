@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 14), one per parser, each calling the function its tool calls. Built only with
+# libFuzzer targets, one per parser, each calling the function its tool calls. Built only with
 # -DTASKREC_FUZZ=ON and clang (CMAKE_CXX_COMPILER=clang++-14), in a build folder of their own: the whole
 # project is then compiled with ASan, UBSan and libFuzzer's coverage. tools/fuzz.sh builds and runs them;
 # seed corpora are in corpus/<target>/.

@@ -1,4 +1,4 @@
-// The paper's scenarios end to end in simulation (issue 6): the whole chain (rendered depth and colour ->
+// The paper's scenarios end to end in simulation: the whole chain (rendered depth and colour ->
 // segmentation and SVM, skeleton -> gesture HMMs and spotter, tracker, task DBN with correction) against
 // the DBN fed the scenario's true (action, object) labels, the independent truth the issue names.
 #include <doctest/doctest.h>

@@ -1,4 +1,4 @@
-# Objects tests (issue 4): synthetic scenes, the PCD and depth-image readers, real frames from
+# Objects tests: synthetic scenes, the PCD and depth-image readers, real frames from
 # ../shared/data (skipped when absent). The allocation test is its own executable because it replaces the
 # global operator new.
 # The segmentation on synthetic scenes and the descriptor: algo/objects alone.
@@ -40,7 +40,7 @@ add_test(NAME "taskrec-bench objects: runs and prints figures"
   COMMAND sh -c "TASKREC_SHARED_DATA=\"$4\" \"$1\" objects --seconds 0.01 --json > \"$2\" && { test ! -e \"$3\" || grep -q '\"allocations_per_frame\":0' \"$2\"; }"
   sh $<TARGET_FILE:taskrec-bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_objects.json ${TASKREC_MILK_PCD} ${TASKREC_SHARED_DATA})
 
-# The recogniser and the tracker (issue 4, second part): descriptor, SVM against OpenCV, the model file,
+# The recogniser and the tracker: descriptor, SVM against OpenCV, the model file,
 # tracking on a simulated scenario, and a small training run of taskrec-train-objects end to end.
 add_executable(taskrec_objects_model_tests test_svm.cpp test_tracker.cpp)
 target_link_libraries(taskrec_objects_model_tests PRIVATE taskrec_test_main taskrec_objects_training taskrec_runtime_io)

@@ -1,4 +1,4 @@
-# Reliability (issue 14): every crash of the tools' and parsers' table as a regression test with its
+# Reliability: every crash of the tools' and parsers' table as a regression test with its
 # input, generated in the test, and every input once accepted silently, now refused with one line.
 find_package(ZLIB REQUIRED)
 add_executable(taskrec_reliability_tests test_crash_table.cpp test_refused_inputs.cpp test_text_safety.cpp

@@ -1,4 +1,4 @@
-// The crash table of issue 14, each row as found by hand on the tools, now one clear line and exit status 2
+// The crash table of docs/reliability.md, each row as found by hand on the tools: one clear line and exit status 2
 // (1 for an output that cannot be written). Every input is made here, a few bytes long.
 #include <doctest/doctest.h>
 #include <sys/stat.h>

@@ -1,5 +1,5 @@
 #pragma once
-// The gesture models on the scenarios the runtime plays (config/scenarios/*.yaml, issue 5): the
+// The gesture models on the scenarios the runtime plays (config/scenarios/*.yaml): the
 // simulator's default person performs each script (noise-free joints, as SimKitchen gives them), the
 // runtime's gesture stage spots the gestures, and the script is the truth: spotting as in the simulated
 // protocol (tools/actions/sim_gesture_eval.hpp), and each script step classified whole (final-state rule).

@@ -1,5 +1,5 @@
 #pragma once
-// The simulated-user protocol of taskrec-train-gestures --sim (issue 5, docs/actions.md): users from
+// The simulated-user protocol of taskrec-train-gestures --sim (docs/actions.md): users from
 // tools/actions/sim_users.hpp, the first `train_users` for training, the others held out.
 //   1. segmented: one HMM per gesture (k-means + Baum-Welch) on the training users' repetitions; every
 //      held-out repetition classified by the highest whole-instance likelihood (final-state end rule);

@@ -1,5 +1,5 @@
 #pragma once
-// Simulated users performing the paper's eight gestures (issue 5): the simulator's own person
+// Simulated users performing the paper's eight gestures: the simulator's own person
 // (hal/fake/choreography.hpp: hand paths by minimum jerk, elbows by inverse kinematics) driven by scripts
 // of repeated gestures, so the gestures the models are trained on are the gestures of the scenarios.
 // Users differ in

@@ -140,7 +140,7 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
   }
   if (!out_path.empty()) {
     std::string comment =
-        "Gesture HMMs of the paper's eight gestures (issue 5, docs/actions.md), written by taskrec-train-gestures:\n ";
+        "Gesture HMMs of the paper's eight gestures (docs/actions.md), written by taskrec-train-gestures:\n ";
     comment.append(" taskrec-train-gestures");
     for (int k = 1; k < argc; ++k) comment.append(" ").append(argv[k]);
     comment.append("\nTrained on " + std::to_string(r.train_users) + " simulated users (" +

@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
   const auto t3 = clock::now();
 
   std::string comment =
-      "The object recogniser's model (issue 4), written by taskrec-train-objects; do not edit by hand.\n"
+      "The object recogniser's model, written by taskrec-train-objects; do not edit by hand.\n"
       "Trained on " + std::to_string(y.size()) + " simulated views (" + std::to_string(views) +
       " per object, " + std::to_string(layouts) + " camera placements, random place and yaw on the table,\n"
       "Kinect noise and disparity quantisation), C = " + std::to_string(report.c) +
