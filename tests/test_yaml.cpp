@@ -83,3 +83,26 @@ TEST_CASE("yaml: a missing file is named") {
   CHECK_FALSE(taskrec::io::load_yaml_file("/nonexistent/x.yaml", root, error));
   CHECK(error == "/nonexistent/x.yaml: cannot open file: No such file or directory");
 }
+
+TEST_CASE("yaml: a flow list over many lines gives each item its own line, and keys repeat only across maps") {
+  // 2,000 continuation lines of three items each: item k sits on line 2 + k / 3 (the list opens on line 1
+  // with `[` alone). A quote holding `]` or `,` does not end the list or split an item.
+  std::string text = "a: [\n";
+  for (int l = 0; l < 2000; ++l) text += "  " + std::to_string(3 * l) + ", '" + std::to_string(3 * l + 1) + "],', " +
+                                         std::to_string(3 * l + 2) + ",\n";
+  text += "]\nb:\n  x: 1\nc:\n  x: 2\n";
+  const YamlNode root = parse_ok(text);
+  const YamlNode* a = root.find("a");
+  REQUIRE(a->items.size() == 6000);
+  bool lines_right = true, scalars_right = true;
+  for (std::size_t k = 0; k < a->items.size(); ++k) {
+    lines_right = lines_right && a->items[k].line == 2 + static_cast<int>(k / 3);
+    const std::string want = k % 3 == 1 ? std::to_string(k) + "]," : std::to_string(k);
+    scalars_right = scalars_right && a->items[k].scalar == want;
+  }
+  CHECK(lines_right);
+  CHECK(scalars_right);
+  CHECK(root.find("b")->find("x")->scalar == "1");
+  CHECK(root.find("c")->find("x")->scalar == "2");
+  CHECK(parse_error("b:\n  x: 1\n  y: 2\n  x: 3\n") == "t.yaml:4: duplicate key `x`");
+}

@@ -2,8 +2,11 @@
 
 #include "hal/common/raw_file.hpp"
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <unordered_set>
 
 namespace taskrec::io {
 
@@ -109,6 +112,7 @@ class Parser {
     node.line = first.number;
     const bool sequence = first.text == "-" || first.text.rfind("- ", 0) == 0;
     node.kind = sequence ? YamlNode::Kind::kSequence : YamlNode::Kind::kMap;
+    std::unordered_set<std::string> keys;  // the mapping's keys so far, for the duplicate check
     while (pos < lines_.size() && lines_[pos].indent == indent) {
       const Line& ln = lines_[pos];
       const bool dash = ln.text == "-" || ln.text.rfind("- ", 0) == 0;
@@ -120,7 +124,7 @@ class Parser {
         if (!parse_sequence_item(pos, indent, item)) return false;
         node.items.push_back(std::move(item));
       } else {
-        if (!parse_map_entry(pos, indent, node)) return false;
+        if (!parse_map_entry(pos, indent, node, keys)) return false;
       }
     }
     if (pos < lines_.size() && lines_[pos].indent > indent) return fail(lines_[pos].number, "unexpected indentation");
@@ -146,15 +150,13 @@ class Parser {
     return parse_value(rest, ln.number, pos, item);
   }
 
-  bool parse_map_entry(std::size_t& pos, int indent, YamlNode& node) {
+  bool parse_map_entry(std::size_t& pos, int indent, YamlNode& node, std::unordered_set<std::string>& keys) {
     const Line& ln = lines_[pos];
     const std::size_t colon = key_colon(ln.text);
     if (colon == std::string::npos) return fail(ln.number, "expected `key: value`, found `" + ln.text + "`");
     std::string key = unquote(trim(ln.text.substr(0, colon)));
     if (key.empty()) return fail(ln.number, "empty key");
-    for (const auto& [k, v] : node.map) {
-      if (k == key) return fail(ln.number, "duplicate key `" + key + "`");
-    }
+    if (!keys.insert(key).second) return fail(ln.number, "duplicate key `" + key + "`");
     std::string rest = trim(ln.text.substr(colon + 1));
     const int line = ln.number;
     ++pos;
@@ -186,11 +188,16 @@ class Parser {
     if (!text.empty() && text[0] == '{') return fail(line, "flow mappings `{...}` are not supported");
     if (!text.empty() && text[0] == '[') {
       std::vector<std::pair<std::size_t, int>> starts{{0, line}};  // offset in `text` -> file line
-      while (!balanced(text)) {
+      // The list's continuation lines are scanned once each: the bracket depth and the open quote carry
+      // over from one line to the next, so a long list costs linear time.
+      FlowScan scan;
+      scan.feed(text);
+      while (!scan.balanced()) {
         if (pos >= lines_.size()) return fail(line, "unterminated `[` list");
         text += " ";
         starts.emplace_back(text.size(), lines_[pos].number);
         text += lines_[pos].text;
+        scan.feed(lines_[pos].text);
         ++pos;
       }
       return parse_flow(text, starts, value);
@@ -206,32 +213,34 @@ class Parser {
     return true;
   }
 
-  static bool balanced(const std::string& t) {
+  // The bracket depth of a flow list's text so far, outside quotes.
+  struct FlowScan {
     int depth = 0;
     char quote = 0;
-    for (char c : t) {
-      if (quote) {
-        if (c == quote) quote = 0;
-      } else if (c == '"' || c == '\'') {
-        quote = c;
-      } else if (c == '[') {
-        ++depth;
-      } else if (c == ']') {
-        --depth;
+    void feed(const std::string& t) {
+      for (char c : t) {
+        if (quote) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '[') {
+          ++depth;
+        } else if (c == ']') {
+          --depth;
+        }
       }
     }
-    return depth == 0;
-  }
+    bool balanced() const { return depth == 0; }
+  };
 
   bool parse_flow(const std::string& text, const std::vector<std::pair<std::size_t, int>>& starts,
                   YamlNode& value) {
     const int line = starts.front().second;
+    // The file line of an offset: the last continuation that starts at or before it (offsets ascend).
     auto line_at = [&](std::size_t offset) {
-      int l = line;
-      for (const auto& [o, n] : starts) {
-        if (o <= offset) l = n;
-      }
-      return l;
+      const auto after = std::upper_bound(starts.begin(), starts.end(), offset,
+                                          [](std::size_t o, const auto& start) { return o < start.first; });
+      return after == starts.begin() ? line : std::prev(after)->second;
     };
     value.kind = YamlNode::Kind::kSequence;
     std::size_t k = 1;
