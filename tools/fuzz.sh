@@ -36,7 +36,10 @@ cmake --build "$build" --target taskrec_fuzz -j2
 if [ ${#targets[@]} -eq 0 ]; then
   for d in tests/fuzz/corpus/*/; do targets+=("$(basename "$d")"); done
 fi
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
+# A quarantine of 64 MB (ASan's default is 256): freed memory is still held back long enough to catch a use
+# after free within an input, while each run touches fewer fresh pages (page faults cost most of a
+# path-based target's time on a VM).
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:quarantine_size_mb=64
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 failed=0
 printf '%-24s %10s %7s %8s %8s  %s\n' target runs seconds cov ft result
@@ -48,9 +51,10 @@ for t in "${targets[@]}"; do
   log="$build/fuzz-artifacts/$t/last.log"
   start=$(date +%s%N)
   status=0
-  # The targets' scratch files (their inputs as files) go to a folder removed after the run.
-  scratch="$build/fuzz-tmp/$t"
-  mkdir -p "$scratch"
+  # The targets' scratch files (their inputs as files) go to a folder removed after the run, in memory
+  # (/dev/shm) where there is one: rewriting a file on ext4 flushes it at close, which costs a path-based
+  # target most of its time.
+  scratch=$(mktemp -d /dev/shm/taskrec-fuzz.XXXXXX 2> /dev/null || { mkdir -p "$build/fuzz-tmp/$t" && echo "$build/fuzz-tmp/$t"; })
   TMPDIR="$(cd "$scratch" && pwd)" "$exe" "${budget[@]}" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$build/fuzz-artifacts/$t/" "$build/fuzz-corpus/$t" "tests/fuzz/corpus/$t" \
     $( [ -d "tests/fuzz/regressions/$t" ] && echo "tests/fuzz/regressions/$t" ) > "$log" 2>&1 || status=$?

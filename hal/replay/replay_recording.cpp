@@ -299,7 +299,9 @@ HalStatus ReplayRecording::open() {
     std::snprintf(error_, sizeof error_, "%s", what.c_str());
     return fail(what.find("cannot open") != std::string::npos ? HalStatus::kMissingFile : HalStatus::kCorrupt);
   }
-  file_.assign(fakenect::kMaxHeaderBytes + fakenect::kRgbBytes + 1, 0);
+  // The read buffer of grab(), sized once: a reopen (a replay that loops) reuses it as it is.
+  const std::size_t buffer = fakenect::kMaxHeaderBytes + fakenect::kRgbBytes + 1;
+  if (file_.size() != buffer) file_.assign(buffer, 0);
   return HalStatus::kOk;
 }
 

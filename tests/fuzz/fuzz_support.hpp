@@ -1,13 +1,14 @@
 #pragma once
 // Shared by the libFuzzer targets: each calls the very function its tool calls. Readers that take a path
 // get the input as a file in a folder of this process (the same regular-file checks then run too).
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,11 @@
 #endif
 
 namespace taskrec::fuzz {
+
+// A property the parser must keep: a failure is a finding (libFuzzer reports the abort as a crash).
+inline void require(bool ok) {
+  if (!ok) std::abort();
+}
 
 // A folder of this process for the target's files, created once.
 inline const std::string& scratch_dir() {
@@ -28,13 +34,22 @@ inline const std::string& scratch_dir() {
   return dir;
 }
 
-// Writes the input to `name` inside scratch_dir() (sub-folders created) and returns the path.
+// Writes the input to `name` inside scratch_dir() (sub-folders created the first time) and returns the path.
+// Plain POSIX calls: the target writes a file per input, so the write is part of every run's cost.
 inline std::string scratch_file(const std::string& name, const std::uint8_t* data, std::size_t size) {
+  static std::set<std::string> made;  // the sub-folders created so far
   const std::filesystem::path p = std::filesystem::path(scratch_dir()) / name;
-  std::filesystem::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                            static_cast<std::streamsize>(size));
-  return p.string();
+  if (made.insert(p.parent_path().string()).second) std::filesystem::create_directories(p.parent_path());
+  const std::string path = p.string();
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  require(fd >= 0);
+  for (std::size_t done = 0; done < size;) {
+    const ssize_t n = ::write(fd, data + done, size - done);
+    require(n > 0);
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  return path;
 }
 
 inline std::string scratch_file(const std::string& name, std::string_view text) {
@@ -56,11 +71,6 @@ inline std::vector<std::string_view> split_parts(std::string_view in, std::size_
 }
 
 inline std::string source(const std::string& rel) { return std::string(TASKREC_SOURCE_DIR) + "/" + rel; }
-
-// A property the parser must keep: a failure is a finding (libFuzzer reports the abort as a crash).
-inline void require(bool ok) {
-  if (!ok) std::abort();
-}
 
 // The input as the file `name`, read by `load(path, out, error)`: a refusal must say why.
 template <typename Out, typename Load>
