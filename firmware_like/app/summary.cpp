@@ -2,6 +2,7 @@
 
 #include <iomanip>
 #include <ostream>
+#include <string>
 
 namespace taskrec::app {
 
@@ -52,18 +53,22 @@ void summary(std::ostream& s, const AppOptions& o, const std::string& source, co
     const auto share = [&](std::int64_t us) { return 100.0 * static_cast<double>(us) / period; };
     s << std::fixed << std::setprecision(1) << "  budget (p99, share of the " << period_us << " us period):";
     const char* separator = " ";
+    std::uint64_t overruns_without_grab = 0;  // the stages' overruns, the camera rows (grab, grab_person) apart
     for (std::size_t k = 0; k < rt.stage_count(); ++k) {
       const loop::StageReport& r = rt.stage(k);
       if (!r.enabled || r.timing.count() == 0) continue;
       const std::int64_t p99 = r.timing.percentile(0.99);
       s << separator << r.name << " " << p99 << " us " << share(p99) << " %";
+      if (r.timing.overruns() > 0) s << " (" << r.timing.overruns() << " over budget)";
+      if (std::string(r.name).rfind("grab", 0) != 0) overruns_without_grab += r.timing.overruns();
       separator = ", ";
     }
     const auto& w = rt.cycle_without_camera_timing();
     const std::int64_t w99 = w.percentile(0.99);
     s << "\n  cycle without the camera's grab" << (o.hal == "sim" ? " (the simulator's rendering)" : "") << ": p50 "
       << w.percentile(0.5) << " us, p99 " << w99 << " us (" << share(w99) << " %), max " << std::setprecision(0)
-      << w.max_us() << " us, " << w.overruns() << " over the period\n";
+      << w.max_us() << " us, " << w.overruns() << " over the period; stage overruns without the grab "
+      << overruns_without_grab << "\n";
     s.unsetf(std::ios::fixed);
   }
   s << "  wall " << std::setprecision(3) << wall_s << " s";
