@@ -6,6 +6,7 @@ add_library(taskrec_algo STATIC
   dbn/transition.cpp
   dbn/transition_max.cpp
   dbn/filter.cpp
+  dbn/joint_table.cpp
   dbn/predictor.cpp
   dbn/correction.cpp
   dbn/recognizer.cpp

@@ -39,6 +39,13 @@ TEST_CASE("recognizer, filter, predictor and step events allocate nothing after 
   RecognizerOptions bk = cfg.recognition;
   bk.engine = Engine::kBoyenKoller;
   TaskRecognizer exact_rec(m, cfg.recognition), bk_rec(m, bk), dense_rec(dense, cfg.recognition);
+  // The paper's model steps with its joint table (joint_table.hpp); the factored step of the same model too.
+  REQUIRE(exact_rec.filter().uses_joint_table());
+  REQUIRE(bk_rec.filter().uses_joint_table());
+  REQUIRE(dense_rec.filter().uses_joint_table());
+  FilterOptions factored;
+  factored.joint_table = false;
+  TaskFilter factored_exact(m, Engine::kExact, factored), factored_bk(m, Engine::kBoyenKoller, factored);
   TaskFilter big_filter(big, Engine::kExact);
   TaskModel big_single = big;
   REQUIRE(set_precision(big_single, Precision::kSingle) == Status::kOk);
@@ -79,6 +86,11 @@ TEST_CASE("recognizer, filter, predictor and step events allocate nothing after 
     predictor.remaining(exact_rec.filter().belief(), rest);
     predictor.completion(exact_rec.filter().belief());
     for (int k = 0; k < 5; ++k) big_filter.update(big_evidence);
+    for (TaskFilter* f : {&factored_exact, &factored_bk}) {
+      for (const Evidence& e : inputs) f->update(e);
+      (void)f->belief();
+      f->reset();
+    }
     for (TaskFilter* f : {&single_exact, &single_bk}) {
       for (int k = 0; k < 5; ++k) f->update(big_evidence);
       (void)f->belief();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
 
 #include "algo/capacity.hpp"
 #include "algo/dbn/filter.hpp"
@@ -33,6 +34,13 @@ std::vector<Evidence> random_evidence(const TaskModel& m, std::size_t n, std::mt
     }
   }
   return out;
+}
+
+// The filter's options with the joint-table step on (the default for small models) or off.
+FilterOptions step_options(bool joint_table) {
+  FilterOptions o;
+  o.joint_table = joint_table;
+  return o;
 }
 
 testing::SyntheticSpec small_spec(std::uint64_t seed) {
@@ -121,9 +129,12 @@ TEST_CASE("exact filter with back-off, restart and the unknown task equals enume
     REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
     std::mt19937_64 rng(seed * 17);
     const auto evidence = random_evidence(sparse, kSlices, rng);
-    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)}) {
+    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)})
+    for (bool table : {true, false}) {
       CAPTURE(to_string(m->storage));
-      TaskFilter f(*m, Engine::kExact);
+      CAPTURE(table);
+      TaskFilter f(*m, Engine::kExact, step_options(table));
+      REQUIRE(f.uses_joint_table() == table);
       const std::size_t T = m->tasks(), S = m->subtasks();
       for (std::size_t t = 1; t <= kSlices; ++t) {
         REQUIRE(f.update(evidence[t - 1]).status == Status::kOk);
@@ -147,9 +158,12 @@ TEST_CASE("exact filter equals enumeration of the unrolled network to 1e-12, den
     REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
     std::mt19937_64 rng(seed * 31);
     const auto evidence = random_evidence(sparse, kSlices, rng);
-    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)}) {
+    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)})
+    for (bool table : {true, false}) {
       CAPTURE(to_string(m->storage));
-      TaskFilter f(*m, Engine::kExact);
+      CAPTURE(table);
+      TaskFilter f(*m, Engine::kExact, step_options(table));
+      REQUIRE(f.uses_joint_table() == table);
       const std::size_t T = m->tasks(), S = m->subtasks();
       for (std::size_t t = 1; t <= kSlices; ++t) {
         const auto r = f.update(evidence[t - 1]);
@@ -218,6 +232,73 @@ TEST_CASE("Boyen-Koller: exact in slice 1 and for a single task, its error again
   }
 }
 
+// The joint-table step (joint_table.hpp) against the factored step of the model's storage, slice by slice,
+// on models whose |T|·|S| exercises each column block of the product (8 = one block of 8 doubles up to
+// 128 = two of 64) and each task count of its unrolled loops (|T| = 1 to 4, 8, and 5, 7, 16 at run time):
+// the same filter up to rounding, both engines, dense and sparse, with and without back-off and restart.
+TEST_CASE("joint table: a small model's step equals the factored step to 1e-12, both engines, dense and sparse") {
+  std::vector<TaskModel> models;
+  const std::size_t shapes[][2] = {{1, 6}, {2, 4}, {3, 5}, {4, 7}, {5, 5}, {7, 9}, {8, 16}, {3, 30}, {16, 8}, {4, 32}};
+  for (const auto& shape : shapes) {
+    testing::SyntheticSpec spec = small_spec(shape[0] * 100 + shape[1]);
+    spec.tasks = shape[0];
+    spec.subtasks = shape[1];
+    models.push_back(testing::make_synthetic_model(spec));
+  }
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) models.push_back(backoff_model(seed));
+  io::ModelConfig paper;
+  std::string error;
+  REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", paper, error));
+  models.push_back(paper.model);
+  constexpr std::size_t kSlices = 12;
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    TaskModel dense = models[k];
+    REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
+    for (const TaskModel* m : {static_cast<const TaskModel*>(&models[k]), static_cast<const TaskModel*>(&dense)})
+    for (Engine engine : {Engine::kExact, Engine::kBoyenKoller}) {
+      CAPTURE(m->tasks());
+      CAPTURE(m->subtasks());
+      CAPTURE(to_string(m->storage));
+      CAPTURE(to_string(engine));
+      TaskFilter table(*m, engine), factored(*m, engine, step_options(false));
+      REQUIRE(table.uses_joint_table());
+      REQUIRE_FALSE(factored.uses_joint_table());
+      std::mt19937_64 rng(k * 13 + 5);
+      const auto evidence = random_evidence(*m, kSlices, rng);
+      double worst = 0.0;
+      for (std::size_t t = 0; t < kSlices; ++t) {
+        const UpdateResult a = table.update(evidence[t]), b = factored.update(evidence[t]);
+        REQUIRE(a.status == b.status);
+        CHECK(a.inconsistent == b.inconsistent);
+        CHECK(a.evidence_probability == doctest::Approx(b.evidence_probability).epsilon(1e-12));
+        CHECK(table.log_likelihood() == doctest::Approx(factored.log_likelihood()).epsilon(1e-12));
+        const auto close = [&](std::span<const double> x, std::span<const double> y) {
+          REQUIRE(x.size() == y.size());
+          for (std::size_t n = 0; n < x.size(); ++n) worst = std::max(worst, std::fabs(x[n] - y[n]));
+        };
+        close(table.belief(), factored.belief());
+        close(table.task_belief(), factored.task_belief());
+        close(table.subtask_belief(), factored.subtask_belief());
+        close(table.predicted_tasks(), factored.predicted_tasks());
+        close(table.predicted_subtasks(), factored.predicted_subtasks());
+        if (t == kSlices / 2) {
+          table.reset();
+          factored.reset();
+        }
+      }
+      CHECK(worst <= 1e-12);
+    }
+  }
+  // Past the bound, and in single precision, the factored step runs.
+  testing::SyntheticSpec big = small_spec(1);
+  big.tasks = 3;
+  big.subtasks = capacity::kJointTableStates / 3 + 1;
+  CHECK_FALSE(TaskFilter(testing::make_synthetic_model(big), Engine::kExact).uses_joint_table());
+  TaskModel single = paper.model;
+  REQUIRE(set_precision(single, Precision::kSingle) == Status::kOk);
+  CHECK_FALSE(TaskFilter(single, Engine::kExact).uses_joint_table());
+}
+
 TEST_CASE("filter: evidence no state explains is flagged inconsistent, the belief stays finite") {
   testing::SyntheticSpec spec = small_spec(2);
   spec.confusion = 0.0;  // an observed label can only come from a subtask that has it
@@ -226,21 +307,27 @@ TEST_CASE("filter: evidence no state explains is flagged inconsistent, the belie
   m.object_names.push_back("unused");
   m.object_channel.labels = m.objects();
   REQUIRE(m.validate() == Status::kOk);
-  TaskFilter f(m, Engine::kExact);
-  Evidence e;
-  e.reset(m.objects(), m.actions());
-  e.set_object(static_cast<long>(m.objects()) - 1);
-  e.set_action(-1);
-  const std::vector<double> predicted(f.predicted_tasks().begin(), f.predicted_tasks().end());
-  const auto r = f.update(e);
-  CHECK(r.status == Status::kOk);
-  CHECK(r.inconsistent);
-  CHECK(r.evidence_probability == 0.0);
-  CHECK(f.inconsistent_count() == 1);
-  CHECK(std::isfinite(f.log_likelihood()));
-  // With every likelihood at the floor, the update keeps the prediction.
-  for (std::size_t i = 0; i < m.tasks(); ++i) CHECK(f.task_belief()[i] == doctest::Approx(predicted[i]).epsilon(1e-12));
-  for (double p : f.belief()) CHECK(std::isfinite(p));
+  for (Engine engine : {Engine::kExact, Engine::kBoyenKoller})
+  for (bool table : {true, false}) {
+    CAPTURE(to_string(engine));
+    CAPTURE(table);
+    TaskFilter f(m, engine, step_options(table));
+    REQUIRE(f.uses_joint_table() == table);
+    Evidence e;
+    e.reset(m.objects(), m.actions());
+    e.set_object(static_cast<long>(m.objects()) - 1);
+    e.set_action(-1);
+    const std::vector<double> predicted(f.predicted_tasks().begin(), f.predicted_tasks().end());
+    const auto r = f.update(e);
+    CHECK(r.status == Status::kOk);
+    CHECK(r.inconsistent);
+    CHECK(r.evidence_probability == 0.0);
+    CHECK(f.inconsistent_count() == 1);
+    CHECK(std::isfinite(f.log_likelihood()));
+    // With every likelihood at the floor, the update keeps the prediction.
+    for (std::size_t i = 0; i < m.tasks(); ++i) CHECK(f.task_belief()[i] == doctest::Approx(predicted[i]).epsilon(1e-12));
+    for (double p : f.belief()) CHECK(std::isfinite(p));
+  }
 }
 
 TEST_CASE("filter: malformed evidence is refused and leaves the belief as it was") {

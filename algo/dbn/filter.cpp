@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "algo/dbn/transition.hpp"
 
@@ -31,6 +32,11 @@ TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions opti
   background_.assign(T, 0.0);
   object_likelihood_.assign(model.objects(), 0.0);
   action_likelihood_.assign(model.actions(), 0.0);
+  if (options_.joint_table) build_joint_table(model, table_);
+  if (table_.states) {
+    predicted_.assign(table_.stride, 0.0);
+    next_.assign(table_.stride, 0.0);
+  }
   reset();
 }
 
@@ -66,10 +72,14 @@ UpdateResult TaskFilter::update(const Evidence& e) {
   for (std::size_t a = 0; a < e.actions; ++a) action_sum += e.action[a];
   model_.object_channel.likelihood(e.object.data(), object_likelihood_.data());
   model_.action_channel.likelihood(e.action.data(), action_likelihood_.data());
+  // Normalised once per label rather than once per subtask: the same quotients, fewer divisions.
+  for (std::size_t o = 0; o < e.objects; ++o) object_likelihood_[o] /= object_sum;
+  for (std::size_t a = 0; a < e.actions; ++a) action_likelihood_[a] /= action_sum;
+  const std::uint16_t* subtask_object = model_.subtask_object.data();
+  const std::uint16_t* subtask_action = model_.subtask_action.data();
   double z = 0.0;
   for (std::size_t s = 0; s < S; ++s) {
-    likelihood_[s] = object_likelihood_[model_.subtask_object[s]] / object_sum *
-                     (action_likelihood_[model_.subtask_action[s]] / action_sum);
+    likelihood_[s] = object_likelihood_[subtask_object[s]] * action_likelihood_[subtask_action[s]];
     z += likelihood_[s] * predicted_subtask_[s];
   }
   result.evidence_probability = z;
@@ -96,6 +106,15 @@ UpdateResult TaskFilter::update(const Evidence& e) {
   // belief() forms the joint when asked. Dense storage forms it, since there the scaling would cost a
   // multiplication per table entry instead of one per joint entry.
   const bool exact = engine_ == Engine::kExact;
+  if (table_.states) {
+    propagate_joint_table(exact);
+    std::swap(predicted_, next_);
+    joint_pending_ = false;
+    log_likelihood_ += std::log(z);
+    ++slices_;
+    normalise_prediction();
+    return result;
+  }
   if (single_) {
     // The same step in single precision (sparse storage only): the weights and the marginals the
     // propagation reads rounded to float; the sums it writes are double.
@@ -140,6 +159,15 @@ UpdateResult TaskFilter::update(const Evidence& e) {
   ++slices_;
   normalise_prediction();
   return result;
+}
+
+void TaskFilter::propagate_joint_table(bool exact) {
+  // The belief itself is the product's input, so it is formed here (|T|·|S| products) and belief() has
+  // nothing left to do: prior(s, i) * weight(s), the exact posterior, or for Boyen-Koller the product of
+  // its marginals.
+  const std::size_t T = model_.tasks(), S = model_.subtasks();
+  weigh_table(T, S, predicted_.data(), weight_.data(), exact ? nullptr : subtask_.data(), joint_.data(), task_.data());
+  propagate_table(table_, T, joint_.data(), next_.data(), predicted_task_.data(), predicted_subtask_.data());
 }
 
 std::span<const double> TaskFilter::belief() const {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "algo/dbn/evidence.hpp"
+#include "algo/dbn/joint_table.hpp"
 #include "algo/dbn/task_model.hpp"
 
 namespace taskrec::dbn {
@@ -28,6 +29,9 @@ struct FilterOptions {
   // Evidence whose probability under the prediction is below this is `inconsistent`: the update then
   // uses the likelihood plus this floor, so the belief stays defined (no NaN) and the slice is flagged.
   double evidence_floor = 1e-12;
+  // Step a small double-precision model (dbn::uses_joint_table()) with its joint transition matrix
+  // (joint_table.hpp). false: always the factored step of the model's storage (for comparisons).
+  bool joint_table = true;
 };
 
 struct UpdateResult {
@@ -46,6 +50,8 @@ class TaskFilter {
 
   const TaskModel& model() const { return model_; }
   Engine engine() const { return engine_; }
+  // Whether the step runs on the model's joint transition matrix (joint_table.hpp).
+  bool uses_joint_table() const { return table_.states != 0; }
   std::size_t slices() const { return slices_; }
   double log_likelihood() const { return log_likelihood_; }
   std::size_t inconsistent_count() const { return inconsistent_count_; }
@@ -63,6 +69,7 @@ class TaskFilter {
 
  private:
   void normalise_prediction();
+  void propagate_joint_table(bool exact);
 
   const TaskModel& model_;
   Engine engine_;
@@ -78,10 +85,13 @@ class TaskFilter {
   // predicted_ is kept as propagated (its mass is 1 up to rounding, `predicted_mass_`); the update divides
   // by it, which saves a pass over the joint. Its marginals are normalised.
   std::vector<double> predicted_, predicted_task_, predicted_subtask_;
-  std::vector<double> next_;  // the propagation's output, swapped with predicted_; then the slice's prior
+  // the propagation's output, swapped with predicted_; then the slice's prior. With a joint table both
+  // hold its `stride` values (the padding 0).
+  std::vector<double> next_;
   double predicted_mass_ = 1.0;
   std::vector<double> likelihood_, object_likelihood_, action_likelihood_;
   std::vector<double> weight_;      // per subtask: likelihood / p(e_t) / predicted mass
+  JointTable table_;                // small models: the joint transition matrix (else empty)
   std::vector<double> background_;  // per task: the background term of the belief (sparse storage)
   // Single precision (model.precision): the prediction and the propagation's output in float instead of
   // predicted_ and next_ (which are then empty), with the weights and, for Boyen-Koller, the marginals
