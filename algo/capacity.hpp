@@ -31,9 +31,10 @@ inline constexpr std::size_t kMaxDenseEntries = std::size_t{16} << 20;
 // double precision, the precision the brute-force tests hold to 1e-12, so the paper's model is unchanged.
 inline constexpr std::size_t kSinglePrecisionStates = std::size_t{1} << 15;
 // States |T|·|S| up to which a double-precision filter step runs as one product with the model's joint
-// transition matrix (dbn::JointTable: (|T|·|S|)² doubles, 128 KiB at the bound) instead of the factored
-// step. The paper's model has 63; measured in docs/benchmarks.md against the factored step.
-inline constexpr std::size_t kJointTableStates = 128;
+// transition matrix (dbn::JointTable, (|T|·|S|)² doubles) instead of the factored step: at the bound the
+// table is 32 KiB and stays in the L1 data cache; past it the product streams the table from L2 and loses
+// to the factored step for |T| >= 4 (measured in docs/benchmarks.md). The paper's model has 63 states.
+inline constexpr std::size_t kJointTableStates = 64;
 // Prediction horizon of n-step marginals and of the most probable remaining sequence: the longest
 // Breakfast sequence has 25 segments, the paper's 10 slices.
 inline constexpr std::size_t kMaxPredictionSteps = 64;

@@ -233,12 +233,12 @@ TEST_CASE("Boyen-Koller: exact in slice 1 and for a single task, its error again
 }
 
 // The joint-table step (joint_table.hpp) against the factored step of the model's storage, slice by slice,
-// on models whose |T|·|S| exercises each column block of the product (8 = one block of 8 doubles up to
-// 128 = two of 64) and each task count of its unrolled loops (|T| = 1 to 4, 8, and 5, 7, 16 at run time):
+// on models whose |T|·|S| exercises each column block of the product (rows of 8, 16, 24, 32, 56 and 64
+// doubles) and each task count of its unrolled loops (|T| = 1 to 4, 8, and 5, 7, 16 at run time):
 // the same filter up to rounding, both engines, dense and sparse, with and without back-off and restart.
 TEST_CASE("joint table: a small model's step equals the factored step to 1e-12, both engines, dense and sparse") {
   std::vector<TaskModel> models;
-  const std::size_t shapes[][2] = {{1, 6}, {2, 4}, {3, 5}, {4, 7}, {5, 5}, {7, 9}, {8, 16}, {3, 30}, {16, 8}, {4, 32}};
+  const std::size_t shapes[][2] = {{1, 6}, {2, 4}, {3, 5}, {4, 6}, {5, 5}, {7, 8}, {8, 8}, {2, 32}, {16, 4}, {3, 21}};
   for (const auto& shape : shapes) {
     testing::SyntheticSpec spec = small_spec(shape[0] * 100 + shape[1]);
     spec.tasks = shape[0];

@@ -25,12 +25,13 @@ struct Result {
   // The median of steps timed one by one: on a machine shared with other work the mean counts the time
   // the process was preempted, the median mostly does not.
   double median_ns_per_step = 0;
+  bool joint_table = false;  // the step ran on the model's joint transition matrix (joint_table.hpp)
 };
 
 constexpr std::size_t kTimedOneByOne = 1001;
 
 // Hard evidence drawn from the model's own subtasks, so that the belief moves as in use.
-Result measure(const dbn::TaskModel& m, dbn::Engine engine, double seconds) {
+Result measure(const dbn::TaskModel& m, dbn::Engine engine, double seconds, bool joint_table = true) {
   std::mt19937_64 rng(7);
   std::vector<dbn::Evidence> evidence(64);
   std::uniform_int_distribution<std::size_t> pick(0, m.subtasks() - 1);
@@ -40,10 +41,13 @@ Result measure(const dbn::TaskModel& m, dbn::Engine engine, double seconds) {
     e.set_action(m.subtask_action[s]);
     e.set_object(m.subtask_object[s]);
   }
-  dbn::TaskFilter filter(m, engine);
+  dbn::FilterOptions options;
+  options.joint_table = joint_table;
+  dbn::TaskFilter filter(m, engine, options);
   for (int k = 0; k < 3; ++k) filter.update(evidence[static_cast<std::size_t>(k)]);  // warm caches
   using clock = std::chrono::steady_clock;
   Result r;
+  r.joint_table = filter.uses_joint_table();
   const std::size_t before = allocation_count();
   const auto start = clock::now();
   auto now = start;
@@ -79,20 +83,23 @@ void report(const Options& o, const std::string& model, std::size_t T, std::size
                 "\"precision\":\"%s\",",
                 model.c_str(), T, S, dbn::to_string(engine), dbn::to_string(storage), dbn::to_string(precision));
     if (r) {
-      std::printf("\"ns_per_step\":%.1f,\"allocations_per_step\":%.3g,\"steps\":%zu,\"median_ns_per_step\":%.1f}\n",
-                  r->ns_per_step, r->allocations_per_step, r->steps, r->median_ns_per_step);
+      std::printf("\"step\":\"%s\",\"ns_per_step\":%.1f,\"allocations_per_step\":%.3g,\"steps\":%zu,"
+                  "\"median_ns_per_step\":%.1f}\n",
+                  r->joint_table ? "table" : "factored", r->ns_per_step, r->allocations_per_step, r->steps,
+                  r->median_ns_per_step);
     } else {
       std::printf("\"ns_per_step\":null,\"allocations_per_step\":null,\"skipped\":\"%s\"}\n", note.c_str());
     }
     return;
   }
   if (r) {
-    std::printf("%-22s %4zu %5zu  %-6s %-6s %-6s %14.1f %12.3g %10zu %14.1f\n", model.c_str(), T, S,
-                dbn::to_string(engine), dbn::to_string(storage), dbn::to_string(precision), r->ns_per_step,
-                r->allocations_per_step, r->steps, r->median_ns_per_step);
+    std::printf("%-22s %4zu %5zu  %-6s %-6s %-6s %-8s %14.1f %12.3g %10zu %14.1f\n", model.c_str(), T, S,
+                dbn::to_string(engine), dbn::to_string(storage), dbn::to_string(precision),
+                r->joint_table ? "table" : "factored", r->ns_per_step, r->allocations_per_step, r->steps,
+                r->median_ns_per_step);
   } else {
-    std::printf("%-22s %4zu %5zu  %-6s %-6s %-6s %14s %12s   %s\n", model.c_str(), T, S, dbn::to_string(engine),
-                dbn::to_string(storage), dbn::to_string(precision), "-", "-", note.c_str());
+    std::printf("%-22s %4zu %5zu  %-6s %-6s %-6s %-8s %14s %12s   %s\n", model.c_str(), T, S, dbn::to_string(engine),
+                dbn::to_string(storage), dbn::to_string(precision), "-", "-", "-", note.c_str());
   }
   std::fflush(stdout);
 }
@@ -127,8 +134,8 @@ dbn::TaskModel with_backoff(dbn::TaskModel m, std::uint64_t seed) {
 
 int run_dbn(const Options& o) {
   if (!o.json) {
-    std::printf("%-22s %4s %5s  %-6s %-6s %-6s %14s %12s %10s %14s\n", "model", "|T|", "|S|", "engine", "storage",
-                "prec.", "ns/step", "allocs/step", "steps", "median ns");
+    std::printf("%-22s %4s %5s  %-6s %-6s %-6s %-8s %14s %12s %10s %14s\n", "model", "|T|", "|S|", "engine", "storage",
+                "prec.", "step", "ns/step", "allocs/step", "steps", "median ns");
   }
   io::ModelConfig paper;
   std::string error;
@@ -152,9 +159,14 @@ int run_dbn(const Options& o) {
       dbn::TaskModel m = cfg->model;
       dbn::convert_storage(m, storage);
       dbn::set_precision(m, dbn::preferred_precision(m));
-      for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
-        const Result r = measure(m, engine, o.seconds);
-        report(o, cfg == &paper ? "paper" : "paper_backoff", m.tasks(), m.subtasks(), storage, m.precision, engine, &r, "");
+      // Sparse storage also with the factored step, which the joint table replaces for small models.
+      for (bool joint_table : {true, false}) {
+        if (!joint_table && storage == dbn::Storage::kDense) continue;
+        for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+          const Result r = measure(m, engine, o.seconds, joint_table);
+          report(o, cfg == &paper ? "paper" : "paper_backoff", m.tasks(), m.subtasks(), storage, m.precision, engine,
+                 &r, "");
+        }
       }
     }
   }
