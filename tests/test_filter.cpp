@@ -129,21 +129,25 @@ TEST_CASE("exact filter with back-off, restart and the unknown task equals enume
     REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
     std::mt19937_64 rng(seed * 17);
     const auto evidence = random_evidence(sparse, kSlices, rng);
-    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)})
-    for (bool table : {true, false}) {
+    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)}) {
       CAPTURE(to_string(m->storage));
-      CAPTURE(table);
-      TaskFilter f(*m, Engine::kExact, step_options(table));
-      REQUIRE(f.uses_joint_table() == table);
+      // Both steps against one enumeration: the joint table's and the factored one.
+      TaskFilter filters[] = {TaskFilter(*m, Engine::kExact, step_options(true)),
+                              TaskFilter(*m, Engine::kExact, step_options(false))};
+      REQUIRE(filters[0].uses_joint_table());
+      REQUIRE_FALSE(filters[1].uses_joint_table());
       const std::size_t T = m->tasks(), S = m->subtasks();
       for (std::size_t t = 1; t <= kSlices; ++t) {
-        REQUIRE(f.update(evidence[t - 1]).status == Status::kOk);
         std::vector<Evidence> prefix(evidence.begin(), evidence.begin() + static_cast<long>(t));
         const auto bf = testing::enumerate(*m, prefix, std::vector<bool>(t, true));
-        double worst = 0.0;
-        for (std::size_t k = 0; k < S * T; ++k) worst = std::max(worst, std::fabs(f.belief()[k] - bf.normalised(k)));
-        CHECK(worst <= 1e-12);
-        CHECK(f.log_likelihood() == doctest::Approx(static_cast<double>(std::log(bf.evidence))).epsilon(1e-12));
+        for (TaskFilter& f : filters) {
+          CAPTURE(f.uses_joint_table());
+          REQUIRE(f.update(evidence[t - 1]).status == Status::kOk);
+          double worst = 0.0;
+          for (std::size_t k = 0; k < S * T; ++k) worst = std::max(worst, std::fabs(f.belief()[k] - bf.normalised(k)));
+          CHECK(worst <= 1e-12);
+          CHECK(f.log_likelihood() == doctest::Approx(static_cast<double>(std::log(bf.evidence))).epsilon(1e-12));
+        }
       }
     }
   }
@@ -158,33 +162,40 @@ TEST_CASE("exact filter equals enumeration of the unrolled network to 1e-12, den
     REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
     std::mt19937_64 rng(seed * 31);
     const auto evidence = random_evidence(sparse, kSlices, rng);
-    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)})
-    for (bool table : {true, false}) {
+    for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)}) {
       CAPTURE(to_string(m->storage));
-      CAPTURE(table);
-      TaskFilter f(*m, Engine::kExact, step_options(table));
-      REQUIRE(f.uses_joint_table() == table);
+      // Both steps against one enumeration: the joint table's and the factored one.
+      TaskFilter filters[] = {TaskFilter(*m, Engine::kExact, step_options(true)),
+                              TaskFilter(*m, Engine::kExact, step_options(false))};
+      REQUIRE(filters[0].uses_joint_table());
+      REQUIRE_FALSE(filters[1].uses_joint_table());
       const std::size_t T = m->tasks(), S = m->subtasks();
       for (std::size_t t = 1; t <= kSlices; ++t) {
-        const auto r = f.update(evidence[t - 1]);
-        REQUIRE(r.status == Status::kOk);
-        CHECK_FALSE(r.inconsistent);
         std::vector<Evidence> prefix(evidence.begin(), evidence.begin() + static_cast<long>(t));
         const auto bf = testing::enumerate(*m, prefix, std::vector<bool>(t, true));
-        double worst = 0.0;
-        for (std::size_t k = 0; k < S * T; ++k) worst = std::max(worst, std::fabs(f.belief()[k] - bf.normalised(k)));
-        CHECK(worst <= 1e-12);
-        CHECK(f.log_likelihood() == doctest::Approx(static_cast<double>(std::log(bf.evidence))).epsilon(1e-12));
+        for (TaskFilter& f : filters) {
+          CAPTURE(f.uses_joint_table());
+          const auto r = f.update(evidence[t - 1]);
+          REQUIRE(r.status == Status::kOk);
+          CHECK_FALSE(r.inconsistent);
+          double worst = 0.0;
+          for (std::size_t k = 0; k < S * T; ++k) worst = std::max(worst, std::fabs(f.belief()[k] - bf.normalised(k)));
+          CHECK(worst <= 1e-12);
+          CHECK(f.log_likelihood() == doctest::Approx(static_cast<double>(std::log(bf.evidence))).epsilon(1e-12));
+        }
         // The one-step prediction: slice t+1 enumerated without evidence (up to 5 slices enumerated).
         if (t == kSlices) continue;
         prefix.push_back(prefix.back());
         std::vector<bool> observed(t + 1, true);
         observed[t] = false;
         const auto next = testing::enumerate(*m, prefix, observed);
-        for (std::size_t s = 0; s < S; ++s) {
-          double p = 0.0;
-          for (std::size_t i = 0; i < T; ++i) p += next.normalised(s * T + i);
-          CHECK(std::fabs(f.predicted_subtasks()[s] - p) <= 1e-12);
+        for (const TaskFilter& f : filters) {
+          CAPTURE(f.uses_joint_table());
+          for (std::size_t s = 0; s < S; ++s) {
+            double p = 0.0;
+            for (std::size_t i = 0; i < T; ++i) p += next.normalised(s * T + i);
+            CHECK(std::fabs(f.predicted_subtasks()[s] - p) <= 1e-12);
+          }
         }
       }
     }
