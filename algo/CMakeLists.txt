@@ -34,6 +34,7 @@ add_library(taskrec_objects STATIC
   objects/segmenter_organized.cpp
   objects/plane_fit.cpp
   objects/descriptor.cpp
+  objects/surface.cpp
   objects/svm.cpp
   objects/recognizer.cpp
   objects/tracker.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "algo/geometry/vec3.hpp"
+#include "algo/objects/surface.hpp"
 
 namespace taskrec::objects {
 
@@ -109,6 +110,7 @@ Descriptor::Descriptor(const DescriptorConfig& config)
       members_(capacity::kMaxDescribedVoxels),
       centroid_(3 * capacity::kMaxDescribedVoxels),
       normal_(3 * capacity::kMaxDescribedVoxels),
+      curvature_(2 * capacity::kMaxDescribedVoxels),
       type_(capacity::kMaxDescribedVoxels),
       colour_(kColours * capacity::kMaxDescribedVoxels),
       grid_(capacity::kDescriptorGridCells, kNoVoxel),
@@ -157,25 +159,27 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
   // voxel grid is laid in this frame, so that a rotation of the cloud rotates the frame with it and the
   // same grid cuts the object (up to the axes' signs, which the grid's symmetries absorb, and the order
   // of equal axes).
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  // The points' moments in one pass, about the first finite point (in double: the sums of squares of
+  // offsets of a few decimetres keep their millimetres).
+  double s1[3] = {0, 0, 0}, s2[6] = {0, 0, 0, 0, 0, 0}, ref[3] = {0, 0, 0};
   std::size_t finite = 0;
   for (std::size_t i = 0; i < count; ++i) {
     const float* p = xyz + 3 * i;
     if (!(p[0] == p[0] && p[1] == p[1] && p[2] == p[2])) continue;
-    origin += Eigen::Vector3d(p[0], p[1], p[2]);
+    if (finite == 0) ref[0] = p[0], ref[1] = p[1], ref[2] = p[2];
+    const double x = p[0] - ref[0], y = p[1] - ref[1], z = p[2] - ref[2];
+    s1[0] += x, s1[1] += y, s1[2] += z;
+    s2[0] += x * x, s2[1] += x * y, s2[2] += x * z, s2[3] += y * y, s2[4] += y * z, s2[5] += z * z;
     ++finite;
   }
   if (finite == 0) return Status::kInvalidArgument;
-  origin /= static_cast<double>(finite);
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < count; ++i) {
-    const float* p = xyz + 3 * i;
-    if (!(p[0] == p[0] && p[1] == p[1] && p[2] == p[2])) continue;
-    const Eigen::Vector3d d = Eigen::Vector3d(p[0], p[1], p[2]) - origin;
-    scatter += d * d.transpose();
-  }
+  const double inv_n = 1.0 / static_cast<double>(finite);
+  const Eigen::Vector3d mean_offset(s1[0] * inv_n, s1[1] * inv_n, s1[2] * inv_n);
+  const Eigen::Vector3d origin = Eigen::Vector3d(ref[0], ref[1], ref[2]) + mean_offset;
+  Eigen::Matrix3d scatter;
+  scatter << s2[0], s2[1], s2[2], s2[1], s2[3], s2[4], s2[2], s2[4], s2[5];
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> frame;
-  frame.computeDirect(scatter / static_cast<double>(finite));
+  frame.computeDirect(scatter * inv_n - mean_offset * mean_offset.transpose());
   Eigen::Matrix3f to_local;  // rows: the principal axes, largest first
   for (int a = 0; a < 3; ++a) to_local.row(a) = frame.eigenvectors().col(2 - a).transpose().cast<float>();
   const Eigen::Vector3f o = origin.cast<float>();
@@ -186,9 +190,11 @@ Status Descriptor::compute(const float* xyz, const std::uint8_t* rgb, std::size_
     p = {local.x(), local.y(), local.z()};
     bool inside = true;
     for (int a = 0; a < 3; ++a) {
-      const float c = std::floor(p[a] * inv);
+      // floor() by truncation, corrected below zero (inlined, unlike the library's floorf without SSE4.1).
+      const float c = p[a] * inv;
       if (!(c > -1e6f && c < 1e6f)) inside = false;
-      f[a] = inside ? static_cast<std::int32_t>(c) : 0;
+      const std::int32_t t = inside ? static_cast<std::int32_t>(c) : 0;
+      f[a] = inside && static_cast<float>(t) > c ? t - 1 : t;
     }
     return inside;
   };
@@ -345,20 +351,17 @@ Status Descriptor::describe_voxels(const Lookup& find, bool colour, float* out) 
   }
   out[kSizeOffset + 6] = std::sqrt(static_cast<float>(n)) * config_.voxel_m;
 
-  // Normals: the smallest principal axis of the neighbourhood's centroids.
-  const int r = config_.radius_voxels;
-  const float reach2 = (static_cast<float>(r) + 0.5f) * (static_cast<float>(r) + 0.5f) * config_.voxel_m * config_.voxel_m;
+  // Normals: the smallest principal axis of the centroids of the (2r + 1)^3 cube's occupied cells (the
+  // voxel's own included).
   for (std::uint32_t v = 0; v < n; ++v) {
     const float* p = &centroid_[3 * v];
-    Eigen::Matrix3f c = Eigen::Matrix3f::Zero();
-    Eigen::Vector3f m = Eigen::Vector3f::Zero();
+    float m[3] = {0, 0, 0}, c[6] = {0, 0, 0, 0, 0, 0};
     std::uint32_t k = 0;
     find.cube(v, [&](std::uint32_t u) {
       const float* q = &centroid_[3 * u];
-      const Eigen::Vector3f d(q[0] - p[0], q[1] - p[1], q[2] - p[2]);
-      if (d.squaredNorm() > reach2) return;
-      m += d;
-      c += d * d.transpose();
+      const float dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
+      m[0] += dx, m[1] += dy, m[2] += dz;
+      c[0] += dx * dx, c[1] += dx * dy, c[2] += dx * dz, c[3] += dy * dy, c[4] += dy * dz, c[5] += dz * dz;
       ++k;
     });
     float* nv = &normal_[3 * v];
@@ -367,102 +370,99 @@ Status Descriptor::describe_voxels(const Lookup& find, bool colour, float* out) 
       nv[0] = nv[1] = nv[2] = 0;
       continue;
     }
-    m /= static_cast<float>(k);
-    c = c / static_cast<float>(k) - m * m.transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> e;
-    e.computeDirect(c);
-    const Eigen::Vector3f nrm = e.eigenvectors().col(0);
-    nv[0] = nrm.x(), nv[1] = nrm.y(), nv[2] = nrm.z();
+    const float w = 1.0f / static_cast<float>(k);
+    for (float& x : m) x *= w;
+    const float cov[6] = {c[0] * w - m[0] * m[0], c[1] * w - m[0] * m[1], c[2] * w - m[0] * m[2],
+                          c[3] * w - m[1] * m[1], c[4] * w - m[1] * m[2], c[5] * w - m[2] * m[2]};
+    const Vec3 nrm = smallest_eigenvector(cov);
+    nv[0] = nrm.x, nv[1] = nrm.y, nv[2] = nrm.z;
     type_[v] = static_cast<std::uint8_t>(SurfaceType::kPlane);  // refined below
   }
 
-  // RSD: for neighbours at least a voxel away, r = d / (2 sin(alpha / 2)); r_min and r_max are the 10th
-  // and 90th percentiles (the extremes of noisy normals are outliers).
-  constexpr std::size_t kMaxRadii = 7 * 7 * 7;
-  float radii[kMaxRadii];
-  const float min_d2 = 0.99f * config_.voxel_m * config_.voxel_m;
+  // Surface types from the principal curvatures of the shape operator fitted to the neighbours' normals
+  // (RSD's radii are their inverses): r_min = 1 / k_max, r_max = 1 / k_min.
+  const float edge_k = 1.0f / config_.edge_radius_m, plane_k = 1.0f / config_.plane_radius_m;
   for (std::uint32_t v = 0; v < n; ++v) {
+    curvature_[2 * v] = curvature_[2 * v + 1] = 0;
     if (type_[v] == static_cast<std::uint8_t>(SurfaceType::kNoise)) continue;
-    const float* p = &centroid_[3 * v];
-    const float* nv = &normal_[3 * v];
-    std::size_t k = 0;
+    const Vec3 p = Vec3::from(&centroid_[3 * v]);
+    CurvatureFit fit(Vec3::from(&normal_[3 * v]));
     find.cube(v, [&](std::uint32_t u) {
-      if (type_[u] == static_cast<std::uint8_t>(SurfaceType::kNoise)) return;
-      const float* q = &centroid_[3 * u];
-      const float ex = q[0] - p[0], ey = q[1] - p[1], ez = q[2] - p[2];
-      const float d2 = ex * ex + ey * ey + ez * ez;
-      if (d2 < min_d2 || d2 > reach2) return;
-      const float* nu = &normal_[3 * u];
-      const float cosa = std::min(1.0f, std::fabs(nv[0] * nu[0] + nv[1] * nu[1] + nv[2] * nu[2]));
-      // 2 sin(alpha / 2) = sqrt(2 (1 - cos alpha)); a radius over 1 m counts as flat.
-      const float chord = std::sqrt(2.0f * (1.0f - cosa));
-      const float d = std::sqrt(d2);
-      radii[k++] = chord * 1.0f > d ? d / chord : 1.0f;
+      // Only neighbours with a normal (noise has none), whatever this pass decides for them; the voxel's
+      // own offset is 0 and adds nothing.
+      const Vec3 m = Vec3::from(&normal_[3 * u]);
+      if (m.x == 0 && m.y == 0 && m.z == 0) return;
+      fit.add(Vec3::from(&centroid_[3 * u]) - p, m);
     });
-    if (k < 3) {
+    float k_max = 0, k_min = 0;
+    if (!fit.principal(k_max, k_min)) {
       type_[v] = static_cast<std::uint8_t>(SurfaceType::kNoise);
       continue;
     }
-    const std::size_t lo = k / 10, hi = k - 1 - k / 10;
-    std::nth_element(radii, radii + lo, radii + k);
-    const float r_min = radii[lo];
-    SurfaceType t = SurfaceType::kPlane;
-    if (r_min < config_.edge_radius_m) {
+    curvature_[2 * v] = k_max, curvature_[2 * v + 1] = k_min;
+    SurfaceType t = SurfaceType::kCylinder;
+    if (k_max > edge_k) {
       t = SurfaceType::kEdge;
-    } else if (r_min > config_.plane_radius_m) {
+    } else if (k_max < plane_k) {
       t = SurfaceType::kPlane;
-    } else {
-      // r_max, the hi-th smallest radius, is below the bound exactly when more than hi radii are: a
-      // count instead of a second selection, the same decision.
-      const float bound = config_.sphere_ratio * r_min;
-      std::size_t below = 0;
-      for (std::size_t i = 0; i < k; ++i) below += radii[i] < bound;
-      t = below > hi ? SurfaceType::kSphere : SurfaceType::kCylinder;
+    } else if (k_min * config_.sphere_ratio > k_max) {
+      t = SurfaceType::kSphere;
     }
     type_[v] = static_cast<std::uint8_t>(t);
   }
 
   // Transitions and co-occurrences over the 26-neighbourhood: occupied pairs once each (the 13 forward
-  // offsets), an occupied voxel and an empty cell once per empty cell.
-  // The shape bins count in integers (as the float sums of ones did, exactly, below 2^24).
-  std::uint32_t shape_count[kShapeBins] = {};
+  // offsets), an occupied voxel and an empty cell once per empty cell. Both as ordered pairs in square
+  // matrices, folded onto the unordered pairs at the end; the colour pairs of a voxel as its weights times
+  // the sum of its forward neighbours' weights (the same products, summed first).
+  std::uint32_t type_pairs[kSurfaceTypes][kSurfaceTypes] = {};
+  float colour_pairs[kColours][kColours] = {};
   std::uint64_t shape_total = 0, pair_total = 0;
   for (std::uint32_t v = 0; v < n; ++v) {
     const std::size_t tv = type_[v];
     const float* cv = &colour_[kColours * v];
-    if (colour)
-      for (std::size_t a = 0; a < kColours; ++a) out[kColourOffset + a] += cv[a];
-    std::uint32_t occupied = 0;
+    float around[kColours] = {};
+    std::uint32_t occupied = 0, forward_count = 0;
     find.adjacent(v, [&](std::uint32_t u, bool forward) {
       ++occupied;
       if (!forward) return;
-      ++shape_count[pair_bin(tv, type_[u], kSurfaceTypes) - 1];
-      ++shape_total;
-      ++pair_total;
+      ++type_pairs[tv][type_[u]];
+      ++forward_count;
       if (!colour) return;
+      // The non-zero weights only (at most four of the 14: two hues, dark and light).
       const float* cu = &colour_[kColours * u];
-      // The non-zero weights only (at most four of the 14: two hues, dark and light), in increasing
-      // order, so the sums receive the same products in the same order as over all 14 x 14.
-      for (std::uint8_t i = 0; i < used_count_[v]; ++i) {
-        const std::size_t a = used_[kMaxUsedColours * v + i];
-        for (std::uint8_t j = 0; j < used_count_[u]; ++j) {
-          const std::size_t b = used_[kMaxUsedColours * u + j];
-          // The unordered pair {a, b}: a symmetric matrix folded onto its upper triangle.
-          out[kColourPairOffset + pair_bin(a, b, kColours)] += cv[a] * cu[b];
-        }
+      for (std::uint8_t j = 0; j < used_count_[u]; ++j) {
+        const std::size_t b = used_[kMaxUsedColours * u + j];
+        around[b] += cu[b];
       }
     });
+    shape_total += forward_count + (26 - occupied);
+    pair_total += forward_count;
     // Each empty cell of the 26 once: the pair (empty, this voxel's type).
-    shape_count[pair_bin(0, tv, kSurfaceTypes) - 1] += 26 - occupied;
-    shape_total += 26 - occupied;
+    type_pairs[0][tv] += 26 - occupied;
+    if (!colour) continue;
+    for (std::size_t a = 0; a < kColours; ++a) out[kColourOffset + a] += cv[a];
+    if (forward_count == 0) continue;
+    for (std::uint8_t i = 0; i < used_count_[v]; ++i) {
+      const std::size_t a = used_[kMaxUsedColours * v + i];
+      for (std::size_t b = 0; b < kColours; ++b) colour_pairs[a][b] += cv[a] * around[b];
+    }
   }
   if (shape_total > 0)
-    for (std::size_t k = 0; k < kShapeBins; ++k)
-      out[kShapeOffset + k] = static_cast<float>(static_cast<float>(shape_count[k]) / static_cast<double>(shape_total));
+    for (std::size_t a = 0; a < kSurfaceTypes; ++a)
+      for (std::size_t b = a; b < kSurfaceTypes; ++b) {
+        if (a == 0 && b == 0) continue;  // (empty, empty) is never counted
+        const std::uint32_t count = type_pairs[a][b] + (a == b ? 0 : type_pairs[b][a]);
+        out[kShapeOffset + pair_bin(a, b, kSurfaceTypes) - 1] =
+            static_cast<float>(static_cast<double>(count) / static_cast<double>(shape_total));
+      }
   for (std::size_t k = 0; k < kColours; ++k) out[kColourOffset + k] /= static_cast<float>(n);
   if (pair_total > 0)
-    for (std::size_t k = 0; k < kColourPairBins; ++k)
-      out[kColourPairOffset + k] = static_cast<float>(out[kColourPairOffset + k] / static_cast<double>(pair_total));
+    for (std::size_t a = 0; a < kColours; ++a)
+      for (std::size_t b = a; b < kColours; ++b) {
+        const float sum = colour_pairs[a][b] + (a == b ? 0.0f : colour_pairs[b][a]);
+        out[kColourPairOffset + pair_bin(a, b, kColours)] = static_cast<float>(sum / static_cast<double>(pair_total));
+      }
   return Status::kOk;
 }
 

@@ -1,10 +1,11 @@
 #pragma once
 // A VOSCH-style descriptor of one object cluster (Kanezaki et al. 2011, "VOSCH: Voxelized Shape and Color
 // Histograms for RGB-D"): rotation-invariant, fixed length, computed over a voxel grid of the cluster.
-//   shape  (GRSD, Marton et al. 2010): every occupied voxel gets a local surface type from the radii of
-//          its surface curvature (RSD: r = d / (2 sin(alpha / 2)) for neighbours at distance d whose
-//          normals differ by alpha): plane, cylinder, sphere, edge, noise; then the histogram of the type
-//          pairs of 26-adjacent voxels, an empty neighbour counting as the type "empty" (20 bins);
+//   shape  (GRSD, Marton et al. 2010): every occupied voxel gets a local surface type from its principal
+//          curvatures (the inverse radii of RSD), those of the shape operator fitted by least squares to
+//          the change of normal over its neighbours' offsets: plane, cylinder, sphere, edge, noise; then
+//          the histogram of the type pairs of 26-adjacent voxels, an empty neighbour counting as the type
+//          "empty" (20 bins);
 //   colour every voxel's mean colour softly quantised into 14 colours (12 hues of 30 degrees, dark and
 //          light grey: hue and saturation do not change with shading), their histogram (14 bins) and the
 //          co-occurrence of the colours of 26-adjacent voxels (105 unordered pairs);
@@ -51,11 +52,11 @@ constexpr std::size_t pair_bin(std::size_t a, std::size_t b, std::size_t n) {
 
 struct DescriptorConfig {
   float voxel_m = 0.01f;        // voxel edge, m; [0.003, 0.05]; 1 cm, the segmentation's grid
-  int radius_voxels = 2;        // neighbourhood of the normals and radii, voxels; [1, 3]
+  int radius_voxels = 1;        // neighbourhood of the normals and curvatures, voxels; [1, 3]
   std::uint32_t min_neighbours = 5;  // fewer occupied voxels in the neighbourhood: "noise"; >= 3
-  float edge_radius_m = 0.018f;      // r_min below: an edge or corner, m
+  float edge_radius_m = 0.018f;      // r_min = 1 / k_max below: an edge or corner, m
   float plane_radius_m = 0.10f;      // r_min above: a plane, m
-  float sphere_ratio = 2.5f;         // r_max / r_min below: a sphere, above: a cylinder
+  float sphere_ratio = 2.5f;         // r_max / r_min = k_max / k_min below: a sphere, above: a cylinder
 };
 
 class Descriptor {
@@ -73,6 +74,10 @@ class Descriptor {
   std::size_t voxel_count() const { return voxels_; }
   SurfaceType type_of(std::size_t v) const { return static_cast<SurfaceType>(type_[v]); }
   const float* voxel_centroid(std::size_t v) const { return &centroid_[3 * v]; }
+  // Its unit normal (0 for noise, either sign) and its principal curvatures |k| (1/m, largest first).
+  const float* voxel_normal(std::size_t v) const { return &normal_[3 * v]; }
+  float curvature_max(std::size_t v) const { return curvature_[2 * v]; }
+  float curvature_min(std::size_t v) const { return curvature_[2 * v + 1]; }
 
   // The 14 soft colour weights of one mean colour (0-255 per channel); they sum to 1.
   static void colour_weights(const float rgb[3], float w[kColours]);
@@ -87,6 +92,7 @@ class Descriptor {
   std::vector<std::uint32_t> members_;
   std::vector<float> centroid_;  // 3 per voxel
   std::vector<float> normal_;    // 3 per voxel
+  std::vector<float> curvature_; // 2 per voxel: |k| largest and smallest, 1/m (0 for noise)
   std::vector<std::uint8_t> type_;
   std::vector<float> colour_;    // kColours per voxel
   // The dense lookup: the voxel of every cell of the bounds (kNoVoxel: empty), and each voxel's cell.

@@ -25,6 +25,9 @@
 
 namespace taskrec::objects {
 
+// The pixel stride of the loop's colour gather (gather_organized()), the same in training.
+inline constexpr std::size_t kColourStride = 2;
+
 struct ObjectModel {
   std::size_t classes = 0;
   char names[capacity::kMaxObjectClasses][capacity::kMaxNameLength] = {};
@@ -53,6 +56,19 @@ class ObjectRecognizer {
   // point of each cluster, and the clusters' point lists. `xyz`/`count` are the points given to the
   // segmenter this frame.
   Status gather(const float* xyz, const std::uint8_t* rgb, std::size_t count, const Segmenter& segmenter);
+  // The same for an organised frame (`width` x `height` points, row-major, a pinhole camera's: x / z and
+  // y / z linear in the pixel's column and row), visiting only the pixels of the clusters' image boxes,
+  // and of those every `stride`-th column of every `stride`-th row (1 or 2; counted from the frame's
+  // corner): the camera's projection is fitted to a grid of the frame's pixels, each cluster's voxels'
+  // bounds projected, and the rows of the boxes' union scanned in pixel order. With stride 1 every voxel
+  // receives the same points in the same order as with gather(), bit for bit; with 2 a quarter of them
+  // (a Kinect sees a 1 cm voxel 5 pixels wide at 1 m, 2.6 at 2 m: nearly every voxel keeps some). A frame the fit
+  // does not match (not a pinhole cloud, or a box reaching behind the camera) is scanned whole, at the
+  // same stride. kInvalidArgument: a stride other than 1 or 2.
+  Status gather_organized(const float* xyz, const std::uint8_t* rgb, std::size_t width, std::size_t height,
+                          const Segmenter& segmenter, std::size_t stride = kColourStride);
+  // How many input points the last gather looked at (the frame's, or its boxes').
+  std::size_t gathered_points() const { return gathered_points_; }
   // The descriptor of cluster k (after gather()): kDescriptorLength floats into `out`.
   Status describe(std::size_t k, float* out);
   // SVM probabilities of a descriptor and the n best labels (n <= classes).
@@ -78,6 +94,15 @@ class ObjectRecognizer {
   std::vector<std::uint8_t> mask_;   // gather(): the points above the plane of a chunk, a bit each
   std::vector<std::uint64_t> keys_;  // and their voxel keys
   std::size_t begin_[capacity::kMaxClusters + 1] = {};
+  std::size_t gathered_points_ = 0;
+  // Clusters' points and the colour sums of their voxels zeroed; false (and nothing gathered) when the
+  // segmenter holds more voxels than this recogniser was sized for.
+  bool begin_gather(const Segmenter& seg);
+  // The colours of the input points first .. first + count - 1 into the cluster voxels holding them;
+  // `keep` masks each byte of eight points' bits (0xff: all, 0x55: the 1st, 3rd, ..).
+  void add_colours(const float* xyz, const std::uint8_t* rgb, std::size_t first, std::size_t count, const Segmenter& seg,
+                   unsigned keep = 0xffu);
+  void end_gather(const Segmenter& seg);
   float prob_[capacity::kMaxObjectClasses] = {};
 };
 

@@ -178,7 +178,7 @@ bool write_objects_model(const std::string& path, const objects::ObjectModel& m,
   for (std::size_t k = 0; k < m.classes; ++k) os << (k ? ", " : "") << m.names[k];
   os << "]\n";
   os << "# The descriptor (algo/objects/descriptor.hpp): voxel edge m, neighbourhood radius in voxels, fewest\n"
-        "# neighbours of a surface voxel, RSD radius thresholds m (edge below, plane above), sphere r_max / r_min.\n";
+        "# neighbours of a surface voxel, radius-of-curvature thresholds m (edge below, plane above), sphere r_max / r_min.\n";
   os << "descriptor:\n  voxel_m: " << m.descriptor.voxel_m << "\n  radius_voxels: " << m.descriptor.radius_voxels
      << "\n  min_neighbours: " << m.descriptor.min_neighbours << "\n  edge_radius_m: " << m.descriptor.edge_radius_m
      << "\n  plane_radius_m: " << m.descriptor.plane_radius_m << "\n  sphere_ratio: " << m.descriptor.sphere_ratio << "\n";

@@ -89,7 +89,7 @@ void ObjectsStage::colours_and_person(CycleData& c) {
                   static_cast<unsigned long long>(frame_), to_string(status_));
     log.fault(Fault::kPerception, to_string(status_), log.message(), c.cycle, c.time_us);
   }
-  recognizer_->gather(points_.data(), has_rgb_ ? rgb_.data() : nullptr, hal::kPixels, seg);
+  recognizer_->gather_organized(points_.data(), has_rgb_ ? rgb_.data() : nullptr, hal::kWidth, hal::kHeight, seg);
   // The clusters that are the person (an arm reaching over the table joins the body, a hand resting on the
   // table is a cluster of its own), decided with the segmented frame's joints: they are not objects.
   const bool skeleton = skeleton_ok_ && skeleton_.tracked;

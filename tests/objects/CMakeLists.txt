@@ -2,7 +2,7 @@
 # ../shared/data (skipped when absent). The allocation test is its own executable because it replaces the
 # global operator new.
 # The segmentation on synthetic scenes and the descriptor: algo/objects alone.
-add_executable(taskrec_objects_core_tests test_segmenter.cpp test_descriptor.cpp)
+add_executable(taskrec_objects_core_tests test_segmenter.cpp test_descriptor.cpp test_surface.cpp test_gather.cpp)
 target_link_libraries(taskrec_objects_core_tests PRIVATE taskrec_test_main taskrec_objects)
 target_include_directories(taskrec_objects_core_tests PRIVATE ${TASKREC_ROOT})
 doctest_discover_tests(taskrec_objects_core_tests)

@@ -3,7 +3,9 @@
 // Runs the table-top segmentation on one frame (a PCD file, or a 16-bit depth image in millimetres) and
 // prints one JSON object. With a model (--model, default config/objects_svm.yaml when it exists) every
 // cluster is described and classified: `label` and `p` are the most probable class and its probability,
-// `describe` and `classify` the median times over all clusters of a repeat; without one they are null.
+// `describe` and `classify` the median times over all clusters of a repeat (`describe` includes `gather`,
+// the colours of the input points into the clusters' voxels, over `gathered_points` points: an organised
+// frame's clusters' image boxes, else the whole cloud); without one they are null.
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -137,7 +139,8 @@ int main(int argc, char** argv) {
   const auto us = [](clock::time_point a, clock::time_point b) {
     return std::chrono::duration<double, std::micro>(b - a).count();
   };
-  std::vector<double> t_voxel, t_plane, t_cluster, t_total, t_describe, t_classify, t_per_cluster;
+  std::vector<double> t_voxel, t_plane, t_cluster, t_total, t_gather, t_describe, t_classify, t_per_cluster;
+  t_gather.reserve(static_cast<std::size_t>(repeat));
   t_describe.reserve(static_cast<std::size_t>(repeat));
   t_classify.reserve(static_cast<std::size_t>(repeat));
   t_per_cluster.reserve(static_cast<std::size_t>(repeat));
@@ -163,8 +166,10 @@ int main(int argc, char** argv) {
       // Describe and classify every cluster; the colours are gathered as part of describing.
       double describe_us = 0, classify_us = 0;
       const auto d0 = clock::now();
-      recognizer->gather(cloud.xyz.data(), rgb, cloud.size(), segmenter);
+      if (organised) recognizer->gather_organized(cloud.xyz.data(), rgb, cloud.width, cloud.height, segmenter);
+      else recognizer->gather(cloud.xyz.data(), rgb, cloud.size(), segmenter);
       describe_us += us(d0, clock::now());
+      t_gather.push_back(describe_us);
       for (std::size_t c = 0; c < segmenter.cluster_count() && c < kMaxReported; ++c) {
         const auto a = clock::now();
         const Status sd = recognizer->describe(c, descriptor.data());
@@ -243,6 +248,9 @@ int main(int argc, char** argv) {
   w.number(median(t_plane));
   w.key("cluster");
   w.number(median(t_cluster));
+  w.key("gather");
+  if (recognizer) w.number(median(t_gather));
+  else w.null();
   w.key("describe");
   if (recognizer) w.number(median(t_describe));
   else w.null();
@@ -255,6 +263,9 @@ int main(int argc, char** argv) {
   w.key("total");
   w.number(median(t_total));
   w.end_object();
+  w.key("gathered_points");
+  if (recognizer) w.integer(recognizer->gathered_points());
+  else w.null();
   w.key("repeats");
   w.integer(repeat);
   w.key("allocations");

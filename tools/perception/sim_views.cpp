@@ -136,7 +136,7 @@ ObjectView ViewGenerator::render(int k, std::uint64_t& rng) {
     if (d < best_d) best_d = d, best = static_cast<int>(j);
   }
   if (best < 0) return view;
-  m.recognizer.gather(m.xyz.data(), frame.rgb, hal::kPixels, m.segmenter);
+  m.recognizer.gather_organized(m.xyz.data(), frame.rgb, hal::kWidth, hal::kHeight, m.segmenter);
   view.found = m.recognizer.describe(static_cast<std::size_t>(best), view.descriptor) == Status::kOk;
   view.points = m.segmenter.cluster_at(static_cast<std::size_t>(best)).points;
   // The centre offsets, in the frame ObjectRecognizer::centre() uses.
