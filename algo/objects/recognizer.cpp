@@ -11,6 +11,7 @@ ObjectRecognizer::ObjectRecognizer(std::size_t max_voxels)
       colour_count_(max_voxels),
       points_(3 * capacity::kMaxObjectVoxels),
       rgb_(3 * capacity::kMaxObjectVoxels),
+      missing_(capacity::kMaxObjectVoxels),
       mask_(capacity::kVoxelChunk / 8),
       keys_(capacity::kVoxelChunk) {}
 
@@ -36,14 +37,9 @@ bool ObjectRecognizer::begin_gather(const Segmenter& seg) {
   }
   segmenter_ = &seg;
   clusters_ = seg.cluster_count();
-  // Counting sort of the clusters' points.
-  std::size_t size[capacity::kMaxClusters] = {};
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t k = seg.cluster_of(i);
-    if (k >= 0) ++size[k];
-  }
+  // The clusters' points grouped by cluster (a counting sort: the clusters know their sizes).
   begin_[0] = 0;
-  for (std::size_t k = 0; k < clusters_; ++k) begin_[k + 1] = begin_[k] + size[k];
+  for (std::size_t k = 0; k < clusters_; ++k) begin_[k + 1] = begin_[k] + seg.cluster_at(k).points;
   for (std::size_t i = 0; i < n && clusters_ > 0; ++i) {
     if (seg.cluster_of(i) < 0) continue;
     colour_sum_[3 * i] = colour_sum_[3 * i + 1] = colour_sum_[3 * i + 2] = 0;
@@ -86,29 +82,38 @@ void ObjectRecognizer::add_colours(const float* xyz, const std::uint8_t* rgb, st
 void ObjectRecognizer::end_gather(const Segmenter& seg) {
   const std::size_t n = seg.counts().downsampled_points;
   // A voxel none of whose points was gathered (possible with a pixel stride: a sliver at the object's
-  // outline) takes the mean colour of its cluster's gathered points, not black.
-  float mean[capacity::kMaxClusters][3] = {};
+  // outline) takes the mean colour of its cluster's gathered points, not black: marked here (its index
+  // in the cluster's list), coloured after the pass.
+  double sum[capacity::kMaxClusters][3] = {};
   std::uint32_t gathered[capacity::kMaxClusters] = {};
-  for (std::size_t i = 0; i < n && clusters_ > 0; ++i) {
-    const std::int32_t k = seg.cluster_of(i);
-    if (k < 0 || colour_count_[i] == 0) continue;
-    for (int a = 0; a < 3; ++a) mean[k][a] += colour_sum_[3 * i + static_cast<std::size_t>(a)];
-    gathered[k] += colour_count_[i];
-  }
-  for (std::size_t k = 0; k < clusters_; ++k)
-    for (float& m : mean[k]) m = gathered[k] ? m / static_cast<float>(gathered[k]) : 0.0f;
   std::size_t at[capacity::kMaxClusters];
   for (std::size_t k = 0; k < clusters_; ++k) at[k] = begin_[k];
   const float* c = seg.downsampled();
+  std::size_t uncoloured = 0;
   for (std::size_t i = 0; i < n && clusters_ > 0; ++i) {
     const std::int32_t k = seg.cluster_of(i);
-    if (k < 0) continue;
+    if (k < 0 || at[k] == begin_[k + 1]) continue;  // (a cluster never holds more points than its size)
     const std::size_t j = at[k]++;
     std::memcpy(&points_[3 * j], c + 3 * i, 3 * sizeof(float));
-    const float w = colour_count_[i] ? 1.0f / static_cast<float>(colour_count_[i]) : 0.0f;
-    for (int a = 0; a < 3; ++a)
-      rgb_[3 * j + static_cast<std::size_t>(a)] = static_cast<std::uint8_t>(std::lround(
-          colour_count_[i] ? colour_sum_[3 * i + static_cast<std::size_t>(a)] * w : mean[k][static_cast<std::size_t>(a)]));
+    const std::uint32_t count = colour_count_[i];
+    if (count == 0) {
+      missing_[uncoloured++] = static_cast<std::uint32_t>(j);
+      continue;
+    }
+    const float w = 1.0f / static_cast<float>(count);
+    for (std::size_t a = 0; a < 3; ++a) {
+      const float s = colour_sum_[3 * i + a];
+      sum[k][a] += s;
+      rgb_[3 * j + a] = static_cast<std::uint8_t>(s * w + 0.5f);  // rounded: the mean is in [0, 255]
+    }
+    gathered[k] += count;
+  }
+  for (std::size_t m = 0; m < uncoloured; ++m) {
+    const std::size_t j = missing_[m];
+    std::size_t k = 0;
+    while (j >= begin_[k + 1]) ++k;
+    for (std::size_t a = 0; a < 3; ++a)
+      rgb_[3 * j + a] = gathered[k] ? static_cast<std::uint8_t>(sum[k][a] / gathered[k] + 0.5) : 0;
   }
 }
 
@@ -139,11 +144,13 @@ bool fit_line(const double s[5], double& a, double& b) {
 }
 
 bool fit_projection(const float* xyz, std::size_t width, std::size_t height, Projection& out) {
-  constexpr std::size_t kStep = 8;
+  // A 16 x 12 grid of a VGA frame: the model has two parameters per axis, and the frame's points are
+  // mostly out of the cache here, so each sample costs a memory access.
+  const std::size_t step = std::max<std::size_t>(8, width / 16);
   // f(column, row, x / z, y / z) for every sampled pixel with a point in front of the camera.
   const auto each_sample = [&](auto&& f) {
-    for (std::size_t v = kStep / 2; v < height; v += kStep)
-      for (std::size_t u = kStep / 2; u < width; u += kStep) {
+    for (std::size_t v = step / 2; v < height; v += step)
+      for (std::size_t u = step / 2; u < width; u += step) {
         const float* p = xyz + 3 * (v * width + u);
         if (!(p[2] > 0)) continue;  // NaN or behind the camera
         if (!f(static_cast<double>(u), static_cast<double>(v), static_cast<double>(p[0]) / p[2],

@@ -91,6 +91,7 @@ class ObjectRecognizer {
   std::vector<std::uint32_t> colour_count_;
   std::vector<float> points_;              // cluster points, grouped by cluster
   std::vector<std::uint8_t> rgb_;
+  std::vector<std::uint32_t> missing_;  // gather(): the cluster points that received no colour
   std::vector<std::uint8_t> mask_;   // gather(): the points above the plane of a chunk, a bit each
   std::vector<std::uint64_t> keys_;  // and their voxel keys
   std::size_t begin_[capacity::kMaxClusters + 1] = {};
