@@ -65,7 +65,10 @@ TEST_CASE("objects_svm.yaml: unknown fields, duplicate classes and a scale of 1e
         std::string::npos);
   const std::string twice = objects_error(replaced(good, "pear,", "apple,"));
   CHECK(twice.find(":6: class `apple` is listed twice (also line 6)") != std::string::npos);
-  const std::string huge = objects_error(replaced(good, "scale: [3.95237565", "scale: [1e39"));
+  // The first scale value, whatever the trained model holds, made too large for a float.
+  const std::size_t first = good.find("\nscale: [") + 9, comma = good.find(',', first);
+  REQUIRE(comma != std::string::npos);
+  const std::string huge = objects_error(std::string(good).replace(first, comma - first, "1e39"));
   CHECK(huge.find(":42: `scale`: `1e39` is beyond the range of a float") != std::string::npos);
 }
 
