@@ -204,6 +204,8 @@ Status ObjectRecognizer::gather_organized(const float* xyz, const std::uint8_t* 
     for (int a = 0; a < 2 && boxes; ++a) {
       // Two pixels of margin for the fit's rounding; clamped to the frame.
       const double first = std::max(0.0, std::floor(lo[a]) - 2), last = std::min(limit[a], std::ceil(hi[a]) + 2);
+      if (!(first <= last)) boxes = false;  // off the frame, or not a number: the fit cannot be trusted
+      if (!boxes) break;
       box[k][2 * a] = static_cast<std::int64_t>(first);
       box[k][2 * a + 1] = static_cast<std::int64_t>(last);
     }
