@@ -111,6 +111,9 @@ Descriptor::Descriptor(const DescriptorConfig& config)
       centroid_(3 * capacity::kMaxDescribedVoxels),
       normal_(3 * capacity::kMaxDescribedVoxels),
       curvature_(2 * capacity::kMaxDescribedVoxels),
+      neighbours_(26 * capacity::kMaxDescribedVoxels),
+      neighbour_count_(capacity::kMaxDescribedVoxels),
+      forward_bits_(capacity::kMaxDescribedVoxels),
       type_(capacity::kMaxDescribedVoxels),
       colour_(kColours * capacity::kMaxDescribedVoxels),
       grid_(capacity::kDescriptorGridCells, kNoVoxel),
@@ -352,12 +355,27 @@ Status Descriptor::describe_voxels(const Lookup& find, bool colour, float* out) 
   out[kSizeOffset + 6] = std::sqrt(static_cast<float>(n)) * config_.voxel_m;
 
   // Normals: the smallest principal axis of the centroids of the (2r + 1)^3 cube's occupied cells (the
-  // voxel's own included).
+  // voxel's own included). With r = 1 that cube is the 26-neighbourhood: its occupied cells are listed
+  // here, in visiting order (those after the voxel itself are the forward ones), for the two passes below.
+  const bool listed = config_.radius_voxels == 1;
   for (std::uint32_t v = 0; v < n; ++v) {
     const float* p = &centroid_[3 * v];
     float m[3] = {0, 0, 0}, c[6] = {0, 0, 0, 0, 0, 0};
     std::uint32_t k = 0;
+    std::uint16_t* list = &neighbours_[26 * v];
+    std::uint8_t& listed_count = neighbour_count_[v];
+    std::uint32_t& forward_bits = forward_bits_[v];
+    listed_count = 0, forward_bits = 0;
+    bool after = false;
     find.cube(v, [&](std::uint32_t u) {
+      if (listed) {
+        if (u == v) {
+          after = true;
+        } else {
+          forward_bits |= static_cast<std::uint32_t>(after) << listed_count;
+          list[listed_count++] = static_cast<std::uint16_t>(u);
+        }
+      }
       const float* q = &centroid_[3 * u];
       const float dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
       m[0] += dx, m[1] += dy, m[2] += dz;
@@ -387,13 +405,18 @@ Status Descriptor::describe_voxels(const Lookup& find, bool colour, float* out) 
     if (type_[v] == static_cast<std::uint8_t>(SurfaceType::kNoise)) continue;
     const Vec3 p = Vec3::from(&centroid_[3 * v]);
     CurvatureFit fit(Vec3::from(&normal_[3 * v]));
-    find.cube(v, [&](std::uint32_t u) {
+    const auto neighbour = [&](std::uint32_t u) {
       // Only neighbours with a normal (noise has none), whatever this pass decides for them; the voxel's
       // own offset is 0 and adds nothing.
       const Vec3 m = Vec3::from(&normal_[3 * u]);
       if (m.x == 0 && m.y == 0 && m.z == 0) return;
       fit.add(Vec3::from(&centroid_[3 * u]) - p, m);
-    });
+    };
+    if (listed) {
+      for (std::uint8_t i = 0; i < neighbour_count_[v]; ++i) neighbour(neighbours_[26 * v + i]);
+    } else {
+      find.cube(v, neighbour);
+    }
     float k_max = 0, k_min = 0;
     if (!fit.principal(k_max, k_min)) {
       type_[v] = static_cast<std::uint8_t>(SurfaceType::kNoise);
@@ -423,7 +446,7 @@ Status Descriptor::describe_voxels(const Lookup& find, bool colour, float* out) 
     const float* cv = &colour_[kColours * v];
     float around[kColours] = {};
     std::uint32_t occupied = 0, forward_count = 0;
-    find.adjacent(v, [&](std::uint32_t u, bool forward) {
+    const auto adjacent = [&](std::uint32_t u, bool forward) {
       ++occupied;
       if (!forward) return;
       ++type_pairs[tv][type_[u]];
@@ -435,7 +458,12 @@ Status Descriptor::describe_voxels(const Lookup& find, bool colour, float* out) 
         const std::size_t b = used_[kMaxUsedColours * u + j];
         around[b] += cu[b];
       }
-    });
+    };
+    if (listed) {
+      for (std::uint8_t i = 0; i < neighbour_count_[v]; ++i) adjacent(neighbours_[26 * v + i], (forward_bits_[v] >> i) & 1u);
+    } else {
+      find.adjacent(v, adjacent);
+    }
     shape_total += forward_count + (26 - occupied);
     pair_total += forward_count;
     // Each empty cell of the 26 once: the pair (empty, this voxel's type).

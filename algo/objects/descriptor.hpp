@@ -93,6 +93,11 @@ class Descriptor {
   std::vector<float> centroid_;  // 3 per voxel
   std::vector<float> normal_;    // 3 per voxel
   std::vector<float> curvature_; // 2 per voxel: |k| largest and smallest, 1/m (0 for noise)
+  // With a neighbourhood radius of 1: each voxel's occupied 26-neighbours in visiting order, their
+  // count, and which of them come after it (bit i for the i-th).
+  std::vector<std::uint16_t> neighbours_;
+  std::vector<std::uint8_t> neighbour_count_;
+  std::vector<std::uint32_t> forward_bits_;
   std::vector<std::uint8_t> type_;
   std::vector<float> colour_;    // kColours per voxel
   // The dense lookup: the voxel of every cell of the bounds (kNoVoxel: empty), and each voxel's cell.
