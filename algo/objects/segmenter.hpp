@@ -191,6 +191,7 @@ class Segmenter {
   struct PixelRun {
     std::uint32_t first, last;  // columns
     std::uint32_t voxel;        // downsampled point
+    std::uint64_t key;          // its voxel key
   };
   std::vector<PixelRun> row_runs_;  // two rows of runs, kMaxImageWidth each
   std::vector<Edge> edges_;

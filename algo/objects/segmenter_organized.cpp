@@ -13,6 +13,68 @@ namespace {
 
 using segmenter_kernels::in_range;
 using segmenter_kernels::RunSum;
+// Words of one bit per pixel of a chunk of a row.
+constexpr std::size_t kChunkWords = capacity::kVoxelChunk / 64;
+static_assert(capacity::kVoxelChunk % 64 == 0, "a chunk is whole words of pixel bits");
+
+// The runs of a chunk of `len` pixels: maximal sequences of consecutive kept pixels (bit j of mask[k]:
+// pixel 8k + j) whose voxel keys are equal, as bit sets of their first and of their last pixels. A run
+// of one pixel is in both. Returns the number of words. `keys` holds the key of every kept pixel; the
+// other entries are read but never decide.
+std::size_t run_bounds(const std::uint8_t* mask, const std::uint64_t* keys, std::size_t len, std::uint64_t* first,
+                       std::uint64_t* last) {
+  const std::size_t groups = (len + 7) / 8, words = (len + 63) / 64;
+  std::uint64_t kept[kChunkWords] = {}, same[kChunkWords] = {};  // kept; in the voxel of the pixel before
+  for (std::size_t g = 0; g < groups; ++g) {
+    const unsigned bits = mask[g];
+    if (bits == 0) continue;
+    const std::uint64_t* k = keys + 8 * g;
+    unsigned eq = g > 0 && k[0] == k[-1];
+    for (unsigned j = 1; j < 8; ++j) eq |= static_cast<unsigned>(k[j] == k[j - 1]) << j;
+    kept[g / 8] |= std::uint64_t{bits} << (8 * (g % 8));
+    same[g / 8] |= std::uint64_t{eq} << (8 * (g % 8));
+  }
+  for (std::size_t w = 0; w < words; ++w) {  // the pixel before must be kept too (its key may be stale)
+    same[w] &= kept[w] & (kept[w] << 1 | (w > 0 ? kept[w - 1] >> 63 : 0));
+  }
+  for (std::size_t w = 0; w < words; ++w) {
+    first[w] = kept[w] & ~same[w];
+    const std::uint64_t next_same = same[w] >> 1 | (w + 1 < words ? same[w + 1] << 63 : 0);
+    last[w] = kept[w] & ~next_same;
+  }
+  return words;
+}
+
+// The set bits of a bit set in ascending order.
+class BitCursor {
+ public:
+  BitCursor(const std::uint64_t* words, std::size_t count) : words_(words), count_(count), bits_(count ? words[0] : 0) {}
+  bool next(std::size_t& at) {
+    while (bits_ == 0) {
+      if (++word_ >= count_) return false;
+      bits_ = words_[word_];
+    }
+    at = 64 * word_ + static_cast<std::size_t>(__builtin_ctzll(bits_));
+    bits_ &= bits_ - 1;
+    return true;
+  }
+
+ private:
+  const std::uint64_t* words_;
+  std::size_t count_;
+  std::size_t word_ = 0;
+  std::uint64_t bits_;
+};
+
+// The `count` consecutive points at `p` (of a cloud ending at `end`) added to a voxel's sums, one after
+// the other in point order: the same float additions as one point at a time.
+void add_run(float* sums, const float* p, std::size_t count, const float* end) {
+  RunSum s;
+  s.load(sums);
+  for (std::size_t i = 0; i < count; ++i) s.add(p + 3 * i, end);
+  s.store(sums);
+}
+
 #if defined(__SSE2__)
 using segmenter_kernels::load4_xyz;
 
@@ -177,11 +239,6 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
   // lookups hit the cache), or, when they do not fit, into the large one in a second pass.
   const SegmentationCounts entry = counts_;
   std::uint32_t n = 0;
-  constexpr std::uint64_t kNoRun = kNoKey - 1;  // no run yet, or the last point was dropped
-  std::uint64_t run_key = kNoRun;
-  std::uint32_t run = kNoVoxel;
-  RunSum sum;
-  std::uint32_t members = 0;
   std::uint8_t* mask = band_mask_.data();
   std::uint64_t* key = chunk_key_.data();
   const float* const end = xyz + 3 * width * height;
@@ -190,82 +247,71 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
     active_ = &hash;
     counts_ = entry;
     n = 0;
-    run_key = kNoRun;
-    run = kNoVoxel;
-    members = 0;
     edge_count_ = 0;
     edges_full = !adjacency;
     std::memset(recent, 0xff, sizeof recent);
     above_count = here_count = 0;
-    // The run being extended: its voxel and its first and last pixel.
-    std::uint32_t run_voxel = kNoVoxel;
-    std::size_t run_first = 0, run_last = 0;
-    const auto close_run = [&] {
-      if (run_voxel == kNoVoxel) return;
-      if (here_count > 0 && here[here_count - 1].last + 1 == run_first) edge(here[here_count - 1].voxel, run_voxel);
-      here[here_count++] = PixelRun{static_cast<std::uint32_t>(run_first), static_cast<std::uint32_t>(run_last), run_voxel};
-      run_voxel = kNoVoxel;
-    };
+    std::uint64_t last_key = kNoKey;  // the voxel of the last run (the next run of the row may share it)
+    std::uint32_t last_id = kNoVoxel;
     for (std::size_t v = 0; v < height; ++v) {
       const float* row = xyz + 3 * v * width;
+      std::size_t c = 0;  // the first run of the row above that can still overlap a run of this row
       for (std::size_t u0 = 0; u0 < width; u0 += capacity::kVoxelChunk) {
         // One bit per pixel of the chunk, eight pixels a byte: finite, inside the crop and the band.
         const std::size_t len = std::min(capacity::kVoxelChunk, width - u0);
         const std::uint32_t in_band = band_mask(row + 3 * u0, len, band, mask, key, counts_.input_points);
         counts_.cropped_points += in_band;
-        for (std::size_t g = 0; in_band > 0 && g < (len + 7) / 8; ++g) {
-          for (unsigned bits = mask[g]; bits; bits &= bits - 1) {
-            const std::size_t u = u0 + 8 * g + static_cast<std::size_t>(__builtin_ctz(bits));
-            const float* q = row + 3 * u;
-            const std::uint64_t k = key[u - u0];
-            if (k != run_key) {
-              if (run_key != kNoRun) {
-                sum.store(&sum_[4 * run]);
-                members_[run] = members;
-              }
-              bool inserted = false;
-              const std::uint32_t id = n < max_voxels_ ? hash.find_or_insert(k, n, inserted) : hash.find(k);
-              if (id == VoxelHash::kMissing) {
-                if (!last) return false;  // the small hash is full: again with the large one
-                ++counts_.dropped_points;  // the grid is full: the point is dropped
-                run_key = kNoRun;
-                if (adjacency) close_run();
-                continue;
-              }
-              if (inserted) {
-                sum.zero();
-                members = 0;
-                key_[id] = k;
-                ++n;
-              } else {
-                sum.load(&sum_[4 * id]);
-                members = members_[id];
-              }
-              run_key = k;
-              run = id;
+        if (in_band == 0) continue;
+        // The chunk's runs of consecutive kept pixels in one voxel, as bit sets of their first and last
+        // pixels: each run's points then go into their voxel together, one lookup a run.
+        std::uint64_t first[kChunkWords], last_px[kChunkWords];
+        const std::size_t words = run_bounds(mask, key, len, first, last_px);
+        BitCursor starts{first, words}, ends{last_px, words};
+        for (std::size_t a = 0, b = 0; starts.next(a) && ends.next(b);) {
+          const std::uint64_t k = key[a];
+          const auto ua = static_cast<std::uint32_t>(u0 + a), ub = static_cast<std::uint32_t>(u0 + b);
+          // The runs of the row above that overlap this one in columns, [c, overlap_end): a voxel seen in
+          // the row above is found there without a hash lookup.
+          std::size_t overlap_end = c;
+          if (adjacency) {
+            while (c < above_count && above[c].last < ua) ++c;
+            overlap_end = c;
+            while (overlap_end < above_count && above[overlap_end].first <= ub) ++overlap_end;
+          }
+          std::uint32_t id = kNoVoxel;
+          if (k == last_key) id = last_id;
+          for (std::size_t x = c; id == kNoVoxel && x < overlap_end; ++x)
+            if (above[x].key == k) id = above[x].voxel;
+          if (id == kNoVoxel) {
+            bool inserted = false;
+            id = n < max_voxels_ ? hash.find_or_insert(k, n, inserted) : hash.find(k);
+            if (id == VoxelHash::kMissing) {
+              if (!last) return false;  // the small hash is full: again with the large one
+              counts_.dropped_points += ub - ua + 1;  // the grid is full: the points are dropped
+              last_key = kNoKey;
+              continue;
             }
-            sum.add(q, end);
-            ++members;
-            if (!adjacency) continue;
-            if (run == run_voxel && u == run_last + 1) {
-              run_last = u;
-            } else {
-              close_run();
-              run_voxel = run, run_first = run_last = u;
+            if (inserted) {
+              std::memset(&sum_[4 * id], 0, 4 * sizeof(float));
+              members_[id] = 0;
+              key_[id] = k;
+              ++n;
             }
           }
+          last_key = k, last_id = id;
+          add_run(&sum_[4 * id], row + 3 * ua, ub - ua + 1, end);
+          members_[id] += ub - ua + 1;
+          if (!adjacency) continue;
+          // Pairs of voxels of neighbouring pixels: the run before in the row when it touches this one
+          // (of another voxel, or a run cut by a chunk's end), and the overlapping runs of the row above.
+          if (here_count > 0 && here[here_count - 1].last + 1 == ua && here[here_count - 1].voxel != id)
+            edge(here[here_count - 1].voxel, id);
+          for (std::size_t x = c; x < overlap_end; ++x)
+            if (above[x].voxel != id) edge(above[x].voxel, id);
+          here[here_count++] = PixelRun{ua, ub, id, k};
         }
       }
       if (!adjacency) continue;
-      close_run();
-      // The runs of the two rows, both in column order: every pair that overlaps.
-      for (std::size_t a = 0, b = 0; a < above_count && b < here_count;) {
-        const PixelRun& x = above[a];
-        const PixelRun& y = here[b];
-        if (x.first <= y.last && y.first <= x.last && x.voxel != y.voxel) edge(x.voxel, y.voxel);
-        if (x.last < y.last) ++a;
-        else ++b;
-      }
       std::swap(above, here);
       above_count = here_count;
       here_count = 0;
@@ -273,10 +319,6 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
     return true;
   };
   if (!pass(small_voxels_, false)) pass(voxels_, true);
-  if (run_key != kNoRun) {
-    sum.store(&sum_[4 * run]);
-    members_[run] = members;
-  }
   for (std::uint32_t i = 0; i < n; ++i) {
     const float inv = 1.0f / static_cast<float>(members_[i]);
     for (int a = 0; a < 3; ++a) centroid_[3 * i + a] = sum_[4 * i + a] * inv;
