@@ -109,7 +109,7 @@ inline constexpr std::size_t kMaxSmoothingFrames = 8;
 inline constexpr std::size_t kMaxVoxels = std::size_t{1} << 18;
 // Slots of the voxel hash: twice the voxels, so open addressing stays at most half full.
 inline constexpr std::size_t kVoxelHashSlots = 2 * kMaxVoxels;
-// The organised path's first hash (Segmenter::voxelize_above): 2^15 slots of 16 bytes, 512 KB, for up to
+// The organised path's first hash (Segmenter::voxelize_above): 2^15 slots of 4 bytes, 128 KB, for up to
 // 16,384 voxels above the table (the milk-carton frame has 5,800); a frame with more is voxelized again
 // with the large one.
 inline constexpr std::size_t kSmallVoxelHashSlots = std::size_t{1} << 15;

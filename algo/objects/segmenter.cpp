@@ -109,7 +109,7 @@ Segmenter::Segmenter(const SegmenterConfig& config)
     : config_(config),
       config_status_(validate(config)),
       voxels_(hash_slots(voxel_capacity(config)), VoxelHash::Layout::kBlocks),
-      small_voxels_(capacity::kSmallVoxelHashSlots, VoxelHash::Layout::kBlocks),
+      small_voxels_(capacity::kSmallVoxelHashSlots),
       max_voxels_(voxel_capacity(config)),
       sum_(4 * std::size_t{max_voxels_}),
       members_(max_voxels_),
@@ -254,6 +254,7 @@ void Segmenter::begin_frame() {
   edges_valid_ = false;
   voxels_.clear();
   active_ = &voxels_;
+  active_small_ = nullptr;
 }
 
 Status Segmenter::voxelize(const float* xyz, std::size_t count) {
@@ -328,8 +329,7 @@ std::int32_t Segmenter::voxel_of(const float* p) const {
     const float t = p[a] * inv_voxel_ - base_[a];
     c[a] = t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
   }
-  const std::uint32_t v = active_->find(voxel_key(c[0], c[1], c[2]));
-  return v == VoxelHash::kMissing ? -1 : static_cast<std::int32_t>(v);
+  return voxel_of_key(voxel_key(c[0], c[1], c[2]));
 }
 
 std::uint32_t Segmenter::find_root(std::uint32_t i) {

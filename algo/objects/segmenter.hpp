@@ -131,7 +131,7 @@ class Segmenter {
   std::uint32_t mask_above(const float* xyz, std::size_t count, float min_height, std::uint8_t* mask,
                            std::uint64_t* keys) const;
   std::int32_t voxel_of_key(std::uint64_t key) const {
-    const std::uint32_t v = active_->find(key);
+    const std::uint32_t v = active_small_ ? active_small_->find(key) : active_->find(key);
     return v == VoxelHash::kMissing ? -1 : static_cast<std::int32_t>(v);
   }
 
@@ -168,8 +168,9 @@ class Segmenter {
 
   // Voxel grid: hash from coordinates to the downsampled point, running sums, then centroids.
   VoxelHash voxels_;
-  VoxelHash small_voxels_;  // voxelize_above(): the frame's voxels when they fit
+  CompactVoxelHash small_voxels_;  // voxelize_above(): the frame's voxels when they fit
   const VoxelHash* active_ = &voxels_;  // the hash of this frame's voxels, for voxel_of()
+  const CompactVoxelHash* active_small_ = nullptr;  // or this one, when set
   std::uint32_t max_voxels_ = 0;        // the buffers' size: config_.max_voxels (64 for invalid settings)
   std::vector<float> sum_;              // 4 per voxel (x, y, z and an unused lane), max_voxels
   std::vector<std::uint32_t> members_;  // points per voxel

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace taskrec::objects {
 
@@ -235,16 +236,22 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
     edges_[edge_count_++] = Edge{a, b};
   };
 
-  // The frame's voxels go into the small hash (a few thousand voxels above a table fit its 512 KB, most
+  // The frame's voxels go into the small hash (a few thousand voxels above a table fit its 128 KB, most
   // lookups hit the cache), or, when they do not fit, into the large one in a second pass.
   const SegmentationCounts entry = counts_;
   std::uint32_t n = 0;
   std::uint8_t* mask = band_mask_.data();
   std::uint64_t* key = chunk_key_.data();
   const float* const end = xyz + 3 * width * height;
-  const auto pass = [&](VoxelHash& hash, bool last) {
-    hash.clear();
-    active_ = &hash;
+  const auto pass = [&](auto& hash, bool last) {
+    if constexpr (std::is_same_v<decltype(hash), CompactVoxelHash&>) {
+      hash.clear(key_.data());
+      active_small_ = &hash;
+    } else {
+      hash.clear();
+      active_ = &hash;
+      active_small_ = nullptr;
+    }
     counts_ = entry;
     n = 0;
     edge_count_ = 0;
