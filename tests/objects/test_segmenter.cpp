@@ -1,9 +1,11 @@
 // The segmentation on synthetic scenes with known answers: plane coefficients, cluster counts and
-// centroids, the tolerance, the minimum size, empty frames, capacities and bad settings.
+// centroids, the tolerance, the minimum size, empty frames, capacities and bad settings; the organised
+// path against a pixel-by-pixel brute force.
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <vector>
 
 #include "algo/objects/depth_to_points.hpp"
@@ -418,4 +420,151 @@ TEST_CASE("an organised frame: the plane kept from the previous frame while it s
   REQUIRE(seg.segment_organized(moved.data(), 640, 480, true) == Status::kOk);
   CHECK_FALSE(seg.counts().plane_kept);
   CHECK(std::abs(seg.plane().d - 0.95) < 1e-3);
+}
+
+namespace {
+
+// A noisy organised frame `width` x `height` (fx = fy = 525, principal point at the centre): the table of
+// organised_frame, boxes in front of it, every pixel's depth moved by up to +-4 mm (a fixed hash of the
+// pixel) and every 29th pixel a hole, so that runs of pixels in one voxel break as in a real frame.
+std::vector<float> noisy_frame(int width, int height, const std::vector<Box2d>& boxes) {
+  const Eigen::Vector3d n = Eigen::Vector3d(0.0, -1.0, -0.6).normalized();
+  std::vector<float> xyz(3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
+                         std::numeric_limits<float>::quiet_NaN());
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const std::uint32_t hash = static_cast<std::uint32_t>(v * width + u) * 2654435761u;
+      if ((v * width + u) % 29 == 0) continue;
+      const Eigen::Vector3d ray((u - width / 2.0) / 525.0, (v - height / 2.0) / 525.0, 1.0);
+      double z = std::numeric_limits<double>::infinity();
+      const double along = n.dot(ray);
+      if (along < -1e-6) z = -0.9 / along;
+      for (const Box2d& b : boxes)
+        if (u >= b.u0 && u <= b.u1 && v >= b.v0 && v <= b.v1) z = std::min(z, static_cast<double>(b.z));
+      if (!(z < 4.0)) continue;
+      z += 0.004 * ((hash >> 8) % 2001 / 1000.0 - 1.0);
+      float* p = &xyz[3 * (static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u))];
+      p[0] = static_cast<float>(ray.x() * z), p[1] = static_cast<float>(ray.y() * z), p[2] = static_cast<float>(z);
+    }
+  return xyz;
+}
+
+// The organised path's result computed the plain way, pixel by pixel, for the plane the segmenter found:
+// each pixel inside the crop and the band above the plane into its voxel (sums in pixel order, voxels
+// numbered in the order of their first pixel), then union-find over every pair of 4-neighbouring pixels
+// whose voxels are both object voxels with centroids within the tolerance.
+struct BruteForce {
+  std::vector<float> centroids;      // 3 per voxel
+  std::vector<std::uint32_t> root;   // per voxel: its component's smallest voxel
+  std::vector<std::uint32_t> size;   // per root: its voxels
+  std::vector<bool> object;          // per voxel
+};
+
+BruteForce brute_force(const std::vector<float>& xyz, int width, int height, const SegmenterConfig& c, const Plane& p) {
+  const float inv = 1.0f / c.voxel_m;
+  const float lo = c.plane_distance_m - 0.5f * c.voxel_m, hi = c.max_height_m + 0.5f * c.voxel_m;
+  std::map<std::uint64_t, std::uint32_t> index;
+  std::vector<float> sum;
+  std::vector<std::uint32_t> count;
+  std::vector<std::int64_t> pixel_voxel(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), -1);
+  for (std::size_t i = 0; i < pixel_voxel.size(); ++i) {
+    const float* q = &xyz[3 * i];
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) inside = inside && q[a] >= c.crop_min[a] && q[a] <= c.crop_max[a];
+    const float h = p.distance(q);
+    if (!inside || !(h > lo && h <= hi)) continue;
+    std::uint32_t k[3];
+    for (int a = 0; a < 3; ++a) {
+      const float t = q[a] * inv - static_cast<float>(std::floor(c.crop_min[a] * inv));
+      k[a] = t > 0.0f ? static_cast<std::uint32_t>(t) : 0u;
+    }
+    const auto [it, fresh] = index.emplace(voxel_key(k[0], k[1], k[2]), static_cast<std::uint32_t>(count.size()));
+    if (fresh) {
+      sum.insert(sum.end(), {0.0f, 0.0f, 0.0f});
+      count.push_back(0);
+    }
+    for (int a = 0; a < 3; ++a) sum[3 * it->second + static_cast<std::size_t>(a)] += q[a];
+    ++count[it->second];
+    pixel_voxel[i] = it->second;
+  }
+  BruteForce out;
+  const std::size_t n = count.size();
+  out.centroids.resize(3 * n);
+  out.object.resize(n);
+  out.root.resize(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    const float f = 1.0f / static_cast<float>(count[v]);
+    for (int a = 0; a < 3; ++a) out.centroids[3 * v + static_cast<std::size_t>(a)] = sum[3 * v + static_cast<std::size_t>(a)] * f;
+    const float h = p.distance(&out.centroids[3 * v]);
+    out.object[v] = h > c.plane_distance_m && h <= c.max_height_m;
+    out.root[v] = static_cast<std::uint32_t>(v);
+  }
+  const auto find = [&](std::uint32_t v) {
+    while (out.root[v] != v) v = out.root[v];
+    return v;
+  };
+  const float tol2 = c.tolerance_m * c.tolerance_m;
+  const auto join = [&](std::int64_t a, std::int64_t b) {
+    if (a < 0 || b < 0 || a == b || !out.object[static_cast<std::size_t>(a)] || !out.object[static_cast<std::size_t>(b)]) return;
+    const float* x = &out.centroids[3 * static_cast<std::size_t>(a)];
+    const float* y = &out.centroids[3 * static_cast<std::size_t>(b)];
+    const float dx = x[0] - y[0], dy = x[1] - y[1], dz = x[2] - y[2];
+    if (dx * dx + dy * dy + dz * dz > tol2) return;
+    const std::uint32_t ra = find(static_cast<std::uint32_t>(a)), rb = find(static_cast<std::uint32_t>(b));
+    out.root[std::max(ra, rb)] = std::min(ra, rb);
+  };
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u);
+      if (u + 1 < width) join(pixel_voxel[i], pixel_voxel[i + 1]);
+      if (v + 1 < height) join(pixel_voxel[i], pixel_voxel[i + static_cast<std::size_t>(width)]);
+    }
+  out.size.assign(n, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    out.root[v] = find(static_cast<std::uint32_t>(v));
+    if (out.object[v]) ++out.size[out.root[v]];
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("an organised frame: voxels, centroids and clusters are those of a pixel-by-pixel brute force") {
+  // 1100 pixels wide: rows longer than one chunk of kVoxelChunk pixels, so runs cross a chunk's end too.
+  const int width = 1100, height = 400;
+  const std::vector<Box2d> boxes = {{300, 420, 100, 260, 1.2f}, {421, 520, 120, 250, 1.3f}, {700, 1040, 150, 230, 1.25f},
+                                    {900, 960, 40, 140, 1.22f}};
+  const std::vector<float> xyz = noisy_frame(width, height, boxes);
+  for (const bool avx2 : {true, false}) {
+    SegmenterConfig config;
+    config.min_cluster_points = 20;
+    Segmenter seg(config);
+    seg.set_avx2(avx2);
+    REQUIRE(seg.segment_organized(xyz.data(), width, height) == Status::kOk);
+    REQUIRE(seg.plane().found);
+    const BruteForce truth = brute_force(xyz, width, height, config, seg.plane());
+    const std::size_t n = truth.object.size();
+    REQUIRE(seg.counts().downsampled_points == n);
+    REQUIRE(n > 1000);
+    std::size_t same = 0;
+    for (std::size_t v = 0; v < 3 * n; ++v) same += seg.downsampled()[v] == truth.centroids[v];
+    CHECK(same == 3 * n);  // to the bit: the same additions in the same order
+    // The clusters are the brute force's components of at least the minimum size, voxel for voxel.
+    std::map<std::int32_t, std::uint32_t> cluster_root;
+    std::map<std::uint32_t, std::int32_t> root_cluster;
+    std::size_t big = 0, wrong = 0;
+    for (std::size_t v = 0; v < n; ++v) {
+      const bool kept = truth.object[v] && truth.size[truth.root[v]] >= config.min_cluster_points;
+      if (kept && truth.root[v] == v) ++big;
+      const std::int32_t k = seg.cluster_of(v);
+      if ((k >= 0) != kept) ++wrong;
+      if (k < 0 || !kept) continue;
+      const auto [a, fresh_a] = cluster_root.emplace(k, truth.root[v]);
+      const auto [b, fresh_b] = root_cluster.emplace(truth.root[v], k);
+      if (a->second != truth.root[v] || b->second != k) ++wrong;
+    }
+    CHECK(wrong == 0);
+    CHECK(big >= boxes.size());
+    CHECK(seg.cluster_count() == big);
+  }
 }
