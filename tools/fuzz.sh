@@ -42,6 +42,8 @@ fi
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:quarantine_size_mb=64
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 failed=0
+scratch=""
+trap '[ -n "$scratch" ] && rm -rf "$scratch"' EXIT  # a run cut short leaves no scratch folder behind
 printf '%-24s %10s %7s %8s %8s  %s\n' target runs seconds cov ft result
 for t in "${targets[@]}"; do
   exe="$build/bin/$t"
