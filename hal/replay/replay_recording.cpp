@@ -31,6 +31,24 @@ bool read_text(const std::string& path, std::string& text, bool& exists, std::st
   return s == HalStatus::kOk;
 }
 
+// Each line of one of the recording's optional files that is neither empty nor a `#` comment, with its
+// "path:line: " prefix for messages; `parse(line, where)` refuses the file by returning false (with
+// `what` set). An absent file has no lines; one that is there but cannot be read is refused.
+template <typename Parse>
+bool for_each_record(const std::string& path, std::string& what, Parse parse) {
+  std::string text;
+  bool exists = false;
+  if (!read_text(path, text, exists, what)) return !exists;
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::string where = std::string(path).append(":").append(std::to_string(number)).append(": ");
+    if (!parse(line, where)) return false;
+  }
+  return true;
+}
+
 // The first entry of a list sorted by key whose key is in [lo, hi], or nullptr.
 template <typename T>
 const T* find_key(const std::vector<T>& list, long long lo, long long hi) {
@@ -89,18 +107,11 @@ bool ReplayRecording::load_index(std::string& what) {
 }
 
 bool ReplayRecording::load_meta(std::string& what) {
-  const std::string path = dir_ + "/taskrec.txt";
-  std::string text;
-  bool exists = false;
-  if (!read_text(path, text, exists, what)) return !exists;  // absent: a plain fakenect recording, a Kinect's
-  std::istringstream in(text);
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (line.empty() || line[0] == '#') continue;
+  // Absent: a plain fakenect recording, a Kinect's.
+  return for_each_record(dir_ + "/taskrec.txt", what, [&](const std::string& line, const std::string& where) {
     std::istringstream ls(line);
     std::string key, value;
     ls >> key >> value;
-    const std::string where = std::string(path).append(":").append(std::to_string(number)).append(": ");
     if (key == "source") {
       // The source decides how frames are numbered (grab()): only the two recorders' values are known.
       if (value != "sim" && value != "kinect") {
@@ -130,20 +141,13 @@ bool ReplayRecording::load_meta(std::string& what) {
       what = where + "unknown key `" + excerpt(key) + "`";
       return false;
     }
-  }
-  return true;
+    return true;
+  });
 }
 
 bool ReplayRecording::load_skeleton(std::string& what) {
-  const std::string path = dir_ + "/skeleton.txt";
-  std::string text;
-  bool exists = false;
-  if (!read_text(path, text, exists, what)) return !exists;  // absent: no skeleton stream (libfreenect)
-  std::istringstream in(text);
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (line.empty() || line[0] == '#') continue;
-    const std::string where = std::string(path).append(":").append(std::to_string(number)).append(": ");
+  // Absent: no skeleton stream (libfreenect).
+  return for_each_record(dir_ + "/skeleton.txt", what, [&](const std::string& line, const std::string& where) {
     std::istringstream ls(line);
     std::string words[3 + 4 * kJoints], extra;
     std::size_t n = 0;
@@ -192,19 +196,13 @@ bool ReplayRecording::load_skeleton(std::string& what) {
     }
     s.tracked = tracked != 0;
     skeleton_.push_back(s);
-  }
-  return true;
+    return true;
+  });
 }
 
 bool ReplayRecording::load_truth(std::string& what) {
-  const std::string path = dir_ + "/truth.txt";
-  std::string text;
-  bool exists = false;
-  if (!read_text(path, text, exists, what)) return !exists;
-  std::istringstream in(text);
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (line.empty() || line[0] == '#') continue;
+  // Absent: no ground truth (a Kinect's recording).
+  return for_each_record(dir_ + "/truth.txt", what, [&](const std::string& line, const std::string& where) {
     std::istringstream ls(line);
     GroundTruth g;
     std::string gesture;
@@ -214,28 +212,21 @@ bool ReplayRecording::load_truth(std::string& what) {
     const auto bad_object = [&](int o) { return o < -1 || o >= static_cast<int>(objects_.size()); };
     if (!ls || gi < 0 || bad_object(g.gesture_object) || bad_object(g.in_hand) || bad_object(g.subtask_object) ||
         g.subtask_action < -1 || g.subtask_action >= static_cast<int>(kGestures)) {
-      what = std::string(path).append(":").append(std::to_string(number)).append(
-          ": expected `frame gesture gesture_object in_hand subtask_action subtask_object slice_end` with a "
-          "known gesture and object indices below the `objects` of taskrec.txt");
+      what = where +
+             "expected `frame gesture gesture_object in_hand subtask_action subtask_object slice_end` with a "
+             "known gesture and object indices below the `objects` of taskrec.txt";
       return false;
     }
     g.gesture = static_cast<Gesture>(gi);
     g.slice_end = slice_end != 0;
     truth_.push_back(g);
-  }
-  return true;
+    return true;
+  });
 }
 
 bool ReplayRecording::load_faults(std::string& what) {
-  const std::string path = dir_ + "/faults.txt";
-  std::string text;
-  bool exists = false;
-  if (!read_text(path, text, exists, what)) return !exists;  // absent: none recorded (older recordings, a Kinect's)
-  std::istringstream in(text);
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (line.empty() || line[0] == '#') continue;
-    const std::string where = std::string(path).append(":").append(std::to_string(number)).append(": ");
+  // Absent: none recorded (older recordings, a Kinect's).
+  return for_each_record(dir_ + "/faults.txt", what, [&](const std::string& line, const std::string& where) {
     std::istringstream ls(line);
     std::string stream, key, status;
     ls >> stream >> key >> status;
@@ -276,8 +267,8 @@ bool ReplayRecording::load_faults(std::string& what) {
       return false;
     }
     list.push_back(std::move(f));
-  }
-  return true;
+    return true;
+  });
 }
 
 HalStatus ReplayRecording::recorded(const RecordedFault& f) {
