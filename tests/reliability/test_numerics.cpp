@@ -47,60 +47,79 @@ bool any_positive(const double* v, std::size_t n) {
   return false;
 }
 
+// TASKREC_NUMERICS_STEPS, or `fallback` when it is unset.
+long numerics_steps(long fallback) {
+  const char* env = std::getenv("TASKREC_NUMERICS_STEPS");
+  return env ? std::atol(env) : fallback;
+}
+
+// Whether the task belief is finite, non-negative and sums to 1 within 1e-6.
+bool belief_normalised(const dbn::TaskRecognizer& rec) {
+  double sum = 0;
+  bool finite = true;
+  for (double p : rec.filter().task_belief()) {
+    finite = finite && std::isfinite(p) && p >= 0;
+    sum += p;
+  }
+  return finite && std::fabs(sum - 1.0) <= 1e-6;
+}
+
+// run(model, recognizer, label) for `base` in both precisions (double, single) and both engines (exact,
+// Boyen-Koller); `label` names the configuration ("double engine 0") for the test's message.
+template <typename Run>
+void for_each_filter(const dbn::TaskModel& base, const dbn::RecognizerOptions& recognition, Run run) {
+  for (dbn::Precision precision : {dbn::Precision::kDouble, dbn::Precision::kSingle}) {
+    dbn::TaskModel m = base;
+    REQUIRE(dbn::set_precision(m, precision) == Status::kOk);
+    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+      const std::string precision_name = to_string(precision);
+      CAPTURE(precision_name);
+      CAPTURE(static_cast<int>(engine));
+      dbn::RecognizerOptions options = recognition;
+      options.engine = engine;
+      dbn::TaskRecognizer rec(m, options);
+      run(m, rec, precision_name + " engine " + std::to_string(static_cast<int>(engine)));
+    }
+  }
+}
+
 }  // namespace
 
 TEST_CASE("DBN numerics: adversarial evidence leaves the belief finite and normalised, both engines and precisions") {
   io::ModelConfig cfg;
   std::string error;
   REQUIRE_MESSAGE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", cfg, error), error);
-  const char* env = std::getenv("TASKREC_NUMERICS_STEPS");
-  const long steps = env ? std::atol(env) : 20000;
-  for (dbn::Precision precision : {dbn::Precision::kDouble, dbn::Precision::kSingle}) {
-    dbn::TaskModel m = cfg.model;
-    REQUIRE(dbn::set_precision(m, precision) == Status::kOk);
-    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
-      const std::string precision_name = to_string(precision);
-      CAPTURE(precision_name);
-      CAPTURE(static_cast<int>(engine));
-      dbn::RecognizerOptions options = cfg.recognition;
-      options.engine = engine;
-      dbn::TaskRecognizer rec(m, options);
-      std::mt19937_64 rng(14);
-      std::uniform_int_distribution<int> attack(0, kAttacks - 1);
-      long refused = 0, bad = 0, accepted = 0, inconsistent = 0, unnormalised = 0;
-      dbn::Evidence e;
-      for (long step = 0; step < steps; ++step) {
-        e.reset(m.objects(), m.actions());
-        const bool ok_object = fill(static_cast<Attack>(attack(rng)), e.object.data(), m.objects(), rng);
-        const bool ok_action = fill(static_cast<Attack>(attack(rng)), e.action.data(), m.actions(), rng);
-        const bool valid = ok_object && ok_action && any_positive(e.object.data(), m.objects()) &&
-                           any_positive(e.action.data(), m.actions());
-        bad += !valid;
-        const dbn::StepReport r = rec.observe(e);
-        if (!valid) refused += r.status == Status::kInvalidArgument;
-        if (!valid && r.accepted) break;  // a bad vector used: reported below
-        accepted += r.accepted;
-        inconsistent += r.accepted && r.update.inconsistent;
-        double sum = 0;
-        bool finite = true;
-        for (double p : rec.filter().task_belief()) {
-          finite = finite && std::isfinite(p) && p >= 0;
-          sum += p;
-        }
-        if (!finite || std::fabs(sum - 1.0) > 1e-6) {
-          ++unnormalised;
-          break;
-        }
-        if (rec.filter().slices() >= 200) rec.reset();  // long runs stay within realistic slice counts
+  const long steps = numerics_steps(20000);
+  for_each_filter(cfg.model, cfg.recognition, [&](const dbn::TaskModel& m, dbn::TaskRecognizer& rec,
+                                                  const std::string& label) {
+    std::mt19937_64 rng(14);
+    std::uniform_int_distribution<int> attack(0, kAttacks - 1);
+    long refused = 0, bad = 0, accepted = 0, inconsistent = 0, unnormalised = 0;
+    dbn::Evidence e;
+    for (long step = 0; step < steps; ++step) {
+      e.reset(m.objects(), m.actions());
+      const bool ok_object = fill(static_cast<Attack>(attack(rng)), e.object.data(), m.objects(), rng);
+      const bool ok_action = fill(static_cast<Attack>(attack(rng)), e.action.data(), m.actions(), rng);
+      const bool valid = ok_object && ok_action && any_positive(e.object.data(), m.objects()) &&
+                         any_positive(e.action.data(), m.actions());
+      bad += !valid;
+      const dbn::StepReport r = rec.observe(e);
+      if (!valid) refused += r.status == Status::kInvalidArgument;
+      if (!valid && r.accepted) break;  // a bad vector used: reported below
+      accepted += r.accepted;
+      inconsistent += r.accepted && r.update.inconsistent;
+      if (!belief_normalised(rec)) {
+        ++unnormalised;
+        break;
       }
-      CHECK(unnormalised == 0);
-      CHECK(refused == bad);  // every bad vector refused with a status, none silently used
-      CHECK(accepted > 0);
-      MESSAGE(precision_name << " engine " << static_cast<int>(engine) << ": " << steps << " steps, " << bad
-                                   << " bad vectors refused, " << accepted << " accepted (" << inconsistent
-                                   << " inconsistent)");
+      if (rec.filter().slices() >= 200) rec.reset();  // long runs stay within realistic slice counts
     }
-  }
+    CHECK(unnormalised == 0);
+    CHECK(refused == bad);  // every bad vector refused with a status, none silently used
+    CHECK(accepted > 0);
+    MESSAGE(label << ": " << steps << " steps, " << bad << " bad vectors refused, " << accepted << " accepted ("
+                  << inconsistent << " inconsistent)");
+  });
 }
 
 TEST_CASE("DBN numerics: labels no task explains (zero likelihood under every task) are flagged inconsistent, the belief stays normalised") {
@@ -124,57 +143,40 @@ TEST_CASE("DBN numerics: labels no task explains (zero likelihood under every ta
   }
   REQUIRE(!explained.empty());
   REQUIRE(!unexplained.empty());
-  const char* env = std::getenv("TASKREC_NUMERICS_STEPS");
-  const long steps = env ? std::atol(env) : 4000;
-  for (dbn::Precision precision : {dbn::Precision::kDouble, dbn::Precision::kSingle}) {
-    dbn::TaskModel m = base;
-    REQUIRE(dbn::set_precision(m, precision) == Status::kOk);
-    for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
-      const std::string precision_name = to_string(precision);
-      CAPTURE(precision_name);
-      CAPTURE(static_cast<int>(engine));
-      dbn::RecognizerOptions options = cfg.recognition;
-      options.engine = engine;
-      dbn::TaskRecognizer rec(m, options);
-      std::mt19937_64 rng(15);
-      long sent = 0, flagged = 0, unnormalised = 0, explained_flagged = 0;
-      dbn::Evidence e;
-      for (long step = 0; step < steps; ++step) {
-        // Every other step a pair no task explains, else one a task does (so the belief has somewhere to be).
-        const bool bad = step % 2 == 1;
-        const auto& list = bad ? unexplained : explained;
-        const auto [a, o] = list[std::uniform_int_distribution<std::size_t>(0, list.size() - 1)(rng)];
-        e.reset(m.objects(), m.actions());
-        e.action[a] = 1.0;
-        e.object[o] = 1.0;
-        const std::size_t before = rec.filter().inconsistent_count();
-        const dbn::StepReport r = rec.observe(e);
-        if (!r.accepted) continue;  // the segmentation rule: the same observation as the step before
-        const bool counted = rec.filter().inconsistent_count() == before + 1;
-        if (bad) {
-          ++sent;
-          flagged += r.update.inconsistent && counted && r.update.evidence_probability == 0.0;
-        } else {
-          explained_flagged += r.update.inconsistent;
-        }
-        double sum = 0;
-        bool finite = true;
-        for (double p : rec.filter().task_belief()) {
-          finite = finite && std::isfinite(p) && p >= 0;
-          sum += p;
-        }
-        if (!finite || std::fabs(sum - 1.0) > 1e-6) {
-          ++unnormalised;
-          break;
-        }
-        if (rec.filter().slices() >= 200) rec.reset();
+  const long steps = numerics_steps(4000);
+  for_each_filter(base, cfg.recognition, [&](const dbn::TaskModel& m, dbn::TaskRecognizer& rec,
+                                             const std::string& label) {
+    std::mt19937_64 rng(15);
+    long sent = 0, flagged = 0, unnormalised = 0, explained_flagged = 0;
+    dbn::Evidence e;
+    for (long step = 0; step < steps; ++step) {
+      // Every other step a pair no task explains, else one a task does (so the belief has somewhere to be).
+      const bool bad = step % 2 == 1;
+      const auto& list = bad ? unexplained : explained;
+      const auto [a, o] = list[std::uniform_int_distribution<std::size_t>(0, list.size() - 1)(rng)];
+      e.reset(m.objects(), m.actions());
+      e.action[a] = 1.0;
+      e.object[o] = 1.0;
+      const std::size_t before = rec.filter().inconsistent_count();
+      const dbn::StepReport r = rec.observe(e);
+      if (!r.accepted) continue;  // the segmentation rule: the same observation as the step before
+      const bool counted = rec.filter().inconsistent_count() == before + 1;
+      if (bad) {
+        ++sent;
+        flagged += r.update.inconsistent && counted && r.update.evidence_probability == 0.0;
+      } else {
+        explained_flagged += r.update.inconsistent;
       }
-      CHECK(unnormalised == 0);
-      CHECK(sent > 0);
-      CHECK(flagged == sent);  // each reported: inconsistent, counted, its probability 0 before the floor
-      MESSAGE(precision_name << " engine " << static_cast<int>(engine) << ": " << steps << " steps, " << sent
-                             << " unexplained observations, all flagged inconsistent; " << explained_flagged
-                             << " explained ones flagged after an unexplained one");
+      if (!belief_normalised(rec)) {
+        ++unnormalised;
+        break;
+      }
+      if (rec.filter().slices() >= 200) rec.reset();
     }
-  }
+    CHECK(unnormalised == 0);
+    CHECK(sent > 0);
+    CHECK(flagged == sent);  // each reported: inconsistent, counted, its probability 0 before the floor
+    MESSAGE(label << ": " << steps << " steps, " << sent << " unexplained observations, all flagged inconsistent; "
+                  << explained_flagged << " explained ones flagged after an unexplained one");
+  });
 }
