@@ -18,6 +18,7 @@ add_library(taskrec_hal_replay STATIC
   replay/fakenect_format.cpp
   replay/replay_recording.cpp
   replay/recording_writer.cpp
+  replay/labels.cpp
 )
 target_link_libraries(taskrec_hal_replay PUBLIC taskrec_hal_common)
 target_compile_options(taskrec_hal_replay PRIVATE -fno-exceptions)

@@ -2,8 +2,11 @@
 // What really happened in a frame: only the simulator knows it, and recordings of the simulator keep it
 // (truth.txt beside the frames). Tests, the scoring of observations and the oracle-perception stage read
 // it; real perception never does.
+#include <array>
 #include <cstddef>
 #include <cstdint>
+
+#include "algo/capacity.hpp"
 
 #include "hal/status.hpp"
 
@@ -26,6 +29,12 @@ struct GroundTruth {
   int subtask_action = -1;   // a Gesture value of take / release / cut / pour
   int subtask_object = -1;
   bool slice_end = false;    // this frame completes a subtask gesture: one DBN slice
+  // Where the frame shows each scene object: a colour pixel near the middle of its visible part, and how
+  // many pixels show it; view_pixels 0 when it is out of view, in the hand, or one the depth sensor hardly
+  // sees. The simulator fills it for the frame it rendered last; recordings do not keep it (the recorder
+  // turns it into objects.txt, docs/hal.md).
+  std::array<std::int16_t, capacity::kMaxSceneObjects> view_u{}, view_v{};
+  std::array<std::uint32_t, capacity::kMaxSceneObjects> view_pixels{};
 };
 
 class GroundTruthSource {

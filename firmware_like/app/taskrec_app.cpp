@@ -294,6 +294,12 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
     if (set.truth) {
       for (std::size_t k = 0; k < set.truth->object_count(); ++k) info.objects.push_back(set.truth->object_name(k));
     }
+    if (o.hal == "sim") {
+      // A simulated recording comes labelled from the truth (docs/hal.md): its gesture segments and task, and
+      // a view of every object in sight twice a second.
+      info.task = scenario.expected_task;
+      info.view_every = 15;
+    }
     if (!recorder.open(o.record, info, error)) {
       err << "taskrec: " << error << "\n";
       return recorder.refused_existing() ? 2 : 1;  // refused without --overwrite; or it cannot be written
@@ -406,7 +412,7 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   runtime.finish(wall);
   scoring.after_finish(runtime);
-  recorder.close();
+  const bool record_closed = recorder.close();
   std::ostream& report = o.events == "-" ? err : out;
   if (!o.quiet) {
     summary(report, o, source, runtime, scoring, config.frame_period_us, wall);
@@ -430,6 +436,10 @@ int run_taskrec(const std::vector<std::string>& args, std::ostream& out, std::os
       for (const auto& p : plots) report << " " << p;
       report << "\n";
     }
+  }
+  if (!record_closed) {
+    err << "taskrec: --record " << o.record << ": " << recorder.last_error() << "\n";
+    return 1;
   }
   if (const std::uint64_t lost = runtime.fault_count(loop::Fault::kRecordFailed); lost > 0) {
     err << "taskrec: --record " << o.record << ": " << lost << " writes failed (" << runtime.frames()

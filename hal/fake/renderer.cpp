@@ -130,6 +130,48 @@ void Renderer::init(const KinectModel& model, const KitchenLayout& layout, const
     std::memcpy(bg_id_.data() + version * kPixels, id_.data(), kPixels);
   }
   drawing_ = kNoObject;
+  for (std::size_t o = 0; o < kKitchenObjects; ++o) home_box_[o] = Box{kWidth, kHeight, 0, 0};
+  for (std::size_t k = 0; k < kPixels; ++k) {
+    const std::uint8_t o = bg_id_[k];
+    if (o == kNoObject) continue;
+    Box& b = home_box_[o];
+    const std::size_t u = k % kWidth, v = k / kWidth;
+    b.u0 = std::min(b.u0, u), b.v0 = std::min(b.v0, v), b.u1 = std::max(b.u1, u), b.v1 = std::max(b.v1, v);
+  }
+}
+
+void Renderer::object_views(int held, GroundTruth& truth) const {
+  truth.view_u.fill(-1);
+  truth.view_v.fill(-1);
+  truth.view_pixels.fill(0);
+  for (std::size_t o = 0; o < kKitchenObjects; ++o) {
+    const Box& b = home_box_[o];
+    if (static_cast<int>(o) == held || scenario_->hard_to_see[o] || b.u1 < b.u0) continue;
+    // The mean of the visible pixels, then the visible pixel nearest it (the mean of a partly hidden or
+    // concave view may fall off the object).
+    std::uint64_t n = 0, su = 0, sv = 0;
+    for (std::size_t v = b.v0; v <= b.v1; ++v) {
+      for (std::size_t u = b.u0; u <= b.u1; ++u) {
+        if (id_[v * kWidth + u] != o) continue;
+        ++n, su += u, sv += v;
+      }
+    }
+    if (n == 0) continue;
+    const double mu = static_cast<double>(su) / static_cast<double>(n), mv = static_cast<double>(sv) / static_cast<double>(n);
+    double best = 1e30;
+    for (std::size_t v = b.v0; v <= b.v1; ++v) {
+      for (std::size_t u = b.u0; u <= b.u1; ++u) {
+        if (id_[v * kWidth + u] != o) continue;
+        const double du = static_cast<double>(u) - mu, dv = static_cast<double>(v) - mv;
+        if (du * du + dv * dv < best) {
+          best = du * du + dv * dv;
+          truth.view_u[o] = static_cast<std::int16_t>(u);
+          truth.view_v[o] = static_cast<std::int16_t>(v);
+        }
+      }
+    }
+    truth.view_pixels[o] = static_cast<std::uint32_t>(n);
+  }
 }
 
 void Renderer::draw_object(const Pose& p, std::size_t o, std::uint8_t* rgb) {
@@ -207,7 +249,7 @@ std::uint32_t Renderer::render(const Pose& p, std::uint64_t frame, RgbdFrame& ou
   const auto version = static_cast<std::size_t>(p.held + 1);
   std::memcpy(z_.data(), bg_z_.data() + version * kPixels, kPixels * sizeof(float));
   std::memcpy(out.rgb, bg_rgb_.data() + version * kPixels * 3, kPixels * 3);
-  if (any_hard_to_see_) std::memcpy(id_.data(), bg_id_.data() + version * kPixels, kPixels);
+  std::memcpy(id_.data(), bg_id_.data() + version * kPixels, kPixels);
   if (p.held >= 0) draw_object(p, static_cast<std::size_t>(p.held), out.rgb);
   const auto capsule = [&](Vec3 a, Vec3 b, float r, std::uint8_t cr, std::uint8_t cg, std::uint8_t cb) {
     Shape s;

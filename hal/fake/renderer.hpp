@@ -24,6 +24,9 @@ class Renderer {
   std::uint32_t render(const Pose& pose, std::uint64_t frame, RgbdFrame& out);
   // World -> colour camera frame (x right, y down, z forward), metres.
   Vec3 to_camera(Vec3 world) const;
+  // For each object of the last render() that is not in the hand (`held`) and not hard to see: how many
+  // pixels show it and the one nearest the middle of those (GroundTruth's view fields); the others 0.
+  void object_views(int held, GroundTruth& truth) const;
 
  private:
   void draw(const Shape& s, std::uint8_t* rgb);
@@ -41,9 +44,12 @@ class Renderer {
   // Backgrounds: version h + 1 has every object at home but object h (version 0: all of them).
   std::vector<float> bg_z_, z_;
   std::vector<std::uint8_t> bg_rgb_;
-  // Which object each pixel shows (kNoObject: the room or the person), for the hard-to-see objects.
+  // Which object each pixel shows (kNoObject: the room or the person): for the hard-to-see objects'
+  // dropouts and the labelled views of a recording.
   static constexpr std::uint8_t kNoObject = 255;
   std::vector<std::uint8_t> bg_id_, id_;
+  struct Box { std::size_t u0 = 0, v0 = 0, u1 = 0, v1 = 0; };  // inclusive; u1 < u0: not in view
+  std::array<Box, kKitchenObjects> home_box_{};               // each object's pixels at home
   std::uint8_t drawing_ = kNoObject;  // the id draw() writes
   bool any_hard_to_see_ = false;
   std::array<float, capacity::kNoiseTableSize> gauss_{};

@@ -20,6 +20,7 @@ HalStatus SimKitchen::open() {
   renderer_.init(model_, layout_, body_, scenario_);
   opened_ = true;
   posed_ = ~0ull;
+  rendered_ = ~0ull;
   return HalStatus::kOk;
 }
 
@@ -61,6 +62,7 @@ HalStatus SimKitchen::grab(RgbdFrame& frame) {
   }
   pose(number);
   frame.out_of_range = renderer_.render(pose_, number, frame);
+  rendered_ = number;
   if (active(number, sim::FaultKind::kZeroDepth)) {
     std::memset(frame.depth_mm, 0, kPixels * sizeof(std::uint16_t));
     for (std::size_t k = 0; k < kPixels; ++k) frame.disparity[k] = kInvalidDisparity;
@@ -115,6 +117,8 @@ HalStatus SimKitchen::truth(std::uint64_t frame, GroundTruth& out) {
   }
   pose(frame);
   out = truth_;
+  // Views exist only for the frame the renderer drew last (the loop asks for the truth of the frame it grabbed).
+  if (frame == rendered_) renderer_.object_views(pose_.held, out);
   return HalStatus::kOk;
 }
 

@@ -52,6 +52,7 @@ class SimKitchen final : public RgbdCamera, public SkeletonSource, public Ground
   sim::Renderer renderer_;
   bool opened_ = false;
   std::uint64_t posed_ = ~0ull;  // the frame of pose_ and truth_
+  std::uint64_t rendered_ = ~0ull;  // the frame the renderer drew last
   sim::Pose pose_;
   GroundTruth truth_;
   std::uint32_t last_timestamp_ = 0;

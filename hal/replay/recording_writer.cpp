@@ -10,16 +10,61 @@
 
 #include "hal/common/raw_file.hpp"
 #include "hal/replay/fakenect_format.hpp"
+#include "hal/replay/labels.hpp"
 
 namespace taskrec::hal {
 
 RecordingWriter::~RecordingWriter() { close(); }
 
-void RecordingWriter::close() {
-  for (int* fd : {&index_fd_, &skeleton_fd_, &truth_fd_, &faults_fd_}) {
+bool RecordingWriter::close() {
+  const bool ok = end_segment();
+  for (int* fd : {&index_fd_, &skeleton_fd_, &truth_fd_, &faults_fd_, &labels_fd_, &views_fd_}) {
     if (*fd >= 0) ::close(*fd);
     *fd = -1;
   }
+  return ok;
+}
+
+bool RecordingWriter::end_segment() {
+  if (!segment_open_ || labels_fd_ < 0) return true;
+  segment_open_ = false;
+  char text[256];
+  const char* object = segment_object_ >= 0 && static_cast<std::size_t>(segment_object_) < objects_.size()
+                           ? objects_[static_cast<std::size_t>(segment_object_)].c_str()
+                           : "";
+  std::size_t n = format_segment(text, sizeof text - 1, segment_first_, segment_last_, segment_gesture_, object);
+  text[n++] = '\n';
+  return line(labels_fd_, text, n);
+}
+
+// A gesture segment is a run of frames with one (gesture, object) other than rest; a frame missing from
+// the stream (a drop) does not end it.
+bool RecordingWriter::label(const GroundTruth& truth, std::uint64_t frame) {
+  if (labels_fd_ >= 0) {
+    const bool same = segment_open_ && truth.gesture == segment_gesture_ && truth.gesture_object == segment_object_;
+    if (same) {
+      segment_last_ = frame;
+    } else {
+      if (!end_segment()) return false;
+      if (truth.gesture != Gesture::kRest) {
+        segment_open_ = true;
+        segment_first_ = segment_last_ = frame;
+        segment_gesture_ = truth.gesture;
+        segment_object_ = truth.gesture_object;
+      }
+    }
+  }
+  if (views_fd_ >= 0 && frame % view_every_ == 0) {
+    char text[256];
+    for (std::size_t o = 0; o < objects_.size() && o < truth.view_pixels.size(); ++o) {
+      if (truth.view_pixels[o] < min_view_pixels_) continue;
+      std::size_t n = format_pixel_view(text, sizeof text - 1, frame, truth.view_u[o], truth.view_v[o],
+                                        objects_[o].c_str());
+      text[n++] = '\n';
+      if (!line(views_fd_, text, n)) return false;
+    }
+  }
+  return true;
 }
 
 bool RecordingWriter::open(const std::string& dir, const RecordingInfo& info, std::string& error) {
@@ -94,6 +139,39 @@ bool RecordingWriter::open(const std::string& dir, const RecordingInfo& info, st
       !append_all(faults_fd_, faults_header, std::strlen(faults_header))) {
     error = std::string("cannot write to ").append(dir);
     return false;
+  }
+  objects_ = info.objects;
+  view_every_ = info.view_every;
+  min_view_pixels_ = info.min_view_pixels;
+  segment_open_ = false;
+  if (!info.task.empty() || info.view_every > 0) {
+    for (const auto& o : info.objects) {
+      if (!valid_label_name(o)) {
+        error = std::string("recording labels: the object name `").append(o).append("` is not a name of [a-z0-9_]");
+        return false;
+      }
+    }
+  }
+  if (!info.task.empty()) {
+    if (!valid_label_name(info.task)) {
+      error = std::string("recording labels: the task `").append(info.task).append("` is not a name of [a-z0-9_]");
+      return false;
+    }
+    if (!create("labels.txt", labels_fd_)) return false;
+    const std::string head = "# first_frame last_frame gesture object, from the simulator's truth (docs/hal.md)\ntask " +
+                             info.task + "\n";
+    if (!append_all(labels_fd_, head.data(), head.size())) {
+      error = std::string("cannot write to ").append(dir).append("/labels.txt");
+      return false;
+    }
+  }
+  if (info.view_every > 0) {
+    if (!create("objects.txt", views_fd_)) return false;
+    const char* head = "# frame u v label: a colour pixel on each object in view, from the simulator's truth (docs/hal.md)\n";
+    if (!append_all(views_fd_, head, std::strlen(head))) {
+      error = std::string("cannot write to ").append(dir).append("/objects.txt");
+      return false;
+    }
   }
   depth_file_.assign(fakenect::kMaxHeaderBytes + fakenect::kDepthBytes, 0);
   return true;
@@ -175,6 +253,7 @@ HalStatus RecordingWriter::write(const RgbdFrame& frame, const Skeleton* skeleto
                       kGestureNames[static_cast<std::size_t>(truth->gesture)], truth->gesture_object, truth->in_hand,
                       truth->subtask_action, truth->subtask_object, truth->slice_end ? 1 : 0);
     if (!line(truth_fd_, text, static_cast<std::size_t>(n))) return HalStatus::kCorrupt;
+    if (!label(*truth, frame.number)) return HalStatus::kCorrupt;
   }
   ++frames_;
   return HalStatus::kOk;

@@ -296,6 +296,20 @@ HalStatus ReplayRecording::open() {
   return HalStatus::kOk;
 }
 
+// Simulator recordings keep the simulator's frame numbers (a dropped frame leaves a gap, as it did live);
+// a Kinect's frames are numbered in order.
+std::uint64_t ReplayRecording::number_of(std::size_t entry) const {
+  if (source_ != "sim") return entry;
+  const std::int64_t t_us = std::llround((depth_[entry].time_s - depth_[0].time_s) * 1e6);
+  return static_cast<std::uint64_t>(std::llround(static_cast<double>(t_us) / static_cast<double>(period_us_)));
+}
+
+std::vector<std::uint64_t> ReplayRecording::frame_numbers() const {
+  std::vector<std::uint64_t> n(depth_.size());
+  for (std::size_t k = 0; k < n.size(); ++k) n[k] = number_of(k);
+  return n;
+}
+
 HalStatus ReplayRecording::grab(RgbdFrame& frame) {
   if (file_.empty()) {
     std::snprintf(error_, sizeof error_, "replay %s: grab() before a successful open()", dir_.c_str());
@@ -317,11 +331,7 @@ HalStatus ReplayRecording::grab(RgbdFrame& frame) {
                   dir_.c_str(), static_cast<long long>(clock_->now_us()), static_cast<long long>(t_us));
     return fail(HalStatus::kNoFrame);
   }
-  // Simulator recordings keep the simulator's frame numbers (a dropped frame leaves a gap, as it did live);
-  // a Kinect's frames are numbered in order.
-  const std::uint64_t number = source_ == "sim" ? static_cast<std::uint64_t>(std::llround(
-                                                      static_cast<double>(t_us) / static_cast<double>(period_us_)))
-                                                : next_;
+  const std::uint64_t number = number_of(next_);
   ++next_;
   std::snprintf(path_, sizeof path_, "%s/%s", dir_.c_str(), d.file.c_str());
   std::size_t size = 0;

@@ -34,6 +34,8 @@ class ReplayRecording final : public RgbdCamera, public SkeletonSource, public G
   const char* object_name(std::size_t k) const override { return objects_[k].c_str(); }
 
   std::size_t frames() const { return depth_.size(); }
+  // The number grab() gives each frame, in the recording's order (after open(); allocates).
+  std::vector<std::uint64_t> frame_numbers() const;
   bool has_skeleton() const { return !skeleton_.empty(); }
   bool has_truth() const { return !truth_.empty(); }
   bool disparity_registered() const { return registered_; }
@@ -54,6 +56,7 @@ class ReplayRecording final : public RgbdCamera, public SkeletonSource, public G
     std::string message;
   };
   HalStatus fail(HalStatus s) { last_ = s; return s; }
+  std::uint64_t number_of(std::size_t entry) const;
   HalStatus recorded(const RecordedFault& f);
   bool load_index(std::string& what);
   bool load_meta(std::string& what);

@@ -1,7 +1,7 @@
 # HAL tests: the contract suite against each backend, the replay format on the real NYU frame, the
 # simulated kitchen. The libfreenect backend runs the same contract through Debian's fakenect in its own
 # executable, with fakenect's libfreenect.so put first on LD_LIBRARY_PATH.
-add_executable(taskrec_hal_tests test_contract.cpp test_replay.cpp test_sim.cpp)
+add_executable(taskrec_hal_tests test_contract.cpp test_replay.cpp test_sim.cpp test_labels.cpp)
 target_link_libraries(taskrec_hal_tests PRIVATE taskrec_test_main taskrec_runtime_io taskrec_hal_fake
   taskrec_hal_replay)
 target_include_directories(taskrec_hal_tests PRIVATE ${TASKREC_ROOT})

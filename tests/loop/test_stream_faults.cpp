@@ -210,6 +210,15 @@ TEST_CASE("record a faulted run, replay it: the replay reports each fault with i
                            "right_hand is not finite") != std::string::npos);
 }
 
+TEST_CASE("taskrec --record in the simulator writes the labels from the truth") {
+  TempDir dir("record_labels");
+  std::string out, err;
+  REQUIRE(testing::run_app({"--fast", "--frames", "8", "--quiet", "--record", dir.str() + "/r"}, out, err) == 0);
+  // The default scenario (prepare_tea_1) starts with its start gesture; the cup stands at pixel (190, 304).
+  CHECK(testing::read_text(dir.str() + "/r/labels.txt").find("\ntask prepare_tea\n0 7 start -\n") != std::string::npos);
+  CHECK(testing::read_text(dir.str() + "/r/objects.txt").find("\n0 190 304 cup\n") != std::string::npos);
+}
+
 TEST_CASE("taskrec --record that cannot write any frame exits 1 with one line naming the recording") {
   TempDir dir("record_fails");
   const std::string first = dir.str() + "/first", second = dir.str() + "/second";
