@@ -99,9 +99,11 @@ add_library(taskrec_perception_io STATIC perception/lzf.cpp perception/pcd_reade
 target_include_directories(taskrec_perception_io PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(taskrec_perception_io PUBLIC taskrec_objects taskrec_cli ${OpenCV_LIBS})
 # The recogniser's model file (start-up code, yaml_lite), the simulated training views and the SVM training.
-add_library(taskrec_objects_training STATIC perception/sim_views.cpp perception/svm_train.cpp)
+add_library(taskrec_objects_training STATIC perception/sim_views.cpp perception/svm_train.cpp
+  perception/recording_views.cpp perception/train_from_recordings.cpp)
 target_include_directories(taskrec_objects_training PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec_objects_training PUBLIC taskrec_objects_model_io taskrec_hal_fake ${OpenCV_LIBS})
+target_link_libraries(taskrec_objects_training PUBLIC taskrec_objects_model_io taskrec_hal_fake taskrec_hal_replay
+  taskrec_runtime_config ${OpenCV_LIBS})
 add_executable(taskrec-train-objects perception/train_objects_main.cpp)
 target_link_libraries(taskrec-train-objects PRIVATE taskrec_objects_training taskrec_cli)
 target_compile_definitions(taskrec-train-objects PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")

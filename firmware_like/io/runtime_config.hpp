@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "algo/objects/segmenter.hpp"
 #include "hal/common/camera_pose.hpp"
 #include "hal/common/kinect_model.hpp"
 
@@ -97,6 +98,10 @@ struct RuntimeConfig {
 // The simulated table's near edge (y, kitchen frame, metres): the table camera must stand 0.3 m in front of
 // it. The simulator's layout has the same value (checked where both are known, app/scenario_config.cpp).
 inline constexpr float kSimTableNearEdgeY = 0.95f;
+
+// The table segmentation of the objects stage from the perception settings: the loop's and the
+// training from recordings' (the same clusters in both).
+objects::SegmenterConfig segmenter_config(const PerceptionSettings& ps);
 
 bool load_runtime_config(const std::string& path, RuntimeConfig& out, std::string& error);
 

@@ -20,19 +20,7 @@ bool ObjectsStage::init(const StageContext& ctx, const std::string& path, std::s
   for (std::size_t c = 0; c < om->classes; ++c) {
     if (ctx.model) svm_to_model_[c] = io::find_name(ctx.model->object_names, om->names[c]);
   }
-  objects::SegmenterConfig sc;
-  sc.voxel_m = ps.voxel_m;
-  sc.plane_distance_m = ps.plane_distance_m;
-  sc.tolerance_m = ps.tolerance_m;
-  sc.min_cluster_points = ps.min_cluster_points;
-  sc.crop_min = ps.workspace_min;
-  sc.crop_max = ps.workspace_max;
-  sc.max_height_m = 0.6f;  // taller than the tallest kitchen object (the 27 cm boiler), lower than a person
-  // The organised path voxelizes only the band above the table inside the workspace crop: the objects, the
-  // table's edge and an arm reaching in, a few thousand voxels at 1 cm (5,759 on PCL's cluttered milk
-  // frame, without a crop). 2^16 is more than ten times that; the buffers then take about 5 MB instead of
-  // 22 MB for the whole-frame bound. A frame with more is a counted perception fault, not a crash.
-  sc.max_voxels = 1u << 16;
+  const objects::SegmenterConfig sc = io::segmenter_config(ps);
   if (objects::Segmenter::validate(sc) != Status::kOk) {
     error = ctx.config->path + ": perception: the segmentation settings are out of range (voxel, tolerance)";
     return false;

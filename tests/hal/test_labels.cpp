@@ -191,29 +191,18 @@ TEST_CASE("the recorder labels a stream from its truth: segments of one gesture 
 TEST_CASE("a simulated recording comes labelled: the script's segments, and views on the objects") {
   const io::RuntimeConfig config = testing::default_config();
   const hal::sim::Scenario scenario = testing::short_scenario();  // start 10, point 10, take cup 20, ...
-  hal::VirtualClock clock;
-  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us);
-  REQUIRE(sim.open() == hal::HalStatus::kOk);
   TempDir dir("labels_sim");
-  hal::RecordingWriter w;
-  hal::RecordingInfo info;
-  for (std::size_t k = 0; k < sim.object_count(); ++k) info.objects.push_back(sim.object_name(k));
-  info.task = "prepare_tea";
-  info.view_every = 15;
-  std::string error;
-  REQUIRE_MESSAGE(w.open(dir.str(), info, error), error);
-  hal::FrameBuffers b;
-  b.allocate();
-  hal::RgbdFrame f = b.view();
   constexpr std::uint64_t kFrames = 50;  // start 10, point 10, take cup 20, then 10 of release cup
-  for (std::uint64_t k = 0; k < kFrames; ++k) {
-    clock.wait_until(static_cast<std::int64_t>(k) * config.frame_period_us);
-    REQUIRE(sim.grab(f) == hal::HalStatus::kOk);
-    hal::GroundTruth t;
-    REQUIRE(sim.truth(f.number, t) == hal::HalStatus::kOk);
-    REQUIRE(w.write(f, nullptr, &t) == hal::HalStatus::kOk);
-  }
-  REQUIRE(w.close());
+  testing::SimRecording r;
+  r.scenario = scenario;
+  r.frames = kFrames;
+  r.task = "prepare_tea";
+  r.view_every = 15;
+  testing::record_sim(dir.str(), r);
+  hal::VirtualClock clock;
+  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us);  // its geometry, below
+  REQUIRE(sim.open() == hal::HalStatus::kOk);
+  std::string error;
   hal::ReplayRecording replay(dir.str(), config.kinect, nullptr);
   REQUIRE_MESSAGE(replay.open() == hal::HalStatus::kOk, replay.last_error());
   const std::vector<std::uint64_t> frames = replay.frame_numbers();

@@ -10,6 +10,9 @@
 #include <string>
 
 #include "firmware_like/io/model_config.hpp"
+#include "hal/common/clocks.hpp"
+#include "hal/fake/sim_kitchen.hpp"
+#include "hal/replay/recording_writer.hpp"
 #include "firmware_like/io/runtime_config.hpp"
 #include "firmware_like/app/scenario_config.hpp"
 
@@ -70,6 +73,47 @@ inline hal::sim::Scenario scenario_text(const std::string& text) {
 inline hal::sim::Scenario short_scenario(const std::string& extra = "") {
   return scenario_text("name: short\nseed: 5\nscript: [start 10, point 10, take cup 20, release cup 20, "
                        "point 10, take tea_box 20, release tea_box 20]\n" + extra);
+}
+
+// A simulated recording written frame by frame as taskrec --record does it, with what the tests vary.
+struct SimRecording {
+  hal::sim::Scenario scenario = short_scenario();
+  std::size_t frames = 0;
+  bool with_streams = true;         // skeleton.txt and truth.txt
+  std::int64_t time_offset_us = 0;  // added to every recorded time (fakenect ignores a gap from time zero)
+  std::size_t stall_at = 0;         // with stall_us > 0: frames from stall_at on come stall_us later
+  std::int64_t stall_us = 0;
+  std::string task;                 // labels.txt from the truth with this task (none when empty)
+  std::uint32_t view_every = 0;     // objects.txt every view_every-th frame (none when 0)
+};
+
+inline void record_sim(const std::string& dir, const SimRecording& r) {
+  const io::RuntimeConfig config = default_config();
+  hal::VirtualClock clock;
+  hal::SimKitchen sim(r.scenario, config.kinect, clock, config.frame_period_us);
+  REQUIRE(sim.open() == hal::HalStatus::kOk);
+  hal::RecordingWriter writer;
+  hal::RecordingInfo info;
+  for (std::size_t k = 0; k < sim.object_count(); ++k) info.objects.push_back(sim.object_name(k));
+  info.task = r.task;
+  info.view_every = r.view_every;
+  std::string error;
+  REQUIRE_MESSAGE(writer.open(dir, info, error), error);
+  hal::FrameBuffers b;
+  b.allocate();
+  hal::RgbdFrame f = b.view();
+  for (std::size_t k = 0; k < r.frames; ++k) {
+    clock.wait_until(static_cast<std::int64_t>(k) * config.frame_period_us);
+    REQUIRE(sim.grab(f) == hal::HalStatus::kOk);
+    hal::Skeleton sk;
+    hal::GroundTruth g;
+    REQUIRE(sim.read(f.number, sk) == hal::HalStatus::kOk);
+    REQUIRE(sim.truth(f.number, g) == hal::HalStatus::kOk);
+    f.time_us += r.time_offset_us + (r.stall_us > 0 && k >= r.stall_at ? r.stall_us : 0);
+    REQUIRE_MESSAGE(writer.write(f, r.with_streams ? &sk : nullptr, r.with_streams ? &g : nullptr) == hal::HalStatus::kOk,
+                    writer.last_error());
+  }
+  REQUIRE_MESSAGE(writer.close(), writer.last_error());
 }
 
 inline std::string read_text(const std::string& path) {

@@ -110,31 +110,13 @@ inline LoopRun run_replay(const std::string& dir, std::size_t (*allocations)() =
 // A stall of `stall_us` before frame `stall_at` when stall_us > 0.
 inline void record_sim(const std::string& dir, std::size_t frames, bool with_streams,
                        std::int64_t time_offset_us = 0, std::size_t stall_at = 0, std::int64_t stall_us = 0) {
-  const auto config = default_config();
-  const auto scenario = short_scenario();
-  hal::VirtualClock clock;
-  hal::SimKitchen sim(scenario, config.kinect, clock, config.frame_period_us);
-  REQUIRE(sim.open() == hal::HalStatus::kOk);
-  hal::RecordingWriter writer;
-  hal::RecordingInfo info;
-  for (std::size_t k = 0; k < sim.object_count(); ++k) info.objects.push_back(sim.object_name(k));
-  std::string error;
-  REQUIRE_MESSAGE(writer.open(dir, info, error), error);
-  hal::FrameBuffers b;
-  b.allocate();
-  auto f = b.view();
-  for (std::size_t k = 0; k < frames; ++k) {
-    clock.wait_until(static_cast<std::int64_t>(k) * config.frame_period_us);
-    REQUIRE(sim.grab(f) == hal::HalStatus::kOk);
-    hal::Skeleton sk;
-    hal::GroundTruth g;
-    REQUIRE(sim.read(f.number, sk) == hal::HalStatus::kOk);
-    REQUIRE(sim.truth(f.number, g) == hal::HalStatus::kOk);
-    f.time_us += time_offset_us + (stall_us > 0 && k >= stall_at ? stall_us : 0);
-    REQUIRE_MESSAGE(writer.write(f, with_streams ? &sk : nullptr, with_streams ? &g : nullptr) == hal::HalStatus::kOk,
-                    writer.last_error());
-  }
-  writer.close();
+  SimRecording r;
+  r.frames = frames;
+  r.with_streams = with_streams;
+  r.time_offset_us = time_offset_us;
+  r.stall_at = stall_at;
+  r.stall_us = stall_us;
+  record_sim(dir, r);
 }
 
 // The loop on one camera alone (no skeleton, truth or model) for `cycles` cycles on a virtual clock.

@@ -17,6 +17,13 @@ target_include_directories(taskrec_objects_tests PRIVATE ${TASKREC_ROOT})
 target_compile_definitions(taskrec_objects_tests PRIVATE TASKREC_SHARED_DATA="${TASKREC_SHARED_DATA}")
 doctest_discover_tests(taskrec_objects_tests)
 
+# Teaching the recogniser from labelled recordings (simulated ones, written in the test).
+add_executable(taskrec_teach_objects_tests test_teach_objects.cpp)
+target_link_libraries(taskrec_teach_objects_tests PRIVATE taskrec_test_main taskrec_objects_training taskrec_runtime_io)
+target_include_directories(taskrec_teach_objects_tests PRIVATE ${TASKREC_ROOT})
+target_compile_definitions(taskrec_teach_objects_tests PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
+doctest_discover_tests(taskrec_teach_objects_tests)
+
 add_executable(taskrec_objects_alloc_tests test_objects_alloc.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
 target_link_libraries(taskrec_objects_alloc_tests PRIVATE taskrec_test_main taskrec_perception_io taskrec_objects_model_io)
 target_include_directories(taskrec_objects_alloc_tests PRIVATE ${TASKREC_ROOT})

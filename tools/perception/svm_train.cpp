@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 
 namespace taskrec::tools {
@@ -249,6 +250,34 @@ bool train_svm(const std::vector<float>& x, const std::vector<int>& y, std::size
   }
   out.power = static_cast<float>(std::exp(0.5 * (lo + hi)));
   report.power = out.power;
+  return true;
+}
+
+bool evaluate_held_out(const objects::ObjectModel& model, const std::vector<float>& xt, const std::vector<int>& yt,
+                       HeldOutReport& out) {
+  const std::size_t classes = model.classes, dims = objects::kDescriptorLength;
+  auto recognizer = std::make_unique<objects::ObjectRecognizer>();
+  if (recognizer->configure(model) != Status::kOk) return false;
+  out = HeldOutReport{};
+  out.confusion.assign(classes, std::vector<int>(classes, 0));
+  constexpr int kBins = 10;
+  double bin_conf[kBins] = {}, bin_right[kBins] = {};
+  for (std::size_t i = 0; i < yt.size(); ++i) {
+    objects::ClassProbability best[1];
+    recognizer->classify(&xt[i * dims], best, 1);
+    const int truth = yt[i];
+    ++out.confusion[static_cast<std::size_t>(truth)][static_cast<std::size_t>(best[0].label)];
+    const bool ok = best[0].label == truth;
+    out.right += ok;
+    const int b = std::min(kBins - 1, static_cast<int>(best[0].p * kBins));
+    bin_conf[b] += best[0].p;
+    bin_right[b] += ok;
+    out.nll -= std::log(std::max(1e-12f, recognizer->probabilities()[truth]));
+  }
+  out.scored = yt.size();
+  if (out.scored == 0) return true;
+  for (int b = 0; b < kBins; ++b) out.ece += std::fabs(bin_right[b] - bin_conf[b]) / static_cast<double>(out.scored);
+  out.nll /= static_cast<double>(out.scored);
   return true;
 }
 

@@ -10,6 +10,7 @@
 
 #include <opencv2/ml.hpp>
 
+#include "algo/objects/recognizer.hpp"
 #include "algo/objects/svm.hpp"
 
 namespace taskrec::tools {
@@ -46,5 +47,16 @@ void fit_platt(const std::vector<double>& f, const std::vector<bool>& positive, 
 // accuracy, fit Platt per pair on the chosen setting's cross-validated decision values, train on all.
 bool train_svm(const std::vector<float>& x, const std::vector<int>& y, std::size_t dims, std::size_t classes,
                const SvmTrainOptions& options, objects::SvmModel& out, SvmTrainReport& report, std::string& error);
+
+// A trained model scored on held-out descriptors (xt: n x kDescriptorLength, yt their classes).
+struct HeldOutReport {
+  std::size_t right = 0, scored = 0;
+  std::vector<std::vector<int>> confusion;  // [truth][predicted]
+  double ece = 0;  // expected calibration error, 10 bins of the top probability
+  double nll = 0;  // mean negative log-likelihood of the true class
+};
+// false when the model does not configure the recogniser.
+bool evaluate_held_out(const objects::ObjectModel& model, const std::vector<float>& xt, const std::vector<int>& yt,
+                       HeldOutReport& out);
 
 }  // namespace taskrec::tools

@@ -1,5 +1,7 @@
 // taskrec-train-objects [--views N] [--test N] [--layouts L] [--kernel rbf|linear] [--seed S] [--out FILE]
-// Renders simulated views of the kitchen's ten objects (tools/perception/sim_views.hpp), segments them,
+// taskrec-train-objects --recordings DIR... [--config FILE] [--kernel rbf|linear] [--seed S] [--out FILE]
+// The second form trains on the labelled object views of recordings (tools/perception/train_from_recordings.hpp).
+// The first renders simulated views of the kitchen's ten objects (tools/perception/sim_views.hpp), segments them,
 // describes the object's cluster, trains the SVM (cv::ml::SVM, C chosen by cross-validation, Platt scaling
 // on cross-validated decision values), writes the model (config/objects_svm.yaml by default), and prints
 // the held-out accuracy, the confusion matrix and the expected calibration error on other views.
@@ -19,6 +21,7 @@
 #include "tools/common/cli_args.hpp"
 #include "tools/perception/sim_views.hpp"
 #include "tools/perception/svm_train.hpp"
+#include "tools/perception/train_from_recordings.hpp"
 
 #ifndef TASKREC_SOURCE_DIR
 #define TASKREC_SOURCE_DIR "."
@@ -29,7 +32,11 @@ namespace {
 const char* kUsage =
     "usage: taskrec-train-objects [--views N] [--test N] [--layouts L] [--kernel rbf|linear] [--seed S] [--out FILE]\n"
     "  --views N   training views per object (default 120)    --test N  held-out views per object (default 40)\n"
-    "  --layouts L camera placements 1-3 (default 3)            --out     default config/objects_svm.yaml\n";
+    "  --layouts L camera placements 1-3 (default 3)            --out     default config/objects_svm.yaml\n"
+    "usage: taskrec-train-objects --recordings DIR... [--config FILE] [--kernel rbf|linear] [--seed S] [--out FILE]\n"
+    "  --recordings DIR...  recordings with objects.txt (docs/hal.md); no simulator\n"
+    "  --config FILE        the runtime configuration whose Kinect and segmentation are used (default\n"
+    "                       config/runtime.yaml)\n";
 
 int bad(const std::string& what) {
   std::cerr << "taskrec-train-objects: " << what << "\n" << kUsage;
@@ -51,17 +58,28 @@ int main(int argc, char** argv) {
   long views = 120, test = 40, layouts = 3, seed = 1;
   std::string out = std::string(TASKREC_SOURCE_DIR) + "/config/objects_svm.yaml";
   tools::SvmTrainOptions options;
+  tools::RecordingTrainOptions from;
+  from.config = std::string(TASKREC_SOURCE_DIR) + "/config/runtime.yaml";
+  bool simulated_options = false, out_given = false;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     const bool v = k + 1 < argc;
     if (a == "--help") {
       std::cout << kUsage;
       return 0;
+    } else if (a == "--recordings") {
+      while (k + 1 < argc && std::strncmp(argv[k + 1], "--", 2) != 0) from.dirs.push_back(argv[++k]);
+      if (from.dirs.empty()) return bad("--recordings needs at least one recording folder");
+    } else if (a == "--config" && v) {
+      from.config = argv[++k];
     } else if (a == "--views" && v) {
+      simulated_options = true;
       if (!whole(argv[++k], 5, 100000, views)) return bad("--views must be a whole number in [5, 100000]");
     } else if (a == "--test" && v) {
+      simulated_options = true;
       if (!whole(argv[++k], 1, 100000, test)) return bad("--test must be a whole number in [1, 100000]");
     } else if (a == "--layouts" && v) {
+      simulated_options = true;
       if (!whole(argv[++k], 1, 3, layouts)) return bad("--layouts must be 1, 2 or 3");
     } else if (a == "--seed" && v) {
       if (!whole(argv[++k], 0, 1L << 40, seed)) return bad("--seed must be a whole number");
@@ -71,9 +89,18 @@ int main(int argc, char** argv) {
       options.kernel = kname == "rbf" ? objects::SvmKernel::kRbf : objects::SvmKernel::kLinear;
     } else if (a == "--out" && v) {
       out = argv[++k];
+      out_given = true;
     } else {
       return bad("unknown option or missing value `" + hal::excerpt(a) + "`");
     }
+  }
+  if (!from.dirs.empty()) {
+    if (simulated_options) return bad("--views, --test and --layouts are for simulated views, not --recordings");
+    if (!out_given) return bad("--recordings needs --out FILE (config/objects_svm.yaml is the simulated kitchen's model)");
+    options.seed = static_cast<std::uint64_t>(seed);
+    from.svm = options;
+    from.out = out;
+    return tools::train_objects_from_recordings(from, std::cout, std::cerr);
   }
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -127,35 +154,16 @@ int main(int argc, char** argv) {
   const auto t2 = clock::now();
 
   // Held-out views: accuracy (a view whose object was not segmented counts as wrong), confusion, ECE.
-  objects::ObjectRecognizer recognizer;
-  if (recognizer.configure(model) != Status::kOk) {
+  tools::HeldOutReport held;
+  if (!tools::evaluate_held_out(model, xt, yt, held)) {
     std::cerr << "taskrec-train-objects: the trained model does not configure\n";
     return 1;
   }
-  std::vector<std::vector<int>> confusion(classes, std::vector<int>(classes, 0));
-  constexpr int kBins = 10;
-  double bin_conf[kBins] = {}, bin_right[kBins] = {};
-  int bin_n[kBins] = {};
-  std::size_t right = 0;
-  double nll = 0;
-  for (std::size_t i = 0; i < yt.size(); ++i) {
-    objects::ClassProbability best[1];
-    recognizer.classify(&xt[i * dims], best, 1);
-    const int truth = yt[i];
-    ++confusion[static_cast<std::size_t>(truth)][static_cast<std::size_t>(best[0].label)];
-    const bool ok = best[0].label == truth;
-    right += ok;
-    const int b = std::min(kBins - 1, static_cast<int>(best[0].p * kBins));
-    bin_conf[b] += best[0].p;
-    bin_right[b] += ok;
-    ++bin_n[b];
-    nll -= std::log(std::max(1e-12f, recognizer.probabilities()[truth]));
-  }
+  const std::size_t right = held.right;
+  const double ece = held.ece;
+  const auto& confusion = held.confusion;
   std::size_t missed = 0, total = yt.size();
   for (int m : missed_test) missed += static_cast<std::size_t>(m), total += static_cast<std::size_t>(m);
-  double ece = 0;
-  for (int b = 0; b < kBins; ++b)
-    if (bin_n[b]) ece += std::fabs(bin_right[b] - bin_conf[b]) / static_cast<double>(yt.size());
   const auto t3 = clock::now();
 
   std::string comment =
@@ -181,7 +189,7 @@ int main(int argc, char** argv) {
   std::printf("held-out accuracy: %.4f (%zu / %zu; views not segmented count as wrong)\n",
               static_cast<double>(right) / static_cast<double>(total), right, total);
   std::printf("expected calibration error (10 bins of the top probability): %.4f; mean NLL %.4f\n", ece,
-              nll / static_cast<double>(yt.size()));
+              held.nll);
   std::printf("confusion (rows truth, columns predicted; last column not segmented):\n%16s", "");
   for (std::size_t c = 0; c < classes; ++c) std::printf(" %5.5s", hal::sim::kObjects[c].name);
   std::printf("  miss\n");
