@@ -19,6 +19,9 @@ kernel: rbf
 gamma: 0.00684931502
 # The coupled probabilities' power t, p_i^t / sum p_j^t, fitted on cross-validated views.
 probability_power: 1.91700494
+# A descriptor farther than this from every support vector (standardised units) is none of the classes,
+# `unknown`; 0: never. Set from held-out views.
+unknown_distance: 5.7298913
 # Standardisation, x' = (x - mean) * scale.
 mean: [0.252175152, 0.279304922, 0.173893854, 0.0274633765, 0.0267588589, 0.0536837764, 0.0306249317, 0.00952270534,
   0.000466586411, 0.000788611535, 0.0526371785, 0.0430227891, 0.00856888387, 0.00101121014, 0.0344828293, 0.0034053307,

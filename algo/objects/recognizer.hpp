@@ -74,6 +74,10 @@ class ObjectRecognizer {
   // SVM probabilities of a descriptor and the n best labels (n <= classes).
   Status classify(const float* descriptor, ClassProbability* best, std::size_t n);
   const float* probabilities() const { return prob_; }
+  // After classify(): whether the descriptor is one of the classes (SvmClassifier::known()), and its
+  // distance to the nearest support vector.
+  bool known() const { return svm_.known(); }
+  float nearest_support_distance() const { return svm_.nearest_support_distance(); }
   // The object's centre for cluster k as class `label` (-1: the centroid of the visible points).
   Vec3 centre(std::size_t k, int label) const;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace taskrec::objects {
 
@@ -97,25 +98,43 @@ Status SvmClassifier::configure(const SvmModel& m) {
   return Status::kOk;
 }
 
+// The novelty distance clips each standardised coordinate's difference at 3 units: a feature that was
+// nearly constant in training (a tiny spread, a huge scale) must not make one odd value of a known object
+// look like a stranger, while a stranger differs in many coordinates.
+constexpr double kNoveltyClip2 = 3.0 * 3.0;
+
 Status SvmClassifier::decision_values(const float* x, float* f) {
   if (!configured_) return Status::kInvalidArgument;
   const std::size_t d = model_.dims;
   for (std::size_t a = 0; a < d; ++a) z_[a] = (x[a] - model_.mean[a]) * model_.scale[a];
   const std::size_t n = model_.support_count();
+  double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t s = 0; s < n; ++s) {
     const float* v = &model_.support[s * d];
     double acc = 0;
     if (model_.kernel == SvmKernel::kLinear) {
       for (std::size_t a = 0; a < d; ++a) acc += static_cast<double>(v[a]) * z_[a];
       kernel_[s] = static_cast<float>(acc);
+      if (model_.unknown_distance > 0.0f) {
+        double clipped = 0;
+        for (std::size_t a = 0; a < d; ++a) {
+          const double e = static_cast<double>(v[a]) - z_[a];
+          clipped += std::min(e * e, kNoveltyClip2);
+        }
+        nearest = std::min(nearest, clipped);
+      }
     } else {
+      double clipped = 0;
       for (std::size_t a = 0; a < d; ++a) {
         const double e = static_cast<double>(v[a]) - z_[a];
         acc += e * e;
+        clipped += std::min(e * e, kNoveltyClip2);
       }
       kernel_[s] = static_cast<float>(std::exp(-static_cast<double>(model_.gamma) * acc));
+      nearest = std::min(nearest, clipped);
     }
   }
+  nearest_ = static_cast<float>(std::sqrt(nearest));
   const std::size_t pairs = model_.pairs();
   for (std::size_t p = 0; p < pairs; ++p) {
     double sum = -static_cast<double>(model_.rho[p]);

@@ -11,6 +11,10 @@
 //      sum_i sum_{j != i} (r_ji p_i - r_ij p_j)^2 with sum p = 1;
 //   5. a power (temperature) p_i^t / sum_j p_j^t, t fitted on cross-validated probabilities: coupling ten
 //      classes leaves p too flat, t > 1 sharpens it.
+// Far from every support vector the RBF kernel terms vanish and only the constants rho, A, B remain, so
+// the probabilities say nothing there: the distance to the nearest support vector (in standardised units,
+// each coordinate's difference clipped at 3) marks such a descriptor as none of the classes when it exceeds
+// the model's unknown_distance.
 // configure() sizes everything to the model (the only allocation); classify() allocates nothing.
 #include <cstddef>
 #include <cstdint>
@@ -38,6 +42,9 @@ struct SvmModel {
   std::vector<std::uint32_t> sv_index;
   std::vector<float> alpha;
   float power = 1.0f;                    // step 5's t; 1: none
+  // A descriptor farther than this from every support vector (standardised units) is none of the
+  // classes; 0: never (set by the trainer from held-out views).
+  float unknown_distance = 0.0f;
   std::size_t support_count() const { return dims ? support.size() / dims : 0; }
   std::size_t pairs() const { return classes * (classes - 1) / 2; }
 };
@@ -65,12 +72,17 @@ class SvmClassifier {
   Status decision_values(const float* x, float* f);
   // Class probabilities p[classes], and the n best (label, p), most probable first; n <= classes.
   Status classify(const float* x, float* p, ClassProbability* best, std::size_t n);
+  // After decision_values() or classify(): the distance of the descriptor to the nearest support vector,
+  // standardised units, and whether it is within the model's unknown_distance (always, when that is 0).
+  float nearest_support_distance() const { return nearest_; }
+  bool known() const { return !(model_.unknown_distance > 0.0f) || nearest_ <= model_.unknown_distance; }
 
  private:
   SvmModel model_;
   bool configured_ = false;
   std::vector<float> z_;       // the standardised input
   std::vector<float> kernel_;  // K(sv_k, x) per support vector
+  float nearest_ = 0;
 };
 
 }  // namespace taskrec::objects

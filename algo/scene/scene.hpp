@@ -25,6 +25,7 @@ struct SceneObject {
   std::uint32_t points = 0;
   long label = -1;
   float p = 0;
+  bool unknown = false;  // the recogniser found it none of its classes: its evidence is uniform
 };
 
 // One object of the scene: where it is, what it is, and its shape (points relative to the centre, for

@@ -93,8 +93,8 @@ bool load_objects_model(const std::string& path, objects::ObjectModel& m, std::s
   // A misspelt or foreign key must not be ignored: every key is one this reader knows.
   YamlFields fields(path, error);
   if (!fields.mapping(root, "the objects model",
-                      {"classes", "descriptor", "dims", "kernel", "gamma", "probability_power", "mean", "scale",
-                       "centre_forward", "centre_up", "rho", "platt_a", "platt_b", "begin", "sv_index", "alpha",
+                      {"classes", "descriptor", "dims", "kernel", "gamma", "probability_power", "unknown_distance",
+                       "mean", "scale", "centre_forward", "centre_up", "rho", "platt_a", "platt_b", "begin", "sv_index", "alpha",
                        "support_vectors"}))
     return false;
   m = objects::ObjectModel{};
@@ -146,6 +146,11 @@ bool load_objects_model(const std::string& path, objects::ObjectModel& m, std::s
   s.gamma = static_cast<float>(v);
   if (!number(root, "probability_power", 0.01, 100, v, path, error)) return false;
   s.power = static_cast<float>(v);
+  // Optional: a model without it never says unknown.
+  if (root.find("unknown_distance")) {
+    if (!number(root, "unknown_distance", 0, 1e6, v, path, error)) return false;
+    s.unknown_distance = static_cast<float>(v);
+  }
   const std::size_t pairs = s.pairs();
   std::vector<float> fwd, up;
   if (!numbers(root, "mean", s.dims, s.mean, path, error) || !numbers(root, "scale", s.dims, s.scale, path, error) ||
@@ -191,6 +196,10 @@ bool write_objects_model(const std::string& path, const objects::ObjectModel& m,
   std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(s.power));
   os << "# The coupled probabilities' power t, p_i^t / sum p_j^t, fitted on cross-validated views.\n";
   os << "probability_power: " << buf << "\n";
+  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(s.unknown_distance));
+  os << "# A descriptor farther than this from every support vector (standardised units) is none of the classes,\n"
+        "# `unknown`; 0: never. Set from held-out views.\n";
+  os << "unknown_distance: " << buf << "\n";
   os << "# Standardisation, x' = (x - mean) * scale.\n";
   write_list(os, "mean", s.mean.data(), s.mean.size(), 8);
   write_list(os, "scale", s.scale.data(), s.scale.size(), 8);

@@ -128,7 +128,8 @@ void RecognizeStage::run(CycleData& c) {
     scene::TableObject* t = staged.emplace_back();
     if (!t) break;  // cannot happen: the scene holds as many objects as the segmenter clusters
     scene::SceneObject& o = t->object;
-    o.centroid = rec.centre(k, best[0].label);
+    const bool known = rec.known();
+    o.centroid = rec.centre(k, known ? best[0].label : -1);
     o.min = cl.min;
     o.max = cl.max;
     o.points = cl.points;
@@ -142,6 +143,14 @@ void RecognizeStage::run(CycleData& c) {
     double p = 0;
     o.label = scene::argmax(t->p.data(), n_objects, p);
     o.p = static_cast<float>(p);
+    if (!known && n_objects > 0) {
+      // None of the taught objects (farther from every support vector than the model's unknown_distance):
+      // uniform evidence, as the paper gives an object it cannot tell, and `unknown` in the events.
+      for (std::size_t j = 0; j < n_objects; ++j) t->p[j] = 1.0 / static_cast<double>(n_objects);
+      o.label = -1;
+      o.p = 0;
+      o.unknown = true;
+    }
     scene::shape_of(pts, count, o.centroid, t->shape);
     o.top = scene::top_of(pts, count, seg.plane(), o.centroid);
   }
@@ -195,7 +204,9 @@ void RecognizeStage::publish(CycleData& c) {
   for (std::size_t n = 0; n < c.scene.size(); ++n) {
     const scene::SceneObject& o = c.scene[n].object;
     events::ObjectsEventObject& eo = event_objects_[n];
-    eo.label = o.label >= 0 && ctx_.model ? ctx_.model->object_names[static_cast<std::size_t>(o.label)].c_str() : nullptr;
+    eo.label = o.unknown ? "unknown"
+               : o.label >= 0 && ctx_.model ? ctx_.model->object_names[static_cast<std::size_t>(o.label)].c_str()
+                                            : nullptr;
     eo.p = o.p;
     eo.points = o.points;
     eo.centre = o.centroid;

@@ -43,6 +43,10 @@ set(TASKREC_MILK_PCD "${TASKREC_SHARED_DATA}/pcl_kinect_tabletop/milk_cartoon_al
 add_test(NAME "taskrec-perceive: the milk-carton frame gives a plane, clusters and 0 allocations (skips without data)"
   COMMAND sh -c "test ! -e \"$2\" && { echo skipped: $2 absent; exit 0; }; \"$1\" \"$2\" --repeat 3 > \"$3\" && grep -q '\"allocations\":0' \"$3\" && grep -q '\"plane\":\\[' \"$3\" && grep -q '\"centroid\"' \"$3\""
   sh $<TARGET_FILE:taskrec-perceive> ${TASKREC_MILK_PCD} ${CMAKE_CURRENT_BINARY_DIR}/perceive_milk.json)
+# None of the real frame's objects was taught: with the committed model every cluster must be unknown.
+add_test(NAME "taskrec-perceive: every cluster of the real milk-carton frame is unknown to the committed model (skips without data)"
+  COMMAND sh -c "test ! -e \"$2\" && { echo skipped: $2 absent; exit 0; }; \"$1\" \"$2\" > \"$3\" && grep -q '\"label\":\"unknown\"' \"$3\" && ! grep -o '\"label\":[^,]*' \"$3\" | grep -v -q '\"unknown\"'"
+  sh $<TARGET_FILE:taskrec-perceive> ${TASKREC_MILK_PCD} ${CMAKE_CURRENT_BINARY_DIR}/perceive_milk_unknown.json)
 add_test(NAME "taskrec-bench objects: runs and prints figures"
   COMMAND sh -c "TASKREC_SHARED_DATA=\"$4\" \"$1\" objects --seconds 0.01 --json > \"$2\" && { test ! -e \"$3\" || grep -q '\"allocations_per_frame\":0' \"$2\"; }"
   sh $<TARGET_FILE:taskrec-bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_objects.json ${TASKREC_MILK_PCD} ${TASKREC_SHARED_DATA})

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <fstream>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -156,9 +157,24 @@ TEST_CASE("svm: trained with probabilities, they sum to one, the n best are sort
   objects::ObjectRecognizer rec;
   REQUIRE(rec.configure(model) == Status::kOk);
   const std::string path = testing::temp_path("objects_svm_roundtrip.yaml").string();
+  model.svm.unknown_distance = 1.25f;
   REQUIRE_MESSAGE(io::write_objects_model(path, model, "a test model", error), error);
   objects::ObjectModel loaded;
   REQUIRE_MESSAGE(io::load_objects_model(path, loaded, error), error);
+  CHECK(loaded.svm.unknown_distance == 1.25f);
+  {
+    // A model written before the threshold existed loads with none (never unknown).
+    std::ifstream in(path);
+    std::string text, line;
+    while (std::getline(in, line))
+      if (line.rfind("unknown_distance:", 0) != 0) text += line + "\n";
+    in.close();
+    std::ofstream(path) << text;
+    objects::ObjectModel old;
+    REQUIRE_MESSAGE(io::load_objects_model(path, old, error), error);
+    CHECK(old.svm.unknown_distance == 0.0f);
+  }
+  model.svm.unknown_distance = 0.0f;
   std::remove(path.c_str());
   objects::ObjectRecognizer again;
   REQUIRE(again.configure(loaded) == Status::kOk);
@@ -194,4 +210,58 @@ TEST_CASE("svm: a model file with an index out of range or a missing field is re
   CHECK_FALSE(io::load_objects_model(path, m, error));
   CHECK(error.find("radius_voxels") != std::string::npos);
   std::remove(path.c_str());
+}
+
+TEST_CASE("svm: unknown when farther than unknown_distance from every support vector, each coordinate clipped at 3") {
+  // Two classes, two support vectors at (0, 0) and (4, 0) (mean 0, scale 1), one pair.
+  objects::SvmModel m;
+  m.classes = 2;
+  m.dims = 2;
+  m.kernel = objects::SvmKernel::kRbf;
+  m.gamma = 0.5f;
+  m.mean = {0, 0};
+  m.scale = {1, 1};
+  m.support = {0, 0, 4, 0};
+  m.rho = {0};
+  m.platt_a = {-1};
+  m.platt_b = {0};
+  m.begin = {0, 2};
+  m.sv_index = {0, 1};
+  m.alpha = {1, -1};
+  m.unknown_distance = 2.5f;
+  objects::SvmClassifier svm;
+  REQUIRE(svm.configure(m) == Status::kOk);
+  float p[2];
+  objects::ClassProbability best[1];
+  const auto at = [&](float a, float b) {
+    const float x[2] = {a, b};
+    REQUIRE(svm.classify(x, p, best, 1) == Status::kOk);
+    return svm.nearest_support_distance();
+  };
+  CHECK(at(1, 0) == doctest::Approx(1.0));  // nearest (0, 0)
+  CHECK(svm.known());
+  CHECK(at(4, 2) == doctest::Approx(2.0));  // nearest (4, 0)
+  CHECK(svm.known());
+  CHECK(at(2, 2) == doctest::Approx(std::sqrt(8.0)));  // both at sqrt(8) > 2.5
+  CHECK(!svm.known());
+  // A coordinate 100 units off counts as 3: sqrt(3^2 + 0) from (0, 0).
+  CHECK(at(0, 100) == doctest::Approx(3.0));
+  CHECK(!svm.known());
+  // A model without a threshold never says unknown.
+  m.unknown_distance = 0;
+  REQUIRE(svm.configure(m) == Status::kOk);
+  at(50, 50);
+  CHECK(svm.known());
+}
+
+TEST_CASE("svm: the unknown threshold is the quantile of held-out distances, and the AUROC a pair count") {
+  // Quantile by linear interpolation between order statistics: 0.99 of 1..101 is 100.
+  std::vector<float> d;
+  for (int k = 101; k >= 1; --k) d.push_back(static_cast<float>(k));
+  CHECK(tools::unknown_threshold(d, 0.99) == doctest::Approx(100.0));
+  CHECK(tools::unknown_threshold({2.0f, 4.0f}, 0.5) == doctest::Approx(3.0));
+  CHECK(tools::unknown_threshold({}, 0.99) == 0.0f);
+  // Positives {3, 5} against negatives {1, 3, 4}: pairs ordered right 1 + 0.5 + 0 + 1 + 1 + 1 = 4.5 of 6.
+  CHECK(tools::auroc({3.0f, 5.0f}, {1.0f, 3.0f, 4.0f}) == doctest::Approx(0.75));
+  CHECK(tools::auroc({}, {1.0f}) == 0.5);
 }

@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-
 #include <filesystem>
 
 #include "algo/objects/recognizer.hpp"
@@ -69,7 +68,8 @@ TEST_CASE("objects_svm.yaml: unknown fields, duplicate classes and a scale of 1e
   const std::size_t first = good.find("\nscale: [") + 9, comma = good.find(',', first);
   REQUIRE(comma != std::string::npos);
   const std::string huge = objects_error(std::string(good).replace(first, comma - first, "1e39"));
-  CHECK(huge.find(":42: `scale`: `1e39` is beyond the range of a float") != std::string::npos);
+  const auto line = 1 + std::count(good.begin(), good.begin() + static_cast<long>(first), '\n');
+  CHECK(huge.find(":" + std::to_string(line) + ": `scale`: `1e39` is beyond the range of a float") != std::string::npos);
 }
 
 TEST_CASE("taskrec.txt: `source toaster` is refused, naming the file and line") {

@@ -130,6 +130,8 @@ int main(int argc, char** argv) {
   }
   constexpr std::size_t kMaxReported = capacity::kMaxClusters;
   std::vector<objects::ClassProbability> best(kMaxReported);
+  std::vector<float> distance(kMaxReported, 0.0f);
+  std::vector<char> known(kMaxReported, 1);
   std::vector<float> descriptor(objects::kDescriptorLength);
   const std::uint8_t* rgb = cloud.has_rgb ? cloud.rgb.data() : nullptr;
 
@@ -174,8 +176,12 @@ int main(int argc, char** argv) {
         const auto a = clock::now();
         const Status sd = recognizer->describe(c, descriptor.data());
         const auto b = clock::now();
-        if (sd == Status::kOk) recognizer->classify(descriptor.data(), &best[c], 1);
-        else best[c] = objects::ClassProbability{};
+        if (sd == Status::kOk && recognizer->classify(descriptor.data(), &best[c], 1) == Status::kOk) {
+          distance[c] = recognizer->nearest_support_distance();
+          known[c] = recognizer->known();
+        } else {
+          best[c] = objects::ClassProbability{};
+        }
         describe_us += us(a, b);
         classify_us += us(b, clock::now());
       }
@@ -228,13 +234,24 @@ int main(int argc, char** argv) {
     for (int a = 0; a < 3; ++a) w.number(c.centroid[a]);
     w.end_array();
     w.key("label");
-    if (recognizer && best[k].label >= 0) {
+    if (recognizer && best[k].label >= 0 && !known[k]) {
+      // Farther from every support vector than the model's unknown_distance: none of its classes.
+      w.string("unknown");
+      w.key("p");
+      w.null();
+      w.key("distance");
+      w.number(distance[k]);
+    } else if (recognizer && best[k].label >= 0) {
       w.string(recognizer->name(best[k].label));
       w.key("p");
       w.number(best[k].p);
+      w.key("distance");
+      w.number(distance[k]);
     } else {
       w.null();
       w.key("p");
+      w.null();
+      w.key("distance");
       w.null();
     }
     w.end_object();

@@ -265,9 +265,12 @@ bool evaluate_held_out(const objects::ObjectModel& model, const std::vector<floa
   for (std::size_t i = 0; i < yt.size(); ++i) {
     objects::ClassProbability best[1];
     recognizer->classify(&xt[i * dims], best, 1);
+    out.distance.push_back(recognizer->nearest_support_distance());
     const int truth = yt[i];
-    ++out.confusion[static_cast<std::size_t>(truth)][static_cast<std::size_t>(best[0].label)];
-    const bool ok = best[0].label == truth;
+    const bool known = recognizer->known();
+    out.unknown += known ? 0 : 1;
+    if (known) ++out.confusion[static_cast<std::size_t>(truth)][static_cast<std::size_t>(best[0].label)];
+    const bool ok = known && best[0].label == truth;
     out.right += ok;
     const int b = std::min(kBins - 1, static_cast<int>(best[0].p * kBins));
     bin_conf[b] += best[0].p;
@@ -279,6 +282,30 @@ bool evaluate_held_out(const objects::ObjectModel& model, const std::vector<floa
   for (int b = 0; b < kBins; ++b) out.ece += std::fabs(bin_right[b] - bin_conf[b]) / static_cast<double>(out.scored);
   out.nll /= static_cast<double>(out.scored);
   return true;
+}
+
+float unknown_threshold(std::vector<float> distances, double quantile) {
+  if (distances.empty()) return 0.0f;
+  std::sort(distances.begin(), distances.end());
+  const double at = quantile * static_cast<double>(distances.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(at));
+  const std::size_t hi = std::min(lo + 1, distances.size() - 1);
+  const double w = at - static_cast<double>(lo);
+  return static_cast<float>((1.0 - w) * distances[lo] + w * distances[hi]);
+}
+
+double auroc(const std::vector<float>& positive, const std::vector<float>& negative) {
+  if (positive.empty() || negative.empty()) return 0.5;
+  // Mann-Whitney: the share of (positive, negative) pairs ordered right, over the sorted negatives.
+  std::vector<float> neg = negative;
+  std::sort(neg.begin(), neg.end());
+  double wins = 0;
+  for (float p : positive) {
+    const auto below = std::lower_bound(neg.begin(), neg.end(), p) - neg.begin();
+    const auto upto = std::upper_bound(neg.begin(), neg.end(), p) - neg.begin();
+    wins += static_cast<double>(below) + 0.5 * static_cast<double>(upto - below);
+  }
+  return wins / (static_cast<double>(positive.size()) * static_cast<double>(neg.size()));
 }
 
 }  // namespace taskrec::tools

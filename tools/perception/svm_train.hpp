@@ -54,9 +54,21 @@ struct HeldOutReport {
   std::vector<std::vector<int>> confusion;  // [truth][predicted]
   double ece = 0;  // expected calibration error, 10 bins of the top probability
   double nll = 0;  // mean negative log-likelihood of the true class
+  std::vector<float> distance;  // each view's distance to the nearest support vector (standardised units)
+  std::size_t unknown = 0;      // views the model's unknown_distance rejects (counted as wrong, not in confusion)
 };
 // false when the model does not configure the recogniser.
+// A view the model calls unknown counts as wrong.
 bool evaluate_held_out(const objects::ObjectModel& model, const std::vector<float>& xt, const std::vector<int>& yt,
                        HeldOutReport& out);
+
+// The rejection threshold: the `quantile` of held-out known views' distances to the nearest support vector,
+// so that about 1 - quantile of known views come out unknown. 0 (never unknown) for no distances.
+float unknown_threshold(std::vector<float> distances, double quantile);
+inline constexpr double kUnknownQuantile = 0.99;
+
+// The area under the ROC curve of a score that should be higher for `positive` than for `negative`
+// (ties count one half); 0.5 for an empty side.
+double auroc(const std::vector<float>& positive, const std::vector<float>& negative);
 
 }  // namespace taskrec::tools

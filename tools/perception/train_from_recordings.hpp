@@ -18,10 +18,15 @@ struct RecordingTrainOptions {
   // recordings' order) is held out to score a model trained on the others; the model written is then
   // trained on all of them.
   unsigned hold_every = 4;
+  // Labels left out of teaching (the open-set check): their views are not trained on, only scored, and
+  // should come out unknown.
+  std::vector<std::string> leave_out;
 };
 
 inline constexpr std::size_t kMinHeldOutViews = 5;
 
+// The unknown threshold is the kUnknownQuantile of the held-out views' distances to the nearest support
+// vector of the model trained without them; without held-out views the model never says unknown.
 // Trains and writes the model; the report goes to `out`, one line for a failure to `err`. Returns the
 // exit status: 0, 2 for bad input (a recording, its labels, too few views or labels), 1 when the model
 // cannot be trained or written.

@@ -1,5 +1,6 @@
 // taskrec-train-objects [--views N] [--test N] [--layouts L] [--kernel rbf|linear] [--seed S] [--out FILE]
-// taskrec-train-objects --recordings DIR... [--config FILE] [--kernel rbf|linear] [--seed S] [--out FILE]
+// taskrec-train-objects --recordings DIR... [--config FILE] [--leave-out A,B] [--kernel rbf|linear] [--seed S]
+//                       --out FILE
 // The second form trains on the labelled object views of recordings (tools/perception/train_from_recordings.hpp).
 // The first renders simulated views of the kitchen's ten objects (tools/perception/sim_views.hpp), segments them,
 // describes the object's cluster, trains the SVM (cv::ml::SVM, C chosen by cross-validation, Platt scaling
@@ -33,10 +34,12 @@ const char* kUsage =
     "usage: taskrec-train-objects [--views N] [--test N] [--layouts L] [--kernel rbf|linear] [--seed S] [--out FILE]\n"
     "  --views N   training views per object (default 120)    --test N  held-out views per object (default 40)\n"
     "  --layouts L camera placements 1-3 (default 3)            --out     default config/objects_svm.yaml\n"
-    "usage: taskrec-train-objects --recordings DIR... [--config FILE] [--kernel rbf|linear] [--seed S] [--out FILE]\n"
+    "usage: taskrec-train-objects --recordings DIR... [--config FILE] [--leave-out A,B] [--kernel rbf|linear]\n"
+    "                             [--seed S] --out FILE\n"
     "  --recordings DIR...  recordings with objects.txt (docs/hal.md); no simulator\n"
     "  --config FILE        the runtime configuration whose Kinect and segmentation are used (default\n"
-    "                       config/runtime.yaml)\n";
+    "                       config/runtime.yaml)\n"
+    "  --leave-out A,B      labels not taught, only scored: they should come out unknown (the open-set check)\n";
 
 int bad(const std::string& what) {
   std::cerr << "taskrec-train-objects: " << what << "\n" << kUsage;
@@ -72,6 +75,14 @@ int main(int argc, char** argv) {
       if (from.dirs.empty()) return bad("--recordings needs at least one recording folder");
     } else if (a == "--config" && v) {
       from.config = argv[++k];
+    } else if (a == "--leave-out" && v) {
+      const std::string list = argv[++k];
+      for (std::size_t at = 0; at <= list.size();) {
+        const std::size_t end = std::min(list.find(',', at), list.size());
+        if (end == at) return bad("--leave-out takes names separated by commas");
+        from.leave_out.push_back(list.substr(at, end - at));
+        at = end + 1;
+      }
     } else if (a == "--views" && v) {
       simulated_options = true;
       if (!whole(argv[++k], 5, 100000, views)) return bad("--views must be a whole number in [5, 100000]");
@@ -159,6 +170,10 @@ int main(int argc, char** argv) {
     std::cerr << "taskrec-train-objects: the trained model does not configure\n";
     return 1;
   }
+  // The unknown threshold from the same held-out views, then their score with it.
+  model.svm.unknown_distance = tools::unknown_threshold(held.distance, tools::kUnknownQuantile);
+  tools::HeldOutReport open;
+  if (!tools::evaluate_held_out(model, xt, yt, open)) return 1;
   const std::size_t right = held.right;
   const double ece = held.ece;
   const auto& confusion = held.confusion;
@@ -188,6 +203,9 @@ int main(int argc, char** argv) {
               report.power);
   std::printf("held-out accuracy: %.4f (%zu / %zu; views not segmented count as wrong)\n",
               static_cast<double>(right) / static_cast<double>(total), right, total);
+  std::printf("unknown: distance to the nearest support vector above %.4g (the %.2f quantile of the held-out views'); "
+              "with it %zu / %zu held-out views right, %zu called unknown\n",
+              static_cast<double>(model.svm.unknown_distance), tools::kUnknownQuantile, open.right, open.scored, open.unknown);
   std::printf("expected calibration error (10 bins of the top probability): %.4f; mean NLL %.4f\n", ece,
               held.nll);
   std::printf("confusion (rows truth, columns predicted; last column not segmented):\n%16s", "");
