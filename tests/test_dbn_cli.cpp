@@ -7,6 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "hal/frame.hpp"
+#include "hal/replay/labels.hpp"
+#include "hal/replay/recording_writer.hpp"
 #include "tools/common/json_reader.hpp"
 #include "tools/dbn/dbn_cli.hpp"
 
@@ -196,4 +199,69 @@ TEST_CASE("paper: summary.json and the figures are written") {
                         "prepare_food_exact_correction.png"}) {
     CHECK(std::filesystem::file_size(dir / f) > 1000);
   }
+}
+
+namespace {
+
+// A recording of `frames` blank frames with labels.txt holding `task` and `segments` (docs/hal.md).
+void labelled_recording(const std::string& dir, std::size_t frames, const std::string& task,
+                        const std::vector<taskrec::hal::LabelSegment>& segments) {
+  taskrec::hal::FrameBuffers b;
+  b.allocate();
+  taskrec::hal::RgbdFrame f = b.view();
+  taskrec::hal::RecordingWriter w;
+  taskrec::hal::RecordingInfo info;
+  info.source = "kinect";
+  std::string error;
+  REQUIRE_MESSAGE(w.open(dir, info, error), error);
+  for (std::size_t k = 0; k < frames; ++k) {
+    f.number = k;
+    f.time_us = static_cast<std::int64_t>(k) * 33333;
+    REQUIRE(w.write(f, nullptr, nullptr) == taskrec::hal::HalStatus::kOk);
+  }
+  REQUIRE(w.close());
+  taskrec::hal::RecordingLabels labels;
+  labels.has_labels = true;
+  labels.task = task;
+  labels.segments = segments;
+  REQUIRE_MESSAGE(taskrec::hal::write_labels(dir, labels, error), error);
+}
+
+}  // namespace
+
+TEST_CASE("train --recordings: each recording's labels are one sequence of its task, control gestures left out") {
+  using taskrec::hal::Gesture;
+  const auto dir = taskrec::testing::temp_path("train_recordings");
+  std::filesystem::create_directories(dir);
+  const std::string a = (dir / "tea").string(), b = (dir / "salad").string(), model = (dir / "m.yaml").string();
+  labelled_recording(a, 12, "make_tea",
+                     {{0, 1, Gesture::kStart, "", 0}, {2, 3, Gesture::kTake, "mug", 0}, {4, 5, Gesture::kPour, "kettle", 0},
+                      {6, 7, Gesture::kPoint, "", 0}, {8, 11, Gesture::kRelease, "mug", 0}});
+  labelled_recording(b, 6, "make_salad", {{0, 2, Gesture::kCut, "cucumber", 0}, {3, 5, Gesture::kTake, "bowl", 0}});
+  const Run r = run({"train", "--recordings", a, b, "--out", model, "--choose", "off", "--calibrate", "0"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  std::ifstream in(model);
+  std::stringstream text;
+  text << in.rdbuf();
+  CHECK(text.str().find("tasks: [make_tea, make_salad]") != std::string::npos);
+  CHECK(text.str().find("task: make_tea\n    steps: [take mug, pour kettle, release mug]") != std::string::npos);
+  CHECK(text.str().find("task: make_salad\n    steps: [cut cucumber, take bowl]") != std::string::npos);
+  // The model it wrote recognises its task from the steps.
+  const Run f = run({"filter", "--model", model}, "take mug\npour kettle\n");
+  CHECK(f.status == 0);
+  CHECK(f.out.find("\"recognized\":\"make_tea\"") != std::string::npos);
+  // Bad recordings: one line naming the file and line, status 2.
+  std::ofstream(b + "/labels.txt") << "task make_salad\n# no object\n0 2 cut -\n";
+  const Run no_object = run({"train", "--recordings", b, "--out", model});
+  CHECK(no_object.status == 2);
+  CHECK(no_object.err == "taskrec-dbn train: " + b + "/labels.txt:3: `cut` is a step of the task and needs its object\n");
+  std::filesystem::remove(b + "/labels.txt");
+  const Run absent = run({"train", "--recordings", b, "--out", model});
+  CHECK(absent.status == 2);
+  CHECK(absent.err.find(b + "/labels.txt: absent") != std::string::npos);
+  const Run both = run({"train", "--recordings", a, "--corpus", "x.csv", "--out", model});
+  CHECK(both.status == 2);
+  CHECK(both.err.find("one of --corpus FILE.csv and --recordings DIR... is required") != std::string::npos);
+  std::filesystem::remove_all(dir);
 }

@@ -39,6 +39,7 @@ add_library(taskrec_tooling STATIC
   corpus/corpus.cpp
   corpus/corpus_model.cpp
   corpus/importers.cpp
+  corpus/recordings_corpus.cpp
   corpus/targz.cpp
   eval/eval.cpp
   eval/eval_cli.cpp
@@ -49,7 +50,7 @@ add_library(taskrec_tooling STATIC
   common/png_write.cpp
 )
 target_include_directories(taskrec_tooling PUBLIC ${TASKREC_ROOT} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(taskrec_tooling PUBLIC taskrec_tool_common taskrec_cli opencv_core opencv_imgproc PNG::PNG)
+target_link_libraries(taskrec_tooling PUBLIC taskrec_tool_common taskrec_cli taskrec_hal_replay opencv_core opencv_imgproc PNG::PNG)
 # zlib reads the datasets' groundTruth.tar.gz in-process (tools/corpus/targz.cpp): no temporary directory and
 # no external `tar`. It is on every Debian machine that has OpenCV (libopencv depends on zlib1g).
 find_package(ZLIB REQUIRED)

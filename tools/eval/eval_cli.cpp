@@ -8,6 +8,7 @@
 
 #include "tools/corpus/corpus_model.hpp"
 #include "tools/corpus/importers.hpp"
+#include "tools/corpus/recordings_corpus.hpp"
 #include "tools/eval/eval.hpp"
 #include "tools/eval/experiments.hpp"
 
@@ -16,10 +17,11 @@ namespace taskrec::tools {
 const char* kCorpusUsage =
     "  import  FORMAT SRC --out FILE.csv        FORMAT: breakfast | egtea | 50salads | epic\n"
     "          a dataset in its own format -> the plain corpus (docs/real-data.md); the report on stderr\n"
-    "  train   --corpus FILE.csv --out MODEL.yaml [--alpha A] [--confusion C] [--engine exact|bk]\n"
-    "          [--storage auto|dense|sparse] [--threshold P] [LEARNING] [--calibrate RATE]\n"
+    "  train   (--corpus FILE.csv | --recordings DIR...) --out MODEL.yaml [--alpha A] [--confusion C]\n"
+    "          [--engine exact|bk] [--storage auto|dense|sparse] [--threshold P] [LEARNING] [--calibrate RATE]\n"
     "          a model file every --model option reads (hyper-parameters by inner cross-validation unless\n"
-    "          --choose off; deviation threshold calibrated on errors injected at RATE, default 0.1, 0: none)\n"
+    "          --choose off; deviation threshold calibrated on errors injected at RATE, default 0.1, 0: none);\n"
+    "          --recordings: each recording's labels.txt is one sequence of its task (docs/hal.md)\n"
     "  eval    (--train FILE.csv --test FILE.csv | --corpus FILE.csv (--folds K [--group-by group|sequence]\n"
     "          | --splits DIR)) [--alpha A] [--confusion C] [--threshold P] [--noise R,R,...] [--seed N]\n"
     "          [--switch EPS] [LEARNING] [--unknown-task on|off] [--switches N] [--errors RATE]\n"
@@ -152,14 +154,26 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
   return 0;
 }
 
-int run_train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int run_train(const std::vector<std::string>& all_args, std::ostream& out, std::ostream& err) {
+  // --recordings takes every folder up to the next option; the other options one value each.
+  std::vector<std::string> args, recordings;
+  for (std::size_t k = 0; k < all_args.size(); ++k) {
+    if (all_args[k] != "--recordings") {
+      args.push_back(all_args[k]);
+      continue;
+    }
+    const std::size_t before = recordings.size();
+    while (k + 1 < all_args.size() && all_args[k + 1].rfind("--", 0) != 0) recordings.push_back(all_args[++k]);
+    if (recordings.size() == before) throw UsageError("`--recordings` needs at least one recording folder");
+  }
   const Options o = parse(args, {"--corpus", "--out", "--alpha", "--confusion", "--engine", "--storage", "--threshold",
                                  "--task-switching", "--smoothing", "--backoff-scale", "--global-share", "--restart",
                                  "--unknown-prior", "--choose", "--calibrate"},
                           0);
-  if (!o.has("--corpus")) throw UsageError("--corpus FILE.csv is required");
+  if (o.has("--corpus") == !recordings.empty()) throw UsageError("one of --corpus FILE.csv and --recordings DIR... is required");
   if (!o.has("--out")) throw UsageError("--out MODEL is required");
-  const corpus::Corpus c = corpus::read_corpus_file(o.get("--corpus"));
+  const corpus::Corpus c = recordings.empty() ? corpus::read_corpus_file(o.get("--corpus"))
+                                              : corpus::corpus_from_recordings(recordings);
   corpus::TrainReport report;
   corpus::TrainSettings ts = settings(o);
   if (choose_flag(o)) {
@@ -176,7 +190,7 @@ int run_train(const std::vector<std::string>& args, std::ostream& out, std::ostr
   }
   const io::ModelConfig cfg = corpus::train_model(c, ts, &report);
   write_file(o.get("--out"), io::model_to_yaml(cfg));
-  err << "train: " << o.get("--corpus") << ": " << c.rows << " rows, " << c.merged
+  err << "train: " << c.source << ": " << c.rows << " rows, " << c.merged
       << " merged by the segmentation rule, " << report.sequences << " sequences (" << report.empty_skipped
       << " empty skipped); " << cfg.model.tasks() << " tasks, " << cfg.model.objects() - 1 << " objects, "
       << cfg.model.actions() - 1 << " actions, " << cfg.model.subtasks() << " subtasks, "
