@@ -109,7 +109,8 @@ add_executable(taskrec-train-objects perception/train_objects_main.cpp)
 target_link_libraries(taskrec-train-objects PRIVATE taskrec_objects_training taskrec_cli)
 target_compile_definitions(taskrec-train-objects PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 add_executable(taskrec-perceive perception/perceive_main.cpp ${TASKREC_ROOT}/firmware_like/alloc_counter.cpp)
-target_link_libraries(taskrec-perceive PRIVATE taskrec_perception_io taskrec_objects_model_io taskrec_events)
+target_link_libraries(taskrec-perceive PRIVATE taskrec_perception_io taskrec_objects_model_io taskrec_events
+  taskrec_hal_replay)
 target_compile_definitions(taskrec-perceive PRIVATE TASKREC_SOURCE_DIR="${TASKREC_ROOT}")
 endif()
 # PCL's pipeline on the same frame, for the comparison in docs/objects.md; only when PCL is installed

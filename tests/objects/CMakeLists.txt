@@ -47,6 +47,11 @@ add_test(NAME "taskrec-perceive: the milk-carton frame gives a plane, clusters a
 add_test(NAME "taskrec-perceive: every cluster of the real milk-carton frame is unknown to the committed model (skips without data)"
   COMMAND sh -c "test ! -e \"$2\" && { echo skipped: $2 absent; exit 0; }; \"$1\" \"$2\" > \"$3\" && grep -q '\"label\":\"unknown\"' \"$3\" && ! grep -o '\"label\":[^,]*' \"$3\" | grep -v -q '\"unknown\"'"
   sh $<TARGET_FILE:taskrec-perceive> ${TASKREC_MILK_PCD} ${CMAKE_CURRENT_BINARY_DIR}/perceive_milk_unknown.json)
+# The real frame as a one-frame recording, two of its objects labelled by hand (pixels on the milk carton
+# and the bleach bottle), taught: the path from a real frame to a taught model (docs/objects.md).
+add_test(NAME "taskrec-perceive --record: the real milk-carton frame labelled and taught through a recording (skips without data)"
+  COMMAND sh -c "test ! -e \"$2\" && { echo skipped: $2 absent; exit 0; }; rm -rf \"$4\" && \"$1\" \"$2\" --record \"$4\" > /dev/null && printf '0 279 150 milk_carton\\n0 285 185 milk_carton\\n0 445 185 bleach\\n0 450 215 bleach\\n' > \"$4/objects.txt\" && \"$3\" --recordings \"$4\" --out \"$4/model.yaml\" && \"$1\" \"$2\" --model \"$4/model.yaml\" | grep -q '\"label\":\"milk_carton\"'"
+  sh $<TARGET_FILE:taskrec-perceive> ${TASKREC_MILK_PCD} $<TARGET_FILE:taskrec-train-objects> ${CMAKE_CURRENT_BINARY_DIR}/milk_recording)
 add_test(NAME "taskrec-bench objects: runs and prints figures"
   COMMAND sh -c "TASKREC_SHARED_DATA=\"$4\" \"$1\" objects --seconds 0.01 --json > \"$2\" && { test ! -e \"$3\" || grep -q '\"allocations_per_frame\":0' \"$2\"; }"
   sh $<TARGET_FILE:taskrec-bench> ${CMAKE_CURRENT_BINARY_DIR}/bench_objects.json ${TASKREC_MILK_PCD} ${TASKREC_SHARED_DATA})

@@ -1,5 +1,5 @@
 // taskrec-perceive FILE [--intrinsics fx,fy,cx,cy] [--repeat R] [--voxel M] [--plane-dist M] [--tolerance M]
-//                       [--min-points N] [--model FILE|none]
+//                       [--min-points N] [--model FILE|none] [--record DIR]
 // Runs the table-top segmentation on one frame (a PCD file, or a 16-bit depth image in millimetres) and
 // prints one JSON object. With a model (--model, default config/objects_svm.yaml when it exists) every
 // cluster is described and classified: `label` and `p` are the most probable class and its probability,
@@ -8,6 +8,7 @@
 // frame's clusters' image boxes, else the whole cloud); without one they are null.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -25,6 +26,9 @@
 #include "firmware_like/events/json_writer.hpp"
 #include "firmware_like/io/objects_model_io.hpp"
 #include "hal/common/excerpt.hpp"
+#include "hal/common/kinect_model.hpp"
+#include "hal/frame.hpp"
+#include "hal/replay/recording_writer.hpp"
 #include "tools/common/cli_args.hpp"
 #include "tools/perception/point_cloud.hpp"
 
@@ -32,8 +36,9 @@ namespace {
 
 const char* kUsage =
     "usage: taskrec-perceive FILE [--intrinsics fx,fy,cx,cy] [--repeat R] [--voxel M] [--plane-dist M]\n"
-    "                        [--tolerance M] [--min-points N] [--model FILE|none]\n"
-    "  FILE: a .pcd (ascii, binary, binary_compressed) or a 16-bit depth PNG/TIFF in mm (needs --intrinsics)\n";
+    "                        [--tolerance M] [--min-points N] [--model FILE|none] [--record DIR]\n"
+    "  FILE: a .pcd (ascii, binary, binary_compressed) or a 16-bit depth PNG/TIFF in mm (needs --intrinsics)\n"
+    "  --record DIR: also write the frame (an organised 640x480 PCD with colour) as a one-frame recording\n";
 
 int bad(const std::string& what) {
   std::cerr << "taskrec-perceive: " << what << "\n" << kUsage;
@@ -45,6 +50,42 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The organised cloud as frame 0 of a recording in fakenect's format (source kinect, the disparity already
+// in colour pixels): depth from z through the Kinect's disparity curve, as the sensor would have measured it.
+// Returns 0, or 1 with `error` when it cannot be written, 2 when the folder holds a recording already.
+int record_frame(const taskrec::tools::PointCloud& cloud, const std::string& dir, std::string& error) {
+  using namespace taskrec;
+  hal::FrameBuffers buffers;
+  buffers.allocate();
+  hal::RgbdFrame f = buffers.view();
+  const hal::KinectModel model;
+  for (std::size_t k = 0; k < hal::kPixels; ++k) {
+    const float z = cloud.xyz[3 * k + 2];
+    // raw = (1 / z - b) / a, rounded; no reading outside the 11-bit range.
+    const double raw = std::isfinite(z) && z > 0 ? (1.0 / z - model.disparity_b) / model.disparity_a : -1.0;
+    f.disparity[k] = raw >= 0 && raw < 2047 ? static_cast<std::uint16_t>(std::lround(raw)) : hal::kInvalidDisparity;
+  }
+  std::copy(cloud.rgb.begin(), cloud.rgb.end(), f.rgb);
+  f.has_rgb = true;
+  f.disparity_registered = true;
+  f.number = 0;
+  f.time_us = 0;
+  hal::RecordingWriter w;
+  hal::RecordingInfo info;
+  info.source = "kinect";
+  info.disparity_registered = true;
+  if (!w.open(dir, info, error)) return w.refused_existing() ? 2 : 1;
+  if (w.write(f, nullptr, nullptr) != hal::HalStatus::kOk) {
+    error = w.last_error();
+    return 1;
+  }
+  if (!w.close()) {
+    error = w.last_error();
+    return 1;
+  }
+  return 0;
 }
 
 bool ends_with(const std::string& s, const std::string& tail) {
@@ -64,7 +105,7 @@ int main(int argc, char** argv) {
   }
   std::string file;
   std::string intrinsics_text;
-  std::string model_path;
+  std::string model_path, record_dir;
   bool model_given = false;
   long repeat = 1;
   objects::SegmenterConfig config;
@@ -92,6 +133,8 @@ int main(int argc, char** argv) {
     } else if (a == "--model" && has_value) {
       model_path = argv[++k];
       model_given = true;
+    } else if (a == "--record" && has_value) {
+      record_dir = argv[++k];
     } else if (!a.empty() && a[0] != '-' && file.empty()) {
       file = a;
     } else {
@@ -115,6 +158,16 @@ int main(int argc, char** argv) {
     if (!tools::read_depth_image(file, k, cloud, error)) return bad(error);
   }
 
+  if (!record_dir.empty()) {
+    // The frame as a one-frame recording, for labelling it (objects.txt) and training from it.
+    if (!cloud.has_rgb || cloud.width != hal::kWidth || cloud.height != hal::kHeight || cloud.size() != hal::kPixels)
+      return bad(file + ": --record needs an organised 640x480 cloud with colour");
+    const int rc = record_frame(cloud, record_dir, error);
+    if (rc != 0) {
+      std::cerr << "taskrec-perceive: " << error << "\n";
+      return rc;
+    }
+  }
   // The recogniser's model: --model FILE (an error when it does not load), else the default file when it
   // exists; --model none: segmentation only.
   std::unique_ptr<objects::ObjectRecognizer> recognizer;
