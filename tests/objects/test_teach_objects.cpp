@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -93,6 +94,12 @@ TEST_CASE("bad recordings and labels stop the training with one line naming the 
   std::ofstream(dir / "r/objects.txt") << "7 190 304 cup\n";
   CHECK(train({dir / "r"}, dir / "m.yaml", report, error) == 2);
   CHECK(error.find("objects.txt:1: frame 7 is not in the recording (its frames are 0 to 0)") != std::string::npos);
+  // An empty recording: an INDEX.txt that lists no frame.
+  std::filesystem::create_directories(dir / "empty");
+  std::ofstream(dir / "empty/INDEX.txt") << "";
+  std::ofstream(dir / "empty/objects.txt") << "0 190 304 cup\n";
+  CHECK(train({dir / "empty"}, dir / "m.yaml", report, error) == 2);
+  CHECK(error == "taskrec-train-objects: " + (dir / "empty") + "/INDEX.txt: lists no depth frame (d-*.pgm)\n");
   // Not a recording.
   CHECK(train({dir / "nothing"}, dir / "m.yaml", report, error) == 2);
   CHECK(error == "taskrec-train-objects: " + (dir / "nothing") + ": not a recording folder\n");
