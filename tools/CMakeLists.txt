@@ -84,7 +84,7 @@ endif()
 
 if(TASKREC_WITH_OPENCV)
 # Gesture recognition: the MSRC-12 reader, the train/test protocols and taskrec-train-gestures.
-add_library(taskrec_actions_tooling STATIC actions/msrc12.cpp actions/gesture_eval.cpp actions/sim_users.cpp
+add_library(taskrec_actions_tooling STATIC actions/msrc12.cpp actions/gesture_eval.cpp actions/msrc12_cli.cpp actions/sim_users.cpp
   actions/sim_gesture_eval.cpp actions/scenario_spotting.cpp)
 target_include_directories(taskrec_actions_tooling PUBLIC ${TASKREC_ROOT})
 target_link_libraries(taskrec_actions_tooling PUBLIC taskrec_actions taskrec_gestures taskrec_hal_fake taskrec_runtime_io taskrec_cli)

@@ -1,8 +1,13 @@
 #pragma once
-// Train and test gesture HMMs on MSRC-12 by a protocol: cross-performer (train on every other performer,
-// test on one, for each performer) or leave-one-out (each instance tested by models trained on all the
-// others). Instances are classified as the gesture whose HMM gives the highest likelihood of the whole
-// segmented instance (the path ends in the model's last state).
+// Train and test gesture HMMs on MSRC-12 by a protocol (docs/actions.md):
+// - leave-one-subject-out: for each subject, train on all the others and test on it; the settings of each
+//   fold (states, mixtures, variance floor, smoothing) are chosen from a grid by an inner
+//   leave-one-training-subject-out split of the fold's training subjects only;
+// - cross-performer: the same folds with the fixed settings of the options, no inner choice (the protocol
+//   of issue 5, kept under its name);
+// - leave-one-out: each instance tested by models trained on all the others (fixed settings).
+// Instances are classified as the gesture whose HMM gives the highest likelihood of the whole segmented
+// instance (the path ends in the model's last state).
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -12,8 +17,8 @@
 
 namespace taskrec::tools {
 
-// The settings used for MSRC-12 (docs/actions.md): 8 states, variance floor 0.05. Chosen by looking at
-// cross-performer accuracy on this same data (no separate validation set): the figures are optimistic.
+// The fixed settings of cross-performer and leave-one-out (docs/actions.md): 8 states, variance floor 0.05,
+// chosen in issue 5 by looking at cross-performer accuracy on two subjects.
 inline actions::TrainingOptions msrc12_training() {
   actions::TrainingOptions o;
   o.states = 8;
@@ -21,16 +26,55 @@ inline actions::TrainingOptions msrc12_training() {
   return o;
 }
 
+// What the inner split chooses, per fold.
+struct GestureSettings {
+  std::size_t states = 8;
+  std::size_t mixtures = 1;
+  double variance_floor = 0.05;
+  std::size_t smoothing = 1;  // frames of the joints' moving average before the features, [1, 8]
+};
+
+// The candidates of the inner choice: every combination, in this order (states slowest, smoothing fastest),
+// the first of equal inner accuracy kept, so the smaller settings win a tie.
+struct SettingsGrid {
+  std::vector<std::size_t> states{6, 8, 12};
+  std::vector<std::size_t> mixtures{1, 2};
+  std::vector<double> variance_floor{0.03, 0.05, 0.1};
+  std::vector<std::size_t> smoothing{1, 3};
+};
+std::vector<GestureSettings> grid_candidates(const SettingsGrid& grid);
+
 struct GestureEvalOptions {
-  std::string protocol = "cross-performer";  // or "leave-one-out"
-  actions::TrainingOptions training = msrc12_training();
+  std::string protocol = "leave-one-subject-out";  // or "cross-performer", "leave-one-out"
+  actions::TrainingOptions training = msrc12_training();  // iterations; states, mixtures, floor when fixed
+  SettingsGrid grid;  // leave-one-subject-out only
   std::size_t before = 30;  // segmentation: frames before the action point
   std::size_t after = 30;   // and after it
   bool count_rejections = true;  // also run the sliding-window recogniser with its threshold model
   // Train on standardised features (actions::FeatureScaling of the fold's training instances): the
   // variance floor is then relative to each feature's spread.
   bool relative_floor = false;
-  std::size_t smoothing = 1;  // frames of the joints' moving average before the features, [1, 8]
+  std::size_t smoothing = 1;  // fixed settings: frames of the joints' moving average, [1, 8]
+};
+
+// One outer fold of leave-one-subject-out: `test` is tested by models trained on `train` (every other
+// subject, ascending).
+struct SubjectFold {
+  int test = 0;
+  std::vector<int> train;
+};
+// One fold per distinct subject, in ascending order of the test subject.
+std::vector<SubjectFold> subject_folds(const std::vector<int>& subjects);
+
+struct FoldReport {
+  int subject = 0;                 // the test subject
+  std::vector<int> train;          // the subjects the fold's models are trained on
+  std::size_t instances = 0, correct = 0;
+  GestureSettings settings;        // chosen by the inner split (or the fixed ones)
+  double inner_accuracy = -1;      // of the chosen settings on the inner split; -1 when fixed
+  // The subjects whose instances the inner choice trained or scored on (never `subject`).
+  std::vector<int> selection_subjects;
+  double accuracy() const { return instances ? static_cast<double>(correct) / static_cast<double>(instances) : 0; }
 };
 
 struct GestureEvalResult {
@@ -43,11 +87,33 @@ struct GestureEvalResult {
   // Instances the sliding-window recogniser (window = the instance) gives to the threshold model: true
   // gestures rejected as no gesture. Not part of the accuracy, which compares the gesture models only.
   std::size_t rejected = 0;
+  std::vector<FoldReport> folds;             // subject folds (leave-one-subject-out, cross-performer)
+  std::size_t candidates = 0;                // settings tried by each inner choice
   double accuracy() const { return instances ? static_cast<double>(correct) / static_cast<double>(instances) : 0; }
 };
 
-// Throws std::runtime_error for an unknown protocol, a single performer under cross-performer, or a training
-// failure (with the gesture it concerns).
+// Throws std::runtime_error for an unknown protocol, too few subjects (two for cross-performer, three for
+// leave-one-subject-out), an empty grid, or a training failure (with the gesture it concerns).
 GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, const GestureEvalOptions& options);
+
+// Models of every gesture of the sequences, trained on all their subjects with the settings chosen by
+// leave-one-subject-out over those subjects (the inner procedure of evaluate_msrc12 over all the data).
+struct Msrc12Models {
+  std::vector<int> gestures;                 // ascending; models[k] is the model of gestures[k]
+  std::vector<actions::GaussianHmm> models;
+  std::vector<int> subjects;
+  std::size_t instances = 0;
+  GestureSettings settings;
+  double inner_accuracy = 0;
+  std::size_t candidates = 0;
+};
+// Throws std::runtime_error with fewer than two subjects or a training failure.
+Msrc12Models train_msrc12_models(const std::vector<Msrc12Sequence>& sequences, const GestureEvalOptions& options);
+
+// Scores given models (models[k] is gesture gestures[k]) on the segmented instances of the sequences, the
+// features smoothed over `smoothing` frames. Throws std::runtime_error when a gesture of the data has no model.
+GestureEvalResult score_msrc12(const std::vector<int>& gestures, const std::vector<actions::GaussianHmm>& models,
+                               std::size_t smoothing, const std::vector<Msrc12Sequence>& sequences,
+                               std::size_t before, std::size_t after);
 
 }  // namespace taskrec::tools

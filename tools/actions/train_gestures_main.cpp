@@ -1,5 +1,6 @@
-// taskrec-train-gestures --msrc12 DIR --protocol cross-performer|leave-one-out [--json] [--states N]
-//                        [--before F] [--after F]
+// taskrec-train-gestures --msrc12 DIR [--protocol leave-one-subject-out|cross-performer|leave-one-out] [--json]
+//                        [--states N] [--before F] [--after F] [--save FILE]
+// taskrec-train-gestures --msrc12 DIR --evaluate FILE [--json]
 // taskrec-train-gestures --sim [--users N] [--train-users K] [--repetitions R] [--seed S] [--window W]
 //                        [--spotting] [--out config/gestures.yaml] [--json]
 // Trains one left-to-right HMM per gesture (k-means initialisation, Baum-Welch) and prints the held-out
@@ -11,12 +12,13 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include <type_traits>
 
 #include <fstream>
 
 #include "firmware_like/events/json_writer.hpp"
 #include "hal/ground_truth.hpp"
-#include "tools/actions/gesture_eval.hpp"
+#include "tools/actions/msrc12_cli.hpp"
 #include "tools/actions/scenario_spotting.hpp"
 #include "tools/actions/sim_gesture_eval.hpp"
 #include "hal/common/excerpt.hpp"
@@ -25,13 +27,23 @@
 namespace {
 
 const char* kUsage =
-    "usage: taskrec-train-gestures --msrc12 DIR --protocol cross-performer|leave-one-out [--json]\n"
-    "                              [--states N] [--before FRAMES] [--after FRAMES] [--variance-floor V]\n"
-    "  --states N       states per gesture HMM (default 8, at most 16)\n"
-    "  --mixtures M     Gaussian components per state (default 1, at most 4; also with --sim)\n"
+    "usage: taskrec-train-gestures --msrc12 DIR [--protocol P] [--json] [--save FILE]\n"
+    "  P = leave-one-subject-out (default): each subject tested by models trained on the others, the settings\n"
+    "      of each fold chosen from a grid by leave-one-training-subject-out on its training subjects only;\n"
+    "      cross-performer: the same folds with fixed settings (8 states, floor 0.05 unless given);\n"
+    "      leave-one-out: each instance tested by models trained on all the others (fixed settings)\n"
+    "  --states N / --mixtures M / --variance-floor V / --smoothing F fix that setting (also in the grid)\n"
+    "  --grid-states L, --grid-mixtures L, --grid-floor L, --grid-smoothing L: the grid's values, comma lists\n"
+    "      (default 6,8,12; 1,2; 0.03,0.05,0.1; 1,3)\n"
     "  --before/--after frames kept before/after each tagged action point (default 30/30)\n"
-    "  --variance-floor V  smallest emission variance (default 0.05)\n"
-    "usage: taskrec-train-gestures --sim [--users N] [--train-users K] [--repetitions R] [--seed S]\n"
+    "  --save FILE      write models trained on every subject of DIR (settings chosen by leave-one-subject-\n"
+    "                   out over them) in config/gestures.yaml's format; runs the protocol only if --protocol\n"
+    "usage: taskrec-train-gestures --msrc12 DIR --evaluate FILE [--json]\n"
+    "  scores a saved model file on DIR's instances: {\"accuracy\": ..., \"instances\": ...}\n"
+    "  --states N       states per gesture HMM (sim default 8, at most 16)\n"
+    "  --mixtures M     Gaussian components per state (at most 4; also with --sim)\n"
+    "  --variance-floor V  smallest emission variance\n"
+"usage: taskrec-train-gestures --sim [--users N] [--train-users K] [--repetitions R] [--seed S]\n"
     "                              [--window W] [--states N] [--spotting] [--out FILE] [--json]\n"
     "  simulated users (tools/actions/sim_users.hpp): the first K of N train (default 5 of 8), the others\n"
     "  are held out; R repetitions of each of the eight gestures (default 10); --spotting also spots the\n"
@@ -119,17 +131,6 @@ int run_scenarios(const std::vector<std::string>& paths, const std::string& gest
   return 0;
 }
 
-void write_confusion(taskrec::events::JsonWriter& w, const std::vector<std::vector<int>>& confusion) {
-  w.key("confusion");
-  w.begin_array();
-  for (const auto& row : confusion) {
-    w.begin_array();
-    for (int c : row) w.integer(c);
-    w.end_array();
-  }
-  w.end_array();
-}
-
 int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::string& out_path, int argc, char** argv) {
   taskrec::tools::SimEvalResult r;
   try {
@@ -179,7 +180,7 @@ int run_sim(const taskrec::tools::SimEvalOptions& o, bool json, const std::strin
     w.begin_array();
     for (const char* n : taskrec::hal::kGestureNames) w.string(n);
     w.end_array();
-    write_confusion(w, r.confusion);
+    taskrec::tools::write_confusion(w, r.confusion);
     w.key("threshold_bias");
     w.number(r.threshold_bias);
     w.key("gestures_pass");
@@ -272,20 +273,43 @@ std::size_t parse_count(const std::string& option, const char* text) {
   return taskrec::tools::count_option(option, text, 0, 100000, "a whole number in [0, 100000]");
 }
 
+// A comma list of the grid: whole numbers in [lo, hi], or (real) positive variances.
+template <class T>
+std::vector<T> parse_list(const std::string& option, const std::string& text, std::size_t lo, std::size_t hi) {
+  std::vector<T> out;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', from);
+    const std::string item = text.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
+    if constexpr (std::is_floating_point_v<T>) {
+      out.push_back(taskrec::tools::real_option(option, item, 1e-9, 1e6, "a list of variances in [1e-9, 1e6]"));
+    } else {
+      out.push_back(static_cast<T>(taskrec::tools::count_option(option, item, lo, hi, "a list of whole numbers in range")));
+    }
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dir;
   bool json = false;
   bool sim = false;
   std::string out_path;
   std::vector<std::string> scenarios;
   std::string gestures_file = "config/gestures.yaml";
-  taskrec::tools::GestureEvalOptions o;
+  taskrec::tools::Msrc12CliOptions mo;
+  taskrec::tools::GestureEvalOptions& o = mo.eval;
   taskrec::tools::SimEvalOptions so;
   so.spotting = false;
   bool states_given = false;
   bool floor_given = false;
+  bool protocol_given = false;
+  const std::size_t max_states = taskrec::capacity::kMaxHmmStates;
+  const std::size_t max_mixtures = taskrec::capacity::kMaxMixtures;
+  const std::size_t max_smoothing = taskrec::capacity::kMaxSmoothingFrames;
   try {
     for (int k = 1; k < argc; ++k) {
       const std::string a = argv[k];
@@ -323,7 +347,8 @@ int main(int argc, char** argv) {
         so.rest_states = parse_count(a, argv[++k]);
       } else if (a == "--smoothing" && has_value) {
         so.runtime.smoothing = o.smoothing = taskrec::tools::count_option(
-            a, argv[++k], 1, taskrec::capacity::kMaxSmoothingFrames, "frames of the moving average in [1, 8]");
+            a, argv[++k], 1, max_smoothing, "frames of the moving average in [1, 8]");
+        o.grid.smoothing = {o.smoothing};
       } else if (a == "--noise" && has_value) {
         so.noise_sigma_m = static_cast<float>(taskrec::tools::real_option(a, argv[++k], 0, 0.5, "metres of joint noise in [0, 0.5]"));
       } else if (a == "--train-clean" && has_value) {
@@ -333,20 +358,34 @@ int main(int argc, char** argv) {
       } else if (a == "--out" && has_value) {
         out_path = argv[++k];
       } else if (a == "--msrc12" && has_value) {
-        dir = argv[++k];
+        mo.dir = argv[++k];
+      } else if (a == "--save" && has_value) {
+        mo.save_path = argv[++k];
+      } else if (a == "--evaluate" && has_value) {
+        mo.evaluate_path = argv[++k];
       } else if (a == "--protocol" && has_value) {
         o.protocol = argv[++k];
+        protocol_given = true;
       } else if (a == "--mixtures" && has_value) {
-        so.training.mixtures = o.training.mixtures = parse_count(a, argv[++k]);
-        if (o.training.mixtures < 1 || o.training.mixtures > taskrec::capacity::kMaxMixtures) {
-          throw std::invalid_argument("--mixtures must be in 1..4");
-        }
+        so.training.mixtures = o.training.mixtures =
+            taskrec::tools::count_option(a, argv[++k], 1, max_mixtures, "Gaussians per state in [1, 4]");
+        o.grid.mixtures = {o.training.mixtures};
       } else if (a == "--states" && has_value) {
-        o.training.states = parse_count(a, argv[++k]);
+        o.training.states = taskrec::tools::count_option(a, argv[++k], 1, max_states, "states in [1, 16]");
+        o.grid.states = {o.training.states};
         states_given = true;
       } else if (a == "--variance-floor" && has_value) {
         o.training.variance_floor = taskrec::tools::real_option(a, argv[++k], 1e-9, 1e6, "a positive variance in [1e-9, 1e6]");
+        o.grid.variance_floor = {o.training.variance_floor};
         floor_given = true;
+      } else if (a == "--grid-states" && has_value) {
+        o.grid.states = parse_list<std::size_t>(a, argv[++k], 1, max_states);
+      } else if (a == "--grid-mixtures" && has_value) {
+        o.grid.mixtures = parse_list<std::size_t>(a, argv[++k], 1, max_mixtures);
+      } else if (a == "--grid-floor" && has_value) {
+        o.grid.variance_floor = parse_list<double>(a, argv[++k], 0, 0);
+      } else if (a == "--grid-smoothing" && has_value) {
+        o.grid.smoothing = parse_list<std::size_t>(a, argv[++k], 1, max_smoothing);
       } else if (a == "--before" && has_value) {
         o.before = parse_count(a, argv[++k]);
       } else if (a == "--after" && has_value) {
@@ -355,27 +394,27 @@ int main(int argc, char** argv) {
         throw std::invalid_argument(std::string("unknown option or missing value `").append(taskrec::hal::excerpt(a)).append("`"));
       }
     }
-    if (o.training.states < 1 || o.training.states > taskrec::capacity::kMaxHmmStates) {
-      throw std::invalid_argument("--states must be in 1..16");
-    }
     if (!scenarios.empty()) {
-      if (sim || !dir.empty()) throw std::invalid_argument("--scenario excludes --sim and --msrc12");
+      if (sim || !mo.dir.empty()) throw std::invalid_argument("--scenario excludes --sim and --msrc12");
     } else if (sim) {
-      if (!dir.empty()) throw std::invalid_argument("--sim and --msrc12 exclude each other");
+      if (!mo.dir.empty()) throw std::invalid_argument("--sim and --msrc12 exclude each other");
       if (states_given) so.training.states = o.training.states;
       if (floor_given) so.training.variance_floor = o.training.variance_floor;
       if (so.runtime.window < 1 || so.runtime.window > taskrec::capacity::kMaxWindowFrames) {
         throw std::invalid_argument("--window must be in 1..120");
       }
       if (so.users > 64 || so.repetitions > 50) throw std::invalid_argument("--users is at most 64, --repetitions 50");
-    } else if (dir.empty()) {
+    } else if (mo.dir.empty()) {
       throw std::invalid_argument("--msrc12 DIR, --sim or --scenario FILE is required");
     }
-    if (o.protocol != "cross-performer" && o.protocol != "leave-one-out") {
+    if (o.protocol != "leave-one-subject-out" && o.protocol != "cross-performer" && o.protocol != "leave-one-out") {
       throw std::invalid_argument(std::string("unknown protocol `").append(taskrec::hal::excerpt(o.protocol)).append("`"));
     }
-    if (o.training.states < 1 || o.training.states > taskrec::capacity::kMaxHmmStates) {
-      throw std::invalid_argument("--states must be in 1..16");
+    if (!mo.evaluate_path.empty() && (!mo.save_path.empty() || protocol_given)) {
+      throw std::invalid_argument("--evaluate excludes --save and --protocol");
+    }
+    if ((!mo.evaluate_path.empty() || !mo.save_path.empty()) && mo.dir.empty()) {
+      throw std::invalid_argument("--save and --evaluate need --msrc12 DIR");
     }
   } catch (const std::exception& e) {
     std::cerr << "taskrec-train-gestures: " << e.what() << "\n" << kUsage;
@@ -383,48 +422,9 @@ int main(int argc, char** argv) {
   }
   if (!scenarios.empty()) return run_scenarios(scenarios, gestures_file, json);
   if (sim) return run_sim(so, json, out_path, argc, argv);
-  taskrec::tools::GestureEvalResult r;
-  try {
-    const auto sequences = taskrec::tools::read_msrc12_folder(dir);
-    r = taskrec::tools::evaluate_msrc12(sequences, o);
-  } catch (const std::exception& e) {
-    std::cerr << "taskrec-train-gestures: " << e.what() << "\n";
-    return 2;
-  }
-  if (json) {
-    std::vector<char> buffer(1 << 16);
-    taskrec::events::JsonWriter w(buffer.data(), buffer.size());
-    w.begin_object();
-    w.key("protocol");
-    w.string(r.protocol);
-    w.key("instances");
-    w.integer(static_cast<long long>(r.instances));
-    w.key("accuracy");
-    w.number(r.accuracy());
-    w.key("unclassified");
-    w.integer(static_cast<long long>(r.unclassified));
-    w.key("rejected_by_threshold");
-    w.integer(static_cast<long long>(r.rejected));
-    w.key("gestures");
-    w.begin_array();
-    for (int g : r.gestures) w.string(std::string("G").append(std::to_string(g)));
-    w.end_array();
-    write_confusion(w, r.confusion);
-    w.end_object();
-    if (w.overflowed()) {
-      std::cerr << "taskrec-train-gestures: the JSON result overflowed its buffer\n";
-      return 1;
-    }
-    std::cout << w.view() << "\n";
-  } else {
-    std::cout << "protocol " << r.protocol << ": " << r.correct << " of " << r.instances << " instances ("
-              << 100.0 * r.accuracy() << " %), " << r.unclassified << " unclassified, " << r.rejected
-              << " rejected by the threshold model\nconfusion (rows true, columns predicted):\n";
-    for (std::size_t t = 0; t < r.confusion.size(); ++t) {
-      std::cout << "G" << r.gestures[t] << (r.gestures[t] < 10 ? " " : "");
-      for (int c : r.confusion[t]) std::cout << " " << (c < 10 ? " " : "") << c;
-      std::cout << "\n";
-    }
-  }
-  return 0;
+  mo.json = json;
+  mo.run_protocol = mo.save_path.empty() || protocol_given;
+  mo.command_line = "taskrec-train-gestures";
+  for (int k = 1; k < argc; ++k) mo.command_line.append(" ").append(argv[k]);
+  return taskrec::tools::msrc12_main(mo, std::cout, std::cerr);
 }
