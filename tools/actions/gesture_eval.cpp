@@ -69,7 +69,8 @@ actions::TrainingOptions training_of(const GestureSettings& s, const GestureEval
 }
 
 GestureSettings fixed_settings(const GestureEvalOptions& options) {
-  return {options.training.states, options.training.mixtures, options.training.variance_floor, options.smoothing};
+  return {options.training.states, options.training.mixtures, options.training.variance_floor, options.relative_floor,
+          options.smoothing};
 }
 
 // One model per gesture of the corpus (in its order), trained on the instances `keep(i)` accepts.
@@ -81,7 +82,7 @@ std::vector<GaussianHmm> train_models(Corpus& corpus, const GestureSettings& s, 
   std::vector<FeatureSequence> all;
   for (std::size_t i = 0; i < x.size(); ++i) {
     kept[i] = keep(i);
-    if (kept[i] && options.relative_floor) all.push_back(x[i]);
+    if (kept[i] && s.relative_floor) all.push_back(x[i]);
   }
   const actions::FeatureScaling scaling = actions::feature_scaling(all, actions::kMotionFeatures);
   const actions::TrainingOptions t = training_of(s, options);
@@ -91,7 +92,7 @@ std::vector<GaussianHmm> train_models(Corpus& corpus, const GestureSettings& s, 
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (kept[i] && corpus.instances[i].gesture == g && x[i].frames >= s.states) data.push_back(x[i]);
     }
-    models.push_back(train_one(std::move(data), t, g, options.relative_floor ? &scaling : nullptr));
+    models.push_back(train_one(std::move(data), t, g, s.relative_floor ? &scaling : nullptr));
   }
   return models;
 }
@@ -203,7 +204,7 @@ std::vector<GestureSettings> grid_candidates(const SettingsGrid& grid) {
   for (std::size_t s : grid.states) {
     for (std::size_t m : grid.mixtures) {
       for (double f : grid.variance_floor) {
-        for (std::size_t k : grid.smoothing) out.push_back({s, m, f, k});
+        for (std::size_t k : grid.smoothing) out.push_back({s, m, f, grid.relative_floor, k});
       }
     }
   }
@@ -245,7 +246,7 @@ GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, 
     const GestureSettings s = fixed_settings(options);
     const std::vector<FeatureSequence>& x = corpus.features(s.smoothing);
     const actions::FeatureScaling scaling = actions::feature_scaling(x, actions::kMotionFeatures);
-    const actions::FeatureScaling* scale = options.relative_floor ? &scaling : nullptr;
+    const actions::FeatureScaling* scale = s.relative_floor ? &scaling : nullptr;
     const actions::TrainingOptions t = training_of(s, options);
     auto training_set = [&](int gesture, std::size_t left_out) {
       std::vector<FeatureSequence> data;

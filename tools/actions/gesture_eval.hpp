@@ -3,8 +3,7 @@
 // - leave-one-subject-out: for each subject, train on all the others and test on it; the settings of each
 //   fold (states, mixtures, variance floor, smoothing) are chosen from a grid by an inner
 //   leave-one-training-subject-out split of the fold's training subjects only;
-// - cross-performer: the same folds with the fixed settings of the options, no inner choice (the protocol
-//   of issue 5, kept under its name);
+// - cross-performer: the same folds with the fixed settings of the options, no inner choice;
 // - leave-one-out: each instance tested by models trained on all the others (fixed settings).
 // Instances are classified as the gesture whose HMM gives the highest likelihood of the whole segmented
 // instance (the path ends in the model's last state).
@@ -17,8 +16,8 @@
 
 namespace taskrec::tools {
 
-// The fixed settings of cross-performer and leave-one-out (docs/actions.md): 8 states, variance floor 0.05,
-// chosen in issue 5 by looking at cross-performer accuracy on two subjects.
+// The fixed settings of cross-performer and leave-one-out: 8 states, variance floor 0.05 (docs/actions.md
+// tells how they were chosen: on the test figure of two subjects).
 inline actions::TrainingOptions msrc12_training() {
   actions::TrainingOptions o;
   o.states = 8;
@@ -31,16 +30,20 @@ struct GestureSettings {
   std::size_t states = 8;
   std::size_t mixtures = 1;
   double variance_floor = 0.05;
+  // The floor is relative to each feature's spread over the training instances (training on standardised
+  // features, actions::FeatureScaling), not in the features' own units.
+  bool relative_floor = false;
   std::size_t smoothing = 1;  // frames of the joints' moving average before the features, [1, 8]
 };
 
 // The candidates of the inner choice: every combination, in this order (states slowest, smoothing fastest),
 // the first of equal inner accuracy kept, so the smaller settings win a tie.
 struct SettingsGrid {
-  std::vector<std::size_t> states{6, 8, 12};
+  std::vector<std::size_t> states{8, 12, 16};
   std::vector<std::size_t> mixtures{1, 2};
-  std::vector<double> variance_floor{0.03, 0.05, 0.1};
-  std::vector<std::size_t> smoothing{1, 3};
+  std::vector<double> variance_floor{0.1, 0.2, 0.3, 0.5};
+  bool relative_floor = true;  // of every candidate
+  std::vector<std::size_t> smoothing{1};
 };
 std::vector<GestureSettings> grid_candidates(const SettingsGrid& grid);
 
@@ -51,10 +54,8 @@ struct GestureEvalOptions {
   std::size_t before = 30;  // segmentation: frames before the action point
   std::size_t after = 30;   // and after it
   bool count_rejections = true;  // also run the sliding-window recogniser with its threshold model
-  // Train on standardised features (actions::FeatureScaling of the fold's training instances): the
-  // variance floor is then relative to each feature's spread.
-  bool relative_floor = false;
-  std::size_t smoothing = 1;  // fixed settings: frames of the joints' moving average, [1, 8]
+  bool relative_floor = false;  // fixed settings: the floor relative to each feature's spread
+  std::size_t smoothing = 1;    // fixed settings: frames of the joints' moving average, [1, 8]
 };
 
 // One outer fold of leave-one-subject-out: `test` is tested by models trained on `train` (every other

@@ -46,13 +46,16 @@ void write_settings(events::JsonWriter& w, const GestureSettings& s) {
   write_counts(w, {{"states", s.states}, {"mixtures", s.mixtures}});
   w.key("variance_floor");
   w.number(s.variance_floor);
+  w.key("relative_floor");
+  w.boolean(s.relative_floor);
   write_counts(w, {{"smoothing", s.smoothing}});
   w.end_object();
 }
 
 std::string settings_text(const GestureSettings& s) {
   return std::to_string(s.states) + " states, " + std::to_string(s.mixtures) + " Gaussian(s), variance floor " +
-         number_text(s.variance_floor) + ", smoothing " + std::to_string(s.smoothing);
+         number_text(s.variance_floor) + (s.relative_floor ? " of each feature's spread" : "") + ", smoothing " +
+         std::to_string(s.smoothing);
 }
 
 std::string subjects_text(const std::vector<int>& subjects) {
@@ -68,6 +71,15 @@ int print_json(events::JsonWriter& w, std::ostream& out, std::ostream& err) {
   }
   out << w.view() << "\n";
   return 0;
+}
+
+void print_confusion(const GestureEvalResult& r, std::ostream& out) {
+  out << "confusion (rows true, columns predicted):\n";
+  for (std::size_t t = 0; t < r.confusion.size(); ++t) {
+    out << "G" << r.gestures[t] << (r.gestures[t] < 10 ? " " : "");
+    for (int c : r.confusion[t]) out << " " << (c < 10 ? " " : "") << c;
+    out << "\n";
+  }
 }
 
 int print_protocol(const GestureEvalResult& r, bool json, std::ostream& out, std::ostream& err) {
@@ -123,12 +135,7 @@ int print_protocol(const GestureEvalResult& r, bool json, std::ostream& out, std
     }
     out << "\n";
   }
-  out << "confusion (rows true, columns predicted):\n";
-  for (std::size_t t = 0; t < r.confusion.size(); ++t) {
-    out << "G" << r.gestures[t] << (r.gestures[t] < 10 ? " " : "");
-    for (int c : r.confusion[t]) out << " " << (c < 10 ? " " : "") << c;
-    out << "\n";
-  }
+  print_confusion(r, out);
   return 0;
 }
 
@@ -217,6 +224,7 @@ int evaluate_saved(const Msrc12CliOptions& o, const std::vector<Msrc12Sequence>&
   }
   out << o.evaluate_path << " on " << o.dir << ": " << r.correct << " of " << r.instances << " instances ("
       << 100.0 * r.accuracy() << " %), " << r.unclassified << " unclassified\n";
+  print_confusion(r, out);
   return 0;
 }
 

@@ -34,7 +34,9 @@ const char* kUsage =
     "      leave-one-out: each instance tested by models trained on all the others (fixed settings)\n"
     "  --states N / --mixtures M / --variance-floor V / --smoothing F fix that setting (also in the grid)\n"
     "  --grid-states L, --grid-mixtures L, --grid-floor L, --grid-smoothing L: the grid's values, comma lists\n"
-    "      (default 6,8,12; 1,2; 0.03,0.05,0.1; 1,3)\n"
+    "      (default 8,12,16; 1,2; 0.1,0.2,0.3,0.5; 1)\n"
+    "  --relative-floor / --absolute-floor: the floor per feature spread (the grid's default) or in the\n"
+    "      features' units (the fixed protocols' default)\n"
     "  --before/--after frames kept before/after each tagged action point (default 30/30)\n"
     "  --save FILE      write models trained on every subject of DIR (settings chosen by leave-one-subject-\n"
     "                   out over them) in config/gestures.yaml's format; runs the protocol only if --protocol\n"
@@ -52,7 +54,7 @@ const char* kUsage =
     "  --smoothing F      frames of the joints' moving average (sim default 5, MSRC-12 1; at most 8)\n"
     "  --rest-states N    states of the rest model (default 4)      --min-frames F  shortest event (8)\n"
     "  --noise M          joint noise per coordinate, m (0.012)     --dropout P     per joint and frame (0.004)\n"
-    "  --iterations N     Baum-Welch iterations at most (30)        --relative-floor  MSRC-12: floor per spread\n"
+    "  --iterations N     Baum-Welch iterations at most (30)\n"
     "  --train-clean 0|1  each training user also performs noise-free (1)\n"
     "  (--sim trains on standardised features with --variance-floor 0.1 of each spread and 4 mixtures by default)\n"
     "usage: taskrec-train-gestures --scenario FILE [--scenario FILE...] [--gestures config/gestures.yaml] [--json]\n"
@@ -324,7 +326,9 @@ int main(int argc, char** argv) {
       } else if (a == "--gestures" && has_value) {
         gestures_file = argv[++k];
       } else if (a == "--relative-floor") {
-        o.relative_floor = true;
+        o.relative_floor = o.grid.relative_floor = true;
+      } else if (a == "--absolute-floor") {
+        o.relative_floor = o.grid.relative_floor = false;
       } else if (a == "--sim") {
         sim = true;
       } else if (a == "--spotting") {
