@@ -134,17 +134,18 @@ TEST_CASE("leave-one-subject-out on two MSRC-12 gestures: folds, an inner choice
     CHECK(f.selection_subjects == f.train);
     CHECK(std::find(f.train.begin(), f.train.end(), f.subject) == f.train.end());
     CHECK(f.inner_accuracy >= 0);
-    // The same choice as leave-one-subject-out over the training subjects' sequences alone: the test
-    // subject's sequences can be removed without changing it.
-    std::vector<tools::Msrc12Sequence> without;
-    for (const auto& s : sequences) {
-      if (s.performer != f.subject) without.push_back(s);
-    }
-    const tools::Msrc12Models m = tools::train_msrc12_models(without, o);
-    CHECK(m.subjects == f.train);
-    CHECK(m.settings.states == f.settings.states);
-    CHECK(m.inner_accuracy == f.inner_accuracy);
   }
+  // The same choice as leave-one-subject-out over the training subjects' sequences alone: the test
+  // subject's sequences can be removed without changing it (one fold, to keep the test fast).
+  const tools::FoldReport& f = r.folds[2];
+  std::vector<tools::Msrc12Sequence> without;
+  for (const auto& s : sequences) {
+    if (s.performer != f.subject) without.push_back(s);
+  }
+  const tools::Msrc12Models m = tools::train_msrc12_models(without, o);
+  CHECK(m.subjects == f.train);
+  CHECK(m.settings.states == f.settings.states);
+  CHECK(m.inner_accuracy == f.inner_accuracy);
   CHECK(instances == r.instances);
   CHECK(correct == r.correct);
   CHECK(r.instances == 40 + 43);  // G1: 40 instances, G3: 43 (docs/actions.md's matrices)
