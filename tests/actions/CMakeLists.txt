@@ -30,6 +30,8 @@ add_test(NAME "taskrec-train-gestures: --evaluate on a missing folder exits 2"
   $<TARGET_FILE:taskrec-train-gestures>)
 add_test(NAME "taskrec-train-gestures: --evaluate with --save exits 2"
   COMMAND sh -c "\"$1\" --msrc12 . --evaluate a.yaml --save b.yaml; test $? -eq 2" sh $<TARGET_FILE:taskrec-train-gestures>)
+add_test(NAME "taskrec-train-gestures: --normalise-subject with --save exits 2"
+  COMMAND sh -c "\"$1\" --msrc12 . --normalise-subject --save b.yaml; test $? -eq 2" sh $<TARGET_FILE:taskrec-train-gestures>)
 add_test(NAME "taskrec-train-gestures: an unknown protocol exits 2"
   COMMAND sh -c "\"$1\" --msrc12 . --protocol both; test $? -eq 2" sh $<TARGET_FILE:taskrec-train-gestures>)
 endif()

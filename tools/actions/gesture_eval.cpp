@@ -18,8 +18,9 @@ using actions::GaussianHmm;
 // The segmented instances of a set of sequences and their features, computed once per smoothing.
 class Corpus {
  public:
-  Corpus(const std::vector<Msrc12Sequence>& sequences, std::size_t before, std::size_t after)
-      : instances(segment_instances(sequences, before, after)), sequences_(sequences) {
+  Corpus(const std::vector<Msrc12Sequence>& sequences, std::size_t before, std::size_t after,
+         bool per_subject = false)
+      : instances(segment_instances(sequences, before, after)), sequences_(sequences), per_subject_(per_subject) {
     std::set<int> g, p;
     for (const auto& in : instances) {
       g.insert(in.gesture);
@@ -36,6 +37,7 @@ class Corpus {
       InstanceFeatures f = instance_features(sequences_[in.sequence], in.begin, in.end, smoothing);
       x.push_back({std::move(f.values), f.frames});
     }
+    if (per_subject_) standardise_per_subject(x);
     return x;
   }
 
@@ -43,7 +45,23 @@ class Corpus {
   std::vector<int> gestures, subjects;  // ascending
 
  private:
+  // Each subject's features standardised by that subject's own centre and spread over all its frames.
+  void standardise_per_subject(std::vector<FeatureSequence>& x) const {
+    for (int p : subjects) {
+      std::vector<FeatureSequence> mine;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        if (instances[i].performer == p) mine.push_back(std::move(x[i]));
+      }
+      actions::standardise(mine, actions::feature_scaling(mine, actions::kMotionFeatures), actions::kMotionFeatures);
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        if (instances[i].performer == p) x[i] = std::move(mine[k++]);
+      }
+    }
+  }
+
   const std::vector<Msrc12Sequence>& sequences_;
+  bool per_subject_;
   std::map<std::size_t, std::vector<FeatureSequence>> x_;
 };
 
@@ -233,7 +251,7 @@ GestureEvalResult evaluate_msrc12(const std::vector<Msrc12Sequence>& sequences, 
     throw std::runtime_error(std::string("unknown protocol `").append(options.protocol)
                                  .append("` (leave-one-subject-out, cross-performer or leave-one-out)"));
   }
-  Corpus corpus(sequences, options.before, options.after);
+  Corpus corpus(sequences, options.before, options.after, options.normalise_per_subject);
   GestureEvalResult r;
   r.protocol = options.protocol;
   Scorer scorer(r, corpus.gestures, options.count_rejections);

@@ -56,6 +56,10 @@ struct GestureEvalOptions {
   bool count_rejections = true;  // also run the sliding-window recogniser with its threshold model
   bool relative_floor = false;  // fixed settings: the floor relative to each feature's spread
   std::size_t smoothing = 1;    // fixed settings: frames of the joints' moving average, [1, 8]
+  // evaluate_msrc12 only: each subject's features standardised by that subject's own centre and spread over
+  // all its instances (unlabelled, the test subject's included: transductive). The models are then over
+  // normalised features, which neither the runtime nor the model file knows of.
+  bool normalise_per_subject = false;
 };
 
 // One outer fold of leave-one-subject-out: `test` is tested by models trained on `train` (every other

@@ -38,6 +38,8 @@ const char* kUsage =
     "  --relative-floor / --absolute-floor: the floor per feature spread (the grid's default) or in the\n"
     "      features' units (the fixed protocols' default)\n"
     "  --before/--after frames kept before/after each tagged action point (default 30/30)\n"
+    "  --normalise-subject  each subject's features standardised by its own statistics (transductive; the\n"
+    "                   runtime does not do it, so not with --save or --evaluate)\n"
     "  --save FILE      write models trained on every subject of DIR (settings chosen by leave-one-subject-\n"
     "                   out over them) in config/gestures.yaml's format; runs the protocol only if --protocol\n"
     "usage: taskrec-train-gestures --msrc12 DIR --evaluate FILE [--json]\n"
@@ -327,6 +329,8 @@ int main(int argc, char** argv) {
         gestures_file = argv[++k];
       } else if (a == "--relative-floor") {
         o.relative_floor = o.grid.relative_floor = true;
+      } else if (a == "--normalise-subject") {
+        o.normalise_per_subject = true;
       } else if (a == "--absolute-floor") {
         o.relative_floor = o.grid.relative_floor = false;
       } else if (a == "--sim") {
@@ -416,6 +420,10 @@ int main(int argc, char** argv) {
     }
     if (!mo.evaluate_path.empty() && (!mo.save_path.empty() || protocol_given)) {
       throw std::invalid_argument("--evaluate excludes --save and --protocol");
+    }
+    if (o.normalise_per_subject && (!mo.evaluate_path.empty() || !mo.save_path.empty())) {
+      throw std::invalid_argument("--normalise-subject excludes --save and --evaluate (a model file cannot say "
+                                  "that its features are normalised)");
     }
     if ((!mo.evaluate_path.empty() || !mo.save_path.empty()) && mo.dir.empty()) {
       throw std::invalid_argument("--save and --evaluate need --msrc12 DIR");
