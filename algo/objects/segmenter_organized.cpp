@@ -120,14 +120,18 @@ __attribute__((target("avx2"))) std::size_t band_mask_avx2(const float* p, std::
     const __m256 h = _mm256_add_ps(
         _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, pa), _mm256_mul_ps(y, pb)), _mm256_mul_ps(z, pc)), pd);
     __m256 in = _mm256_and_ps(_mm256_cmp_ps(h, h_lo, _CMP_GT_OQ), _mm256_cmp_ps(h, h_hi, _CMP_LE_OQ));
+    finite += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(fin))));
+    mask[i / 8] = 0;
+    // Most of a frame (the table, the floor, holes) is outside the band: the crop is tested only for
+    // groups with a point in it.
+    if (_mm256_movemask_ps(in) == 0) continue;
     in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(x, lo0, _CMP_GE_OQ), _mm256_cmp_ps(x, hi0, _CMP_LE_OQ)));
     in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(y, lo1, _CMP_GE_OQ), _mm256_cmp_ps(y, hi1, _CMP_LE_OQ)));
     in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(z, lo2, _CMP_GE_OQ), _mm256_cmp_ps(z, hi2, _CMP_LE_OQ)));
     const int bits = _mm256_movemask_ps(in);
-    finite += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(fin))));
     kept += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(bits)));
     mask[i / 8] = static_cast<std::uint8_t>(bits);
-    if (bits == 0) continue;  // most of a frame: the table, the floor, holes
+    if (bits == 0) continue;
     // The keys as keys_avx2 computes them (only those of the points kept are read).
     const __m256i ix = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(x, inv), b0), zero));
     const __m256i iy = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(y, inv), b1), zero));
