@@ -12,6 +12,7 @@ namespace taskrec::objects {
 namespace {
 
 using segmenter_kernels::in_range;
+using segmenter_kernels::kRowStride;
 using segmenter_kernels::RunSum;
 using segmenter_kernels::voxel_index;
 #if defined(__SSE2__)
@@ -118,7 +119,7 @@ Segmenter::Segmenter(const SegmenterConfig& config)
       score_xyz_(3 * capacity::kRansacScoringPoints),
       sample_(3 * capacity::kMaxPlaneSamples),
       band_mask_(capacity::kVoxelChunk / 8),
-      row_runs_(2 * capacity::kMaxImageWidth),
+      row_voxel_(2 * kRowStride, kNoVoxel),
       edges_(capacity::kMaxImageEdges),
       object_of_(max_voxels_),
       object_point_(capacity::kMaxObjectVoxels),

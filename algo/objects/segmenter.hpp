@@ -181,7 +181,7 @@ class Segmenter {
   Plane previous_plane_;  // the last plane found, for track_plane()
   std::vector<float> score_xyz_;  // fit_plane(): the scoring subsample, x then y then z, kRansacScoringPoints each
   std::vector<float> sample_;     // organized_plane(): the sampled pixels, 3 floats each, kMaxPlaneSamples
-  // voxelize_above(): the band mask of a chunk of a row, the runs of pixels of two rows, and the
+  // voxelize_above(): the band mask of a chunk of a row, the voxels of the pixels of two rows, and the
   // pairs of different voxels of neighbouring pixels; edges_valid_ when they are all listed (the frame
   // was organised and no wider than kMaxImageWidth, and at most kMaxImageEdges pairs).
   static constexpr std::uint32_t kNoVoxel = 0xffffffffu;
@@ -189,12 +189,7 @@ class Segmenter {
     std::uint32_t a, b;  // downsampled points
   };
   std::vector<std::uint8_t> band_mask_;
-  struct PixelRun {
-    std::uint32_t first, last;  // columns
-    std::uint32_t voxel;        // downsampled point
-    std::uint64_t key;          // its voxel key
-  };
-  std::vector<PixelRun> row_runs_;  // two rows of runs, kMaxImageWidth each
+  std::vector<std::uint32_t> row_voxel_;  // two rows of pixel voxels (kNoVoxel: none), kRowStride each
   std::vector<Edge> edges_;
   std::size_t edge_count_ = 0;
   bool edges_valid_ = false;

@@ -4,12 +4,20 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+
+#include "algo/capacity.hpp"
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
 namespace taskrec::objects::segmenter_kernels {
+
+// voxelize_above()'s rows of pixel voxels: each row of at most kMaxImageWidth pixels with kRowPad entries
+// before and after it (the vector stores of a row's last run reach into the padding after it).
+inline constexpr std::size_t kRowPad = 8;
+inline constexpr std::size_t kRowStride = capacity::kMaxImageWidth + 2 * kRowPad;
 
 inline bool in_range(float v, float lo, float hi) { return v >= lo && v <= hi; }  // false for NaN
 

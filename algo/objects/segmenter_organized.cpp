@@ -13,6 +13,8 @@ namespace taskrec::objects {
 namespace {
 
 using segmenter_kernels::in_range;
+using segmenter_kernels::kRowPad;
+using segmenter_kernels::kRowStride;
 using segmenter_kernels::RunSum;
 // Words of one bit per pixel of a chunk of a row.
 constexpr std::size_t kChunkWords = capacity::kVoxelChunk / 64;
@@ -74,6 +76,118 @@ void add_run(float* sums, const float* p, std::size_t count, const float* end) {
   s.load(sums);
   for (std::size_t i = 0; i < count; ++i) s.add(p + 3 * i, end);
   s.store(sums);
+}
+
+// A row of pixel voxels (kNoVoxel where no pixel is kept) with kRowPad entries before it that are always
+// kNoVoxel: the pixel left of the first is no pixel.
+constexpr std::uint32_t kNoPixelVoxel = 0xffffffffu;
+
+// The row's first `width` entries and the padding after them set to `value`.
+void fill_row(std::uint32_t* row, std::size_t width, std::uint32_t value) {
+  std::fill(row, row + width + kRowPad, value);
+}
+
+// The pixels ua..ub of a row given voxel `id`. With SSE2, four at a time: the entries past ub that these
+// stores overwrite are set back to kNoPixelVoxel by a store of four more, which the later runs of the row
+// (to the right) overwrite in turn; so every entry left of the next run is right.
+inline void mark_run(std::uint32_t* row, std::uint32_t ua, std::uint32_t ub, std::uint32_t id) {
+#if defined(__SSE2__)
+  const __m128i v = _mm_set1_epi32(static_cast<int>(id));
+  std::uint32_t x = ua;
+  do {
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(row + x), v);
+    x += 4;
+  } while (x <= ub);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(row + ub + 1), _mm_set1_epi32(-1));
+#else
+  std::fill(row + ua, row + ub + 1, id);
+#endif
+}
+
+// Words of one bit per group of eight pixels of a row.
+constexpr std::size_t kRowGroupWords = (capacity::kMaxImageWidth / 8 + 63) / 64;
+
+// Bit g of busy[] for each group g of the `groups` groups of eight pixels at `mask` (a chunk's band mask)
+// with a kept pixel, the chunk's groups counted from `first_group`.
+void mark_busy(const std::uint8_t* mask, std::size_t groups, std::size_t first_group, std::uint64_t* busy) {
+  for (std::size_t g = 0; g < groups; ++g)
+    busy[(first_group + g) / 64] |= std::uint64_t{mask[g] != 0} << ((first_group + g) % 64);
+}
+
+// The pairs of different voxels of 4-neighbouring pixels in the group of eight pixels from column u of a
+// row `here` (each pixel with the pixel to its left, and with the pixel above when `above_kept`), given
+// to `edge` once per stretch: a pair that the pixel to the left has with the pixel above it, or that the
+// pixel above has with its left neighbour, is the same pair again and is not given.
+template <typename EdgeFn>
+void group_edges_scalar(const std::uint32_t* here, const std::uint32_t* above, bool above_kept, std::size_t u,
+                        EdgeFn& edge) {
+  for (std::size_t j = u; j < u + 8; ++j) {
+    const std::uint32_t cur = here[j], left = here[j - 1];
+    if (cur == kNoPixelVoxel) continue;
+    const std::uint32_t up = above_kept ? above[j] : kNoPixelVoxel;
+    const std::uint32_t up_left = above_kept ? above[j - 1] : kNoPixelVoxel;
+    if (up != kNoPixelVoxel && up != cur && left != up && !(left == cur && up_left == up)) edge(up, cur);
+    if (left != kNoPixelVoxel && left != cur && !(up == cur && up_left == left)) edge(left, cur);
+  }
+}
+
+// The lanes' pairs given to `edge`: bit j of up_bits (left_bits) for pixel u + j's pair with the pixel
+// above (to its left).
+template <typename EdgeFn>
+inline void give_pairs(const std::uint32_t* here, const std::uint32_t* above, std::size_t u, unsigned up_bits,
+                       unsigned left_bits, EdgeFn& edge) {
+  for (; up_bits; up_bits &= up_bits - 1) {
+    const std::size_t j = u + static_cast<std::size_t>(__builtin_ctz(up_bits));
+    edge(above[j], here[j]);
+  }
+  for (; left_bits; left_bits &= left_bits - 1) {
+    const std::size_t j = u + static_cast<std::size_t>(__builtin_ctz(left_bits));
+    edge(here[j - 1], here[j]);
+  }
+}
+
+#if defined(TASKREC_VOXEL_AVX2)
+// group_edges_scalar() for the eight pixels at once: the same tests lane by lane.
+__attribute__((target("avx2"))) inline void group_bits_avx2(const std::uint32_t* here, const std::uint32_t* above,
+                                                           bool above_kept, std::size_t u, unsigned& up_bits,
+                                                           unsigned& left_bits) {
+  const __m256i none = _mm256_set1_epi32(-1);
+  const __m256i cur = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(here + u));
+  const __m256i left = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(here + u - 1));
+  const __m256i up = above_kept ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(above + u)) : none;
+  const __m256i up_left = above_kept ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(above + u - 1)) : none;
+  const __m256i cur_none = _mm256_cmpeq_epi32(cur, none);
+  const __m256i same_left = _mm256_cmpeq_epi32(cur, left), same_up = _mm256_cmpeq_epi32(cur, up);
+  const __m256i skip_up = _mm256_or_si256(_mm256_or_si256(cur_none, _mm256_cmpeq_epi32(up, none)),
+                                          _mm256_or_si256(_mm256_or_si256(same_up, _mm256_cmpeq_epi32(left, up)),
+                                                          _mm256_and_si256(same_left, _mm256_cmpeq_epi32(up, up_left))));
+  const __m256i skip_left = _mm256_or_si256(_mm256_or_si256(cur_none, _mm256_cmpeq_epi32(left, none)),
+                                            _mm256_or_si256(same_left, _mm256_and_si256(same_up, _mm256_cmpeq_epi32(left, up_left))));
+  up_bits = ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(skip_up))) & 0xffu;
+  left_bits = ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(skip_left))) & 0xffu;
+}
+#endif
+
+// The pairs of a row: group_edges_scalar() over the groups of eight pixels marked in `busy` (the others
+// have no kept pixel, so no pair), eight at a time with AVX2.
+template <typename EdgeFn>
+void row_edges(const std::uint32_t* here, const std::uint32_t* above, bool above_kept, const std::uint64_t* busy,
+               bool avx2, EdgeFn& edge) {
+  for (std::size_t w = 0; w < kRowGroupWords; ++w)
+    for (std::uint64_t bits = busy[w]; bits; bits &= bits - 1) {
+      const std::size_t u = 8 * (64 * w + static_cast<std::size_t>(__builtin_ctzll(bits)));
+#if defined(TASKREC_VOXEL_AVX2)
+      if (avx2) {
+        unsigned up_bits = 0, left_bits = 0;
+        group_bits_avx2(here, above, above_kept, u, up_bits, left_bits);
+        give_pairs(here, above, u, up_bits, left_bits, edge);
+        continue;
+      }
+#else
+      (void)avx2;
+#endif
+      group_edges_scalar(here, above, above_kept, u, edge);
+    }
 }
 
 #if defined(__SSE2__)
@@ -215,24 +329,16 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
   // the highest object plus the margin) can lie in a voxel whose centroid is above the plane distance.
   const float band[6] = {plane_.a, plane_.b, plane_.c, plane_.d, config_.plane_distance_m - band_margin_,
                          config_.max_height_m + band_margin_};
-  // Image adjacency: each row as its runs of consecutive pixels in one voxel; a run and the run before it
-  // in the row (when they touch), and a run and each run of the row above that overlaps it in columns,
-  // are pairs of voxels of neighbouring pixels (4-connectivity), listed as edges for cluster().
+  // Image adjacency: each row as the voxel of each of its pixels (kNoVoxel where none), and the pairs of
+  // different voxels of 4-neighbouring pixels (the pixel to the left, the pixel above) listed as edges for
+  // cluster() by row_edges(), a vector pass over the row and the row above.
   const bool adjacency = height > 1 && width <= capacity::kMaxImageWidth;
-  PixelRun* above = row_runs_.data();
-  PixelRun* here = above + capacity::kMaxImageWidth;
-  std::size_t above_count = 0, here_count = 0;
+  std::uint32_t* above = row_voxel_.data() + kRowPad;
+  std::uint32_t* here = above + kRowStride;
+  bool above_kept = false;  // the row above has kept pixels (else `above` is stale)
+  std::uint64_t busy[kRowGroupWords];  // the row's groups of eight pixels with a kept pixel
   bool edges_full = !adjacency;
-  // The pairs listed lately, in a small direct-mapped table: along a boundary between two voxels the same
-  // pair comes back pixel after pixel and row after row (depth noise moves the boundary to and fro), and
-  // listing it once is enough. A pair missing from the table is listed again: only a repeat.
-  constexpr int kRecentBits = 8;
-  std::uint64_t recent[1u << kRecentBits];  // all ones: no pair (voxel indices are below kNoVoxel)
   const auto edge = [&](std::uint32_t a, std::uint32_t b) {
-    const std::uint64_t pair = a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
-    std::uint64_t& slot = recent[(pair * 0x9E3779B97F4A7C15ull) >> (64 - kRecentBits)];
-    if (slot == pair) return;
-    slot = pair;
     if (edge_count_ == capacity::kMaxImageEdges) {
       edges_full = true;
       return;
@@ -260,19 +366,24 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
     n = 0;
     edge_count_ = 0;
     edges_full = !adjacency;
-    std::memset(recent, 0xff, sizeof recent);
-    above_count = here_count = 0;
+    above_kept = false;
     std::uint64_t last_key = kNoKey;  // the voxel of the last run (the next run of the row may share it)
     std::uint32_t last_id = kNoVoxel;
     for (std::size_t v = 0; v < height; ++v) {
       const float* row = xyz + 3 * v * width;
-      std::size_t c = 0;  // the first run of the row above that can still overlap a run of this row
+      bool here_kept = false;
       for (std::size_t u0 = 0; u0 < width; u0 += capacity::kVoxelChunk) {
         // One bit per pixel of the chunk, eight pixels a byte: finite, inside the crop and the band.
         const std::size_t len = std::min(capacity::kVoxelChunk, width - u0);
         const std::uint32_t in_band = band_mask(row + 3 * u0, len, band, mask, key, counts_.input_points);
         counts_.cropped_points += in_band;
         if (in_band == 0) continue;
+        if (adjacency && !here_kept) {  // the row's first kept pixels
+          fill_row(here, width, kNoVoxel);
+          std::fill(busy, busy + kRowGroupWords, 0);
+        }
+        here_kept = true;
+        if (adjacency) mark_busy(mask, (len + 7) / 8, u0 / 8, busy);
         // The chunk's runs of consecutive kept pixels in one voxel, as bit sets of their first and last
         // pixels: each run's points then go into their voxel together, one lookup a run.
         std::uint64_t first[kChunkWords], last_px[kChunkWords];
@@ -281,18 +392,19 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
         for (std::size_t a = 0, b = 0; starts.next(a) && ends.next(b);) {
           const std::uint64_t k = key[a];
           const auto ua = static_cast<std::uint32_t>(u0 + a), ub = static_cast<std::uint32_t>(u0 + b);
-          // The runs of the row above that overlap this one in columns, [c, overlap_end): a voxel seen in
-          // the row above is found there without a hash lookup.
-          std::size_t overlap_end = c;
-          if (adjacency) {
-            while (c < above_count && above[c].last < ua) ++c;
-            overlap_end = c;
-            while (overlap_end < above_count && above[overlap_end].first <= ub) ++overlap_end;
-          }
+          // The run's voxel: the last run's, or the voxel of the pixel above its first or its last pixel
+          // (a voxel seen in the row above is found without a hash lookup), else the hash's.
           std::uint32_t id = kNoVoxel;
-          if (k == last_key) id = last_id;
-          for (std::size_t x = c; id == kNoVoxel && x < overlap_end; ++x)
-            if (above[x].key == k) id = above[x].voxel;
+          if (k == last_key) {
+            id = last_id;
+          } else if (above_kept) {
+            const std::uint32_t p = above[ua], q = above[ub];
+            if (p != kNoVoxel && key_[p] == k) {
+              id = p;
+            } else if (q != kNoVoxel && key_[q] == k) {
+              id = q;
+            }
+          }
           if (id == kNoVoxel) {
             bool inserted = false;
             id = n < max_voxels_ ? hash.find_or_insert(k, n, inserted) : hash.find(k);
@@ -312,20 +424,13 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
           last_key = k, last_id = id;
           add_run(&sum_[4 * id], row + 3 * ua, ub - ua + 1, end);
           members_[id] += ub - ua + 1;
-          if (!adjacency) continue;
-          // Pairs of voxels of neighbouring pixels: the run before in the row when it touches this one
-          // (of another voxel, or a run cut by a chunk's end), and the overlapping runs of the row above.
-          if (here_count > 0 && here[here_count - 1].last + 1 == ua && here[here_count - 1].voxel != id)
-            edge(here[here_count - 1].voxel, id);
-          for (std::size_t x = c; x < overlap_end; ++x)
-            if (above[x].voxel != id) edge(above[x].voxel, id);
-          here[here_count++] = PixelRun{ua, ub, id, k};
+          if (adjacency) mark_run(here, ua, ub, id);
         }
       }
       if (!adjacency) continue;
+      if (here_kept) row_edges(here, above, above_kept, busy, avx2_, edge);
       std::swap(above, here);
-      above_count = here_count;
-      here_count = 0;
+      above_kept = here_kept;
     }
     return true;
   };

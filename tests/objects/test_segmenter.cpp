@@ -380,6 +380,18 @@ TEST_CASE("an organised frame: surfaces that touch in the image with a depth jum
       organised_frame(Eigen::Vector3d(0.0, -1.0, -0.6), 0.9, {{200, 260, 150, 300, 1.2f}, {261, 330, 150, 300, 1.21f}});
   REQUIRE(seg.segment_organized(near.data(), 640, 480) == Status::kOk);
   CHECK(seg.cluster_count() == 1);
+  // Two boxes at one depth with two columns of holes between them (5 mm in space, within the tolerance):
+  // their pixels do not touch, so they are two clusters.
+  std::vector<float> apart =
+      organised_frame(Eigen::Vector3d(0.0, -1.0, -0.6), 0.9, {{200, 260, 150, 300, 1.2f}, {263, 330, 150, 300, 1.2f}});
+  for (std::size_t v = 0; v < 480; ++v)
+    for (std::size_t u = 261; u <= 262; ++u)
+      for (int a = 0; a < 3; ++a) apart[3 * (640 * v + u) + static_cast<std::size_t>(a)] = std::numeric_limits<float>::quiet_NaN();
+  for (const bool avx2 : {true, false}) {
+    seg.set_avx2(avx2);
+    REQUIRE(seg.segment_organized(apart.data(), 640, 480) == Status::kOk);
+    CHECK(seg.cluster_count() == 2);
+  }
 }
 
 TEST_CASE("an organised frame with more voxels above the table than the small hash holds: none is dropped") {
@@ -535,9 +547,15 @@ TEST_CASE("an organised frame: voxels, centroids and clusters are those of a pix
   const std::vector<Box2d> boxes = {{300, 420, 100, 260, 1.2f}, {421, 520, 120, 250, 1.3f}, {700, 1040, 150, 230, 1.25f},
                                     {900, 960, 40, 140, 1.22f}};
   const std::vector<float> xyz = noisy_frame(width, height, boxes);
+  // The default tolerance, and one just over a voxel, at which few pairs of neighbouring voxels are joined,
+  // so that a pair listed wrongly, or not at all, changes the components.
+  for (const float tolerance : {0.02f, 0.011f})
   for (const bool avx2 : {true, false}) {
+    CAPTURE(tolerance);
+    CAPTURE(avx2);
     SegmenterConfig config;
     config.min_cluster_points = 20;
+    config.tolerance_m = tolerance;
     Segmenter seg(config);
     seg.set_avx2(avx2);
     REQUIRE(seg.segment_organized(xyz.data(), width, height) == Status::kOk);
@@ -564,7 +582,7 @@ TEST_CASE("an organised frame: voxels, centroids and clusters are those of a pix
       if (a->second != truth.root[v] || b->second != k) ++wrong;
     }
     CHECK(wrong == 0);
-    CHECK(big >= boxes.size());
+    if (tolerance >= 0.02f) CHECK(big >= boxes.size());
     CHECK(seg.cluster_count() == big);
   }
 }
