@@ -397,22 +397,24 @@ Status Segmenter::cluster() {
   if (!plane_.found) return Status::kOk;  // no table, no objects on it
 
   // The voxels above the plane.
+  // A voxel is written as the next object voxel always, and kept by advancing the count: about a third of
+  // the voxels are the table's edge, in no order, and a branch on each was mispredicted as often.
   std::uint32_t m = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
-    object_of_[i] = kNoVoxel;
-    const float h = plane_.distance(&centroid_[3 * i]);
-    if (!(h > config_.plane_distance_m && h <= config_.max_height_m)) continue;
+    const float* c = &centroid_[3 * i];
+    const float h = plane_.distance(c);
+    const bool above = h > config_.plane_distance_m && h <= config_.max_height_m;
     if (m >= capacity::kMaxObjectVoxels) {
-      ++counts_.dropped_object_voxels;
+      object_of_[i] = kNoVoxel;
+      counts_.dropped_object_voxels += above;
       continue;
     }
+    object_of_[i] = above ? m : kNoVoxel;
     object_point_[m] = i;
-    object_of_[i] = m;
-    const float* c = &centroid_[3 * i];
     if (!edges_valid_) sorted_[m] = SortedVoxel{static_cast<std::int64_t>(key_[i]), m, {c[0], c[1], c[2]}};
     parent_[m] = m;
     component_[m] = -1;
-    ++m;
+    m += above;
   }
   counts_.object_voxels = m;
   if (edges_valid_) {

@@ -454,20 +454,31 @@ std::uint32_t Segmenter::mask_above(const float* xyz, std::size_t count, float m
 }
 
 void Segmenter::join_image_neighbours() {
+  // In batches: first the pairs of object voxels within the tolerance, without a branch (a pair is
+  // written always and kept by advancing the count), then their unions. Most pairs are decided by the
+  // first step, whose branches were mispredicted a third of the time.
+  constexpr std::size_t kBatch = 512;
+  Edge batch[kBatch];
   const float tol2 = config_.tolerance_m * config_.tolerance_m;
-  for (std::size_t e = 0; e < edge_count_; ++e) {
-    const std::uint32_t a = object_of_[edges_[e].a], b = object_of_[edges_[e].b];
-    if (a == kNoVoxel || b == kNoVoxel) continue;  // on the plane or too high
-    const float* p = &centroid_[3 * edges_[e].a];
-    const float* q = &centroid_[3 * edges_[e].b];
-    const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-    if (dx * dx + dy * dy + dz * dz > tol2) continue;
-    const std::uint32_t ra = find_root(a), rb = find_root(b);
-    if (ra == rb) continue;
-    if (ra < rb) {  // the smaller index is the root
-      parent_[rb] = ra;
-    } else {
-      parent_[ra] = rb;
+  for (std::size_t e = 0; e < edge_count_;) {
+    std::size_t count = 0;
+    for (const std::size_t stop = std::min(edge_count_, e + kBatch); e < stop; ++e) {
+      const std::uint32_t a = object_of_[edges_[e].a], b = object_of_[edges_[e].b];
+      const float* p = &centroid_[3 * edges_[e].a];
+      const float* q = &centroid_[3 * edges_[e].b];
+      const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      batch[count] = Edge{a, b};
+      // Not on the plane, not too high, and near enough.
+      count += static_cast<std::size_t>((a != kNoVoxel) & (b != kNoVoxel) & (dx * dx + dy * dy + dz * dz <= tol2));
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t ra = find_root(batch[i].a), rb = find_root(batch[i].b);
+      if (ra == rb) continue;
+      if (ra < rb) {  // the smaller index is the root
+        parent_[rb] = ra;
+      } else {
+        parent_[ra] = rb;
+      }
     }
   }
 }
