@@ -120,6 +120,7 @@ Segmenter::Segmenter(const SegmenterConfig& config)
       sample_(3 * capacity::kMaxPlaneSamples),
       band_mask_(capacity::kVoxelChunk / 8),
       row_voxel_(2 * kRowStride, kNoVoxel),
+      row_key_(2 * kRowStride),
       edges_(capacity::kMaxImageEdges),
       object_of_(max_voxels_),
       object_point_(capacity::kMaxObjectVoxels),

@@ -190,6 +190,7 @@ class Segmenter {
   };
   std::vector<std::uint8_t> band_mask_;
   std::vector<std::uint32_t> row_voxel_;  // two rows of pixel voxels (kNoVoxel: none), kRowStride each
+  std::vector<std::uint64_t> row_key_;    // their keys
   std::vector<Edge> edges_;
   std::size_t edge_count_ = 0;
   bool edges_valid_ = false;

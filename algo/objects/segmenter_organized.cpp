@@ -1,6 +1,7 @@
 // The segmenter's organised path: the band mask and voxelize_above() with its image adjacency.
 #include "algo/objects/segmenter.hpp"
 #include "algo/objects/segmenter_kernels.hpp"
+#include "algo/objects/segmenter_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +16,11 @@ namespace {
 using segmenter_kernels::in_range;
 using segmenter_kernels::kRowPad;
 using segmenter_kernels::kRowStride;
+using segmenter_rows::fill_row;
+using segmenter_rows::kRowGroupWords;
+using segmenter_rows::mark_busy;
+using segmenter_rows::mark_run;
+using segmenter_rows::row_edges;
 using segmenter_kernels::RunSum;
 // Words of one bit per pixel of a chunk of a row.
 constexpr std::size_t kChunkWords = capacity::kVoxelChunk / 64;
@@ -76,118 +82,6 @@ void add_run(float* sums, const float* p, std::size_t count, const float* end) {
   s.load(sums);
   for (std::size_t i = 0; i < count; ++i) s.add(p + 3 * i, end);
   s.store(sums);
-}
-
-// A row of pixel voxels (kNoVoxel where no pixel is kept) with kRowPad entries before it that are always
-// kNoVoxel: the pixel left of the first is no pixel.
-constexpr std::uint32_t kNoPixelVoxel = 0xffffffffu;
-
-// The row's first `width` entries and the padding after them set to `value`.
-void fill_row(std::uint32_t* row, std::size_t width, std::uint32_t value) {
-  std::fill(row, row + width + kRowPad, value);
-}
-
-// The pixels ua..ub of a row given voxel `id`. With SSE2, four at a time: the entries past ub that these
-// stores overwrite are set back to kNoPixelVoxel by a store of four more, which the later runs of the row
-// (to the right) overwrite in turn; so every entry left of the next run is right.
-inline void mark_run(std::uint32_t* row, std::uint32_t ua, std::uint32_t ub, std::uint32_t id) {
-#if defined(__SSE2__)
-  const __m128i v = _mm_set1_epi32(static_cast<int>(id));
-  std::uint32_t x = ua;
-  do {
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(row + x), v);
-    x += 4;
-  } while (x <= ub);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(row + ub + 1), _mm_set1_epi32(-1));
-#else
-  std::fill(row + ua, row + ub + 1, id);
-#endif
-}
-
-// Words of one bit per group of eight pixels of a row.
-constexpr std::size_t kRowGroupWords = (capacity::kMaxImageWidth / 8 + 63) / 64;
-
-// Bit g of busy[] for each group g of the `groups` groups of eight pixels at `mask` (a chunk's band mask)
-// with a kept pixel, the chunk's groups counted from `first_group`.
-void mark_busy(const std::uint8_t* mask, std::size_t groups, std::size_t first_group, std::uint64_t* busy) {
-  for (std::size_t g = 0; g < groups; ++g)
-    busy[(first_group + g) / 64] |= std::uint64_t{mask[g] != 0} << ((first_group + g) % 64);
-}
-
-// The pairs of different voxels of 4-neighbouring pixels in the group of eight pixels from column u of a
-// row `here` (each pixel with the pixel to its left, and with the pixel above when `above_kept`), given
-// to `edge` once per stretch: a pair that the pixel to the left has with the pixel above it, or that the
-// pixel above has with its left neighbour, is the same pair again and is not given.
-template <typename EdgeFn>
-void group_edges_scalar(const std::uint32_t* here, const std::uint32_t* above, bool above_kept, std::size_t u,
-                        EdgeFn& edge) {
-  for (std::size_t j = u; j < u + 8; ++j) {
-    const std::uint32_t cur = here[j], left = here[j - 1];
-    if (cur == kNoPixelVoxel) continue;
-    const std::uint32_t up = above_kept ? above[j] : kNoPixelVoxel;
-    const std::uint32_t up_left = above_kept ? above[j - 1] : kNoPixelVoxel;
-    if (up != kNoPixelVoxel && up != cur && left != up && !(left == cur && up_left == up)) edge(up, cur);
-    if (left != kNoPixelVoxel && left != cur && !(up == cur && up_left == left)) edge(left, cur);
-  }
-}
-
-// The lanes' pairs given to `edge`: bit j of up_bits (left_bits) for pixel u + j's pair with the pixel
-// above (to its left).
-template <typename EdgeFn>
-inline void give_pairs(const std::uint32_t* here, const std::uint32_t* above, std::size_t u, unsigned up_bits,
-                       unsigned left_bits, EdgeFn& edge) {
-  for (; up_bits; up_bits &= up_bits - 1) {
-    const std::size_t j = u + static_cast<std::size_t>(__builtin_ctz(up_bits));
-    edge(above[j], here[j]);
-  }
-  for (; left_bits; left_bits &= left_bits - 1) {
-    const std::size_t j = u + static_cast<std::size_t>(__builtin_ctz(left_bits));
-    edge(here[j - 1], here[j]);
-  }
-}
-
-#if defined(TASKREC_VOXEL_AVX2)
-// group_edges_scalar() for the eight pixels at once: the same tests lane by lane.
-__attribute__((target("avx2"))) inline void group_bits_avx2(const std::uint32_t* here, const std::uint32_t* above,
-                                                           bool above_kept, std::size_t u, unsigned& up_bits,
-                                                           unsigned& left_bits) {
-  const __m256i none = _mm256_set1_epi32(-1);
-  const __m256i cur = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(here + u));
-  const __m256i left = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(here + u - 1));
-  const __m256i up = above_kept ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(above + u)) : none;
-  const __m256i up_left = above_kept ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(above + u - 1)) : none;
-  const __m256i cur_none = _mm256_cmpeq_epi32(cur, none);
-  const __m256i same_left = _mm256_cmpeq_epi32(cur, left), same_up = _mm256_cmpeq_epi32(cur, up);
-  const __m256i skip_up = _mm256_or_si256(_mm256_or_si256(cur_none, _mm256_cmpeq_epi32(up, none)),
-                                          _mm256_or_si256(_mm256_or_si256(same_up, _mm256_cmpeq_epi32(left, up)),
-                                                          _mm256_and_si256(same_left, _mm256_cmpeq_epi32(up, up_left))));
-  const __m256i skip_left = _mm256_or_si256(_mm256_or_si256(cur_none, _mm256_cmpeq_epi32(left, none)),
-                                            _mm256_or_si256(same_left, _mm256_and_si256(same_up, _mm256_cmpeq_epi32(left, up_left))));
-  up_bits = ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(skip_up))) & 0xffu;
-  left_bits = ~static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(skip_left))) & 0xffu;
-}
-#endif
-
-// The pairs of a row: group_edges_scalar() over the groups of eight pixels marked in `busy` (the others
-// have no kept pixel, so no pair), eight at a time with AVX2.
-template <typename EdgeFn>
-void row_edges(const std::uint32_t* here, const std::uint32_t* above, bool above_kept, const std::uint64_t* busy,
-               bool avx2, EdgeFn& edge) {
-  for (std::size_t w = 0; w < kRowGroupWords; ++w)
-    for (std::uint64_t bits = busy[w]; bits; bits &= bits - 1) {
-      const std::size_t u = 8 * (64 * w + static_cast<std::size_t>(__builtin_ctzll(bits)));
-#if defined(TASKREC_VOXEL_AVX2)
-      if (avx2) {
-        unsigned up_bits = 0, left_bits = 0;
-        group_bits_avx2(here, above, above_kept, u, up_bits, left_bits);
-        give_pairs(here, above, u, up_bits, left_bits, edge);
-        continue;
-      }
-#else
-      (void)avx2;
-#endif
-      group_edges_scalar(here, above, above_kept, u, edge);
-    }
 }
 
 #if defined(__SSE2__)
@@ -335,6 +229,8 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
   const bool adjacency = height > 1 && width <= capacity::kMaxImageWidth;
   std::uint32_t* above = row_voxel_.data() + kRowPad;
   std::uint32_t* here = above + kRowStride;
+  std::uint64_t* above_key = row_key_.data() + kRowPad;  // the keys of those voxels
+  std::uint64_t* here_key = above_key + kRowStride;
   bool above_kept = false;  // the row above has kept pixels (else `above` is stale)
   std::uint64_t busy[kRowGroupWords];  // the row's groups of eight pixels with a kept pixel
   bool edges_full = !adjacency;
@@ -399,9 +295,9 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
             id = last_id;
           } else if (above_kept) {
             const std::uint32_t p = above[ua], q = above[ub];
-            if (p != kNoVoxel && key_[p] == k) {
+            if (p != kNoVoxel && above_key[ua] == k) {
               id = p;
-            } else if (q != kNoVoxel && key_[q] == k) {
+            } else if (q != kNoVoxel && above_key[ub] == k) {
               id = q;
             }
           }
@@ -424,12 +320,13 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
           last_key = k, last_id = id;
           add_run(&sum_[4 * id], row + 3 * ua, ub - ua + 1, end);
           members_[id] += ub - ua + 1;
-          if (adjacency) mark_run(here, ua, ub, id);
+          if (adjacency) mark_run(here, here_key, ua, ub, id, k);
         }
       }
       if (!adjacency) continue;
       if (here_kept) row_edges(here, above, above_kept, busy, avx2_, edge);
       std::swap(above, here);
+      std::swap(above_key, here_key);
       above_kept = here_kept;
     }
     return true;
