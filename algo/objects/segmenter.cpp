@@ -334,14 +334,6 @@ std::int32_t Segmenter::voxel_of(const float* p) const {
   return voxel_of_key(voxel_key(c[0], c[1], c[2]));
 }
 
-std::uint32_t Segmenter::find_root(std::uint32_t i) {
-  while (parent_[i] != i) {
-    parent_[i] = parent_[parent_[i]];  // path halving
-    i = parent_[i];
-  }
-  return i;
-}
-
 // Union of every pair of neighbouring object voxels whose points are within the tolerance (any cloud).
 void Segmenter::join_sorted_neighbours(std::uint32_t m) {
   // Union of every pair of neighbouring voxels whose points are within the tolerance. The object voxels

@@ -139,7 +139,14 @@ class Segmenter {
   static constexpr std::uint64_t kNoKey = ~std::uint64_t{0};  // no voxel key has bit 63 set
   void chunk_keys(const float* p, std::size_t count, std::uint64_t* keys, std::uint32_t& finite,
                   std::uint32_t& cropped) const;
-  std::uint32_t find_root(std::uint32_t i);
+  // The root of object voxel i's component, with path halving; inline, for the clustering's two files.
+  std::uint32_t find_root(std::uint32_t i) {
+    while (parent_[i] != i) {
+      parent_[i] = parent_[parent_[i]];
+      i = parent_[i];
+    }
+    return i;
+  }
   void begin_frame();
   // Bit j of mask[k]: point 8k + j of the `count` at `p` is finite, inside the crop and at a distance
   // from the plane band[0..3] in (band[4], band[5]]; keys[i] is the voxel key of each such point i.
