@@ -76,8 +76,23 @@ class BitCursor {
 };
 
 // The `count` consecutive points at `p` (of a cloud ending at `end`) added to a voxel's sums, one after
-// the other in point order: the same float additions as one point at a time.
+// the other in point order: the same float additions as one point at a time. A run of at most eight
+// points (most runs: 3.2 pixels on average) is summed without a branch on its length: eight additions,
+// the points past the run's end replaced by -0.0, which leaves every sum as it is (x + -0.0 = x for every
+// float x, +0.0 and NaN included), so that the loop's end is not mispredicted.
 void add_run(float* sums, const float* p, std::size_t count, const float* end) {
+#if defined(__SSE2__)
+  if (count <= 8 && p + 3 * 7 + 4 <= end) {
+    __m128 s = _mm_loadu_ps(sums);
+    const __m128 neg0 = _mm_set1_ps(-0.0f);
+    for (std::size_t i = 0; i < 8; ++i) {
+      const __m128 in = _mm_castsi128_ps(_mm_set1_epi32(-static_cast<int>(i < count)));
+      s = _mm_add_ps(s, _mm_or_ps(_mm_and_ps(in, _mm_loadu_ps(p + 3 * i)), _mm_andnot_ps(in, neg0)));
+    }
+    _mm_storeu_ps(sums, s);
+    return;
+  }
+#endif
   RunSum s;
   s.load(sums);
   for (std::size_t i = 0; i < count; ++i) s.add(p + 3 * i, end);
