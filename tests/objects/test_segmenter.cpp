@@ -543,9 +543,11 @@ BruteForce brute_force(const std::vector<float>& xyz, int width, int height, con
 
 TEST_CASE("an organised frame: voxels, centroids and clusters are those of a pixel-by-pixel brute force") {
   // 1100 pixels wide: rows longer than one chunk of kVoxelChunk pixels, so runs cross a chunk's end too.
+  // The last box is near (0.455 m, inside one layer of voxels in depth however the noise moves it: about 12
+  // pixels a voxel across), so that runs longer than eight pixels occur.
   const int width = 1100, height = 400;
   const std::vector<Box2d> boxes = {{300, 420, 100, 260, 1.2f}, {421, 520, 120, 250, 1.3f}, {700, 1040, 150, 230, 1.25f},
-                                    {900, 960, 40, 140, 1.22f}};
+                                    {900, 960, 40, 140, 1.22f}, {100, 200, 300, 380, 0.455f}};
   const std::vector<float> xyz = noisy_frame(width, height, boxes);
   // The default tolerance, and one just over a voxel, at which few pairs of neighbouring voxels are joined,
   // so that a pair listed wrongly, or not at all, changes the components.
