@@ -12,6 +12,7 @@ namespace taskrec::objects {
 namespace {
 
 using segmenter_kernels::in_range;
+using segmenter_kernels::kRowStride;
 using segmenter_kernels::RunSum;
 using segmenter_kernels::voxel_index;
 #if defined(__SSE2__)
@@ -118,7 +119,8 @@ Segmenter::Segmenter(const SegmenterConfig& config)
       score_xyz_(3 * capacity::kRansacScoringPoints),
       sample_(3 * capacity::kMaxPlaneSamples),
       band_mask_(capacity::kVoxelChunk / 8),
-      row_runs_(2 * capacity::kMaxImageWidth),
+      row_voxel_(2 * kRowStride, kNoVoxel),
+      row_key_(2 * kRowStride),
       edges_(capacity::kMaxImageEdges),
       object_of_(max_voxels_),
       object_point_(capacity::kMaxObjectVoxels),
@@ -332,14 +334,6 @@ std::int32_t Segmenter::voxel_of(const float* p) const {
   return voxel_of_key(voxel_key(c[0], c[1], c[2]));
 }
 
-std::uint32_t Segmenter::find_root(std::uint32_t i) {
-  while (parent_[i] != i) {
-    parent_[i] = parent_[parent_[i]];  // path halving
-    i = parent_[i];
-  }
-  return i;
-}
-
 // Union of every pair of neighbouring object voxels whose points are within the tolerance (any cloud).
 void Segmenter::join_sorted_neighbours(std::uint32_t m) {
   // Union of every pair of neighbouring voxels whose points are within the tolerance. The object voxels
@@ -396,22 +390,24 @@ Status Segmenter::cluster() {
   if (!plane_.found) return Status::kOk;  // no table, no objects on it
 
   // The voxels above the plane.
+  // A voxel is written as the next object voxel always, and kept by advancing the count: about a third of
+  // the voxels are the table's edge, in no order, and a branch on each was mispredicted as often.
   std::uint32_t m = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
-    object_of_[i] = kNoVoxel;
-    const float h = plane_.distance(&centroid_[3 * i]);
-    if (!(h > config_.plane_distance_m && h <= config_.max_height_m)) continue;
+    const float* c = &centroid_[3 * i];
+    const float h = plane_.distance(c);
+    const bool above = h > config_.plane_distance_m && h <= config_.max_height_m;
     if (m >= capacity::kMaxObjectVoxels) {
-      ++counts_.dropped_object_voxels;
+      object_of_[i] = kNoVoxel;
+      counts_.dropped_object_voxels += above;
       continue;
     }
+    object_of_[i] = above ? m : kNoVoxel;
     object_point_[m] = i;
-    object_of_[i] = m;
-    const float* c = &centroid_[3 * i];
     if (!edges_valid_) sorted_[m] = SortedVoxel{static_cast<std::int64_t>(key_[i]), m, {c[0], c[1], c[2]}};
     parent_[m] = m;
     component_[m] = -1;
-    ++m;
+    m += above;
   }
   counts_.object_voxels = m;
   if (edges_valid_) {

@@ -139,7 +139,14 @@ class Segmenter {
   static constexpr std::uint64_t kNoKey = ~std::uint64_t{0};  // no voxel key has bit 63 set
   void chunk_keys(const float* p, std::size_t count, std::uint64_t* keys, std::uint32_t& finite,
                   std::uint32_t& cropped) const;
-  std::uint32_t find_root(std::uint32_t i);
+  // The root of object voxel i's component, with path halving; inline, for the clustering's two files.
+  std::uint32_t find_root(std::uint32_t i) {
+    while (parent_[i] != i) {
+      parent_[i] = parent_[parent_[i]];
+      i = parent_[i];
+    }
+    return i;
+  }
   void begin_frame();
   // Bit j of mask[k]: point 8k + j of the `count` at `p` is finite, inside the crop and at a distance
   // from the plane band[0..3] in (band[4], band[5]]; keys[i] is the voxel key of each such point i.
@@ -181,7 +188,7 @@ class Segmenter {
   Plane previous_plane_;  // the last plane found, for track_plane()
   std::vector<float> score_xyz_;  // fit_plane(): the scoring subsample, x then y then z, kRansacScoringPoints each
   std::vector<float> sample_;     // organized_plane(): the sampled pixels, 3 floats each, kMaxPlaneSamples
-  // voxelize_above(): the band mask of a chunk of a row, the runs of pixels of two rows, and the
+  // voxelize_above(): the band mask of a chunk of a row, the voxels of the pixels of two rows, and the
   // pairs of different voxels of neighbouring pixels; edges_valid_ when they are all listed (the frame
   // was organised and no wider than kMaxImageWidth, and at most kMaxImageEdges pairs).
   static constexpr std::uint32_t kNoVoxel = 0xffffffffu;
@@ -189,12 +196,8 @@ class Segmenter {
     std::uint32_t a, b;  // downsampled points
   };
   std::vector<std::uint8_t> band_mask_;
-  struct PixelRun {
-    std::uint32_t first, last;  // columns
-    std::uint32_t voxel;        // downsampled point
-    std::uint64_t key;          // its voxel key
-  };
-  std::vector<PixelRun> row_runs_;  // two rows of runs, kMaxImageWidth each
+  std::vector<std::uint32_t> row_voxel_;  // two rows of pixel voxels (kNoVoxel: none), kRowStride each
+  std::vector<std::uint64_t> row_key_;    // their keys
   std::vector<Edge> edges_;
   std::size_t edge_count_ = 0;
   bool edges_valid_ = false;

@@ -1,6 +1,7 @@
 // The segmenter's organised path: the band mask and voxelize_above() with its image adjacency.
 #include "algo/objects/segmenter.hpp"
 #include "algo/objects/segmenter_kernels.hpp"
+#include "algo/objects/segmenter_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,13 @@ namespace taskrec::objects {
 namespace {
 
 using segmenter_kernels::in_range;
+using segmenter_kernels::kRowPad;
+using segmenter_kernels::kRowStride;
+using segmenter_rows::fill_row;
+using segmenter_rows::kRowGroupWords;
+using segmenter_rows::mark_busy;
+using segmenter_rows::mark_run;
+using segmenter_rows::row_edges;
 using segmenter_kernels::RunSum;
 // Words of one bit per pixel of a chunk of a row.
 constexpr std::size_t kChunkWords = capacity::kVoxelChunk / 64;
@@ -68,8 +76,23 @@ class BitCursor {
 };
 
 // The `count` consecutive points at `p` (of a cloud ending at `end`) added to a voxel's sums, one after
-// the other in point order: the same float additions as one point at a time.
+// the other in point order: the same float additions as one point at a time. A run of at most eight
+// points (most runs: 3.2 pixels on average) is summed without a branch on its length: eight additions,
+// the points past the run's end replaced by -0.0, which leaves every sum as it is (x + -0.0 = x for every
+// float x, +0.0 and NaN included), so that the loop's end is not mispredicted.
 void add_run(float* sums, const float* p, std::size_t count, const float* end) {
+#if defined(__SSE2__)
+  if (count <= 8 && p + 3 * 7 + 4 <= end) {
+    __m128 s = _mm_loadu_ps(sums);
+    const __m128 neg0 = _mm_set1_ps(-0.0f);
+    for (std::size_t i = 0; i < 8; ++i) {
+      const __m128 in = _mm_castsi128_ps(_mm_set1_epi32(-static_cast<int>(i < count)));
+      s = _mm_add_ps(s, _mm_or_ps(_mm_and_ps(in, _mm_loadu_ps(p + 3 * i)), _mm_andnot_ps(in, neg0)));
+    }
+    _mm_storeu_ps(sums, s);
+    return;
+  }
+#endif
   RunSum s;
   s.load(sums);
   for (std::size_t i = 0; i < count; ++i) s.add(p + 3 * i, end);
@@ -120,14 +143,18 @@ __attribute__((target("avx2"))) std::size_t band_mask_avx2(const float* p, std::
     const __m256 h = _mm256_add_ps(
         _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, pa), _mm256_mul_ps(y, pb)), _mm256_mul_ps(z, pc)), pd);
     __m256 in = _mm256_and_ps(_mm256_cmp_ps(h, h_lo, _CMP_GT_OQ), _mm256_cmp_ps(h, h_hi, _CMP_LE_OQ));
+    finite += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(fin))));
+    mask[i / 8] = 0;
+    // Most of a frame (the table, the floor, holes) is outside the band: the crop is tested only for
+    // groups with a point in it.
+    if (_mm256_movemask_ps(in) == 0) continue;
     in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(x, lo0, _CMP_GE_OQ), _mm256_cmp_ps(x, hi0, _CMP_LE_OQ)));
     in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(y, lo1, _CMP_GE_OQ), _mm256_cmp_ps(y, hi1, _CMP_LE_OQ)));
     in = _mm256_and_ps(in, _mm256_and_ps(_mm256_cmp_ps(z, lo2, _CMP_GE_OQ), _mm256_cmp_ps(z, hi2, _CMP_LE_OQ)));
     const int bits = _mm256_movemask_ps(in);
-    finite += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(fin))));
     kept += static_cast<std::uint32_t>(__builtin_popcount(static_cast<unsigned>(bits)));
     mask[i / 8] = static_cast<std::uint8_t>(bits);
-    if (bits == 0) continue;  // most of a frame: the table, the floor, holes
+    if (bits == 0) continue;
     // The keys as keys_avx2 computes them (only those of the points kept are read).
     const __m256i ix = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(x, inv), b0), zero));
     const __m256i iy = _mm256_cvttps_epi32(_mm256_max_ps(_mm256_sub_ps(_mm256_mul_ps(y, inv), b1), zero));
@@ -211,24 +238,18 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
   // the highest object plus the margin) can lie in a voxel whose centroid is above the plane distance.
   const float band[6] = {plane_.a, plane_.b, plane_.c, plane_.d, config_.plane_distance_m - band_margin_,
                          config_.max_height_m + band_margin_};
-  // Image adjacency: each row as its runs of consecutive pixels in one voxel; a run and the run before it
-  // in the row (when they touch), and a run and each run of the row above that overlaps it in columns,
-  // are pairs of voxels of neighbouring pixels (4-connectivity), listed as edges for cluster().
+  // Image adjacency: each row as the voxel of each of its pixels (kNoVoxel where none), and the pairs of
+  // different voxels of 4-neighbouring pixels (the pixel to the left, the pixel above) listed as edges for
+  // cluster() by row_edges(), a vector pass over the row and the row above.
   const bool adjacency = height > 1 && width <= capacity::kMaxImageWidth;
-  PixelRun* above = row_runs_.data();
-  PixelRun* here = above + capacity::kMaxImageWidth;
-  std::size_t above_count = 0, here_count = 0;
+  std::uint32_t* above = row_voxel_.data() + kRowPad;
+  std::uint32_t* here = above + kRowStride;
+  std::uint64_t* above_key = row_key_.data() + kRowPad;  // the keys of those voxels
+  std::uint64_t* here_key = above_key + kRowStride;
+  bool above_kept = false;  // the row above has kept pixels (else `above` is stale)
+  std::uint64_t busy[kRowGroupWords];  // the row's groups of eight pixels with a kept pixel
   bool edges_full = !adjacency;
-  // The pairs listed lately, in a small direct-mapped table: along a boundary between two voxels the same
-  // pair comes back pixel after pixel and row after row (depth noise moves the boundary to and fro), and
-  // listing it once is enough. A pair missing from the table is listed again: only a repeat.
-  constexpr int kRecentBits = 8;
-  std::uint64_t recent[1u << kRecentBits];  // all ones: no pair (voxel indices are below kNoVoxel)
   const auto edge = [&](std::uint32_t a, std::uint32_t b) {
-    const std::uint64_t pair = a < b ? (std::uint64_t{a} << 32 | b) : (std::uint64_t{b} << 32 | a);
-    std::uint64_t& slot = recent[(pair * 0x9E3779B97F4A7C15ull) >> (64 - kRecentBits)];
-    if (slot == pair) return;
-    slot = pair;
     if (edge_count_ == capacity::kMaxImageEdges) {
       edges_full = true;
       return;
@@ -256,19 +277,24 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
     n = 0;
     edge_count_ = 0;
     edges_full = !adjacency;
-    std::memset(recent, 0xff, sizeof recent);
-    above_count = here_count = 0;
+    above_kept = false;
     std::uint64_t last_key = kNoKey;  // the voxel of the last run (the next run of the row may share it)
     std::uint32_t last_id = kNoVoxel;
     for (std::size_t v = 0; v < height; ++v) {
       const float* row = xyz + 3 * v * width;
-      std::size_t c = 0;  // the first run of the row above that can still overlap a run of this row
+      bool here_kept = false;
       for (std::size_t u0 = 0; u0 < width; u0 += capacity::kVoxelChunk) {
         // One bit per pixel of the chunk, eight pixels a byte: finite, inside the crop and the band.
         const std::size_t len = std::min(capacity::kVoxelChunk, width - u0);
         const std::uint32_t in_band = band_mask(row + 3 * u0, len, band, mask, key, counts_.input_points);
         counts_.cropped_points += in_band;
         if (in_band == 0) continue;
+        if (adjacency && !here_kept) {  // the row's first kept pixels
+          fill_row(here, width, kNoVoxel);
+          std::fill(busy, busy + kRowGroupWords, 0);
+        }
+        here_kept = true;
+        if (adjacency) mark_busy(mask, (len + 7) / 8, u0 / 8, busy);
         // The chunk's runs of consecutive kept pixels in one voxel, as bit sets of their first and last
         // pixels: each run's points then go into their voxel together, one lookup a run.
         std::uint64_t first[kChunkWords], last_px[kChunkWords];
@@ -277,18 +303,19 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
         for (std::size_t a = 0, b = 0; starts.next(a) && ends.next(b);) {
           const std::uint64_t k = key[a];
           const auto ua = static_cast<std::uint32_t>(u0 + a), ub = static_cast<std::uint32_t>(u0 + b);
-          // The runs of the row above that overlap this one in columns, [c, overlap_end): a voxel seen in
-          // the row above is found there without a hash lookup.
-          std::size_t overlap_end = c;
-          if (adjacency) {
-            while (c < above_count && above[c].last < ua) ++c;
-            overlap_end = c;
-            while (overlap_end < above_count && above[overlap_end].first <= ub) ++overlap_end;
-          }
+          // The run's voxel: the last run's, or the voxel of the pixel above its first or its last pixel
+          // (a voxel seen in the row above is found without a hash lookup), else the hash's.
           std::uint32_t id = kNoVoxel;
-          if (k == last_key) id = last_id;
-          for (std::size_t x = c; id == kNoVoxel && x < overlap_end; ++x)
-            if (above[x].key == k) id = above[x].voxel;
+          if (k == last_key) {
+            id = last_id;
+          } else if (above_kept) {
+            const std::uint32_t p = above[ua], q = above[ub];
+            if (p != kNoVoxel && above_key[ua] == k) {
+              id = p;
+            } else if (q != kNoVoxel && above_key[ub] == k) {
+              id = q;
+            }
+          }
           if (id == kNoVoxel) {
             bool inserted = false;
             id = n < max_voxels_ ? hash.find_or_insert(k, n, inserted) : hash.find(k);
@@ -308,20 +335,14 @@ Status Segmenter::voxelize_above(const float* xyz, std::size_t width, std::size_
           last_key = k, last_id = id;
           add_run(&sum_[4 * id], row + 3 * ua, ub - ua + 1, end);
           members_[id] += ub - ua + 1;
-          if (!adjacency) continue;
-          // Pairs of voxels of neighbouring pixels: the run before in the row when it touches this one
-          // (of another voxel, or a run cut by a chunk's end), and the overlapping runs of the row above.
-          if (here_count > 0 && here[here_count - 1].last + 1 == ua && here[here_count - 1].voxel != id)
-            edge(here[here_count - 1].voxel, id);
-          for (std::size_t x = c; x < overlap_end; ++x)
-            if (above[x].voxel != id) edge(above[x].voxel, id);
-          here[here_count++] = PixelRun{ua, ub, id, k};
+          if (adjacency) mark_run(here, here_key, ua, ub, id, k);
         }
       }
       if (!adjacency) continue;
+      if (here_kept) row_edges(here, above, above_kept, busy, avx2_, edge);
       std::swap(above, here);
-      above_count = here_count;
-      here_count = 0;
+      std::swap(above_key, here_key);
+      above_kept = here_kept;
     }
     return true;
   };
@@ -345,20 +366,31 @@ std::uint32_t Segmenter::mask_above(const float* xyz, std::size_t count, float m
 }
 
 void Segmenter::join_image_neighbours() {
+  // In batches: first the pairs of object voxels within the tolerance, without a branch (a pair is
+  // written always and kept by advancing the count), then their unions. Most pairs are decided by the
+  // first step, whose branches were mispredicted a third of the time.
+  constexpr std::size_t kBatch = 512;
+  Edge batch[kBatch];
   const float tol2 = config_.tolerance_m * config_.tolerance_m;
-  for (std::size_t e = 0; e < edge_count_; ++e) {
-    const std::uint32_t a = object_of_[edges_[e].a], b = object_of_[edges_[e].b];
-    if (a == kNoVoxel || b == kNoVoxel) continue;  // on the plane or too high
-    const float* p = &centroid_[3 * edges_[e].a];
-    const float* q = &centroid_[3 * edges_[e].b];
-    const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-    if (dx * dx + dy * dy + dz * dz > tol2) continue;
-    const std::uint32_t ra = find_root(a), rb = find_root(b);
-    if (ra == rb) continue;
-    if (ra < rb) {  // the smaller index is the root
-      parent_[rb] = ra;
-    } else {
-      parent_[ra] = rb;
+  for (std::size_t e = 0; e < edge_count_;) {
+    std::size_t count = 0;
+    for (const std::size_t stop = std::min(edge_count_, e + kBatch); e < stop; ++e) {
+      const std::uint32_t a = object_of_[edges_[e].a], b = object_of_[edges_[e].b];
+      const float* p = &centroid_[3 * edges_[e].a];
+      const float* q = &centroid_[3 * edges_[e].b];
+      const float dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      batch[count] = Edge{a, b};
+      // Not on the plane, not too high, and near enough.
+      count += static_cast<std::size_t>((a != kNoVoxel) & (b != kNoVoxel) & (dx * dx + dy * dy + dz * dz <= tol2));
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t ra = find_root(batch[i].a), rb = find_root(batch[i].b);
+      if (ra == rb) continue;
+      if (ra < rb) {  // the smaller index is the root
+        parent_[rb] = ra;
+      } else {
+        parent_[ra] = rb;
+      }
     }
   }
 }
