@@ -3,6 +3,9 @@
 add_library(taskrec_algo STATIC
   dbn/task_model.cpp
   dbn/learn.cpp
+  dbn/learn_contexts.cpp
+  dbn/contexts.cpp
+  dbn/context_filter.cpp
   dbn/transition.cpp
   dbn/transition_max.cpp
   dbn/filter.cpp

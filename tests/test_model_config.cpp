@@ -205,7 +205,7 @@ TEST_CASE("model file: a misspelt setting is refused, not silently left at its d
   CHECK(error_for(kHead + "model:\n  alpah: 0.1\nsequences:\n  - name: a\n    task: tea\n    steps: [take cup]\n") ==
         "5: unknown key `alpah` in `model` (known: alpha, task_switching, switch_rate, storage, precision, "
         "object_confusion, action_confusion, object_outputs, action_outputs, smoothing, backoff_scale, global_share, "
-                  "restart_rate, unknown_prior)");
+                  "restart_rate, unknown_prior, order, context_scale)");
   CHECK(error_for(kHead + "recognition:\n  threshold: 0.7\nsequences:\n  - name: a\n    task: tea\n"
                           "    steps: [take cup]\n")
             .rfind("5: unknown key `threshold` in `recognition`", 0) == 0);

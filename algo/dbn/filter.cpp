@@ -59,10 +59,12 @@ void TaskFilter::reset() {
   inconsistent_count_ = 0;
 }
 
-UpdateResult TaskFilter::update(const Evidence& e) {
+UpdateResult slice_likelihood(const TaskModel& model, const Evidence& e, double evidence_floor,
+                              const double* predicted_subtask, double* object_likelihood, double* action_likelihood,
+                              double* likelihood, double& z) {
   UpdateResult result;
-  const std::size_t S = model_.subtasks();
-  if (e.objects != model_.objects() || e.actions != model_.actions() || e.check() != Status::kOk) {
+  const std::size_t S = model.subtasks();
+  if (e.objects != model.objects() || e.actions != model.actions() || e.check() != Status::kOk) {
     result.status = Status::kInvalidArgument;
     return result;
   }
@@ -70,28 +72,38 @@ UpdateResult TaskFilter::update(const Evidence& e) {
   double object_sum = 0.0, action_sum = 0.0;
   for (std::size_t o = 0; o < e.objects; ++o) object_sum += e.object[o];
   for (std::size_t a = 0; a < e.actions; ++a) action_sum += e.action[a];
-  model_.object_channel.likelihood(e.object.data(), object_likelihood_.data());
-  model_.action_channel.likelihood(e.action.data(), action_likelihood_.data());
+  model.object_channel.likelihood(e.object.data(), object_likelihood);
+  model.action_channel.likelihood(e.action.data(), action_likelihood);
   // Normalised once per label rather than once per subtask: the same quotients, fewer divisions.
-  for (std::size_t o = 0; o < e.objects; ++o) object_likelihood_[o] /= object_sum;
-  for (std::size_t a = 0; a < e.actions; ++a) action_likelihood_[a] /= action_sum;
-  const std::uint16_t* subtask_object = model_.subtask_object.data();
-  const std::uint16_t* subtask_action = model_.subtask_action.data();
-  double z = 0.0;
+  for (std::size_t o = 0; o < e.objects; ++o) object_likelihood[o] /= object_sum;
+  for (std::size_t a = 0; a < e.actions; ++a) action_likelihood[a] /= action_sum;
+  const std::uint16_t* subtask_object = model.subtask_object.data();
+  const std::uint16_t* subtask_action = model.subtask_action.data();
+  z = 0.0;
   for (std::size_t s = 0; s < S; ++s) {
-    likelihood_[s] = object_likelihood_[subtask_object[s]] * action_likelihood_[subtask_action[s]];
-    z += likelihood_[s] * predicted_subtask_[s];
+    likelihood[s] = object_likelihood[subtask_object[s]] * action_likelihood[subtask_action[s]];
+    z += likelihood[s] * predicted_subtask[s];
   }
   result.evidence_probability = z;
-  if (!(z >= options_.evidence_floor)) {
+  if (!(z >= evidence_floor)) {
     result.inconsistent = true;
-    ++inconsistent_count_;
     z = 0.0;
     for (std::size_t s = 0; s < S; ++s) {
-      likelihood_[s] += options_.evidence_floor;
-      z += likelihood_[s] * predicted_subtask_[s];
+      likelihood[s] += evidence_floor;
+      z += likelihood[s] * predicted_subtask[s];
     }
   }
+  return result;
+}
+
+UpdateResult TaskFilter::update(const Evidence& e) {
+  const std::size_t S = model_.subtasks();
+  double z = 0.0;
+  const UpdateResult result = slice_likelihood(model_, e, options_.evidence_floor, predicted_subtask_.data(),
+                                               object_likelihood_.data(), action_likelihood_.data(),
+                                               likelihood_.data(), z);
+  if (result.status != Status::kOk) return result;
+  if (result.inconsistent) ++inconsistent_count_;
   // joint = prediction x likelihood / p(e_t), i.e. the prediction times a weight per subtask; the subtask
   // marginal is the predicted one times the same weight. One pass sums the task marginal and the
   // background term of the next propagation (sparse storage).

@@ -40,6 +40,14 @@ struct UpdateResult {
   double evidence_probability = 0;   // p(e_t | e_1..t-1), before any floor
 };
 
+// The evidence step both filters share: L(s) = (C_O v_O)[object(s)] (C_A v_A)[action(s)] for every subtask
+// of the model (the evidence vectors normalised) and z = sum_s L(s) predicted_subtask[s]; below the floor
+// the likelihood gets the floor added (`inconsistent`) and z is summed again. kInvalidArgument: evidence
+// that does not fit the model. Buffers: |O|, |A| and |S| values. Does not allocate.
+UpdateResult slice_likelihood(const TaskModel& model, const Evidence& e, double evidence_floor,
+                              const double* predicted_subtask, double* object_likelihood, double* action_likelihood,
+                              double* likelihood, double& z);
+
 class TaskFilter {
  public:
   TaskFilter(const TaskModel& model, Engine engine, FilterOptions options = {});

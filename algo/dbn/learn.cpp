@@ -296,8 +296,14 @@ Status learn_backoff(std::span<const TrainingSequence> sequences, const LearnOpt
 
 Status learn_by_counting(std::span<const TrainingSequence> sequences, const LearnOptions& options, TaskModel& m,
                          std::string* detail) {
+  m.contexts = SubtaskContexts{};
   if (options.smoothing == Smoothing::kAddAlpha) return learn_add_alpha(sequences, options, m, detail);
-  return learn_backoff(sequences, options, m, detail);
+  if (options.order != 1 && options.order != 2) {
+    if (detail) *detail = "order must be 1 or 2";
+    return Status::kInvalidArgument;
+  }
+  if (Status st = learn_backoff(sequences, options, m, detail); st != Status::kOk || options.order == 1) return st;
+  return learn_contexts(sequences, options, m, detail);
 }
 
 Status learn_label_channel(std::size_t labels, std::span<const LabelledOutput> outputs, double alpha,

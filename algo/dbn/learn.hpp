@@ -30,7 +30,8 @@
 // whatever S_t (sigma = switch_rate), so a (task, subtask) pair without counts never re-draws the task;
 // a switch is the restart (TaskModel::restart = restart_rate). unknown_prior > 0 appends the background
 // task `unknown`: the pooled transitions of all tasks with the same back-off to G mixed half and half
-// with the uniform, prior unknown_prior (the known tasks share the rest).
+// with the uniform, prior unknown_prior (the known tasks share the rest). order = 2 adds the pair contexts
+// of contexts.hpp on top (learn_contexts()).
 #include <cstdint>
 #include <span>
 #include <string>
@@ -62,6 +63,11 @@ struct LearnOptions {
   double switch_rate = 0.0;
   double restart_rate = 0.0;      // TaskModel::restart, [0, 1)
   double unknown_prior = 0.0;     // > 0: the background task `unknown` with this prior, [0, 1)
+  // Back-off only. 2: the subtask chain also conditions on the subtask before the previous one, where
+  // training showed that pair followed by a step (contexts.hpp), lambda2 by Witten-Bell with beta =
+  // context_scale; 1: first order (no pair contexts).
+  unsigned order = 1;
+  double context_scale = 1.0;     // > 0
   double object_confusion = 0.01;  // default observation channels (see LabelChannel)
   double action_confusion = 0.01;
 };
@@ -74,6 +80,13 @@ inline double witten_bell_lambda(double n, double d, double beta) { return n > 0
 // The result uses sparse storage; convert_storage() gives the dense one.
 Status learn_by_counting(std::span<const TrainingSequence> sequences, const LearnOptions& options,
                          TaskModel& model, std::string* detail = nullptr);
+
+// The pair contexts of an order-2 chain over the order-1 tables already in `model` (learn_by_counting()
+// calls it for order 2): per task i the trigram counts n(i, a, b, s2) of every pair (a, b) some training
+// sequence showed followed by a step, lambda2 = witten_bell_lambda(n(i, a, b), d(i, a, b), context_scale);
+// the background task counts every task's trigrams. Replaces model.contexts.
+Status learn_contexts(std::span<const TrainingSequence> sequences, const LearnOptions& options, TaskModel& model,
+                      std::string* detail = nullptr);
 
 // One labelled classifier output: what the thing really was, and what the classifier said.
 struct LabelledOutput {

@@ -239,6 +239,7 @@ Status TaskModel::validate(std::string* detail) const {
     }
   if (!(restart >= 0.0 && restart < 1.0)) return fail(detail, Status::kInvalidArgument, "restart outside [0, 1)");
   if (unknown >= static_cast<long>(T)) return fail(detail, Status::kInvalidArgument, "unknown task out of range");
+  if (Status st = validate_contexts(*this, detail); st != Status::kOk) return st;
   for (const LabelChannel* ch : {&object_channel, &action_channel}) {
     const bool is_object = ch == &object_channel;
     if (ch->labels != (is_object ? O : A)) {

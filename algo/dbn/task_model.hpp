@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "algo/aligned.hpp"
+#include "algo/dbn/contexts.hpp"
 #include "algo/status.hpp"
 
 namespace taskrec::dbn {
@@ -113,6 +114,9 @@ struct TaskModel {
   double restart = 0.0;
   // The background task (`unknown`, "none of the known tasks") or -1; it is one more task of the tables.
   long unknown = -1;
+  // Second-order context of the subtask chain (contexts.hpp); empty: the chain is first order. Only the
+  // exact ContextFilter (context_filter.hpp) reads it; TaskFilter steps the order-1 tables above.
+  SubtaskContexts contexts;
 
   // The filter step's precision; kSingle needs sparse storage and `single` built from the tables above
   // (set_precision(); convert_storage() keeps them in step).

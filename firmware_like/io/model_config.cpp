@@ -87,7 +87,7 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   if (model && !c.mapping(*model, "model",
                           {"alpha", "task_switching", "switch_rate", "storage", "precision", "object_confusion",
                            "action_confusion", "object_outputs", "action_outputs", "smoothing", "backoff_scale",
-                           "global_share", "restart_rate", "unknown_prior"})) {
+                           "global_share", "restart_rate", "unknown_prior", "order", "context_scale"})) {
     return false;
   }
   if (!c.number(model, "alpha", 1e-300, 1e6, out.learn.alpha)) return false;
@@ -110,6 +110,14 @@ bool model_from_yaml(const YamlNode& root, const std::string& file, ModelConfig&
   if (!c.number(model, "global_share", 0.0, 1.0, out.learn.global_share)) return false;
   if (!c.number(model, "restart_rate", 0.0, 0.999999, out.learn.restart_rate)) return false;
   if (!c.number(model, "unknown_prior", 0.0, 0.999999, out.learn.unknown_prior)) return false;
+  double order = out.learn.order;
+  if (!c.number(model, "order", 1.0, 2.0, order)) return false;
+  if (order != 1.0 && order != 2.0) return c.fail(model->find("order")->line, "`order` is 1 or 2");
+  out.learn.order = static_cast<unsigned>(order);
+  if (out.learn.order == 2 && out.learn.smoothing == dbn::Smoothing::kAddAlpha) {
+    return c.fail(model->find("order")->line, "`order: 2` needs a back-off `smoothing`");
+  }
+  if (!c.number(model, "context_scale", 1e-9, 1e9, out.learn.context_scale)) return false;
   if (out.learn.task_switching == dbn::TaskSwitching::kFixed && !(model && model->find("switch_rate"))) {
     return c.fail(model->line, "`task_switching: fixed` needs `switch_rate`");
   }
@@ -304,6 +312,8 @@ std::string model_to_yaml(const ModelConfig& cfg) {
   os << "  smoothing: " << dbn::to_string(cfg.learn.smoothing) << "\n  backoff_scale: " << cfg.learn.backoff_scale
      << "\n  global_share: " << cfg.learn.global_share << "\n  restart_rate: " << cfg.learn.restart_rate
      << "\n  unknown_prior: " << cfg.learn.unknown_prior << "\n";
+  // Order 1 (no pair contexts) writes neither key, so such a file reads as it did before orders existed.
+  if (cfg.learn.order == 2) os << "  order: 2\n  context_scale: " << cfg.learn.context_scale << "\n";
   for (const auto* outputs : {&cfg.object_outputs, &cfg.action_outputs}) {
     if (outputs->empty()) continue;
     os << (outputs == &cfg.object_outputs ? "  object_outputs: [" : "  action_outputs: [");

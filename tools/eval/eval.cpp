@@ -159,7 +159,7 @@ EvalResult run_eval(const std::vector<Fold>& folds, const EvalOptions& opt, std:
       r.steps += s.steps.size();
     }
     // The hyper-parameters from the training part alone.
-    Chosen chosen{opt.train.learn.backoff_scale, opt.train.learn.global_share, opt.train.learn.switch_rate, 0.0, 0.0};
+    Chosen chosen = initial_choice(opt.train);
     if (opt.choose) chosen = choose_hyperparameters(fold.train, opt.train);
     corpus::TrainSettings settings = with_chosen(opt.train, chosen);
     if (opt.errors > 0) {
@@ -308,6 +308,7 @@ void write_json(std::ostream& out, const EvalResult& r) {
     const Chosen& c = r.chosen[f];
     out << (f ? "," : "") << "{\"fold\":" << f + 1 << ",\"backoff_scale\":" << json_number(c.backoff_scale)
         << ",\"global_share\":" << json_number(c.global_share) << ",\"switch_rate\":" << json_number(c.switch_rate)
+        << ",\"order\":" << c.order << ",\"context_scale\":" << json_number(c.context_scale)
         << ",\"inner_objective\":" << json_number(c.objective);
     if (r.has_errors) out << ",\"deviation_threshold\":" << json_number(c.deviation_threshold);
     out << "}";
@@ -377,8 +378,8 @@ void write_table(std::ostream& out, const EvalResult& r) {
   for (std::size_t f = 0; f < r.chosen.size(); ++f) {
     const Chosen& c = r.chosen[f];
     char row[300];
-    std::snprintf(row, sizeof row, "  fold %zu: backoff_scale %g, global_share %g, switch_rate %g (inner objective %.4f)",
-                  f + 1, c.backoff_scale, c.global_share, c.switch_rate, c.objective);
+    std::snprintf(row, sizeof row, "  fold %zu: backoff_scale %g, global_share %g, switch_rate %g, order %u, context_scale %g (inner objective %.4f)",
+                  f + 1, c.backoff_scale, c.global_share, c.switch_rate, c.order, c.context_scale, c.objective);
     out << row;
     if (r.has_errors) out << ", deviation_threshold " << fmt(c.deviation_threshold);
     out << "\n";

@@ -27,7 +27,8 @@ const char* kCorpusUsage =
     "          the DBN against the prior, bag, bigram and Kneser-Ney baselines (--switch: also the DBN with a\n"
     "          fixed task switching rate EPS)\n"
     "  LEARNING: [--smoothing witten_bell|deleted_interpolation|add_alpha] [--backoff-scale B]\n"
-    "          [--global-share G] [--restart R] [--unknown-prior P] [--choose on|off] [--task-switching ...]\n";
+    "          [--global-share G] [--restart R] [--unknown-prior P] [--choose on|off] [--task-switching ...]\n"
+    "          [--order 1|2] [--context-scale B2] (order 2: the two previous subtasks as context, exact engine)\n";
 
 namespace {
 
@@ -122,6 +123,9 @@ corpus::TrainSettings settings(const Options& o) {
   s.learn.backoff_scale = number(o, "--backoff-scale", 1e-9, 1e9, s.learn.backoff_scale);
   s.learn.global_share = number(o, "--global-share", 0.0, 1.0, s.learn.global_share);
   s.learn.restart_rate = number(o, "--restart", 0.0, 0.999, s.learn.restart_rate);
+  s.learn.order = static_cast<unsigned>(number(o, "--order", 1.0, 2.0, s.learn.order));
+  if (s.learn.order != 1 && s.learn.order != 2) throw UsageError("`--order` is 1 or 2");
+  s.learn.context_scale = number(o, "--context-scale", 1e-9, 1e9, s.learn.context_scale);
   s.learn.unknown_prior = number(o, "--unknown-prior", 0.0, 0.999, s.learn.unknown_prior);
   if (o.has("--storage")) {
     const std::string& v = o.get("--storage");
@@ -155,7 +159,7 @@ int run_import(const std::vector<std::string>& args, std::ostream& out, std::ost
 int run_train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const Options o = parse(args, {"--corpus", "--out", "--alpha", "--confusion", "--engine", "--storage", "--threshold",
                                  "--task-switching", "--smoothing", "--backoff-scale", "--global-share", "--restart",
-                                 "--unknown-prior", "--choose", "--calibrate"},
+                                 "--unknown-prior", "--choose", "--calibrate", "--order", "--context-scale"},
                           0);
   if (!o.has("--corpus")) throw UsageError("--corpus FILE.csv is required");
   if (!o.has("--out")) throw UsageError("--out MODEL is required");
@@ -166,7 +170,8 @@ int run_train(const std::vector<std::string>& args, std::ostream& out, std::ostr
     const eval::Chosen chosen = eval::choose_hyperparameters(c, ts);
     ts = eval::with_chosen(ts, chosen);
     err << "train: chosen by inner cross-validation: backoff_scale " << chosen.backoff_scale << ", global_share "
-        << chosen.global_share << ", switch_rate " << chosen.switch_rate << "\n";
+        << chosen.global_share << ", switch_rate " << chosen.switch_rate << ", order " << chosen.order
+        << ", context_scale " << chosen.context_scale << "\n";
   }
   const double calibrate = number(o, "--calibrate", 0.0, 0.5, 0.1);
   if (calibrate > 0 && ts.learn.smoothing != dbn::Smoothing::kAddAlpha) {
@@ -190,7 +195,8 @@ int run_eval_command(const std::vector<std::string>& args, std::ostream& out, st
                           {"--train", "--test", "--corpus", "--folds", "--group-by", "--splits", "--alpha",
                            "--confusion", "--threshold", "--noise", "--seed", "--json", "--plots", "--title", "--switch",
                            "--task-switching", "--smoothing", "--backoff-scale", "--global-share", "--restart",
-                           "--unknown-prior", "--choose", "--unknown-task", "--switches", "--errors"},
+                           "--unknown-prior", "--choose", "--unknown-task", "--switches", "--errors", "--order",
+                           "--context-scale"},
                           0);
   eval::EvalOptions opt;
   opt.train = settings(o);

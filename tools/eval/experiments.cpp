@@ -78,27 +78,51 @@ corpus::TrainSettings with_chosen(corpus::TrainSettings s, const Chosen& c) {
   s.learn.backoff_scale = c.backoff_scale;
   s.learn.global_share = c.global_share;
   s.learn.switch_rate = c.switch_rate;
+  s.learn.order = c.order;
+  s.learn.context_scale = c.context_scale;
   if (c.deviation_threshold > 0) s.recognition.deviation_threshold = c.deviation_threshold;
   return s;
 }
 
+Chosen initial_choice(const corpus::TrainSettings& base) {
+  Chosen c;
+  c.backoff_scale = base.learn.backoff_scale;
+  c.global_share = base.learn.global_share;
+  c.switch_rate = base.learn.switch_rate;
+  c.order = base.learn.order;
+  c.context_scale = base.learn.context_scale;
+  return c;
+}
+
 Chosen choose_hyperparameters(const corpus::Corpus& train, const corpus::TrainSettings& base) {
-  Chosen best{base.learn.backoff_scale, base.learn.global_share, base.learn.switch_rate, 0.0, 0.0};
+  Chosen best = initial_choice(base);
   if (base.learn.smoothing == dbn::Smoothing::kAddAlpha) return best;
   const std::vector<Fold> folds = inner_folds(train);
   if (folds.empty()) return best;
   best.objective = objective(folds, with_chosen(base, best));
   // One coordinate at a time, each over its grid, keeping the best value found so far of the others.
   const std::vector<double> scales = {0.1, 0.3, 1.0, 3.0, 10.0}, shares = {0.01, 0.05, 0.2, 0.5};
-  const std::vector<double> switches = {0.0, 1e-4, 1e-2};
-  for (int coordinate = 0; coordinate < 3; ++coordinate) {
-    const std::vector<double>& grid = coordinate == 0 ? scales : coordinate == 1 ? shares : switches;
+  const std::vector<double> switches = {0.0, 1e-4, 1e-2}, orders = {1.0, 2.0}, context_scales = {0.3, 1.0, 3.0};
+  auto set = [](Chosen& c, int coordinate, double v) {
+    if (coordinate == 0) c.backoff_scale = v;
+    if (coordinate == 1) c.global_share = v;
+    if (coordinate == 2) c.switch_rate = v;
+    if (coordinate == 3) c.order = static_cast<unsigned>(v);
+    if (coordinate == 4) c.context_scale = v;
+  };
+  for (int coordinate = 0; coordinate < 5; ++coordinate) {
+    const std::vector<double>& grid = coordinate == 0   ? scales
+                                      : coordinate == 1 ? shares
+                                      : coordinate == 2 ? switches
+                                      : coordinate == 3 ? orders
+                                                        : context_scales;
+    if (coordinate == 4 && best.order != 2) break;  // context_scale means nothing at order 1
     const Chosen start = best;
     for (double v : grid) {
       Chosen c = start;
-      (coordinate == 0 ? c.backoff_scale : coordinate == 1 ? c.global_share : c.switch_rate) = v;
+      set(c, coordinate, v);
       if (c.backoff_scale == start.backoff_scale && c.global_share == start.global_share &&
-          c.switch_rate == start.switch_rate) {
+          c.switch_rate == start.switch_rate && c.order == start.order && c.context_scale == start.context_scale) {
         continue;
       }
       c.objective = objective(folds, with_chosen(base, c));

@@ -21,15 +21,20 @@ struct Fold;
 // loss after the last step plus the mean next-step log loss, in nats).
 struct Chosen {
   double backoff_scale = 1.0, global_share = 0.05, switch_rate = 0.0;
+  unsigned order = 1;           // of the subtask chain (LearnOptions::order)
+  double context_scale = 1.0;   // lambda2's Witten-Bell beta (order 2)
   double objective = 0.0;
   double deviation_threshold = 0.0;  // set by calibrate_deviation()
 };
 
-// Coordinate search over backoff_scale, global_share and switch_rate, each from a short grid, by inner
+// Coordinate search over backoff_scale, global_share, switch_rate, the order (1 or 2) and, for order 2,
+// context_scale, each from a short grid, by inner
 // cross-validation over `train`'s groups (two inner folds; by sequence when there are fewer than two
 // groups). `base` gives everything else. Returns base's values when `train` cannot be split.
 Chosen choose_hyperparameters(const corpus::Corpus& train, const corpus::TrainSettings& base);
 corpus::TrainSettings with_chosen(corpus::TrainSettings s, const Chosen& c);
+// The values `base` gives, before any search.
+Chosen initial_choice(const corpus::TrainSettings& base);
 
 // Step-level scores of one kind of injected execution error.
 enum class ErrorKind : unsigned char { kDeletion, kSwap, kInsertion };
