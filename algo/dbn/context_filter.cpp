@@ -19,10 +19,13 @@ ContextFilter::ContextFilter(const TaskModel& model, FilterOptions options) : mo
   for (std::size_t k = 0; k < x.pairs(); ++k)
     for (std::uint32_t e = x.listed_begin[k]; e < x.listed_begin[k + 1]; ++e)
       route_listed_[e] = static_cast<std::uint32_t>(next_context(model, S_ + k, x.listed_to[e]));
+  start_.resize(S_);
+  for (std::size_t s = 0; s < S_; ++s) start_[s] = static_cast<std::uint32_t>(initial_context(model, s));
   pair_listed_.assign(x.pairs(), -1);
   if (model.storage == Storage::kSparse) {
     for (std::size_t k = 0; k < x.pairs(); ++k) {
       const std::uint32_t b = x.first[k], s2 = x.second[k];
+      if (b == S_) continue;  // (start, s2): where the chain starts, no flow leads to it
       for (std::uint32_t l = model.listed_begin[s2]; l < model.listed_begin[s2 + 1]; ++l)
         if (model.listed_from[l] == b) pair_listed_[k] = static_cast<long>(l);
     }
@@ -45,7 +48,7 @@ ContextFilter::ContextFilter(const TaskModel& model, FilterOptions options) : mo
 void ContextFilter::reset() {
   std::fill(predicted_.begin(), predicted_.end(), 0.0);
   for (std::size_t s = 0; s < S_; ++s)
-    for (std::size_t i = 0; i < T_; ++i) predicted_[s * T_ + i] = model_.initial(i, s);
+    for (std::size_t i = 0; i < T_; ++i) predicted_[start_[s] * T_ + i] = model_.initial(i, s);
   finish_prediction();
   std::copy(predicted_task_.begin(), predicted_task_.end(), task_.begin());
   std::copy(predicted_subtask_.begin(), predicted_subtask_.end(), subtask_.begin());
@@ -132,9 +135,11 @@ void ContextFilter::propagate() {
       }
     }
   }
-  // The flow from b into s2 belongs to the pair context (b, s2) where there is one.
+  // The flow from b into s2 belongs to the pair context (b, s2) where there is one ((start, s2) is only
+  // entered at the start and by a restart).
   for (std::size_t k = 0; k < x.pairs(); ++k) {
     const std::size_t b = x.first[k], s2 = x.second[k];
+    if (b == S) break;  // the start pairs sort last
     const double* qb = &q_[b * T];
     double* from = &next_[s2 * T];
     double* to = &next_[(S + k) * T];
@@ -151,7 +156,7 @@ void ContextFilter::propagate() {
       to[i] += v;
     }
   }
-  // The task transition of each destination row, and the restart into (., s2).
+  // The task transition of each destination row, and the restart into the initial context of s2.
   const bool restart = m.restart > 0.0 && T > 1;
   if (restart) {
     double total = 0.0;
@@ -182,10 +187,13 @@ void ContextFilter::propagate() {
     }
     if (restart) {
       for (std::size_t j = 0; j < T; ++j) o[j] *= stay;
-      if (c2 < S) {
-        const double* init = &m.subtask_init[s2 * T];
-        for (std::size_t j = 0; j < T; ++j) o[j] += restart_weight_[j] * init[j];
-      }
+    }
+  }
+  if (restart) {
+    for (std::size_t s2 = 0; s2 < S; ++s2) {
+      const double* init = &m.subtask_init[s2 * T];
+      double* o = &next_[std::size_t{start_[s2]} * T];
+      for (std::size_t j = 0; j < T; ++j) o[j] += restart_weight_[j] * init[j];
     }
   }
   std::swap(predicted_, next_);

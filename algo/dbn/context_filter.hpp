@@ -54,6 +54,7 @@ class ContextFilter {
   double log_likelihood_ = 0.0;
   std::size_t inconsistent_count_ = 0;
   std::vector<std::uint32_t> sub_;          // sub(c)
+  std::vector<std::uint32_t> start_;        // the initial context of each subtask
   std::vector<std::uint32_t> route_listed_;  // order-2 entry e -> next(pair context of e, listed_to[e])
   std::vector<long> pair_listed_;            // pair context k = (b, s2) -> order-1 listed entry b -> s2, or -1
   std::vector<double> predicted_, next_, weight_, q_, likelihood_, object_likelihood_, action_likelihood_;

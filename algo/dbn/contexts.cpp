@@ -36,6 +36,11 @@ std::size_t next_context(const TaskModel& m, std::size_t c, std::size_t s2) {
   return pair >= 0 ? static_cast<std::size_t>(pair) : s2;
 }
 
+std::size_t initial_context(const TaskModel& m, std::size_t s) {
+  const long pair = find_pair_context(m, m.subtasks(), s);
+  return pair >= 0 ? static_cast<std::size_t>(pair) : s;
+}
+
 double context_transition(const TaskModel& m, std::size_t i, std::size_t c, std::size_t s2) {
   const std::size_t S = m.subtasks(), T = m.tasks();
   const double order1 = m.subtask_transition(i, context_sub(m, c), s2);
@@ -52,7 +57,8 @@ double context_transition(const TaskModel& m, std::size_t i, std::size_t c, std:
 std::string context_name(const TaskModel& m, std::size_t c) {
   const std::size_t S = m.subtasks();
   if (c < S) return m.subtask_name(c);
-  return m.subtask_name(m.contexts.first[c - S]) + " > " + m.subtask_name(m.contexts.second[c - S]);
+  const std::size_t a = m.contexts.first[c - S];
+  return (a == S ? std::string("start") : m.subtask_name(a)) + " > " + m.subtask_name(m.contexts.second[c - S]);
 }
 
 namespace {
@@ -88,7 +94,7 @@ Status validate_contexts(const TaskModel& m, std::string* detail) {
   }
   if (x.listed_begin[P] != E || x.listed_value.size() != E * T) return fail(detail, "listed successor sizes");
   for (std::size_t k = 0; k < P; ++k) {
-    if (x.first[k] >= S || x.second[k] >= S) return fail(detail, "pair context " + std::to_string(k) + " names a subtask out of range");
+    if (x.first[k] > S || x.second[k] >= S) return fail(detail, "pair context " + std::to_string(k) + " names a subtask out of range");
     if (k > 0 && !(x.first[k - 1] < x.first[k] || (x.first[k - 1] == x.first[k] && x.second[k - 1] < x.second[k]))) {
       return fail(detail, "pair contexts not sorted, or one twice, at " + std::to_string(k));
     }

@@ -5,8 +5,10 @@
 // or a pair (a, b) that training showed as a trigram context in some task, context index |S| + k. Every
 // context has a current subtask sub(c) = b, which is what the evidence sees and what the subtask marginals
 // report (summed over the contexts with the same sub). After the subtask s2 the next context is
-// next(c, s2) = (b, s2) when that pair is a context, else (., s2): deterministic. The chain starts, and a
-// restart lands, in (., s).
+// next(c, s2) = (b, s2) when that pair is a context, else (., s2): deterministic. The start of a sequence
+// is a subtask of its own in the pairs, a = |S| (`start`), so that the step after the first one has a
+// context too: the chain starts, and a restart lands, in (start, s) when that pair is a context, else in
+// (., s).
 //
 // For a pair context k = (a, b) and task i, the subtask transition interpolates the pair's counts with the
 // order-1 CPT of the model (TaskModel::subtask_transition):
@@ -26,7 +28,8 @@ namespace taskrec::dbn {
 struct TaskModel;
 
 struct SubtaskContexts {
-  // Pair context k is (first[k], second[k]); sorted by (first, second), no pair twice.
+  // Pair context k is (first[k], second[k]), first[k] = |S| for the start; sorted by (first, second), no
+  // pair twice.
   std::vector<std::uint32_t> first, second;
   std::vector<double> keep;                 // [k * |T| + i] = 1 - lambda2(k, i), in [0, 1]
   std::vector<std::uint32_t> listed_begin;  // CSR over k of the listed order-2 successors, size pairs + 1
@@ -45,6 +48,8 @@ std::size_t context_sub(const TaskModel& m, std::size_t c);
 long find_pair_context(const TaskModel& m, std::size_t a, std::size_t b);
 // next(c, s2): (sub(c), s2) when that pair is a context, else (., s2) = s2.
 std::size_t next_context(const TaskModel& m, std::size_t c, std::size_t s2);
+// The context the chain starts in (and a restart lands in) with the subtask s: (start, s) or (., s).
+std::size_t initial_context(const TaskModel& m, std::size_t s);
 // Reference accessor P(S_t = s2 | context c, T_{t-1} = i), O(nnz of a row); for tests and tools.
 double context_transition(const TaskModel& m, std::size_t i, std::size_t c, std::size_t s2);
 // "take cup" or "put bowl > take cup" (a pair context, oldest first).

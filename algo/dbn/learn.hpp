@@ -83,7 +83,7 @@ Status learn_by_counting(std::span<const TrainingSequence> sequences, const Lear
 
 // The pair contexts of an order-2 chain over the order-1 tables already in `model` (learn_by_counting()
 // calls it for order 2): per task i the trigram counts n(i, a, b, s2) of every pair (a, b) some training
-// sequence showed followed by a step, lambda2 = witten_bell_lambda(n(i, a, b), d(i, a, b), context_scale);
+// sequence showed followed by a step (a = start for the first subtask b), lambda2 = witten_bell_lambda(n(i, a, b), d(i, a, b), context_scale);
 // the background task counts every task's trigrams. Replaces model.contexts.
 Status learn_contexts(std::span<const TrainingSequence> sequences, const LearnOptions& options, TaskModel& model,
                       std::string* detail = nullptr);

@@ -19,9 +19,11 @@ Status learn_contexts(std::span<const TrainingSequence> sequences, const LearnOp
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::map<std::uint32_t, std::vector<double>>> counts;
   for (const TrainingSequence& seq : sequences) {
     if (seq.task >= T) return fail(Status::kInvalidArgument, "a training sequence names a task out of range");
-    for (std::size_t t = 2; t < seq.subtasks.size(); ++t) {
-      const std::uint32_t a = seq.subtasks[t - 2], b = seq.subtasks[t - 1], s2 = seq.subtasks[t];
-      if (a >= S || b >= S || s2 >= S) return fail(Status::kInvalidArgument, "a training sequence names a subtask out of range");
+    // t = 1: the pair (start, first subtask).
+    for (std::size_t t = 1; t < seq.subtasks.size(); ++t) {
+      const std::uint32_t a = t >= 2 ? seq.subtasks[t - 2] : static_cast<std::uint32_t>(S);
+      const std::uint32_t b = seq.subtasks[t - 1], s2 = seq.subtasks[t];
+      if (a > S || b >= S || s2 >= S) return fail(Status::kInvalidArgument, "a training sequence names a subtask out of range");
       auto& row = counts[{a, b}][s2];
       if (row.empty()) row.assign(T, 0.0);
       row[seq.task] += 1.0;

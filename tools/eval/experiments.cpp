@@ -102,21 +102,23 @@ Chosen choose_hyperparameters(const corpus::Corpus& train, const corpus::TrainSe
   best.objective = objective(folds, with_chosen(base, best));
   // One coordinate at a time, each over its grid, keeping the best value found so far of the others.
   const std::vector<double> scales = {0.1, 0.3, 1.0, 3.0, 10.0}, shares = {0.01, 0.05, 0.2, 0.5};
-  const std::vector<double> switches = {0.0, 1e-4, 1e-2}, orders = {1.0, 2.0}, context_scales = {0.3, 1.0, 3.0};
+  const std::vector<double> switches = {0.0, 1e-4, 1e-2}, orders = {1.0, 2.0}, context_scales = {0.1, 0.3, 1.0, 3.0};
+  // The order first (its pair contexts change what the order-1 smoothing has to do), then lambda2's scale,
+  // then the order-1 smoothing and the switch rate.
   auto set = [](Chosen& c, int coordinate, double v) {
-    if (coordinate == 0) c.backoff_scale = v;
-    if (coordinate == 1) c.global_share = v;
-    if (coordinate == 2) c.switch_rate = v;
-    if (coordinate == 3) c.order = static_cast<unsigned>(v);
-    if (coordinate == 4) c.context_scale = v;
+    if (coordinate == 0) c.order = static_cast<unsigned>(v);
+    if (coordinate == 1) c.context_scale = v;
+    if (coordinate == 2) c.backoff_scale = v;
+    if (coordinate == 3) c.global_share = v;
+    if (coordinate == 4) c.switch_rate = v;
   };
   for (int coordinate = 0; coordinate < 5; ++coordinate) {
-    const std::vector<double>& grid = coordinate == 0   ? scales
-                                      : coordinate == 1 ? shares
-                                      : coordinate == 2 ? switches
-                                      : coordinate == 3 ? orders
-                                                        : context_scales;
-    if (coordinate == 4 && best.order != 2) break;  // context_scale means nothing at order 1
+    const std::vector<double>& grid = coordinate == 0   ? orders
+                                      : coordinate == 1 ? context_scales
+                                      : coordinate == 2 ? scales
+                                      : coordinate == 3 ? shares
+                                                        : switches;
+    if (coordinate == 1 && best.order != 2) continue;  // context_scale means nothing at order 1
     const Chosen start = best;
     for (double v : grid) {
       Chosen c = start;
