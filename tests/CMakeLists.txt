@@ -18,6 +18,7 @@ add_executable(taskrec_dbn_tests
   test_model_config.cpp
   test_learn.cpp
   test_filter.cpp
+  test_contexts.cpp
   test_prediction.cpp
   test_correction.cpp
 )

@@ -102,29 +102,32 @@ Chosen choose_hyperparameters(const corpus::Corpus& train, const corpus::TrainSe
   best.objective = objective(folds, with_chosen(base, best));
   // One coordinate at a time, each over its grid, keeping the best value found so far of the others.
   const std::vector<double> scales = {0.1, 0.3, 1.0, 3.0, 10.0}, shares = {0.01, 0.05, 0.2, 0.5};
-  const std::vector<double> switches = {0.0, 1e-4, 1e-2}, orders = {1.0, 2.0}, context_scales = {0.1, 0.3, 1.0, 3.0};
-  // The order first (its pair contexts change what the order-1 smoothing has to do), then lambda2's scale,
-  // then the order-1 smoothing and the switch rate.
+  const std::vector<double> switches = {0.0, 1e-4, 1e-2};
+  // The order and lambda2's scale as one coordinate: order 1, or order 2 with each scale. It runs first
+  // (the pair contexts change what the order-1 smoothing has to do) and again last, after the order-1
+  // smoothing and the switch rate have moved.
+  const std::vector<double> contexts = {0.0, 0.3, 1.0, 3.0, 10.0};  // 0: order 1; else order 2, this scale
   auto set = [](Chosen& c, int coordinate, double v) {
-    if (coordinate == 0) c.order = static_cast<unsigned>(v);
-    if (coordinate == 1) c.context_scale = v;
-    if (coordinate == 2) c.backoff_scale = v;
-    if (coordinate == 3) c.global_share = v;
-    if (coordinate == 4) c.switch_rate = v;
+    if (coordinate == 0 || coordinate == 4) {
+      c.order = v > 0 ? 2 : 1;
+      if (v > 0) c.context_scale = v;
+    }
+    if (coordinate == 1) c.backoff_scale = v;
+    if (coordinate == 2) c.global_share = v;
+    if (coordinate == 3) c.switch_rate = v;
   };
   for (int coordinate = 0; coordinate < 5; ++coordinate) {
-    const std::vector<double>& grid = coordinate == 0   ? orders
-                                      : coordinate == 1 ? context_scales
-                                      : coordinate == 2 ? scales
-                                      : coordinate == 3 ? shares
-                                                        : switches;
-    if (coordinate == 1 && best.order != 2) continue;  // context_scale means nothing at order 1
+    const std::vector<double>& grid = coordinate == 1   ? scales
+                                      : coordinate == 2 ? shares
+                                      : coordinate == 3 ? switches
+                                                        : contexts;
     const Chosen start = best;
     for (double v : grid) {
       Chosen c = start;
       set(c, coordinate, v);
       if (c.backoff_scale == start.backoff_scale && c.global_share == start.global_share &&
-          c.switch_rate == start.switch_rate && c.order == start.order && c.context_scale == start.context_scale) {
+          c.switch_rate == start.switch_rate && c.order == start.order &&
+          (c.order == 1 || c.context_scale == start.context_scale)) {
         continue;
       }
       c.objective = objective(folds, with_chosen(base, c));
