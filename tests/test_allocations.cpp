@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "algo/dbn/context_filter.hpp"
 #include "algo/dbn/learn.hpp"
 #include "algo/dbn/predictor.hpp"
 #include "algo/dbn/recognizer.hpp"
@@ -153,4 +154,39 @@ TEST_CASE("the back-off model's steps allocate nothing: shape, restart and unkno
   }
   CHECK(allocation_count() - before == 0);
   CHECK_FALSE(w.overflowed());
+}
+
+TEST_CASE("the order-2 context filter's steps allocate nothing: sparse and dense, restart and unknown") {
+  io::ModelConfig cfg;
+  std::string error;
+  REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", cfg, error));
+  std::vector<TrainingSequence> seqs;
+  for (const auto& ns : cfg.sequences) seqs.push_back(ns.sequence);
+  LearnOptions o;
+  o.smoothing = Smoothing::kWittenBell;
+  o.order = 2;
+  o.restart_rate = 0.01;
+  o.unknown_prior = 0.05;
+  TaskModel m = cfg.model;
+  REQUIRE(learn_by_counting(seqs, o, m) == Status::kOk);
+  REQUIRE(m.contexts.pairs() > 0);
+  TaskModel dense = m;
+  REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
+  ContextFilter sparse_filter(m), dense_filter(dense);
+  Evidence e;
+  e.reset(m.objects(), m.actions());
+  e.set_action(io::find_name(m.action_names, "take"));
+  e.set_object(io::find_name(m.object_names, "cup"));
+  Evidence f = e;
+  f.set_action(io::find_name(m.action_names, "release"));
+  std::size_t refused = 0;
+  const std::size_t before = allocation_count();
+  for (int round = 0; round < 3; ++round) {
+    for (ContextFilter* flt : {&sparse_filter, &dense_filter}) {
+      flt->reset();
+      for (int k = 0; k < 4; ++k) refused += flt->update(k % 2 ? f : e).status != Status::kOk;
+    }
+  }
+  CHECK(allocation_count() - before == 0);
+  CHECK(refused == 0);
 }
