@@ -156,7 +156,7 @@ TEST_CASE("the back-off model's steps allocate nothing: shape, restart and unkno
   CHECK_FALSE(w.overflowed());
 }
 
-TEST_CASE("the order-2 context filter's steps allocate nothing: sparse and dense, restart and unknown") {
+TEST_CASE("the order-2 context filter's steps allocate nothing: sparse and dense, restart and unknown, in the recognizer") {
   io::ModelConfig cfg;
   std::string error;
   REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", cfg, error));
@@ -173,6 +173,10 @@ TEST_CASE("the order-2 context filter's steps allocate nothing: sparse and dense
   TaskModel dense = m;
   REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
   ContextFilter sparse_filter(m), dense_filter(dense);
+  TaskRecognizer rec(m, cfg.recognition);  // its TaskFilter steps a ContextFilter
+  REQUIRE(rec.filter().uses_contexts());
+  std::vector<char> buffer(capacity::kMaxEventBytes);
+  events::JsonWriter w(buffer.data(), buffer.size());
   Evidence e;
   e.reset(m.objects(), m.actions());
   e.set_action(io::find_name(m.action_names, "take"));
@@ -185,6 +189,13 @@ TEST_CASE("the order-2 context filter's steps allocate nothing: sparse and dense
     for (ContextFilter* flt : {&sparse_filter, &dense_filter}) {
       flt->reset();
       for (int k = 0; k < 4; ++k) refused += flt->update(k % 2 ? f : e).status != Status::kOk;
+    }
+    rec.reset();
+    for (int k = 0; k < 4; ++k) {
+      const StepReport r = rec.observe(k % 2 ? f : e);
+      w.clear();
+      events::write_step_event(w, rec, r, k);
+      (void)rec.filter().belief();
     }
   }
   CHECK(allocation_count() - before == 0);

@@ -174,7 +174,7 @@ TEST_CASE("contexts: the order-2 CPT is normalised for every (context, task), an
   }
 }
 
-TEST_CASE("context filter equals enumeration over subtask histories to 1e-12: restart, unknown task, dense and sparse") {
+TEST_CASE("context filter equals enumeration over subtask histories to 1e-12: restart, unknown task, dense and sparse, inside TaskFilter too") {
   constexpr std::size_t kSlices = 3;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     CAPTURE(seed);
@@ -186,11 +186,18 @@ TEST_CASE("context filter equals enumeration over subtask histories to 1e-12: re
     for (const TaskModel* m : {&sparse, static_cast<const TaskModel*>(&dense)}) {
       CAPTURE(to_string(m->storage));
       ContextFilter f(*m);
+      TaskFilter outer(*m, Engine::kExact);  // steps the same ContextFilter inside
+      REQUIRE(outer.uses_contexts());
       const std::size_t T = m->tasks(), S = m->subtasks();
       for (std::size_t t = 1; t <= kSlices; ++t) {
         REQUIRE(f.update(evidence[t - 1]).status == Status::kOk);
+        REQUIRE(outer.update(evidence[t - 1]).status == Status::kOk);
         const auto bf = enumerate_histories(*m, {evidence.begin(), evidence.begin() + static_cast<long>(t)});
         double worst = 0.0;
+        for (std::size_t k = 0; k < S * T; ++k) {
+          worst = std::max(worst, std::fabs(outer.belief()[k] - static_cast<double>(bf.joint[k] / bf.evidence)));
+        }
+        CHECK(outer.log_likelihood() == f.log_likelihood());
         for (std::size_t i = 0; i < T; ++i) {
           long double task = 0.0;
           for (std::size_t s = 0; s < S; ++s) task += bf.joint[s * T + i];
@@ -231,6 +238,7 @@ TEST_CASE("context filter without pair contexts equals TaskFilter to 1e-12") {
     FilterOptions factored;
     factored.joint_table = false;
     TaskFilter f(m, Engine::kExact, factored);
+    REQUIRE_FALSE(f.uses_contexts());
     std::mt19937_64 rng(seed);
     for (const Evidence& e : random_evidence(m, 12, rng)) {
       REQUIRE(c.update(e).status == Status::kOk);

@@ -200,6 +200,17 @@ void ContextFilter::propagate() {
   finish_prediction();
 }
 
+void ContextFilter::subtask_joint(double* joint) const {
+  std::fill(joint, joint + S_ * T_, 0.0);
+  // After a slice next_ holds that slice's prior (the prediction the update weighed), as propagate() left it.
+  const std::vector<double>& prior = slices_ == 0 ? predicted_ : next_;
+  for (std::size_t c = 0; c < C_; ++c) {
+    const double w = slices_ == 0 ? 1.0 : weight_[sub_[c]];
+    double* o = joint + std::size_t{sub_[c]} * T_;
+    for (std::size_t i = 0; i < T_; ++i) o[i] += prior[c * T_ + i] * w;
+  }
+}
+
 void ContextFilter::finish_prediction() {
   std::fill(predicted_task_.begin(), predicted_task_.end(), 0.0);
   std::fill(predicted_subtask_.begin(), predicted_subtask_.end(), 0.0);

@@ -42,6 +42,9 @@ class ContextFilter {
   std::span<const double> predicted_subtasks() const { return predicted_subtask_; }
   // p(C_{t+1}, T_{t+1} | e_1..t), [c * |T| + i], normalised.
   std::span<const double> predicted_joint() const { return predicted_; }
+  // The belief p(S_t, T_t | e_1..t) summed over the contexts of each subtask into joint[s * |T| + i]
+  // (|S|·|T| values; before the first slice the prediction for slice 1). O(|C|·|T|), no allocation.
+  void subtask_joint(double* joint) const;
 
  private:
   void propagate();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "algo/dbn/context_filter.hpp"
 #include "algo/dbn/transition.hpp"
 
 namespace taskrec::dbn {
@@ -32,7 +33,11 @@ TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions opti
   background_.assign(T, 0.0);
   object_likelihood_.assign(model.objects(), 0.0);
   action_likelihood_.assign(model.actions(), 0.0);
-  if (options_.joint_table) build_joint_table(model, table_);
+  if (engine == Engine::kExact && !model.contexts.empty()) {
+    context_ = std::make_unique<ContextFilter>(model, options);
+  } else if (options_.joint_table) {
+    build_joint_table(model, table_);
+  }
   if (table_.states) {
     predicted_.assign(table_.stride, 0.0);
     next_.assign(table_.stride, 0.0);
@@ -40,7 +45,27 @@ TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions opti
   reset();
 }
 
+TaskFilter::TaskFilter(TaskFilter&&) noexcept = default;
+TaskFilter::~TaskFilter() = default;
+
+void TaskFilter::copy_context_marginals() {
+  const ContextFilter& c = *context_;
+  std::copy(c.task_belief().begin(), c.task_belief().end(), task_.begin());
+  std::copy(c.subtask_belief().begin(), c.subtask_belief().end(), subtask_.begin());
+  std::copy(c.predicted_tasks().begin(), c.predicted_tasks().end(), predicted_task_.begin());
+  std::copy(c.predicted_subtasks().begin(), c.predicted_subtasks().end(), predicted_subtask_.begin());
+  slices_ = c.slices();
+  log_likelihood_ = c.log_likelihood();
+  inconsistent_count_ = c.inconsistent_count();
+  joint_pending_ = true;
+}
+
 void TaskFilter::reset() {
+  if (context_) {
+    context_->reset();
+    copy_context_marginals();
+    return;
+  }
   const std::size_t T = model_.tasks(), S = model_.subtasks();
   for (std::size_t s = 0; s < S; ++s)
     for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = model_.initial(i, s);
@@ -97,6 +122,11 @@ UpdateResult slice_likelihood(const TaskModel& model, const Evidence& e, double 
 }
 
 UpdateResult TaskFilter::update(const Evidence& e) {
+  if (context_) {
+    const UpdateResult r = context_->update(e);
+    if (r.status == Status::kOk) copy_context_marginals();
+    return r;
+  }
   const std::size_t S = model_.subtasks();
   double z = 0.0;
   const UpdateResult result = slice_likelihood(model_, e, options_.evidence_floor, predicted_subtask_.data(),
@@ -183,6 +213,10 @@ void TaskFilter::propagate_joint_table(bool exact) {
 }
 
 std::span<const double> TaskFilter::belief() const {
+  if (joint_pending_ && context_) {
+    context_->subtask_joint(joint_.data());
+    joint_pending_ = false;
+  }
   if (joint_pending_) {
     // The products the propagation used: prior(s, i) * weight(s), or subtask(s) * task(i).
     const std::size_t T = model_.tasks(), S = model_.subtasks();

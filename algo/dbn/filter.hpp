@@ -13,6 +13,7 @@
 // in single precision (TaskModel::precision, set_precision()) has its step run in float, its marginals,
 // log-likelihood and normalisation still in double (docs/dbn.md).
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -23,6 +24,7 @@
 namespace taskrec::dbn {
 
 enum class Engine : unsigned char { kExact, kBoyenKoller };
+class ContextFilter;
 constexpr const char* to_string(Engine e) { return e == Engine::kExact ? "exact" : "bk"; }
 
 struct FilterOptions {
@@ -48,9 +50,14 @@ UpdateResult slice_likelihood(const TaskModel& model, const Evidence& e, double 
                               const double* predicted_subtask, double* object_likelihood, double* action_likelihood,
                               double* likelihood, double& z);
 
+// A model with pair contexts (TaskModel::contexts, second order) is stepped by a ContextFilter inside
+// (context_filter.hpp) with the exact engine: the marginals and belief() are then its, summed over the
+// contexts of each subtask. Boyen-Koller runs the order-1 tables of such a model.
 class TaskFilter {
  public:
   TaskFilter(const TaskModel& model, Engine engine, FilterOptions options = {});
+  TaskFilter(TaskFilter&&) noexcept;
+  ~TaskFilter();
 
   // Back to before the first slice: the prediction is P(T_1) P(S_1 | T_1).
   void reset();
@@ -58,6 +65,8 @@ class TaskFilter {
 
   const TaskModel& model() const { return model_; }
   Engine engine() const { return engine_; }
+  // Whether the step runs on the model's pair contexts (second order).
+  bool uses_contexts() const { return context_ != nullptr; }
   // Whether the step runs on the model's joint transition matrix (joint_table.hpp).
   bool uses_joint_table() const { return table_.states != 0; }
   std::size_t slices() const { return slices_; }
@@ -78,6 +87,7 @@ class TaskFilter {
  private:
   void normalise_prediction();
   void propagate_joint_table(bool exact);
+  void copy_context_marginals();
 
   const TaskModel& model_;
   Engine engine_;
@@ -107,6 +117,7 @@ class TaskFilter {
   bool single_ = false;
   AlignedVector<float> predicted_f_, next_f_;
   std::vector<float> weight_f_, task_f_, subtask_f_;
+  std::unique_ptr<ContextFilter> context_;  // second order: the step (else null)
 };
 
 }  // namespace taskrec::dbn

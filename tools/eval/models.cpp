@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <type_traits>
 #include <unordered_map>
 
-#include "algo/dbn/context_filter.hpp"
 #include "algo/dbn/correction.hpp"
 #include "algo/dbn/recognizer.hpp"
 
@@ -14,12 +12,10 @@ namespace taskrec::eval {
 
 namespace {
 
-// Filter: dbn::TaskFilter (order 1, either engine) or dbn::ContextFilter (the pair contexts, exact).
-template <class Filter>
 class DbnModel final : public EvalModel {
  public:
   DbnModel(const io::ModelConfig& cfg, const DbnSettings& s, std::string name)
-      : cfg_(cfg), s_(s), name_(std::move(name)), filter_(make_filter(cfg, s)) {}
+      : cfg_(cfg), s_(s), name_(std::move(name)), filter_(cfg.model, s.engine, cfg.recognition.filter) {}
   const std::string& name() const override { return name_; }
   void reset() override { filter_.reset(); }
   void observe(const Observation& o) override {
@@ -52,18 +48,10 @@ class DbnModel final : public EvalModel {
     v[label] = 1.0 - s_.noise;
   }
 
-  static Filter make_filter(const io::ModelConfig& cfg, const DbnSettings& s) {
-    if constexpr (std::is_same_v<Filter, dbn::TaskFilter>) {
-      return dbn::TaskFilter(cfg.model, s.engine, cfg.recognition.filter);
-    } else {
-      return dbn::ContextFilter(cfg.model, cfg.recognition.filter);
-    }
-  }
-
   const io::ModelConfig& cfg_;
   DbnSettings s_;
   std::string name_;
-  Filter filter_;
+  dbn::TaskFilter filter_;
   dbn::Evidence e_;
   double surprise_ = 0.0;
 };
@@ -355,11 +343,7 @@ class KneserNeyModel final : public BaselineModel {
 }  // namespace
 
 std::unique_ptr<EvalModel> make_dbn(const io::ModelConfig& cfg, const DbnSettings& s, std::string name) {
-  // The pair contexts need the exact engine; Boyen-Koller runs the order-1 tables of the same model.
-  if (!cfg.model.contexts.empty() && s.engine == dbn::Engine::kExact) {
-    return std::make_unique<DbnModel<dbn::ContextFilter>>(cfg, s, std::move(name));
-  }
-  return std::make_unique<DbnModel<dbn::TaskFilter>>(cfg, s, std::move(name));
+  return std::make_unique<DbnModel>(cfg, s, std::move(name));
 }
 std::unique_ptr<EvalModel> make_prior(const io::ModelConfig& cfg) { return std::make_unique<PriorModel>(cfg); }
 std::unique_ptr<EvalModel> make_bag(const io::ModelConfig& cfg) { return std::make_unique<BagModel>(cfg); }
