@@ -21,14 +21,11 @@ ContextFilter::ContextFilter(const TaskModel& model, FilterOptions options) : mo
       route_listed_[e] = static_cast<std::uint32_t>(next_context(model, S_ + k, x.listed_to[e]));
   start_.resize(S_);
   for (std::size_t s = 0; s < S_; ++s) start_[s] = static_cast<std::uint32_t>(initial_context(model, s));
-  pair_listed_.assign(x.pairs(), -1);
-  if (model.storage == Storage::kSparse) {
-    for (std::size_t k = 0; k < x.pairs(); ++k) {
-      const std::uint32_t b = x.first[k], s2 = x.second[k];
-      if (b == S_) continue;  // (start, s2): where the chain starts, no flow leads to it
-      for (std::uint32_t l = model.listed_begin[s2]; l < model.listed_begin[s2 + 1]; ++l)
-        if (model.listed_from[l] == b) pair_listed_[k] = static_cast<long>(l);
-    }
+  // P(s2 | b, i) of the order-1 table for every pair context (b, s2): the flow the step moves to it.
+  pair_order1_.assign(x.pairs() * T_, 0.0);
+  for (std::size_t k = 0; k < x.pairs(); ++k) {
+    if (x.first[k] == S_) continue;  // (start, s2): where the chain starts, no flow leads to it
+    for (std::size_t i = 0; i < T_; ++i) pair_order1_[k * T_ + i] = model.subtask_transition(i, x.first[k], x.second[k]);
   }
   predicted_.assign(C_ * T_, 0.0);
   next_.assign(C_ * T_, 0.0);
@@ -141,17 +138,11 @@ void ContextFilter::propagate() {
     const std::size_t b = x.first[k], s2 = x.second[k];
     if (b == S) break;  // the start pairs sort last
     const double* qb = &q_[b * T];
+    const double* p = &pair_order1_[k * T];
     double* from = &next_[s2 * T];
     double* to = &next_[(S + k) * T];
     for (std::size_t i = 0; i < T; ++i) {
-      double p;
-      if (m.storage == Storage::kSparse) {
-        p = m.subtask_background[b * T + i] * (m.subtask_backoff.empty() ? 1.0 : m.subtask_backoff[s2 * T + i]);
-        if (pair_listed_[k] >= 0) p += static_cast<double>(m.listed_value[static_cast<std::size_t>(pair_listed_[k]) * T + i]);
-      } else {
-        p = m.subtask_dense[(s2 * S + b) * T + i];
-      }
-      const double v = qb[i] * p;
+      const double v = qb[i] * p[i];
       from[i] -= v;
       to[i] += v;
     }
@@ -168,6 +159,9 @@ void ContextFilter::propagate() {
   }
   const double stay = restart ? 1.0 - m.restart : 1.0;
   std::array<double, capacity::kMaxTasks> row;
+  // The prediction's marginals are summed as its rows are written.
+  std::fill(predicted_task_.begin(), predicted_task_.end(), 0.0);
+  std::fill(predicted_subtask_.begin(), predicted_subtask_.end(), 0.0);
   for (std::size_t c2 = 0; c2 < C_; ++c2) {
     const std::size_t s2 = sub_[c2];
     double* o = &next_[c2 * T];
@@ -185,19 +179,30 @@ void ContextFilter::propagate() {
       for (std::uint32_t k = m.task_entry_begin[s2]; k < m.task_entry_begin[s2 + 1]; ++k)
         o[m.task_entry_to[k]] += row[m.task_entry_from[k]] * m.task_entry_value[k];
     }
-    if (restart) {
-      for (std::size_t j = 0; j < T; ++j) o[j] *= stay;
+    double sum = 0.0;
+    for (std::size_t j = 0; j < T; ++j) {
+      o[j] *= stay;
+      predicted_task_[j] += o[j];
+      sum += o[j];
     }
+    predicted_subtask_[s2] += sum;
   }
   if (restart) {
     for (std::size_t s2 = 0; s2 < S; ++s2) {
       const double* init = &m.subtask_init[s2 * T];
       double* o = &next_[std::size_t{start_[s2]} * T];
-      for (std::size_t j = 0; j < T; ++j) o[j] += restart_weight_[j] * init[j];
+      double sum = 0.0;
+      for (std::size_t j = 0; j < T; ++j) {
+        const double v = restart_weight_[j] * init[j];
+        o[j] += v;
+        predicted_task_[j] += v;
+        sum += v;
+      }
+      predicted_subtask_[s2] += sum;
     }
   }
   std::swap(predicted_, next_);
-  finish_prediction();
+  normalise_prediction();
 }
 
 void ContextFilter::subtask_joint(double* joint) const {
@@ -214,7 +219,6 @@ void ContextFilter::subtask_joint(double* joint) const {
 void ContextFilter::finish_prediction() {
   std::fill(predicted_task_.begin(), predicted_task_.end(), 0.0);
   std::fill(predicted_subtask_.begin(), predicted_subtask_.end(), 0.0);
-  double mass = 0.0;
   for (std::size_t c = 0; c < C_; ++c) {
     const double* p = &predicted_[c * T_];
     double row = 0.0;
@@ -223,8 +227,13 @@ void ContextFilter::finish_prediction() {
       row += p[i];
     }
     predicted_subtask_[sub_[c]] += row;
-    mass += row;
   }
+  normalise_prediction();
+}
+
+void ContextFilter::normalise_prediction() {
+  double mass = 0.0;
+  for (double v : predicted_task_) mass += v;
   // Normalised, so that the next update needs no predicted mass.
   const double scale = mass > 0.0 ? 1.0 / mass : 0.0;
   for (double& v : predicted_) v *= scale;

@@ -48,7 +48,8 @@ class ContextFilter {
 
  private:
   void propagate();
-  void finish_prediction();
+  void finish_prediction();   // the prediction's marginals summed, then normalise_prediction()
+  void normalise_prediction();  // the prediction and its marginals divided by its mass
 
   const TaskModel& model_;
   FilterOptions options_;
@@ -59,7 +60,7 @@ class ContextFilter {
   std::vector<std::uint32_t> sub_;          // sub(c)
   std::vector<std::uint32_t> start_;        // the initial context of each subtask
   std::vector<std::uint32_t> route_listed_;  // order-2 entry e -> next(pair context of e, listed_to[e])
-  std::vector<long> pair_listed_;            // pair context k = (b, s2) -> order-1 listed entry b -> s2, or -1
+  std::vector<double> pair_order1_;          // [k * |T| + i]: P(s2 | b, i) of pair context k = (b, s2)
   std::vector<double> predicted_, next_, weight_, q_, likelihood_, object_likelihood_, action_likelihood_;
   std::vector<double> task_, subtask_, predicted_task_, predicted_subtask_, restart_weight_;
 };
