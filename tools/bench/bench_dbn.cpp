@@ -26,6 +26,7 @@ struct Result {
   // the process was preempted, the median mostly does not.
   double median_ns_per_step = 0;
   bool joint_table = false;  // the step ran on the model's joint transition matrix (joint_table.hpp)
+  bool contexts = false;     // the step ran on the model's pair contexts (context_filter.hpp)
 };
 
 constexpr std::size_t kTimedOneByOne = 1001;
@@ -48,6 +49,7 @@ Result measure(const dbn::TaskModel& m, dbn::Engine engine, double seconds, bool
   using clock = std::chrono::steady_clock;
   Result r;
   r.joint_table = filter.uses_joint_table();
+  r.contexts = filter.uses_contexts();
   const std::size_t before = allocation_count();
   const auto start = clock::now();
   auto now = start;
@@ -85,7 +87,7 @@ void report(const Options& o, const std::string& model, std::size_t T, std::size
     if (r) {
       std::printf("\"step\":\"%s\",\"ns_per_step\":%.1f,\"allocations_per_step\":%.3g,\"steps\":%zu,"
                   "\"median_ns_per_step\":%.1f}\n",
-                  r->joint_table ? "table" : "factored", r->ns_per_step, r->allocations_per_step, r->steps,
+                  r->contexts ? "contexts" : r->joint_table ? "table" : "factored", r->ns_per_step, r->allocations_per_step, r->steps,
                   r->median_ns_per_step);
     } else {
       std::printf("\"ns_per_step\":null,\"allocations_per_step\":null,\"skipped\":\"%s\"}\n", note.c_str());
@@ -95,7 +97,7 @@ void report(const Options& o, const std::string& model, std::size_t T, std::size
   if (r) {
     std::printf("%-22s %4zu %5zu  %-6s %-6s %-6s %-8s %14.1f %12.3g %10zu %14.1f\n", model.c_str(), T, S,
                 dbn::to_string(engine), dbn::to_string(storage), dbn::to_string(precision),
-                r->joint_table ? "table" : "factored", r->ns_per_step, r->allocations_per_step, r->steps,
+                r->contexts ? "contexts" : r->joint_table ? "table" : "factored", r->ns_per_step, r->allocations_per_step, r->steps,
                 r->median_ns_per_step);
   } else {
     std::printf("%-22s %4zu %5zu  %-6s %-6s %-6s %-8s %14s %12s   %s\n", model.c_str(), T, S, dbn::to_string(engine),
@@ -154,18 +156,28 @@ int run_dbn(const Options& o) {
     std::cerr << "taskrec-bench: the back-off model of " << o.model << " cannot be learned\n";
     return 2;
   }
-  for (const io::ModelConfig* cfg : {&paper, &backoff}) {
+  // The same back-off with the second-order chain: its exact step is the ContextFilter's.
+  io::ModelConfig order2 = backoff;
+  order2.learn.order = 2;
+  if (dbn::learn_by_counting(seqs, order2.learn, order2.model) != Status::kOk) {
+    std::cerr << "taskrec-bench: the order-2 model of " << o.model << " cannot be learned\n";
+    return 2;
+  }
+  for (const io::ModelConfig* cfg : {&paper, &backoff, &order2}) {
+    const bool contexts = cfg == &order2;
+    const char* name = cfg == &paper ? "paper" : contexts ? "paper_order2" : "paper_backoff";
     for (dbn::Storage storage : {dbn::Storage::kDense, dbn::Storage::kSparse}) {
       dbn::TaskModel m = cfg->model;
       dbn::convert_storage(m, storage);
       dbn::set_precision(m, dbn::preferred_precision(m));
-      // Sparse storage also with the factored step, which the joint table replaces for small models.
+      // Sparse storage also with the factored step, which the joint table replaces for small models (not
+      // for pair contexts, whose exact step is the ContextFilter's, and whose Boyen-Koller is order 1).
       for (bool joint_table : {true, false}) {
-        if (!joint_table && storage == dbn::Storage::kDense) continue;
+        if (!joint_table && (storage == dbn::Storage::kDense || contexts)) continue;
         for (dbn::Engine engine : {dbn::Engine::kExact, dbn::Engine::kBoyenKoller}) {
+          if (contexts && engine != dbn::Engine::kExact) continue;
           const Result r = measure(m, engine, o.seconds, joint_table);
-          report(o, cfg == &paper ? "paper" : "paper_backoff", m.tasks(), m.subtasks(), storage, m.precision, engine,
-                 &r, "");
+          report(o, name, m.tasks(), m.subtasks(), storage, m.precision, engine, &r, "");
         }
       }
     }
