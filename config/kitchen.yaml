@@ -26,8 +26,10 @@ model:
   # deleted_interpolation: an interpolated back-off to the task's own step distribution P(S | T) and a
   # global_share of all tasks' steps, with the task persisting (switch_rate) and a switch restarting the
   # subtask chain (restart_rate); backoff_scale is Witten-Bell's beta. unknown_prior > 0 adds the
-  # background task `unknown`. docs/dbn.md ("Learning") has the formulas and the paper's figures with
-  # each; docs/real-data.md the measurements on real people.
+  # background task `unknown`. order: 2 (back-off only; 1 when absent) also conditions on the subtask
+  # before the previous one where training showed that pair (context_scale: its Witten-Bell beta).
+  # docs/dbn.md ("Learning") has the formulas and the paper's figures with each; docs/real-data.md the
+  # measurements on real people.
   smoothing: add_alpha
   # storage: dense | sparse | auto (auto: sparse unless at least half of all transitions are listed).
   storage: auto

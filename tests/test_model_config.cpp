@@ -239,3 +239,36 @@ TEST_CASE("model file: `precision` auto, double or single, and single needs spar
   CHECK(error_for(kHead + "model:\n  storage: dense\n  precision: single\n" + steps) ==
         "6: `precision: single` needs sparse storage");
 }
+
+TEST_CASE("model file: `order: 2` learns the pair contexts and round-trips, order 1 and old files have none") {
+  const std::string body =
+      "sequences:\n  - name: a\n    task: tea\n    steps: [take cup, take boiler, release cup]\n"
+      "  - name: b\n    task: tea\n    steps: [take cup, take boiler, release boiler]\n";
+  const auto path = taskrec::testing::temp_path("order2_model.yaml");
+  std::ofstream(path) << kHead + "model:\n  smoothing: witten_bell\n  order: 2\n  context_scale: 0.5\n" + body;
+  io::ModelConfig cfg;
+  std::string error;
+  REQUIRE_MESSAGE(io::load_model_config(path.string(), cfg, error), error);
+  CHECK(cfg.learn.order == 2);
+  CHECK(cfg.learn.context_scale == 0.5);
+  // (start, take cup), (take cup, take boiler), (take boiler, release cup), (take boiler, release boiler).
+  CHECK(cfg.model.contexts.pairs() == 4);
+  const std::string text = io::model_to_yaml(cfg);
+  CHECK(text.find("  order: 2\n  context_scale: 0.5\n") != std::string::npos);
+  io::YamlNode root;
+  REQUIRE(io::parse_yaml(text, "round-trip", root, error));
+  io::ModelConfig again;
+  REQUIRE(io::model_from_yaml(root, "round-trip", again, error));
+  CHECK(again.model.contexts.keep == cfg.model.contexts.keep);
+  CHECK(again.model.contexts.listed_value == cfg.model.contexts.listed_value);
+  // Without `order` (an older file), and with order 1: no contexts, and nothing written about them.
+  std::ofstream(path) << kHead + "model:\n  smoothing: witten_bell\n" + body;
+  REQUIRE(io::load_model_config(path.string(), cfg, error));
+  CHECK(cfg.learn.order == 1);
+  CHECK(cfg.model.contexts.empty());
+  CHECK(io::model_to_yaml(cfg).find("order") == std::string::npos);
+  CHECK(error_for(kHead + "model:\n  smoothing: witten_bell\n  order: 3\n" + body) == "6: `order` = 3 is outside [1, 2]");
+  CHECK(error_for(kHead + "model:\n  smoothing: witten_bell\n  order: 1.5\n" + body) == "6: `order` is 1 or 2");
+  CHECK(error_for(kHead + "model:\n  smoothing: add_alpha\n  order: 2\n" + body) ==
+        "6: `order: 2` needs a back-off `smoothing`");
+}
