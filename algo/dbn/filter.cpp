@@ -84,9 +84,14 @@ void TaskFilter::reset() {
   inconsistent_count_ = 0;
 }
 
-UpdateResult slice_likelihood(const TaskModel& model, const Evidence& e, double evidence_floor,
-                              const double* predicted_subtask, double* object_likelihood, double* action_likelihood,
-                              double* likelihood, double& z) {
+namespace {
+
+// slice_likelihood(), inlined into TaskFilter::update(), whose step on small models is a few hundred
+// nanoseconds: a call there costs a measurable share of it.
+[[gnu::always_inline]] inline UpdateResult likelihood_of(const TaskModel& model, const Evidence& e,
+                                                         double evidence_floor, const double* predicted_subtask,
+                                                         double* object_likelihood, double* action_likelihood,
+                                                         double* likelihood, double& z) {
   UpdateResult result;
   const std::size_t S = model.subtasks();
   if (e.objects != model.objects() || e.actions != model.actions() || e.check() != Status::kOk) {
@@ -121,6 +126,14 @@ UpdateResult slice_likelihood(const TaskModel& model, const Evidence& e, double 
   return result;
 }
 
+}  // namespace
+
+UpdateResult slice_likelihood(const TaskModel& model, const Evidence& e, double evidence_floor,
+                              const double* predicted_subtask, double* object_likelihood, double* action_likelihood,
+                              double* likelihood, double& z) {
+  return likelihood_of(model, e, evidence_floor, predicted_subtask, object_likelihood, action_likelihood, likelihood, z);
+}
+
 UpdateResult TaskFilter::update(const Evidence& e) {
   if (context_) {
     const UpdateResult r = context_->update(e);
@@ -129,9 +142,8 @@ UpdateResult TaskFilter::update(const Evidence& e) {
   }
   const std::size_t S = model_.subtasks();
   double z = 0.0;
-  const UpdateResult result = slice_likelihood(model_, e, options_.evidence_floor, predicted_subtask_.data(),
-                                               object_likelihood_.data(), action_likelihood_.data(),
-                                               likelihood_.data(), z);
+  const UpdateResult result = likelihood_of(model_, e, options_.evidence_floor, predicted_subtask_.data(),
+                                            object_likelihood_.data(), action_likelihood_.data(), likelihood_.data(), z);
   if (result.status != Status::kOk) return result;
   if (result.inconsistent) ++inconsistent_count_;
   // joint = prediction x likelihood / p(e_t), i.e. the prediction times a weight per subtask; the subtask
