@@ -22,10 +22,12 @@ inline constexpr std::size_t kMaxActions = 128;
 // of 4096 subtasks. A learned model lists the transitions seen in training; the rest is smoothing mass.
 inline constexpr std::size_t kMaxSuccessorEntries = 8 * kMaxSubtasks * 4;
 // Pair contexts of the second-order subtask chain (dbn/contexts.hpp): the pairs of subtasks that training
-// showed followed by a step, end marker included. Breakfast has 206, EGTEA Gaze+ 6,804, EPIC-KITCHENS-100
-// 31,445; the filter's buffers are (|S| + pairs)·|T| values, sized to the loaded model.
+// showed followed by a step, the start of a sequence included. Learned from a whole corpus: Breakfast 201,
+// EGTEA Gaze+ 6,788, EPIC-KITCHENS-100 31,377; the filter's buffers are (|S| + pairs)·|T| values, sized to
+// the loaded model.
 inline constexpr std::size_t kMaxPairContexts = std::size_t{1} << 16;
-// Listed order-2 successors summed over all pair contexts: 8 per pair context at the bound.
+// Listed order-2 successors summed over all pair contexts: 8 per pair context at the bound (EPIC-KITCHENS-100
+// has 53,529).
 inline constexpr std::size_t kMaxContextEntries = 8 * kMaxPairContexts;
 // Entries of a dense table: |T|·|S|² for subtask transitions. 16 Mi doubles = 128 MiB; past that a
 // model must use sparse storage (|T| = 64, |S| = 2048 dense would need 2 GiB).
