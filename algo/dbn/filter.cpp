@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "algo/dbn/context_filter.hpp"
 #include "algo/dbn/transition.hpp"
 
 namespace taskrec::dbn {
@@ -32,7 +33,11 @@ TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions opti
   background_.assign(T, 0.0);
   object_likelihood_.assign(model.objects(), 0.0);
   action_likelihood_.assign(model.actions(), 0.0);
-  if (options_.joint_table) build_joint_table(model, table_);
+  if (engine == Engine::kExact && !model.contexts.empty()) {
+    context_ = std::make_unique<ContextFilter>(model, options);
+  } else if (options_.joint_table) {
+    build_joint_table(model, table_);
+  }
   if (table_.states) {
     predicted_.assign(table_.stride, 0.0);
     next_.assign(table_.stride, 0.0);
@@ -40,7 +45,27 @@ TaskFilter::TaskFilter(const TaskModel& model, Engine engine, FilterOptions opti
   reset();
 }
 
+TaskFilter::TaskFilter(TaskFilter&&) noexcept = default;
+TaskFilter::~TaskFilter() = default;
+
+void TaskFilter::copy_context_marginals() {
+  const ContextFilter& c = *context_;
+  std::copy(c.task_belief().begin(), c.task_belief().end(), task_.begin());
+  std::copy(c.subtask_belief().begin(), c.subtask_belief().end(), subtask_.begin());
+  std::copy(c.predicted_tasks().begin(), c.predicted_tasks().end(), predicted_task_.begin());
+  std::copy(c.predicted_subtasks().begin(), c.predicted_subtasks().end(), predicted_subtask_.begin());
+  slices_ = c.slices();
+  log_likelihood_ = c.log_likelihood();
+  inconsistent_count_ = c.inconsistent_count();
+  joint_pending_ = true;
+}
+
 void TaskFilter::reset() {
+  if (context_) {
+    context_->reset();
+    copy_context_marginals();
+    return;
+  }
   const std::size_t T = model_.tasks(), S = model_.subtasks();
   for (std::size_t s = 0; s < S; ++s)
     for (std::size_t i = 0; i < T; ++i) joint_[s * T + i] = model_.initial(i, s);
@@ -59,10 +84,17 @@ void TaskFilter::reset() {
   inconsistent_count_ = 0;
 }
 
-UpdateResult TaskFilter::update(const Evidence& e) {
+namespace {
+
+// slice_likelihood(), inlined into TaskFilter::update(), whose step on small models is a few hundred
+// nanoseconds: a call there costs a measurable share of it.
+[[gnu::always_inline]] inline UpdateResult likelihood_of(const TaskModel& model, const Evidence& e,
+                                                         double evidence_floor, const double* predicted_subtask,
+                                                         double* object_likelihood, double* action_likelihood,
+                                                         double* likelihood, double& z) {
   UpdateResult result;
-  const std::size_t S = model_.subtasks();
-  if (e.objects != model_.objects() || e.actions != model_.actions() || e.check() != Status::kOk) {
+  const std::size_t S = model.subtasks();
+  if (e.objects != model.objects() || e.actions != model.actions() || e.check() != Status::kOk) {
     result.status = Status::kInvalidArgument;
     return result;
   }
@@ -70,28 +102,50 @@ UpdateResult TaskFilter::update(const Evidence& e) {
   double object_sum = 0.0, action_sum = 0.0;
   for (std::size_t o = 0; o < e.objects; ++o) object_sum += e.object[o];
   for (std::size_t a = 0; a < e.actions; ++a) action_sum += e.action[a];
-  model_.object_channel.likelihood(e.object.data(), object_likelihood_.data());
-  model_.action_channel.likelihood(e.action.data(), action_likelihood_.data());
+  model.object_channel.likelihood(e.object.data(), object_likelihood);
+  model.action_channel.likelihood(e.action.data(), action_likelihood);
   // Normalised once per label rather than once per subtask: the same quotients, fewer divisions.
-  for (std::size_t o = 0; o < e.objects; ++o) object_likelihood_[o] /= object_sum;
-  for (std::size_t a = 0; a < e.actions; ++a) action_likelihood_[a] /= action_sum;
-  const std::uint16_t* subtask_object = model_.subtask_object.data();
-  const std::uint16_t* subtask_action = model_.subtask_action.data();
-  double z = 0.0;
+  for (std::size_t o = 0; o < e.objects; ++o) object_likelihood[o] /= object_sum;
+  for (std::size_t a = 0; a < e.actions; ++a) action_likelihood[a] /= action_sum;
+  const std::uint16_t* subtask_object = model.subtask_object.data();
+  const std::uint16_t* subtask_action = model.subtask_action.data();
+  z = 0.0;
   for (std::size_t s = 0; s < S; ++s) {
-    likelihood_[s] = object_likelihood_[subtask_object[s]] * action_likelihood_[subtask_action[s]];
-    z += likelihood_[s] * predicted_subtask_[s];
+    likelihood[s] = object_likelihood[subtask_object[s]] * action_likelihood[subtask_action[s]];
+    z += likelihood[s] * predicted_subtask[s];
   }
   result.evidence_probability = z;
-  if (!(z >= options_.evidence_floor)) {
+  if (!(z >= evidence_floor)) {
     result.inconsistent = true;
-    ++inconsistent_count_;
     z = 0.0;
     for (std::size_t s = 0; s < S; ++s) {
-      likelihood_[s] += options_.evidence_floor;
-      z += likelihood_[s] * predicted_subtask_[s];
+      likelihood[s] += evidence_floor;
+      z += likelihood[s] * predicted_subtask[s];
     }
   }
+  return result;
+}
+
+}  // namespace
+
+UpdateResult slice_likelihood(const TaskModel& model, const Evidence& e, double evidence_floor,
+                              const double* predicted_subtask, double* object_likelihood, double* action_likelihood,
+                              double* likelihood, double& z) {
+  return likelihood_of(model, e, evidence_floor, predicted_subtask, object_likelihood, action_likelihood, likelihood, z);
+}
+
+UpdateResult TaskFilter::update(const Evidence& e) {
+  if (context_) {
+    const UpdateResult r = context_->update(e);
+    if (r.status == Status::kOk) copy_context_marginals();
+    return r;
+  }
+  const std::size_t S = model_.subtasks();
+  double z = 0.0;
+  const UpdateResult result = likelihood_of(model_, e, options_.evidence_floor, predicted_subtask_.data(),
+                                            object_likelihood_.data(), action_likelihood_.data(), likelihood_.data(), z);
+  if (result.status != Status::kOk) return result;
+  if (result.inconsistent) ++inconsistent_count_;
   // joint = prediction x likelihood / p(e_t), i.e. the prediction times a weight per subtask; the subtask
   // marginal is the predicted one times the same weight. One pass sums the task marginal and the
   // background term of the next propagation (sparse storage).
@@ -171,6 +225,10 @@ void TaskFilter::propagate_joint_table(bool exact) {
 }
 
 std::span<const double> TaskFilter::belief() const {
+  if (joint_pending_ && context_) {
+    context_->subtask_joint(joint_.data());
+    joint_pending_ = false;
+  }
   if (joint_pending_) {
     // The products the propagation used: prior(s, i) * weight(s), or subtask(s) * task(i).
     const std::size_t T = model_.tasks(), S = model_.subtasks();
