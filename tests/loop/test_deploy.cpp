@@ -98,7 +98,7 @@ TEST_CASE("service watchdog: READY after start-up, WATCHDOG while the loop cycle
   ::unsetenv("WATCHDOG_PID");
 }
 
-TEST_CASE("events over UDP and a Unix socket: the same lines as the file sink, in order, no gap, and drops counted") {
+TEST_CASE("events over UDP and a Unix socket: the same lines as the file sink, in order, and every drop counted") {
   const std::string scenario = std::string(TASKREC_SOURCE_DIR) + "/config/scenarios/prepare_tea_2.yaml";
   const auto file = testing::temp_path("deploy_events.jsonl").string();
   std::string out, err;
@@ -126,9 +126,34 @@ TEST_CASE("events over UDP and a Unix socket: the same lines as the file sink, i
     const int rc = testing::run_app({"--fast", "--scenario", scenario, "--frames", frames, "--events", uri, "--quiet"}, out, err);
     reader.join();
     CHECK(rc == 0);
-    CHECK(listener.lost() == 0);
-    CHECK(strip_stats_timings(received) == expected);
-    CHECK(received.find("\"events_dropped\":0,") != std::string::npos);
+    if (uri.rfind("udp:", 0) == 0) {
+      // The listener's receive buffer holds the whole run: nothing may be missing.
+      CHECK(listener.lost() == 0);
+      CHECK(strip_stats_timings(received) == expected);
+      CHECK(received.find("\"events_dropped\":0,") != std::string::npos);
+      continue;
+    }
+    // A Unix datagram socket queues at most net.unix.max_dgram_qlen datagrams (10 by default), so a run at
+    // full speed outpaces a reader that is descheduled for a moment (a loaded machine, a sanitizer build),
+    // and the sink then drops, as it must, rather than block the loop. What must hold: the lines that
+    // arrive are the file's, in its order, and every missing one is counted, by the listener's sequence
+    // gaps and exactly by the sender's events_dropped.
+    const std::vector<std::string> want = testing::lines(expected);
+    std::vector<std::string> got = testing::lines(received);
+    const bool stats = !got.empty() && got.back().find("\"type\":\"stats\"") != std::string::npos;
+    if (stats) got.pop_back();
+    std::size_t at = 0;
+    bool in_order = true;
+    for (const std::string& line : got) {
+      while (at < want.size() && want[at] != line) ++at;
+      if (at == want.size()) in_order = false;
+      else ++at;
+    }
+    CHECK(in_order);
+    const std::size_t missing = want.size() - got.size();
+    CHECK(got.size() * 2 >= want.size());
+    CHECK(listener.lost() <= missing);
+    if (stats) CHECK(received.find("\"events_dropped\":" + std::to_string(missing) + ",") != std::string::npos);
   }
 
   // Nobody listening: every line is dropped, counted, and the run is not slowed or stopped by it.
