@@ -214,6 +214,10 @@ int main(int argc, char** argv) {
     if (t.rss_first_minute < 0 && t.frames >= minute) t.rss_first_minute = peak_rss_kib();
   }
   const double sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The leak check compares the stream with itself: its peak now against its peak after the first minute.
+  // Part 2 below is another workload (a recorder's and a replay's buffers, the replay's per-frame tables),
+  // whose peak is reported beside it.
+  const long rss_stream_end = peak_rss_kib();
   // Part 2: the first scenario recorded live, one depth file truncated, replayed: the live faults again
   // (faults.txt) and one corrupt_file.
   const fs::path dir = fs::temp_directory_path() / ("taskrec_soak_" + std::to_string(::getpid()));
@@ -271,9 +275,12 @@ int main(int argc, char** argv) {
               static_cast<double>(t.cycles) / sim_seconds, seconds - sim_seconds);
   bool all = true;
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%ld KiB at the end, %ld KiB after the first minute (bound +1024)", rss_end,
-                t.rss_first_minute);
-  row(all, "peak RSS end <= first minute + 1 MiB", rss_end >= 0 && rss_end <= t.rss_first_minute + 1024, buf);
+  std::snprintf(buf, sizeof buf,
+                "%ld KiB at the end of the stream, %ld KiB after its first minute (bound +1024); %ld KiB after the "
+                "recorded and replayed run",
+                rss_stream_end, t.rss_first_minute, rss_end);
+  row(all, "peak RSS end <= first minute + 1 MiB", rss_stream_end >= 0 && rss_stream_end <= t.rss_first_minute + 1024,
+      buf);
   std::snprintf(buf, sizeof buf, "%lld in the cycles of %llu runs (+ %lld recorded, %lld replayed)", t.allocations,
                 static_cast<unsigned long long>(t.segments), live_rec.allocations, replayed.allocations);
   row(all, "0 allocations after start", t.allocations == 0 && live_rec.allocations == 0 && replayed.allocations == 0, buf);
