@@ -104,18 +104,30 @@ TEST_CASE("recognizer, filter, predictor and step events allocate nothing after 
   CHECK_FALSE(w.overflowed());
 }
 
-TEST_CASE("the back-off model's steps allocate nothing: shape, restart and unknown, double and single, both engines") {
-  io::ModelConfig cfg;
+namespace {
+
+// The kitchen model (`cfg`, from config/kitchen.yaml) relearned from its sequences with the Witten-Bell
+// back-off of the given order, a restart and the unknown task: the allocation tests' back-off models.
+TaskModel learned_kitchen(unsigned order, io::ModelConfig& cfg) {
   std::string error;
   REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", cfg, error));
   std::vector<TrainingSequence> seqs;
   for (const auto& ns : cfg.sequences) seqs.push_back(ns.sequence);
   LearnOptions o;
   o.smoothing = Smoothing::kWittenBell;
+  o.order = order;
   o.restart_rate = 0.01;
   o.unknown_prior = 0.05;
   TaskModel m = cfg.model;
   REQUIRE(learn_by_counting(seqs, o, m) == Status::kOk);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("the back-off model's steps allocate nothing: shape, restart and unknown, double and single, both engines") {
+  io::ModelConfig cfg;
+  TaskModel m = learned_kitchen(1, cfg);
   REQUIRE(!m.subtask_backoff.empty());
   TaskModel single = m;
   REQUIRE(set_precision(single, Precision::kSingle) == Status::kOk);
@@ -158,17 +170,7 @@ TEST_CASE("the back-off model's steps allocate nothing: shape, restart and unkno
 
 TEST_CASE("the order-2 context filter's steps allocate nothing: sparse and dense, restart and unknown, in the recognizer") {
   io::ModelConfig cfg;
-  std::string error;
-  REQUIRE(io::load_model_config(std::string(TASKREC_SOURCE_DIR) + "/config/kitchen.yaml", cfg, error));
-  std::vector<TrainingSequence> seqs;
-  for (const auto& ns : cfg.sequences) seqs.push_back(ns.sequence);
-  LearnOptions o;
-  o.smoothing = Smoothing::kWittenBell;
-  o.order = 2;
-  o.restart_rate = 0.01;
-  o.unknown_prior = 0.05;
-  TaskModel m = cfg.model;
-  REQUIRE(learn_by_counting(seqs, o, m) == Status::kOk);
+  TaskModel m = learned_kitchen(2, cfg);
   REQUIRE(m.contexts.pairs() > 0);
   TaskModel dense = m;
   REQUIRE(convert_storage(dense, Storage::kDense) == Status::kOk);
